@@ -1,0 +1,59 @@
+# tileshade — permutation build system and overlay runtime for CPU tile-based deferred shading.
+cmake_minimum_required(VERSION 3.25)
+
+# Everything, host and kernels, is built by clang-19 so that the übershader linked into the host and
+# the permutation blobs come from one compiler (their outputs must match bit for bit).
+if(NOT CMAKE_C_COMPILER)
+  set(CMAKE_C_COMPILER clang-19)
+endif()
+if(NOT CMAKE_CXX_COMPILER)
+  set(CMAKE_CXX_COMPILER clang++-19)
+endif()
+
+project(tileshade LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TILESHADE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TILESHADE_WERROR "Treat warnings as errors" ON)
+
+# ==== Dependencies (Debian packages; see scripts/install_deps.sh) =================================
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(Catch2 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
+
+# ==== Common flags ===============================================================================
+add_library(tileshade_flags INTERFACE)
+target_compile_options(tileshade_flags INTERFACE -Wall -Wextra -Wshadow -Wno-missing-field-initializers)
+if(TILESHADE_WERROR)
+  target_compile_options(tileshade_flags INTERFACE -Werror)
+endif()
+# The host runs on x86-64-v3 or better (AVX2 + F16C + FMA); AVX-512 kernels are chosen at run time.
+target_compile_options(tileshade_flags INTERFACE -march=x86-64-v3)
+target_include_directories(tileshade_flags INTERFACE ${CMAKE_SOURCE_DIR} ${GLM_INCLUDE_DIR}
+                                                     ${NLOHMANN_JSON_INCLUDE_DIR})
+target_compile_definitions(tileshade_flags INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SILENT_WARNINGS)
+if(TILESHADE_SANITIZE)
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ==== Layers, in dependency order ================================================================
+add_subdirectory(master_shader)    # the megashader, its kernel ABI, the host-linked übershaders
+add_subdirectory(permutations)     # the feature table and permutation keys (shared by build and runtime)
+add_subdirectory(scene)            # formats, built-in scene, image comparison
+add_subdirectory(reference)        # double-precision reference shader (the oracle)
+add_subdirectory(overlay_runtime)  # workers, local stores, culling, classification, kernel dispatch
+add_subdirectory(cli)              # the tileshade executable
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,145 @@
+// cli/cmd_bench.cpp — `tileshade bench`: speed against error, every configuration side by side
+// from one run (medians of repeated frames), each compared with the double-precision reference.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.h"
+#include "cli/render_settings.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "reference/reference_shader.h"
+#include "scene/image_compare.h"
+
+namespace tileshade::cli {
+
+namespace {
+
+struct BenchRow {
+  std::string name;
+  RenderOptions options;
+};
+
+FloatImage toFloat(const HdrImage& h) {
+  FloatImage f;
+  f.width = h.width;
+  f.height = h.height;
+  f.rgba.resize(h.rgba.size());
+  for (size_t i = 0; i < h.rgba.size(); ++i) f.rgba[i] = halfToFloat(h.rgba[i]);
+  return f;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
+  std::vector<BenchRow> rows;
+  auto add = [&](const std::string& name, auto tweak) {
+    RenderOptions o = base;
+    tweak(o);
+    rows.push_back({name, o});
+  };
+  add("uber", [](RenderOptions&) {});
+  add("uber 1 worker", [](RenderOptions& o) { o.workers = 1; });
+  if (cores != 2) add("uber 2 workers", [](RenderOptions& o) { o.workers = 2; });
+  add("uber no sky-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS; });
+  add("uber no att-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
+  add("uber no lut", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
+  add("uber no diffuse-fast", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
+  add("uber sg specular", [](RenderOptions& o) { o.specular_sg = true; });
+  add("uber cull subtile", [](RenderOptions& o) { o.cull = CullMode::Subtile; });
+  add("uber cull tile", [](RenderOptions& o) { o.cull = CullMode::Tile; });
+  add("uber cull none", [](RenderOptions& o) { o.cull = CullMode::None; });
+  add("uber avx2", [](RenderOptions& o) {
+    o.isa = KernelIsa::Avx2;
+    o.isa_forced = true;
+  });
+  return rows;
+}
+
+}  // namespace
+
+int runBench(const Argv& argv) {
+  CommandSpec spec{
+      "bench",
+      "tileshade bench [--scene default | --gbuffer G --lights L] [--frames N] [--quick]",
+      "Renders the scene with the reference and with each uber configuration (each optimisation\n"
+      "off in turn, 1 and 2 workers, sg specular, each culling level, each ISA), --frames times\n"
+      "per configuration, and prints median frame time, speed-up, culling share, lit light-pixels,\n"
+      "ns per lit light-pixel per core, and the error of each against the reference (p99/max rel).\n"
+      "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
+      sceneOptions(),
+      0,
+      0};
+  spec.options.push_back({"frames", "N", "frames per configuration (default 7)"});
+  spec.options.push_back({"quick", "", "only uber, uber 1 worker and the reference"});
+  Arguments args;
+  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  long long frames;
+  std::string err, label;
+  if (!args.getInt("frames", 1, 1000, 7, &frames, &err)) return fail("bench", err);
+  Scene scene;
+  if (!loadScene(args, &scene, &label, &err)) return fail("bench", err);
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+
+  std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
+              scene.lights.lights.size(), cores, frames);
+  HdrImage reference;
+  ReferenceStats rs;
+  if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err))
+    return fail("bench", err);
+  HdrImage reference_sg;
+  ReferenceOptions rso;
+  rso.specular = SpecularModel::SphericalGaussian;
+  ReferenceStats rs_sg;
+  if (!renderReference(scene.gbuffer, scene.lights, rso, &reference_sg, &rs_sg, &err)) return fail("bench", err);
+  const FloatImage ref_f = toFloat(reference), ref_sg_f = toFloat(reference_sg);
+
+  std::printf("\n%-22s %10s %9s %9s %7s %12s %9s %9s %10s %10s\n", "configuration", "median ms",
+              "vs ref", "vs uber", "cull %", "lit lt-px", "ns/lp/c", "shade ns", "p99 rel", "max rel");
+  std::printf("%-22s %10.1f %9s %9s %7s %12llu %9.2f %9s %10s %10s\n", "reference (exact)", rs.seconds * 1e3,
+              "1.0x", "", "", (unsigned long long)rs.lit_light_pixels,
+              rs.seconds * 1e9 * cores / double(std::max<uint64_t>(1, rs.lit_light_pixels)), "", "0", "0");
+  std::vector<BenchRow> rows = benchRows(RenderOptions{}, cores);
+  if (args.has("quick")) rows.resize(2);
+  double uber_ms = 0;
+  for (const BenchRow& row : rows) {
+    auto renderer = FrameRenderer::create(row.options, &err);
+    if (!renderer) {
+      std::printf("%-22s skipped: %s\n", row.name.c_str(), err.c_str());
+      continue;
+    }
+    HdrImage img;
+    FrameStats fs;
+    std::vector<double> times;
+    renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err);  // warm-up
+    for (long long f = 0; f < frames; ++f) {
+      if (!renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err)) return fail("bench", err);
+      times.push_back(fs.frame_seconds);
+    }
+    const double ms = median(times) * 1e3;
+    if (row.name == "uber") uber_ms = ms;
+    const double phases = double(fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns +
+                                 fs.shade_ns + fs.dma_out_ns);
+    const double cull_share = phases > 0 ? 100.0 * double(fs.cull_tile_ns + fs.cull_subtile_ns) / phases : 0;
+    const int workers = fs.workers;
+    const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
+    CompareResult cr;
+    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, toFloat(img), &cr, &err);
+    std::printf("%-22s %10.2f %8.1fx %8.2fx %6.1f%% %12llu %9.3f %9.3f %10.2e %10.2e\n", row.name.c_str(), ms,
+                rs.seconds * 1e3 / ms, uber_ms > 0 ? uber_ms / ms : 1.0, cull_share,
+                (unsigned long long)fs.lit_light_pixels, ms * 1e6 * workers / lit, double(fs.shade_ns) / lit,
+                cr.p99_rel, cr.max_rel);
+  }
+  std::printf(
+      "\nvs ref / vs uber: speed-up of the median frame against the reference and the default uber row.\n"
+      "cull %%: tile + subtile culling share of the summed phase time. ns/lp/c: frame time x workers\n"
+      "per lit light-pixel; shade ns: kernel time (summed over workers) per lit light-pixel. Errors are\n"
+      "relative, per channel, over pixels whose reference exceeds %g (sg rows against the sg reference).\n",
+      kCompareFloor);
+  return 0;
+}
+
+}  // namespace tileshade::cli

@@ -1,0 +1,82 @@
+// cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats.
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "cli/render_settings.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/stats_json.h"
+#include "reference/reference_shader.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::cli {
+
+
+int runRender(const Argv& argv) {
+  CommandSpec spec{
+      "render",
+      "tileshade render (--scene default | --gbuffer G.exr --lights L.json) [--out F.exr] [options]",
+      "Shades a scene and writes HALF R,G,B,A (sky pixels 0 with A = 0). The default scene is\n"
+      "generated in memory. Modes: 'uber' = the tile pipeline with the übershader on every subtile\n"
+      "(default); 'reference' = the scalar double-precision oracle of docs/shading.md.",
+      sceneOptions(),
+      0,
+      0};
+  spec.options.push_back({"out", "F.exr", "output image (default render.exr)"});
+  spec.options.push_back({"stats", "FILE", "write frame statistics as JSON"});
+  for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
+  Arguments args;
+  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+
+  RenderSettings settings;
+  std::string err, label;
+  if (!parseRenderSettings(args, &settings, &err)) return fail("render", err);
+  Scene scene;
+  if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
+
+  HdrImage image;
+  nlohmann::json stats_json;
+  double seconds = 0;
+  if (settings.reference) {
+    ReferenceOptions ro;
+    ro.specular = settings.runtime.specular_sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact;
+    ro.workers = settings.runtime.workers;
+    ReferenceStats rs;
+    if (!renderReference(scene.gbuffer, scene.lights, ro, &image, &rs, &err))
+      return fail("render", label + ": " + err);
+    seconds = rs.seconds;
+    stats_json["frame_seconds"] = rs.seconds;
+    stats_json["workers"] = ro.workers ? ro.workers : int(std::thread::hardware_concurrency());
+    stats_json["work"] = {{"lit_light_pixels", rs.lit_light_pixels},
+                          {"sky_pixels", rs.sky_pixels},
+                          {"unknown_material_pixels", rs.unknown_material_pixels}};
+  } else {
+    auto renderer = FrameRenderer::create(settings.runtime, &err);
+    if (!renderer) return fail("render", err);
+    FrameStats fs;
+    if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
+      return fail("render", label + ": " + err);
+    seconds = fs.frame_seconds;
+    stats_json = frameStatsToJson(fs);
+  }
+
+  const std::string out = args.get("out", "render.exr");
+  if (!writeHdrExr(out, image, &err)) return fail("render", err);
+  if (args.has("stats")) {
+    stats_json["mode"] = settings.mode_name;
+    stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";
+    stats_json["scene"] = label;
+    stats_json["width"] = image.width;
+    stats_json["height"] = image.height;
+    stats_json["lights"] = scene.lights.lights.size();
+    if (!writeBytesAtomically(args.get("stats"), stats_json.dump(2) + "\n", &err)) return fail("render", err);
+  }
+  std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
+            << settings.mode_name << ", " << seconds << " s)\n";
+  return 0;
+}
+
+}  // namespace tileshade::cli

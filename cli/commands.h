@@ -1,0 +1,29 @@
+// cli/commands.h — the tileshade subcommands (one file each) and what they share.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "cli/arguments.h"
+#include "scene/default_scene.h"
+
+namespace tileshade::cli {
+
+using Argv = std::vector<std::string>;
+
+int runRender(const Argv& argv);
+int runExportScene(const Argv& argv);
+int runCompare(const Argv& argv);
+int runBench(const Argv& argv);
+
+/// Options every scene-consuming command shares (--scene / --gbuffer / --lights, and the
+/// default scene's --width/--height/--num-lights/--seed).
+std::vector<OptionSpec> sceneOptions();
+/// Loads the scene those options name. *label describes it for messages ("default 1280x720").
+bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::string* err);
+
+/// Prints "tileshade <command>: <message>" to stderr and returns exit status 1.
+int fail(const std::string& command, const std::string& message);
+/// Prints help or a usage error for a parse result; returns -1 when the command should go on.
+int handleParse(const CommandSpec& spec, Arguments& args, const Argv& argv);
+
+}  // namespace tileshade::cli

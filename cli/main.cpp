@@ -1,0 +1,52 @@
+// cli/main.cpp — the tileshade executable: dispatches to one subcommand per file.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(const tileshade::cli::Argv&);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"render", tileshade::cli::runRender, "shade a scene to an fp16 HDR EXR"},
+    {"export-scene", tileshade::cli::runExportScene, "write the built-in scene as gbuffer.exr + lights.json"},
+    {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
+    {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
+};
+
+void printUsage(std::ostream& o) {
+  o << "usage: tileshade <command> [options]    (tileshade <command> --help for details)\n\n"
+       "CPU tile-based deferred shading with specialised kernels (after BF3's SPU shading).\n\n"
+       "commands:\n";
+  for (const Command& c : kCommands) {
+    std::string n = c.name;
+    n.resize(16, ' ');
+    o << "  " << n << c.summary << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    printUsage(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    printUsage(std::cout);
+    return 0;
+  }
+  const tileshade::cli::Argv rest(argv + 2, argv + argc);
+  for (const Command& c : kCommands)
+    if (name == c.name) return c.run(rest);
+  std::cerr << "tileshade: unknown command '" << name << "'\n";
+  printUsage(std::cerr);
+  return 2;
+}

@@ -1,0 +1,83 @@
+// cli/render_settings.cpp — parsing --mode, --spec, --workers, --cull, --disable, --isa and the
+// local-store budget flags.
+#include "cli/render_settings.h"
+
+#include <sstream>
+
+namespace tileshade::cli {
+
+std::vector<OptionSpec> renderSettingOptions() {
+  return {
+      {"mode", "MODE", "uber (tile pipeline, übershader everywhere; default) or reference"},
+      {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
+      {"workers", "N", "worker threads (default: all cores)"},
+      {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
+      {"disable", "LIST", "optimisations to switch off: sky-skip, att-skip, lut, diffuse-fast (comma list)"},
+      {"isa", "ISA", "kernel ISA: avx512 or avx2 (default: the best this CPU runs)"},
+      {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
+      {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
+      {"tile-lights", "N", "lights one tile pass holds in the local store (default 512)"},
+  };
+}
+
+bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
+  s->mode_name = args.get("mode", "uber");
+  if (s->mode_name == "reference") s->reference = true;
+  else if (s->mode_name == "uber") s->runtime.mode = RenderMode::Uber;
+  else if (s->mode_name == "perm") {
+    *err = "--mode perm (the overlay runtime) is not available in this build yet (available: uber, reference)";
+    return false;
+  } else {
+    *err = "unknown --mode '" + s->mode_name + "' (reference|uber|perm)";
+    return false;
+  }
+  const std::string spec = args.get("spec", "exact");
+  if (spec == "exact") s->runtime.specular_sg = false;
+  else if (spec == "sg") s->runtime.specular_sg = true;
+  else {
+    *err = "unknown --spec '" + spec + "' (exact|sg)";
+    return false;
+  }
+  long long v;
+  if (!args.getInt("workers", 0, 256, 0, &v, err)) return false;
+  s->runtime.workers = int(v);
+  const std::string cull = args.get("cull", "full");
+  if (cull == "none") s->runtime.cull = CullMode::None;
+  else if (cull == "tile") s->runtime.cull = CullMode::Tile;
+  else if (cull == "subtile") s->runtime.cull = CullMode::Subtile;
+  else if (cull == "full") s->runtime.cull = CullMode::Full;
+  else {
+    *err = "unknown --cull '" + cull + "' (none|tile|subtile|full)";
+    return false;
+  }
+  if (args.has("disable")) {
+    std::stringstream ss(args.get("disable"));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (item == "sky-skip") s->runtime.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS;
+      else if (item == "att-skip") s->runtime.kernel_options &= ~TS_OPT_ATT_SKIP;
+      else if (item == "lut") s->runtime.kernel_options &= ~TS_OPT_LUT;
+      else if (item == "diffuse-fast") s->runtime.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
+      else if (!item.empty()) {
+        *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast)";
+        return false;
+      }
+    }
+  }
+  if (args.has("isa")) {
+    if (!parseIsa(args.get("isa"), &s->runtime.isa)) {
+      *err = "unknown --isa '" + args.get("isa") + "' (avx2|avx512)";
+      return false;
+    }
+    s->runtime.isa_forced = true;
+  }
+  if (!args.getInt("local-store", 4096, 1LL << 30, (long long)kDefaultLocalStoreBytes, &v, err)) return false;
+  s->runtime.local_store_bytes = size_t(v);
+  if (!args.getInt("overlay", 0, 1LL << 30, 0, &v, err)) return false;
+  s->runtime.overlay_bytes = size_t(v);
+  if (!args.getInt("tile-lights", 16, 65535, kDefaultTileLightCapacity, &v, err)) return false;
+  s->runtime.tile_light_capacity = uint32_t(v);
+  return true;
+}
+
+}  // namespace tileshade::cli

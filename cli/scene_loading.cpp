@@ -1,0 +1,72 @@
+// cli/scene_loading.cpp — the shared --scene/--gbuffer/--lights options and their loading.
+#include <iostream>
+
+#include "cli/commands.h"
+
+namespace tileshade::cli {
+
+std::vector<OptionSpec> sceneOptions() {
+  return {
+      {"scene", "NAME", "built-in scene to render: 'default'"},
+      {"gbuffer", "G.exr", "G-buffer file (with --lights)"},
+      {"lights", "L.json", "lights file (with --gbuffer)"},
+      {"width", "W", "default scene width in pixels (default 1280)"},
+      {"height", "H", "default scene height in pixels (default 720)"},
+      {"num-lights", "N", "default scene light count (default 1024)"},
+      {"seed", "S", "default scene seed (default 1)"},
+  };
+}
+
+bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::string* err) {
+  const bool files = args.has("gbuffer") || args.has("lights");
+  if (files) {
+    if (args.has("scene")) {
+      *err = "give either --scene or --gbuffer/--lights, not both";
+      return false;
+    }
+    if (!args.has("gbuffer") || !args.has("lights")) {
+      *err = "--gbuffer and --lights go together";
+      return false;
+    }
+    if (!readGBufferExr(args.get("gbuffer"), &scene->gbuffer, err)) return false;
+    if (!readLightsJson(args.get("lights"), &scene->lights, err)) return false;
+    *label = args.get("gbuffer");
+    return true;
+  }
+  const std::string name = args.get("scene", "default");
+  if (name != "default") {
+    *err = "unknown scene '" + name + "' (built-in scenes: default)";
+    return false;
+  }
+  DefaultSceneParams p;
+  long long w, h, n, s;
+  if (!args.getInt("width", 1, 16384, p.width, &w, err) ||
+      !args.getInt("height", 1, 16384, p.height, &h, err) ||
+      !args.getInt("num-lights", 0, 65536, p.num_lights, &n, err) ||
+      !args.getInt("seed", 0, (1LL << 62), (long long)p.seed, &s, err))
+    return false;
+  p.width = int(w);
+  p.height = int(h);
+  p.num_lights = int(n);
+  p.seed = uint64_t(s);
+  *scene = makeDefaultScene(p);
+  *label = "default " + std::to_string(p.width) + "x" + std::to_string(p.height);
+  return true;
+}
+
+int fail(const std::string& command, const std::string& message) {
+  std::cerr << "tileshade " << command << ": " << message << "\n";
+  return 1;
+}
+
+int handleParse(const CommandSpec& spec, Arguments& args, const Argv& argv) {
+  std::string err;
+  if (!args.parse(spec, argv, &err)) return fail(spec.name, err);
+  if (args.wantsHelp()) {
+    std::cout << helpText(spec);
+    return 0;
+  }
+  return -1;
+}
+
+}  // namespace tileshade::cli

@@ -1,0 +1,84 @@
+/* master_shader/kernel_math.h — the kernel's own exp2, log2, reciprocal square root and fp16 pack
+ * (no libm in blobs). Accuracy is tested against libm in tests/test_kernel_math.cpp. */
+#ifndef TILESHADE_KERNEL_MATH_H
+#define TILESHADE_KERNEL_MATH_H
+
+#include "master_shader/simd.h"
+
+#define TS_INF_BITS 0x7F800000
+
+/* 2^x. x < -126 -> 0 (a denormal result would be flushed anyway), x > 127.5 -> +Inf, NaN -> NaN.
+ * Round-to-nearest split x = n + f, |f| <= 0.5, 2^f by a degree-7 Taylor polynomial of e^(f ln 2)
+ * (truncation < 5e-9 relative), then scaled through the exponent bits. */
+TS_INLINE vf ts_exp2(vf x) {
+  const vf xc = vmin(vmax(x, vsplat(-126.0f)), vsplat(127.0f));
+  const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
+  const vf f = (xc - n) * vsplat(0.69314718055994531f);
+  vf p = vsplat(1.0f / 5040.0f);
+  p = p * f + vsplat(1.0f / 720.0f);
+  p = p * f + vsplat(1.0f / 120.0f);
+  p = p * f + vsplat(1.0f / 24.0f);
+  p = p * f + vsplat(1.0f / 6.0f);
+  p = p * f + vsplat(0.5f);
+  p = p * f + vsplat(1.0f);
+  p = p * f + vsplat(1.0f);
+  const vi e = (__builtin_convertvector(n, vi) + visplat(127)) << 23;
+  vf r = p * (vf)e;
+  r = vsel(x < vsplat(-126.0f), vsplat(0.0f), r);
+  r = vsel(x > vsplat(127.5f), (vf)visplat(TS_INF_BITS), r);
+  return vsel(x != x, x, r);
+}
+
+/* log2(x). x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = 2 atanh(s), s = (m-1)/(m+1), by its
+ * odd series to s^9 (relative error < 3e-9 in ln m, so accurate near x = 1 where pow is sensitive).
+ * x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ convention). */
+TS_INLINE vf ts_log2(vf x) {
+  const vi bits = (vi)x;
+  vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
+  vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000); /* m in [1, 2) */
+  const vi big = (vf)mb > vsplat(1.41421356f);
+  mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb);                /* m /= 2 */
+  e = e + (big & visplat(1));
+  const vf m = (vf)mb;
+  const vf s = (m - vsplat(1.0f)) / (m + vsplat(1.0f));
+  const vf s2 = s * s;
+  vf p = vsplat(1.0f / 9.0f);
+  p = p * s2 + vsplat(1.0f / 7.0f);
+  p = p * s2 + vsplat(1.0f / 5.0f);
+  p = p * s2 + vsplat(1.0f / 3.0f);
+  p = p * s2 + vsplat(1.0f);
+  const vf ln_m = vsplat(2.0f) * s * p;
+  vf r = __builtin_convertvector(e, vf) + ln_m * vsplat(1.44269504088896341f);
+  const vi exp_field = (bits >> 23) & visplat(0xFF);
+  r = vsel((exp_field == visplat(0)) | (vi)(x == vsplat(0.0f)), (vf)visplat((int32_t)0xFF800000), r);
+  r = vsel(x == (vf)visplat(TS_INF_BITS), x, r);
+  r = vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), r);
+  return r;
+}
+
+/* x^y for x >= 0 as exp2(y log2 x); x = 0 -> 0 for y > 0. */
+TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
+
+/* 1/sqrt(x): bit-trick estimate refined by three Newton steps y' = y (1.5 - 0.5 x y^2)
+ * (relative error ~1e-7). Guards: x = 0 (or denormal) -> +Inf, x = +Inf -> 0, x < 0 / NaN -> NaN.
+ * (A raw rsqrt(0) = Inf would make the Newton step produce NaN; rsqrt(Inf) = 0 likewise.) */
+TS_INLINE vf ts_rsqrt(vf x) {
+  const vf half_x = vsplat(0.5f) * x;
+  vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
+  y = y * (vsplat(1.5f) - half_x * y * y);
+  y = y * (vsplat(1.5f) - half_x * y * y);
+  y = y * (vsplat(1.5f) - half_x * y * y);
+  const vi tiny = ((vi)x & visplat(0x7F800000)) == visplat(0);
+  y = vsel(tiny, (vf)visplat(TS_INF_BITS), y);
+  y = vsel(x == (vf)visplat(TS_INF_BITS), vsplat(0.0f), y);
+  return vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), y);
+}
+
+/* The HDR store rule (SHADING_REFERENCE 4.2): max(x, 0) first (NaN -> 0), then min(x, 65504),
+ * then round-to-nearest-even to binary16 (vcvtps2ph). Never produces NaN or Inf. */
+TS_INLINE vh ts_pack_half(vf x) {
+  const vf c = vmin(vmax(x, vsplat(0.0f)), vsplat(65504.0f));
+  return __builtin_convertvector(c, vh);
+}
+
+#endif

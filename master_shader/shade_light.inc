@@ -1,0 +1,138 @@
+/* master_shader/shade_light.inc — one light on one quad: masks, attenuation, diffuse by material,
+ * specular (may use PERM_*). Each term is computed by the same expressions in every permutation;
+ * a feature that is off removes only terms that are exactly zero for the subtile, so every
+ * permutation produces the übershader's bits. */
+
+typedef struct QuadStats {
+  uint64_t tested, att_skipped, lit_pixels;
+} QuadStats;
+
+TS_INLINE vf smoothstep_v(vf e0, vf inv_width, vf x) {
+  const vf t = vsaturate((x - e0) * inv_width);
+  return t * t * (vsplat(3.0f) - vsplat(2.0f) * t);
+}
+
+TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_Light* L,
+                           const int type, vf* acc_r, vf* acc_g, vf* acc_b, QuadStats* st) {
+  ++st->tested;
+  /* Light vector: to the position, or to the closest point of the segment. */
+  vf lvx, lvy, lvz;
+  if (type == TS_LIGHT_LINE) {
+    const vf wx = s->px - vsplat(L->pos[0]), wy = s->py - vsplat(L->pos[1]),
+             wz = s->pz - vsplat(L->pos[2]);
+    const vf t = vsaturate((wx * vsplat(L->axis[0]) + wy * vsplat(L->axis[1]) +
+                            wz * vsplat(L->axis[2])) * vsplat(L->line_inv_len2));
+    lvx = (vsplat(L->pos[0]) + t * vsplat(L->axis[0])) - s->px;
+    lvy = (vsplat(L->pos[1]) + t * vsplat(L->axis[1])) - s->py;
+    lvz = (vsplat(L->pos[2]) + t * vsplat(L->axis[2])) - s->pz;
+  } else {
+    lvx = vsplat(L->pos[0]) - s->px;
+    lvy = vsplat(L->pos[1]) - s->py;
+    lvz = vsplat(L->pos[2]) - s->pz;
+  }
+  const vf d2 = lvx * lvx + lvy * lvy + lvz * lvz;
+  vf att = vmax(vsplat(1.0f) / (vsplat((float)TS_ATT_BIAS) + d2) + vsplat(L->threshold), vsplat(0.0f));
+#if PERM_SKY
+  att = vand(~s->sky, att);
+#endif
+#if PERM_STENCIL_MASK
+  {
+    const uint32_t mask = TS_LIGHT_STENCIL(L->flags);
+    if (mask) att = vand((vi)((s->stencil & vusplat(mask)) != vusplat(0u)), att);
+  }
+#endif
+#if PERM_CLIP_PLANES
+  {
+    const uint32_t np = TS_LIGHT_PLANES(L->flags);
+    for (uint32_t i = 0; i < np; ++i) {
+      const float* pl = job->planes[L->plane_base + i];
+      const vf side = ((vsplat(pl[0]) * s->px + vsplat(pl[1]) * s->py) + vsplat(pl[2]) * s->pz) +
+                      vsplat(pl[3]);
+      att = vand(side >= vsplat(0.0f), att);
+    }
+  }
+#endif
+  if ((job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
+    ++st->att_skipped;
+    return;
+  }
+
+  /* Unit light vector; at the surface point (d2 = 0) L := N. */
+  const vf inv_d = ts_rsqrt(d2);
+  const vi at_surface = d2 < vsplat((float)TS_MIN_LIGHT_DIST2);
+  const vf lx = vsel(at_surface, s->nx, lvx * inv_d);
+  const vf ly = vsel(at_surface, s->ny, lvy * inv_d);
+  const vf lz = vsel(at_surface, s->nz, lvz * inv_d);
+  if (type == TS_LIGHT_SPOT) {
+    const vf cd = -(vsplat(L->axis[0]) * lx + vsplat(L->axis[1]) * ly + vsplat(L->axis[2]) * lz);
+    const vf shape = vsaturate(cd * vsplat(L->spot_scale) + vsplat(L->spot_offset));
+    att = att * (shape * shape);
+    if ((job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
+      ++st->att_skipped;
+      return;
+    }
+  }
+  st->lit_pixels += vcount(att > vsplat(0.0f));
+
+  /* Diffuse factor by material (docs/shading.md section 4). */
+  const vf nl = s->nx * lx + s->ny * ly + s->nz * lz;
+  const vf sat_nl = vsaturate(nl);
+  vf kd = sat_nl; /* standard, emissive, and the base of translucent */
+#if PERM_MAT_METALLIC
+  kd = vsel(s->is_metal, vsplat(0.0f), kd);
+#endif
+#if PERM_MAT_FOLIAGE
+  if (s->any_fol) kd = vsel(s->is_fol, sat_nl + s->m * vsaturate(-nl), kd);
+#endif
+#if PERM_MAT_TRANSLUCENT
+  if (s->any_trans) {
+    const vf vl = s->vx * lx + s->vy * ly + s->vz * lz;
+    const vf y = vsaturate(-vl - vsplat((float)TS_TRANSLUCENT_DISTORTION) * s->vn);
+    const vf y2 = y * y;
+    kd = vsel(s->is_trans, sat_nl + (y2 * y2 + vsplat((float)TS_TRANSLUCENT_AMBIENT)) * s->m, kd);
+  }
+#endif
+  vf dr = s->ar * kd, dg = s->ag * kd, db = s->ab * kd;
+#if PERM_MAT_SKIN
+  if (s->any_skin) {
+    const vf q = vsaturate((nl + s->skin_w) * s->skin_inv);
+    const vf ks = q * s->skin_inv;
+    const vf inv_w = vsplat((float)(1.0 / TS_SKIN_SCATTER_WIDTH));
+    const vf scatter = smoothstep_v(vsplat(0.0f), inv_w, q) *
+                       smoothstep_v(vsplat((float)(2.0 * TS_SKIN_SCATTER_WIDTH)), -inv_w, q);
+    dr = vsel(s->is_skin, s->ar * ks + vsplat((float)TS_SKIN_SCATTER_R) * scatter, dr);
+    dg = vsel(s->is_skin, s->ag * ks + vsplat((float)TS_SKIN_SCATTER_G) * scatter, dg);
+    db = vsel(s->is_skin, s->ab * ks + vsplat((float)TS_SKIN_SCATTER_B) * scatter, db);
+  }
+#endif
+
+#if PERM_SPECULAR_LIGHTS && PERM_SPECULAR_ALBEDO
+  int spec_light = 1;
+#if PERM_DIFFUSE_ONLY_LIGHTS
+  spec_light = !(L->flags & TS_LIGHT_FLAG_DIFFUSE_ONLY);
+#endif
+  if (spec_light && s->any_spec) {
+    const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
+    const vf h2 = hx * hx + hy * hy + hz * hz;
+    const vf inv_h = ts_rsqrt(h2);
+    const vf x = vsaturate((s->nx * hx + s->ny * hy + s->nz * hz) * inv_h);
+    const vf c = vsaturate((s->vx * hx + s->vy * hy + s->vz * hz) * inv_h);
+    const vf om = vsplat(1.0f) - c;
+    const vf om2 = om * om;
+    const vf om5 = om2 * om2 * om;
+#if PERM_SPEC_SG
+    const vf lobe = ts_exp2(s->sg_k * (x - vsplat(1.0f)));
+#else
+    const vf lobe = ts_pow(x, s->spec_power);
+#endif
+    const vf ks = s->spec_norm * lobe * sat_nl;
+    const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
+    dr = dr + vand(on, (s->f0r + (vsplat(1.0f) - s->f0r) * om5) * ks);
+    dg = dg + vand(on, (s->f0g + (vsplat(1.0f) - s->f0g) * om5) * ks);
+    db = db + vand(on, (s->f0b + (vsplat(1.0f) - s->f0b) * om5) * ks);
+  }
+#endif
+  *acc_r = *acc_r + dr * (vsplat(L->color[0]) * att);
+  *acc_g = *acc_g + dg * (vsplat(L->color[1]) * att);
+  *acc_b = *acc_b + db * (vsplat(L->color[2]) * att);
+}

@@ -1,0 +1,166 @@
+/* master_shader/surface.inc — unpack one 4x4 quad of the G-buffer into SoA lanes (may use PERM_*). */
+
+typedef struct Surface {
+  vf px, py, pz;          /* camera-relative position */
+  vf vx, vy, vz;          /* unit view vector (towards the eye) */
+  vf nx, ny, nz;          /* unit normal */
+  vf vn;                  /* V . N */
+  vf ar, ag, ab;          /* linear diffuse albedo */
+  vf f0r, f0g, f0b;       /* Fresnel base: albedo for metals, specular albedo otherwise */
+  vf m;                   /* material parameter */
+  vf spec_power, spec_norm, sg_k;
+  vf skin_w, skin_inv;    /* wrap w and 1 / (1 + w) */
+  vu stencil;
+  vi sky;                 /* lanes that are sky (never lit) */
+  vi has_spec;            /* lanes with specular presence */
+  vi is_metal, is_skin, is_trans, is_fol, is_em;
+  int any_spec, any_skin, any_trans, any_fol, any_em;
+} Surface;
+
+static const float kLaneCol[16] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
+static const float kLaneRow[16] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3};
+
+TS_INLINE vf byte_of(vu w, int shift) { return vu2f((w >> shift) & vusplat(0xFFu)); }
+TS_INLINE vu byte_idx(vu w, int shift) { return (w >> shift) & vusplat(0xFFu); }
+
+/* sRGB decode computed (the LUT-off path): c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4 */
+TS_INLINE vf srgb_decode(vf c) {
+  const vf hi = ts_exp2(vsplat(2.4f) * ts_log2((c + vsplat(0.055f)) * vsplat(1.0f / 1.055f)));
+  return vsel(c <= vsplat(0.04045f), c * vsplat(1.0f / 12.92f), hi);
+}
+
+TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, uint32_t qy, vu z,
+                           vi sky, Surface* s) {
+  const uint32_t stride = job->row_stride;
+  const ts_FrameConstants* fc = job->frame;
+  const ts_UnpackTables* lut = job->tables;
+  const int use_lut = (job->options & TS_OPT_LUT) != 0;
+  const vu w0 = vload_quad(job->gbuffer[TS_GB0] + off, stride);
+  const vu w1 = vload_quad(job->gbuffer[TS_GB1] + off, stride);
+  const vu w2 = vload_quad(job->gbuffer[TS_GB2] + off, stride);
+  s->sky = sky;
+  s->stencil = z & vusplat(0xFFu);
+
+  /* Position: conditioned reconstruction (kernel_abi.h, ts_FrameConstants). */
+  vf col, row;
+  __builtin_memcpy(&col, kLaneCol, 64);
+  __builtin_memcpy(&row, kLaneRow, 64);
+  const vf fx = vsplat((float)(job->pixel_x + qx * 4u) + 0.5f) + col;
+  const vf fy = vsplat((float)(job->pixel_y + qy * 4u) + 0.5f) + row;
+  const vf xn = fx * vsplat(fc->ndc_scale[0]) - vsplat(1.0f);
+  const vf yn = vsplat(1.0f) - fy * vsplat(fc->ndc_scale[1]);
+  const vf t = (vu2f(z >> 8) - vsplat(fc->depth_origin_hi)) - vsplat(fc->depth_origin_lo);
+  vf rows[4];
+  for (int r = 0; r < 4; ++r)
+    rows[r] = ((vsplat(fc->cx[r]) * xn + vsplat(fc->cy[r]) * yn) + vsplat(fc->cd[r]) * t) +
+              vsplat(fc->c0[r]);
+  const vf inv_w = vsplat(1.0f) / rows[3];
+  s->px = rows[0] * inv_w;
+  s->py = rows[1] * inv_w;
+  s->pz = rows[2] * inv_w;
+  const vf inv_p = ts_rsqrt(s->px * s->px + s->py * s->py + s->pz * s->pz);
+  s->vx = -s->px * inv_p;
+  s->vy = -s->py * inv_p;
+  s->vz = -s->pz * inv_p;
+
+  /* Normal: unorm8 -> [-1, 1], renormalised; an 8-bit normal is never shorter than 0.0068, so
+   * the fallback V only guards non-G-buffer data. */
+  vf nx, ny, nz;
+  if (use_lut) {
+    nx = vlookup(lut->snorm, byte_idx(w0, 0));
+    ny = vlookup(lut->snorm, byte_idx(w0, 8));
+    nz = vlookup(lut->snorm, byte_idx(w0, 16));
+  } else {
+    nx = byte_of(w0, 0) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
+    ny = byte_of(w0, 8) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
+    nz = byte_of(w0, 16) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
+  }
+  const vf len2 = nx * nx + ny * ny + nz * nz;
+  const vf inv_n = ts_rsqrt(len2);
+  const vi ok = len2 > vsplat(1e-30f);
+  s->nx = vsel(ok, nx * inv_n, s->vx);
+  s->ny = vsel(ok, ny * inv_n, s->vy);
+  s->nz = vsel(ok, nz * inv_n, s->vz);
+  s->vn = s->vx * s->nx + s->vy * s->ny + s->vz * s->nz;
+
+  /* Albedo, specular albedo, smoothness, material parameter. */
+  vf f0;
+  if (use_lut) {
+    s->ar = vlookup(lut->srgb, byte_idx(w1, 0));
+    s->ag = vlookup(lut->srgb, byte_idx(w1, 8));
+    s->ab = vlookup(lut->srgb, byte_idx(w1, 16));
+    f0 = vlookup(lut->unorm, byte_idx(w1, 24));
+    s->m = vlookup(lut->unorm, byte_idx(w2, 16));
+    const vu si = byte_idx(w0, 24);
+    s->spec_power = vlookup(lut->spec_power, si);
+    s->spec_norm = vlookup(lut->spec_norm, si);
+    s->sg_k = vlookup(lut->sg_k, si);
+  } else {
+    s->ar = srgb_decode(byte_of(w1, 0) * vsplat(1.0f / 255.0f));
+    s->ag = srgb_decode(byte_of(w1, 8) * vsplat(1.0f / 255.0f));
+    s->ab = srgb_decode(byte_of(w1, 16) * vsplat(1.0f / 255.0f));
+    f0 = byte_of(w1, 24) * vsplat(1.0f / 255.0f);
+    s->m = byte_of(w2, 16) * vsplat(1.0f / 255.0f);
+    const vf sm = byte_of(w0, 24) * vsplat(1.0f / 255.0f);
+    s->spec_power = ts_exp2(vsplat((float)TS_SPEC_POWER_MIN_LOG2) + sm * vsplat((float)TS_SPEC_POWER_RANGE_LOG2));
+    s->spec_norm = (s->spec_power + vsplat((float)TS_SPEC_NORM_OFFSET)) * vsplat((float)(1.0 / TS_SPEC_NORM_DIVISOR));
+    s->sg_k = (s->spec_power + vsplat((float)TS_SG_OFFSET)) * vsplat((float)TS_INV_LN2);
+  }
+
+  const vu id = w2 >> 24;
+  const vi live = ~sky;
+  s->is_metal = (vi)(id == vusplat(TS_MATERIAL_METALLIC)) & live;
+  s->is_skin = (vi)(id == vusplat(TS_MATERIAL_SKIN)) & live;
+  s->is_trans = (vi)(id == vusplat(TS_MATERIAL_TRANSLUCENT)) & live;
+  s->is_fol = (vi)(id == vusplat(TS_MATERIAL_FOLIAGE)) & live;
+  s->is_em = (vi)(id == vusplat(TS_MATERIAL_EMISSIVE)) & live;
+  s->any_skin = PERM_MAT_SKIN && vany(s->is_skin);
+  s->any_trans = PERM_MAT_TRANSLUCENT && vany(s->is_trans);
+  s->any_fol = PERM_MAT_FOLIAGE && vany(s->is_fol);
+  s->any_em = PERM_MAT_EMISSIVE && vany(s->is_em);
+
+  s->f0r = s->f0g = s->f0b = f0;
+#if PERM_MAT_METALLIC
+  s->f0r = vsel(s->is_metal, s->ar, f0);
+  s->f0g = vsel(s->is_metal, s->ag, f0);
+  s->f0b = vsel(s->is_metal, s->ab, f0);
+  s->has_spec = ((vi)(f0 > vsplat(0.0f)) | s->is_metal) & live;
+#else
+  s->has_spec = (vi)(f0 > vsplat(0.0f)) & live;
+#endif
+  s->any_spec = vany(s->has_spec) || !(job->options & TS_OPT_DIFFUSE_FAST);
+
+  s->skin_w = s->m * vsplat((float)TS_SKIN_MAX_WRAP);
+  s->skin_inv = vsplat(1.0f);
+#if PERM_MAT_SKIN
+  if (s->any_skin) s->skin_inv = vsplat(1.0f) / (vsplat(1.0f) + s->skin_w);
+#endif
+}
+
+/* ambient + emission: the per-pixel terms that need no light (docs/shading.md section 2). */
+TS_INLINE void initial_radiance(const ts_SubtileJob* job, uint32_t off, const Surface* s, vf* r,
+                                vf* g, vf* b) {
+  const vu w3 = vload_quad(job->gbuffer[TS_GB3] + off, job->row_stride);
+  const vf scale = vsplat(job->frame->irradiance_scale);
+  vf er, eg, eb;
+  if (job->options & TS_OPT_LUT) {
+    er = vlookup(job->tables->unorm, byte_idx(w3, 0)) * scale;
+    eg = vlookup(job->tables->unorm, byte_idx(w3, 8)) * scale;
+    eb = vlookup(job->tables->unorm, byte_idx(w3, 16)) * scale;
+  } else {
+    er = byte_of(w3, 0) * vsplat(1.0f / 255.0f) * scale;
+    eg = byte_of(w3, 8) * vsplat(1.0f / 255.0f) * scale;
+    eb = byte_of(w3, 16) * vsplat(1.0f / 255.0f) * scale;
+  }
+  *r = s->ar * er;
+  *g = s->ag * eg;
+  *b = s->ab * eb;
+#if PERM_MAT_EMISSIVE
+  if (s->any_em) {
+    const vf em = vand(s->is_em, s->m * vsplat((float)TS_EMISSIVE_SCALE));
+    *r = *r + s->ar * em;
+    *g = *g + s->ag * em;
+    *b = *b + s->ab * em;
+  }
+#endif
+}

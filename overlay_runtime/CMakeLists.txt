@@ -1,0 +1,18 @@
+# overlay_runtime/ — the runtime: frame setup, workers and local stores, culling, classification,
+# kernel dispatch.
+add_library(ts_runtime STATIC
+  cpu_isa.cpp
+  cull_volume.cpp
+  frame_renderer.cpp
+  frame_setup.cpp
+  frame_stats.cpp
+  local_store.cpp
+  normal_cone.cpp
+  stats_json.cpp
+  subtile_classifier.cpp
+  subtile_scan.cpp
+  tile_passes.cpp
+  tile_worker.cpp
+  uber_kernels.cpp
+)
+target_link_libraries(ts_runtime PUBLIC ts_scene ts_permutations ts_uber_kernels Threads::Threads)

@@ -1,0 +1,270 @@
+// overlay_runtime/cull_volume.cpp — region bounds (frustum slice, AABB, sphere) and conservative light tests.
+#include "overlay_runtime/cull_volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tileshade {
+
+namespace {
+
+// Rounds a double to the nearest float no greater (down) / no smaller (up) than it.
+float roundDown(double v) {
+  float f = float(v);
+  if (double(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float roundUp(double v) {
+  float f = float(v);
+  if (double(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+double maxCornerDistance(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
+  double m = 0.0;
+  for (const glm::dvec3& q : c) m = std::max(m, glm::length(q - p));
+  return m;
+}
+
+}  // namespace
+
+// Corner k: x edge (k & 1 ? x1 : x0), y edge (k & 2 ? y1 : y0), depth (k & 4 ? zmax : zmin).
+// Planes come from the NDC planes x = X, y = Y, z = Z pulled back through relative -> clip, so they
+// stay exact for a flat slice (zmin == zmax) and for any projective (incl. orthographic) camera.
+RegionBounds regionBounds(const CameraRelative& camera, int width, int height, int x0, int y0,
+                          int x1, int y1, uint32_t zmin, uint32_t zmax) {
+  if (zmin > zmax) std::swap(zmin, zmax);
+  const glm::dmat4& inv = camera.ndc_to_relative;
+  const glm::dmat4 fwd = glm::inverse(inv);  // camera-relative -> clip
+  const double X[2] = {2.0 * x0 / width - 1.0, 2.0 * x1 / width - 1.0};
+  const double Y[2] = {1.0 - 2.0 * y0 / height, 1.0 - 2.0 * y1 / height};  // Y[0] >= Y[1]
+  const double Z[2] = {double(zmin) / kDepth24Scale, double(zmax) / kDepth24Scale};
+
+  RegionBounds rb;
+  glm::dvec3 c[8];
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  glm::dvec3 centroid(0.0);
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec4 h = inv * glm::dvec4(X[k & 1], Y[(k >> 1) & 1], Z[(k >> 2) & 1], 1.0);
+    c[k] = glm::dvec3(h) / h.w;
+    rb.corners[k] = glm::vec3(c[k]);
+    lo = glm::min(lo, c[k]);
+    hi = glm::max(hi, c[k]);
+    centroid += c[k] * 0.125;
+  }
+  rb.aabb_min = glm::vec3(roundDown(lo.x), roundDown(lo.y), roundDown(lo.z));
+  rb.aabb_max = glm::vec3(roundUp(hi.x), roundUp(hi.y), roundUp(hi.z));
+
+  // Rows of the clip transform; w > 0 in front of a perspective camera, but take the sign from the
+  // region itself so any convention works.
+  glm::dvec4 row[4];
+  for (int r = 0; r < 4; ++r) row[r] = glm::dvec4(fwd[0][r], fwd[1][r], fwd[2][r], fwd[3][r]);
+  const double w_centroid = glm::dot(row[3], glm::dvec4(centroid, 1.0));
+  const double s = w_centroid < 0.0 ? -1.0 : 1.0;
+  const glm::dvec4 raw[6] = {
+      row[0] - X[0] * row[3], X[1] * row[3] - row[0],  // left (x >= X0), right (x <= X1)
+      Y[0] * row[3] - row[1], row[1] - Y[1] * row[3],  // top (y <= Y0), bottom (y >= Y1)
+      row[2] - Z[0] * row[3], Z[1] * row[3] - row[2],  // near (z >= Zmin), far (z <= Zmax)
+  };
+  const double extent = glm::length(hi - lo) + glm::length(centroid);
+  for (int i = 0; i < 6; ++i) {
+    glm::dvec4 p = raw[i] * s;
+    const double len = glm::length(glm::dvec3(p));
+    if (len > 0.0 && std::isfinite(len)) p /= len;
+    // The centroid fixes the sign wherever it is clearly off the plane (not for a flat slice's
+    // near/far planes, which pass through it: those keep the orientation from the w sign).
+    const double dc = glm::dot(glm::dvec3(p), centroid) + p.w;
+    if (dc < -1e-9 * extent) p = -p;
+    rb.planes[i] = glm::vec4(p);
+  }
+
+  // Bounding sphere: the best of the AABB centre and points on the near-face-centre to
+  // far-face-centre segment (where the minimal sphere of a frustum slice lies); radius measured
+  // from the float centre to the double corners and rounded up, so it bounds the exact corners.
+  glm::dvec3 near_c(0.0), far_c(0.0);
+  for (int k = 0; k < 4; ++k) {
+    near_c += c[k] * 0.25;
+    far_c += c[k + 4] * 0.25;
+  }
+  glm::dvec3 best = (lo + hi) * 0.5;
+  double best_r = maxCornerDistance(c, best);
+  double ta = 0.0, tb = 1.0;  // the max distance is convex along the segment: ternary search
+  for (int it = 0; it < 40; ++it) {
+    const double t1 = ta + (tb - ta) / 3.0, t2 = tb - (tb - ta) / 3.0;
+    if (maxCornerDistance(c, glm::mix(near_c, far_c, t1)) < maxCornerDistance(c, glm::mix(near_c, far_c, t2)))
+      tb = t2;
+    else
+      ta = t1;
+  }
+  const glm::dvec3 cand = glm::mix(near_c, far_c, 0.5 * (ta + tb));
+  if (maxCornerDistance(c, cand) < best_r) best = cand;
+  rb.center = glm::vec3(best);
+  rb.radius = roundUp(maxCornerDistance(c, glm::dvec3(rb.center)));
+  return rb;
+}
+
+namespace {
+
+// Every float in the region and light that a test reads is finite (x - x == 0 fails for NaN/Inf).
+bool finite(const glm::vec3& v) { return (v.x - v.x) + (v.y - v.y) + (v.z - v.z) == 0.0f; }
+bool finite(float v) { return v - v == 0.0f; }
+
+bool regionFinite(const RegionBounds& r) {
+  return finite(r.aabb_min) && finite(r.aabb_max) && finite(r.center) && finite(r.radius);
+}
+
+float planeDist(const glm::vec4& p, const glm::vec3& x) { return glm::dot(glm::vec3(p), x) + p.w; }
+
+// Sphere outside some region plane (a NaN distance never rejects).
+bool sphereOutsidePlanes(const RegionBounds& r, const glm::vec3& c, float rad) {
+  bool out = false;
+  for (const glm::vec4& p : r.planes) out |= planeDist(p, c) < -rad;
+  return out;
+}
+
+// Arvo: squared distance from c to the region AABB.
+float aabbDist2(const RegionBounds& r, const glm::vec3& c) {
+  const glm::vec3 d = glm::max(glm::max(r.aabb_min - c, c - r.aabb_max), glm::vec3(0.0f));
+  return glm::dot(d, d);
+}
+
+float l1(const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
+
+// Separating axis n: min over [a, b] of n.x minus max over the region corners of n.x, against
+// rad |n| (any n bounds the distance between the sets from below; n == 0 never separates). The
+// corner maximising n.x may be far from the light, so the float error of the dot products
+// (~3e-7 of the magnitudes involved) is added to the bound.
+bool separatedAlong(const RegionBounds& r, const glm::vec3& n, const glm::vec3& a, const glm::vec3& b, float rad) {
+  float support = glm::dot(n, r.corners[0]), kmax = l1(r.corners[0]);
+  for (int k = 1; k < 8; ++k) {
+    support = std::max(support, glm::dot(n, r.corners[k]));
+    kmax = std::max(kmax, l1(r.corners[k]));
+  }
+  const float err = 1e-6f * (kmax + std::max(l1(a), l1(b)));
+  return std::min(glm::dot(n, a), glm::dot(n, b)) - support > (rad + err) * std::sqrt(glm::dot(n, n));
+}
+
+// Planes, Arvo, and the axis from the closest AABB point (tighter than Arvo for slanted frusta).
+bool sphereOutside(const RegionBounds& r, const glm::vec3& c, float rad) {
+  if (sphereOutsidePlanes(r, c, rad) || aabbDist2(r, c) > rad * rad) return true;
+  return separatedAlong(r, c - glm::clamp(c, r.aabb_min, r.aabb_max), c, c, rad);
+}
+
+// Segment [a, b] grown by rad vs the region: per plane (exact for a capsule), the grown segment
+// AABB vs the region AABB, and a separating axis along the direction between the closest points
+// found by a few alternating projections (any axis gives a valid lower bound on the distance).
+bool capsuleOutside(const RegionBounds& r, const glm::vec3& a, const glm::vec3& b, float rad) {
+  bool out = false;
+  for (const glm::vec4& p : r.planes) out |= planeDist(p, a) < -rad && planeDist(p, b) < -rad;
+  const glm::vec3 smin = glm::min(a, b) - rad, smax = glm::max(a, b) + rad;
+  out |= glm::any(glm::lessThan(smax, r.aabb_min)) || glm::any(glm::greaterThan(smin, r.aabb_max));
+  if (out) return true;
+  const glm::vec3 ab = b - a;
+  const float len2 = glm::dot(ab, ab);
+  const float inv_len2 = len2 > 0.0f ? 1.0f / len2 : 0.0f;
+  glm::vec3 q = glm::clamp((a + b) * 0.5f, r.aabb_min, r.aabb_max), p = a;
+  for (int it = 0; it < 3; ++it) {
+    const float t = glm::clamp(glm::dot(q - a, ab) * inv_len2, 0.0f, 1.0f);
+    p = a + ab * t;
+    q = glm::clamp(p, r.aabb_min, r.aabb_max);
+  }
+  return separatedAlong(r, p - q, a, b, rad);
+}
+
+// Wronski, "Cull that cone!" (SHADING_REFERENCE 3.5), against the region's bounding sphere
+// grown by `margin`; valid for half-angles below 90 degrees. Then the same three planes (the
+// tangent plane along the generator facing the region centre, the cap plane at h = reach, the apex
+// plane) against the region's corners, the finite cone's AABB (apex and base disk, which contain
+// the spherical sector) against the region AABB, and each region plane against that cone.
+bool coneOutside(const FrameLight& l, const RegionBounds& r) {
+  const glm::vec3 o = l.seg_a, d = l.spot_axis;
+  const float cos_t = l.spot_cos_outer, sin_t = l.spot_sin_outer, h = l.reach, m = l.margin;
+  const glm::vec3 v = r.center - o;
+  const float v1 = glm::dot(v, d);
+  // The radial part, orthogonalised twice: sqrt(|v|^2 - v1^2) loses ~sqrt(eps) |v| to cancellation.
+  glm::vec3 u = v - d * v1;
+  u -= d * glm::dot(u, d);
+  const float radial = std::sqrt(glm::dot(u, u));
+  const float rho = r.radius + m + 1e-6f * l1(v);
+  if (cos_t * radial - v1 * sin_t > rho || v1 > rho + h || v1 < -rho) return true;
+
+  // Unit e perpendicular to d (towards the region centre when it is off the axis): the tangent
+  // plane along the generator in direction e bounds the cone whatever e is.
+  const glm::vec3 e = radial > 0.0f ? u / radial : glm::vec3(0.0f);
+  const glm::vec3 tangent = e * cos_t - d * sin_t;
+  float t_min = std::numeric_limits<float>::infinity(), a_min = t_min, a_max = -t_min, wmax = 0.0f;
+  for (const glm::vec3& k : r.corners) {
+    const glm::vec3 w = k - o;
+    t_min = std::min(t_min, glm::dot(tangent, w));
+    const float ax = glm::dot(d, w);
+    a_min = std::min(a_min, ax);
+    a_max = std::max(a_max, ax);
+    wmax = std::max(wmax, l1(w));
+  }
+  const float tol = m + 1e-6f * wmax;
+  if ((radial > 0.0f && t_min > tol) || a_min > h + tol || a_max < -tol) return true;
+
+  const float base_r = h * sin_t / cos_t;
+  const glm::vec3 base = o + d * h;
+  const glm::vec3 ext = base_r * glm::sqrt(glm::max(glm::vec3(0.0f), 1.0f - d * d));
+  const glm::vec3 cmin = glm::min(o, base - ext) - m, cmax = glm::max(o, base + ext) + m;
+  if (glm::any(glm::lessThan(cmax, r.aabb_min)) || glm::any(glm::greaterThan(cmin, r.aabb_max))) return true;
+  const float scale = l1(o) + h + base_r;
+  bool out = false;
+  for (const glm::vec4& p : r.planes) {
+    const glm::vec3 n(p);
+    const float nd = glm::dot(n, d);
+    const float rim = base_r * std::sqrt(std::max(0.0f, glm::dot(n, n) - nd * nd));
+    out |= std::max(planeDist(p, o), planeDist(p, base) + rim) < -(m + 1e-6f * (scale + std::fabs(p.w)));
+  }
+  return out;
+}
+
+}  // namespace
+
+bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region) {
+  if (!finite(light.seg_a) || !finite(light.seg_b) || !finite(light.sphere_center) ||
+      !finite(light.reach) || !finite(light.sphere_radius) || !finite(light.margin) ||
+      !regionFinite(region))
+    return true;
+  switch (light.type) {
+    case TS_LIGHT_POINT:
+      return !sphereOutside(region, light.seg_a, light.reach);
+    case TS_LIGHT_SPOT:
+      if (sphereOutside(region, light.sphere_center, light.sphere_radius)) return false;
+      if (light.spot_cos_outer > 0.0f && finite(light.spot_axis) && finite(light.spot_cos_outer) &&
+          finite(light.spot_sin_outer) && coneOutside(light, region))
+        return false;
+      return true;
+    case TS_LIGHT_LINE:
+      return !capsuleOutside(region, light.seg_a, light.seg_b, light.reach);
+    default:
+      return true;
+  }
+}
+
+PlaneCoverage clipPlaneCoverage(const FrameLight& light, const RegionBounds& region) {
+  const int n = std::min(light.num_planes, int(light.planes.size()));
+  if (n <= 0) return PlaneCoverage::None;
+  glm::vec3 amax(0.0f);
+  for (const glm::vec3& k : region.corners) amax = glm::max(amax, glm::abs(k));
+  bool all_inside = true;
+  for (int i = 0; i < n; ++i) {
+    const glm::vec4& p = light.planes[size_t(i)];
+    // The kernel evaluates ((a x + b y) + c z) + d in float at positions with ~1e-6 relative error.
+    const float margin = 1e-4f * (glm::dot(glm::abs(glm::vec3(p)), amax) + std::fabs(p.w)) + 1e-6f;
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (const glm::vec3& k : region.corners) {
+      const float v = planeDist(p, k);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (!(finite(lo) && finite(hi) && finite(margin))) return PlaneCoverage::Partial;
+    if (hi < -margin) return PlaneCoverage::AllOutside;
+    all_inside &= lo > margin;
+  }
+  return all_inside ? PlaneCoverage::AllInside : PlaneCoverage::Partial;
+}
+
+}  // namespace tileshade

@@ -1,0 +1,55 @@
+// overlay_runtime/cull_volume.h — bounds of a screen region (tile, subtile, whole frame) between
+// depth extents, and conservative tests of a light against them.
+#pragma once
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "overlay_runtime/frame_setup.h"
+#include "scene/camera.h"
+
+namespace tileshade {
+
+/// The frustum slice of a pixel rectangle between two depths, in camera-relative space.
+struct RegionBounds {
+  glm::vec4 planes[6];         ///< inward: dot(plane.xyz, p) + plane.w >= 0 inside (4 sides, near, far)
+  glm::vec3 corners[8];        ///< rectangle corners at zmin (0-3) and zmax (4-7)
+  glm::vec3 aabb_min, aabb_max;
+  glm::vec3 center;            ///< bounding sphere of the corners
+  float radius = 0.0f;
+};
+
+/// Bounds of pixels [x0, x1) x [y0, y1) (pixel edges, so every pixel centre is inside) whose
+/// depth24 lies in [zmin, zmax].
+RegionBounds regionBounds(const CameraRelative& camera, int width, int height, int x0, int y0,
+                          int x1, int y1, uint32_t zmin, uint32_t zmax);
+
+/// False only when the light provably contributes exactly zero to every point of the region:
+/// plane test AND exact sphere-AABB (Arvo) test for the bounding sphere, capsule test for lines,
+/// cone test for spots (SHADING_REFERENCE 3.4, 3.5). NaN in any input keeps the light.
+bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region);
+
+/// How a light's clip planes relate to a region.
+enum class PlaneCoverage : uint8_t {
+  None,        ///< the light has no clip planes
+  AllInside,   ///< every point of the region passes every plane: per-pixel tests can be skipped
+  AllOutside,  ///< some plane rejects every point: the light contributes nothing
+  Partial,     ///< per-pixel tests needed
+};
+PlaneCoverage clipPlaneCoverage(const FrameLight& light, const RegionBounds& region);
+
+/// A conservative cone containing every unit normal of a region's non-sky pixels.
+struct NormalCone {
+  glm::vec3 axis{0.0f, 0.0f, 1.0f};
+  float cos_alpha = -1.0f;  ///< cosine of the half-angle (already widened by a margin)
+  bool usable = false;      ///< false: never cull by it (spread >= 90 degrees, or no pixels)
+};
+
+/// Accumulates decoded normals (GB0 bytes, as the kernel decodes them) into a cone.
+NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride, int width, int height);
+
+/// True only when N . L <= 0 for every normal of the cone and every light direction from the
+/// region (so Lambert, specular and every non-wrap material term are exactly zero).
+bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region);
+
+}  // namespace tileshade

@@ -1,0 +1,131 @@
+// overlay_runtime/frame_renderer.cpp — worker threads (with FTZ/DAZ), tile dispatch, statistics.
+#include "overlay_runtime/frame_renderer.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <immintrin.h>
+
+#include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/tile_worker.h"
+
+namespace tileshade {
+
+namespace {
+
+class ThreadedFrameRenderer final : public FrameRenderer {
+ public:
+  ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map) : options_(options) {
+    const int n = options.workers > 0 ? options.workers : std::max(1, int(std::thread::hardware_concurrency()));
+    for (int i = 0; i < n; ++i) {
+      resolvers_.push_back(std::make_unique<UberResolver>(options.isa, options.specular_sg));
+      workers_.push_back(std::make_unique<TileWorker>(map, resolvers_.back().get()));
+    }
+    for (int i = 0; i < n; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
+  }
+
+  ~ThreadedFrameRenderer() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+      ++generation_;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  const RenderOptions& options() const override { return options_; }
+
+  bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
+              std::string* err) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    FrameSetup setup;
+    // --cull none also skips the camera-frustum cull.
+    if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None)) return false;
+    out->resize(gbuffer.width, gbuffer.height);
+    ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
+                        int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
+                        int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
+    for (auto& w : workers_) w->beginFrame(ctx_);
+    const auto t1 = std::chrono::steady_clock::now();
+    next_tile_.store(0);
+    tile_count_ = ctx_.tiles_x * ctx_.tiles_y;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      running_ = int(workers_.size());
+      ++generation_;
+      wake_.notify_all();
+      done_.wait(lock, [this] { return running_ == 0; });
+    }
+    FrameStats total;
+    for (auto& w : workers_) {
+      w->endFrame();
+      total.add(w->stats());
+      const std::vector<uint64_t>& kc = w->keyCounts();
+      for (size_t k = 0; k < kc.size(); ++k)
+        if (kc[k]) total.subtiles_per_key[uint32_t(k)] += kc[k];
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    total.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
+    total.frame_seconds = std::chrono::duration<double>(t2 - t0).count();
+    total.workers = int(workers_.size());
+    total.isa = options_.isa;
+    total.lights_in_file = setup.lights_in_file;
+    total.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
+    if (stats) *stats = total;
+    return true;
+  }
+
+ private:
+  void workerLoop(int index) {
+    _mm_setcsr(_mm_getcsr() | 0x8040);  // flush-to-zero and denormals-are-zero in every worker
+    uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return generation_ != seen; });
+        seen = generation_;
+        if (quit_) return;
+      }
+      TileWorker& w = *workers_[size_t(index)];
+      for (int t = next_tile_.fetch_add(1); t < tile_count_; t = next_tile_.fetch_add(1)) w.renderTile(t);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (--running_ == 0) done_.notify_one();
+      }
+    }
+  }
+
+  RenderOptions options_;
+  std::vector<std::unique_ptr<KernelResolver>> resolvers_;
+  std::vector<std::unique_ptr<TileWorker>> workers_;
+  std::vector<std::thread> threads_;
+  FrameContext ctx_;
+  std::atomic<int> next_tile_{0};
+  int tile_count_ = 0;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  uint64_t generation_ = 0;
+  int running_ = 0;
+  bool quit_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& options, std::string* err) {
+  RenderOptions o = options;
+  if (!o.isa_forced) o.isa = bestCpuIsa();
+  if (!cpuSupports(o.isa)) {
+    *err = std::string("this CPU cannot run ") + isaName(o.isa) + " kernels";
+    return nullptr;
+  }
+  LocalStoreMap map;
+  if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
+  return std::make_unique<ThreadedFrameRenderer>(o, map);
+}
+
+}  // namespace tileshade

@@ -1,0 +1,25 @@
+// overlay_runtime/frame_renderer.h — the runtime's facade: persistent workers that take 64x64
+// tiles by atomic increment and shade them through their local stores.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "overlay_runtime/render_options.h"
+#include "scene/gbuffer.h"
+#include "scene/hdr_image.h"
+#include "scene/lights.h"
+
+namespace tileshade {
+
+class FrameRenderer {
+ public:
+  /// Validates the options (local-store plan, ISA available) and starts the worker threads.
+  static std::unique_ptr<FrameRenderer> create(const RenderOptions& options, std::string* err);
+  virtual ~FrameRenderer() = default;
+  /// Renders one frame. Fails only on an invalid camera (with *err).
+  virtual bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out,
+                      FrameStats* stats, std::string* err) = 0;
+  virtual const RenderOptions& options() const = 0;
+};
+
+}  // namespace tileshade

@@ -1,0 +1,155 @@
+// overlay_runtime/frame_setup.cpp — kernel constants, unpack tables and the frame's float lights.
+#include "overlay_runtime/frame_setup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "master_shader/shading_constants.h"
+#include "overlay_runtime/cull_volume.h"
+
+namespace tileshade {
+
+ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, int height,
+                                     double irradiance_scale) {
+  const glm::dmat4& m = camera.ndc_to_relative;  // m[col][row]
+  ts_FrameConstants c{};
+  // Depth origin: the z_ndc where row W's z and constant terms cancel. Measuring depth from there
+  // keeps row W accurate near the far plane, where it is a small difference of large terms.
+  const double z0 = m[2][3] != 0.0 ? -m[3][3] / m[2][3] : 0.0;
+  const double d0 = z0 * kDepth24Scale;
+  const float d0_hi = float(d0);
+  c.depth_origin_hi = d0_hi;
+  c.depth_origin_lo = float(d0 - double(d0_hi));
+  for (int r = 0; r < 4; ++r) {
+    c.cx[r] = float(m[0][r]);
+    c.cy[r] = float(m[1][r]);
+    c.cd[r] = float(m[2][r] / kDepth24Scale);
+    c.c0[r] = float(m[3][r] + m[2][r] * z0);
+  }
+  c.c0[3] = 0.0f;  // exactly zero by construction of z0 (up to double rounding)
+  if (m[2][3] == 0.0) c.c0[3] = float(m[3][3]);
+  c.ndc_scale[0] = float(2.0 / width);
+  c.ndc_scale[1] = float(2.0 / height);
+  c.irradiance_scale = float(irradiance_scale);
+  return c;
+}
+
+ts_UnpackTables makeUnpackTables() {
+  ts_UnpackTables t{};
+  for (int b = 0; b < 256; ++b) {
+    const double c = b / 255.0;
+    t.srgb[b] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    t.snorm[b] = float(c * 2.0 - 1.0);
+    t.unorm[b] = float(c);
+    const double n = std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * c);
+    t.spec_power[b] = float(n);
+    t.spec_norm[b] = float((n + TS_SPEC_NORM_OFFSET) / TS_SPEC_NORM_DIVISOR);
+    t.sg_k[b] = float((n + TS_SG_OFFSET) * TS_INV_LN2);
+  }
+  return t;
+}
+
+static glm::vec3 toFloat(const glm::dvec3& v) { return glm::vec3(v); }
+
+// Converts one file light; returns false when it can never contribute (R = 0).
+static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, FrameLight* out) {
+  if (!(in.radius > 0.0)) return false;
+  FrameLight f;
+  f.file_index = index;
+  f.type = in.type == LightType::Point ? TS_LIGHT_POINT
+           : in.type == LightType::Spot ? TS_LIGHT_SPOT
+                                        : TS_LIGHT_LINE;
+  ts_Light& k = f.kernel;
+  const double R = in.radius;
+  k.threshold = float(-1.0 / (TS_ATT_BIAS + R * R));
+  for (int c = 0; c < 3; ++c)
+    k.color[c] = float(std::clamp(in.color[c] * in.intensity, 0.0, TS_MAX_LIGHT_RADIANCE));
+  const glm::dvec3 p = in.position - cam;
+  for (int c = 0; c < 3; ++c) k.pos[c] = float(p[c]);
+  f.diffuse_only = in.diffuse_only;
+  f.stencil_mask = in.stencil_mask;
+  f.num_planes = in.num_clip_planes;
+  for (int i = 0; i < in.num_clip_planes; ++i) {
+    const glm::dvec4& pl = in.clip_planes[i];
+    const glm::dvec3 n(pl);
+    const double len = glm::length(n);
+    const double d = pl.w + glm::dot(n, cam);
+    f.planes[size_t(i)] = glm::vec4(glm::vec3(n / len), float(d / len));  // unit normal: same sign
+  }
+  k.flags = (in.diffuse_only ? TS_LIGHT_FLAG_DIFFUSE_ONLY : 0u) |
+            (uint32_t(in.stencil_mask) << TS_LIGHT_STENCIL_SHIFT) |
+            (uint32_t(in.num_clip_planes) << TS_LIGHT_PLANES_SHIFT);
+
+  // Float rounding of positions, the threshold and the reconstruction can move the kernel's
+  // zero crossing by a few ulps of the distances involved; inflate every volume by far more.
+  const double scale = R + glm::length(p) + (f.type == TS_LIGHT_LINE ? glm::length(in.end - in.position) : 0.0);
+  f.margin = float(1e-4 * scale + 1e-6);
+  f.reach = float(R) + f.margin;
+  f.seg_a = f.seg_b = toFloat(p);
+  f.sphere_center = toFloat(p);
+  f.sphere_radius = f.reach;
+
+  if (f.type == TS_LIGHT_SPOT) {
+    const glm::dvec3 d = glm::normalize(in.direction);
+    for (int c = 0; c < 3; ++c) k.axis[c] = float(d[c]);
+    const double outer = glm::radians(std::clamp(in.outer_angle_deg, 0.0, 180.0));
+    const double inner = glm::radians(std::clamp(std::min(in.inner_angle_deg, in.outer_angle_deg), 0.0, 180.0));
+    const double cos_o = std::cos(outer), cos_i = std::cos(inner);
+    const double scale_s = 1.0 / std::max(TS_SPOT_MIN_COS_DELTA, cos_i - cos_o);
+    k.spot_scale = float(scale_s);
+    k.spot_offset = float(-cos_o * scale_s);
+    f.spot_axis = glm::vec3(d);
+    // Cone volume for culling, widened by a small angle for float rounding of the shape term.
+    const double theta = std::min(outer + 1e-3, std::numbers::pi);
+    f.spot_cos_outer = float(std::cos(theta));
+    f.spot_sin_outer = float(std::sin(theta));
+    // Tight bounding sphere of the spherical sector (SHADING_REFERENCE 3.4).
+    if (theta <= std::numbers::pi / 4) {
+      const double r = R / (2.0 * std::cos(theta));
+      f.sphere_center = toFloat(p + d * r);
+      f.sphere_radius = float(r) + f.margin;
+    } else if (theta <= std::numbers::pi / 2) {
+      f.sphere_center = toFloat(p + d * (R * std::cos(theta)));
+      f.sphere_radius = float(R * std::sin(theta)) + f.margin;
+    }
+  } else if (f.type == TS_LIGHT_LINE) {
+    const glm::dvec3 e = in.end - cam;
+    const glm::dvec3 ab = e - p;
+    const double len2 = glm::dot(ab, ab);
+    for (int c = 0; c < 3; ++c) k.axis[c] = float(ab[c]);
+    k.line_inv_len2 = len2 < TS_LINE_MIN_LENGTH2 ? 0.0f : float(1.0 / len2);
+    f.seg_b = len2 < TS_LINE_MIN_LENGTH2 ? f.seg_a : toFloat(e);
+    f.sphere_center = toFloat((p + e) * 0.5);
+    f.sphere_radius = float(std::sqrt(len2) * 0.5) + f.reach;
+  }
+  *out = f;
+  return true;
+}
+
+bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+                  bool camera_cull) {
+  FrameSetup s;
+  if (!makeCameraRelative(gbuffer.camera, &s.camera, err)) return false;
+  s.constants = makeFrameConstants(s.camera, gbuffer.width, gbuffer.height, gbuffer.irradiance_scale);
+  s.tables = makeUnpackTables();
+  s.lights_in_file = lights.lights.size();
+  const RegionBounds screen = regionBounds(s.camera, gbuffer.width, gbuffer.height, 0, 0, gbuffer.width,
+                                           gbuffer.height, 0, kMaxGeometryDepth24);
+  for (size_t i = 0; i < lights.lights.size(); ++i) {
+    FrameLight f;
+    if (!convertLight(lights.lights[i], uint32_t(i), s.camera.position, &f)) {
+      ++s.lights_dropped_zero_radius;
+      continue;
+    }
+    if (camera_cull && !lightTouchesRegion(f, screen)) {
+      ++s.lights_outside_camera;
+      continue;
+    }
+    s.lights[f.type].push_back(f);
+  }
+  *out = std::move(s);
+  return true;
+}
+
+}  // namespace tileshade

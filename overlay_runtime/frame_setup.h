@@ -1,0 +1,61 @@
+// overlay_runtime/frame_setup.h — per-frame preparation: kernel constants, unpack tables, and the
+// frame's lights in camera-relative float with conservative culling volumes.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "master_shader/kernel_abi.h"
+#include "scene/camera.h"
+#include "scene/gbuffer.h"
+#include "scene/lights.h"
+
+namespace tileshade {
+
+/// One light of the frame as the runtime holds it: the kernel record plus culling volumes.
+/// All culling volumes are camera-relative and already inflated by `margin`, so a test that
+/// rejects the volume proves the kernel's float attenuation is exactly zero there.
+struct FrameLight {
+  uint8_t type = TS_LIGHT_POINT;  ///< TS_LIGHT_*
+  uint32_t file_index = 0;        ///< index in the lights file
+  ts_Light kernel{};              ///< plane_base is assigned per tile when copied to a local store
+  int num_planes = 0;
+  std::array<glm::vec4, 4> planes{};  ///< camera-relative clip planes (a, b, c, d)
+  bool diffuse_only = false;
+  uint8_t stencil_mask = 0;
+
+  glm::vec3 sphere_center{0.0f};  ///< bounding sphere of the lit region (every type)
+  float sphere_radius = 0.0f;
+  glm::vec3 seg_a{0.0f}, seg_b{0.0f};  ///< line: the segment; point/spot: both = position
+  float reach = 0.0f;                  ///< influence radius R + margin (capsule/sphere radius)
+  glm::vec3 spot_axis{0.0f, 0.0f, -1.0f};
+  float spot_cos_outer = -1.0f, spot_sin_outer = 0.0f;  ///< cone half-angle (outer)
+  float margin = 0.0f;
+};
+
+struct FrameSetup {
+  CameraRelative camera;
+  ts_FrameConstants constants{};
+  ts_UnpackTables tables{};
+  /// Lights surviving setup (R > 0) and the camera-frustum cull, per type, in file order.
+  std::vector<FrameLight> lights[TS_LIGHT_TYPES];
+  size_t lights_in_file = 0;
+  size_t lights_dropped_zero_radius = 0;
+  size_t lights_outside_camera = 0;
+};
+
+/// Builds everything the tile pipeline needs for one frame. Fails only on an invalid camera.
+/// camera_cull = false keeps lights outside the camera frustum too (for --cull none).
+bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+                  bool camera_cull = true);
+
+/// The conditioned NDC -> camera-relative reconstruction constants (kernel_abi.h).
+ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, int height,
+                                     double irradiance_scale);
+/// The 8-bit unpack tables, computed in double and rounded once to float.
+ts_UnpackTables makeUnpackTables();
+
+}  // namespace tileshade

@@ -1,0 +1,35 @@
+// overlay_runtime/kernel_resolver.h — chooses the kernel a worker runs for a subtile's key.
+#pragma once
+#include "master_shader/kernel_abi.h"
+#include "overlay_runtime/render_options.h"
+#include "permutations/permutation_key.h"
+
+namespace tileshade {
+
+struct KernelChoice {
+  ts_KernelEntry entry = nullptr;
+  KernelResolution resolution = KernelResolution::Uber;
+};
+
+/// One per worker (a resolver may keep per-worker state such as an overlay cache). resolve()
+/// is on the per-subtile path: it must not allocate, and it always returns a runnable kernel.
+class KernelResolver {
+ public:
+  virtual ~KernelResolver() = default;
+  virtual KernelChoice resolve(PermutationKey key) = 0;
+};
+
+/// The host-linked übershader for an ISA and specular mode.
+ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg);
+
+/// Always the übershader (--mode uber).
+class UberResolver final : public KernelResolver {
+ public:
+  UberResolver(KernelIsa isa, bool specular_sg) : entry_(uberKernel(isa, specular_sg)) {}
+  KernelChoice resolve(PermutationKey) override { return {entry_, KernelResolution::Uber}; }
+
+ private:
+  ts_KernelEntry entry_;
+};
+
+}  // namespace tileshade

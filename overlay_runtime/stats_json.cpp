@@ -1,0 +1,36 @@
+// overlay_runtime/stats_json.cpp — FrameStats to JSON.
+#include "overlay_runtime/stats_json.h"
+
+namespace tileshade {
+
+nlohmann::json frameStatsToJson(const FrameStats& s) {
+  nlohmann::json j;
+  j["frame_seconds"] = s.frame_seconds;
+  j["setup_seconds"] = s.setup_seconds;
+  j["workers"] = s.workers;
+  j["isa"] = isaName(s.isa);
+  j["lights_in_file"] = s.lights_in_file;
+  j["lights_visible"] = s.lights_visible;
+  nlohmann::json work, phases, desc;
+#define RENDER_COUNTER(Name, Desc) work[#Name] = s.Name;
+#define RENDER_TIMER(Name, Desc) phases[#Name] = s.Name;
+#include "overlay_runtime/render_stats.def"
+  work["max_tile_lights"] = s.max_tile_lights;
+  work["max_subtile_lights"] = s.max_subtile_lights;
+  const uint64_t shaded_tiles = s.tiles - s.tiles_all_sky;
+  const uint64_t shaded_subtiles = s.subtiles - s.subtiles_all_sky;
+  work["mean_tile_lights"] = shaded_tiles ? double(s.tile_light_refs) / double(shaded_tiles) : 0.0;
+  work["mean_subtile_lights"] = shaded_subtiles ? double(s.subtile_light_refs) / double(s.kernel_calls ? s.kernel_calls : 1) : 0.0;
+  j["work"] = work;
+  j["phase_ns_summed_over_workers"] = phases;
+  nlohmann::json keys = nlohmann::json::array();
+  for (const auto& [bits, count] : s.subtiles_per_key)
+    keys.push_back({{"key", keyToId(PermutationKey{bits})},
+                    {"features", keyToNames(PermutationKey{bits})},
+                    {"subtile_passes", count}});
+  j["permutations"] = keys;
+  j["distinct_keys"] = s.subtiles_per_key.size();
+  return j;
+}
+
+}  // namespace tileshade

@@ -1,0 +1,34 @@
+// overlay_runtime/subtile_scan.h — what a subtile's pixels contain, scanned once per tile from
+// the local store: depth extents, materials, specular and sky presence, stencils, normal cone.
+#pragma once
+#include <cstdint>
+
+#include "overlay_runtime/cull_volume.h"
+
+namespace tileshade {
+
+struct SubtileScan {
+  int x0 = 0, y0 = 0;          ///< frame position of the subtile's top-left pixel
+  int width = 0, height = 0;   ///< pixels inside the frame (0 when entirely outside)
+  bool any_geometry = false;   ///< some non-sky pixel
+  bool any_sky = false;        ///< some sky pixel (including padding outside the frame)
+  uint32_t zmin = 0, zmax = 0; ///< depth24 extents of non-sky pixels
+  uint32_t material_bits = 0;  ///< presence bits (Feature::Mat*) of the materials found
+  bool any_specular = false;   ///< a pixel with specular albedo > 0 or metallic
+  bool back_lit = false;       ///< skin, foliage or translucent: lit from behind, no cone culling
+  uint32_t unknown_material_pixels = 0;
+  uint64_t stencils[4] = {0, 0, 0, 0};  ///< set of stencil values of non-sky pixels
+  NormalCone cone;
+  RegionBounds bounds;         ///< valid when any_geometry
+
+  bool stencilAnyMatch(uint8_t mask) const;   ///< some pixel has stencil & mask != 0
+  bool stencilAllMatch(uint8_t mask) const;   ///< every pixel has stencil & mask != 0
+};
+
+/// Scans subtile (sx, sy) of the tile in `planes` (local-store G-buffer, stride TS_TILE_SIZE).
+/// `want_cone` computes the normal cone (skipped for cull modes that do not use it).
+void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
+                 int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
+                 bool want_cone, SubtileScan* out);
+
+}  // namespace tileshade

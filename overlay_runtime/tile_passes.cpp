@@ -1,0 +1,157 @@
+// overlay_runtime/tile_passes.cpp — a tile's light passes: copy lights into the local store, cull
+// them per subtile, classify, and run the chosen kernel on each subtile.
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+
+#include "overlay_runtime/subtile_classifier.h"
+#include "overlay_runtime/tile_worker.h"
+
+namespace tileshade {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+uint64_t nsSince(Clock::time_point t0) {
+  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+}
+}  // namespace
+
+// The tile list is in frame order (points, then spots, then lines). A pass takes the next
+// contiguous run that fits the local store, so passes in sequence add every light in exactly
+// the order a single pass would: the sum, and so the image, does not depend on the capacity.
+// The accumulator holds one subtile, so a multi-pass tile runs all passes of one subtile before
+// the next (reloading runs into the local store as needed; rare, and cheap next to shading).
+void TileWorker::shadePasses(int tile_x0, int tile_y0) {
+  (void)tile_x0;
+  (void)tile_y0;
+  const LocalStoreMap& map = store_.map();
+  const size_t n = tile_list_.size();
+  chunk_ends_.clear();
+  size_t begin = 0;
+  do {
+    size_t end = begin;
+    uint32_t planes_used = 0;
+    while (end < n && end - begin < map.light_capacity &&
+           planes_used + uint32_t(tile_list_[end]->num_planes) <= map.plane_capacity)
+      planes_used += uint32_t(tile_list_[end++]->num_planes);
+    if (end == begin && begin < n) ++end;  // a single light always fits (4 planes <= capacity)
+    chunk_ends_.push_back(end);
+    begin = end;
+  } while (begin < n);
+  stats_.tile_passes += chunk_ends_.size();
+
+  size_t loaded = SIZE_MAX;
+  auto load = [&](size_t c) {
+    if (loaded == c) return;
+    loaded = c;
+    const size_t b = c == 0 ? 0 : chunk_ends_[c - 1], e = chunk_ends_[c];
+    ts_Light* lights = store_.lights();
+    float(*planes)[4] = store_.planes();
+    uint32_t used = 0;
+    for (size_t i = b; i < e; ++i) {
+      const FrameLight& f = *tile_list_[i];
+      ts_Light& k = lights[i - b];
+      k = f.kernel;
+      k.plane_base = used;
+      for (int p = 0; p < f.num_planes; ++p, ++used)
+        std::memcpy(planes[used], &f.planes[size_t(p)], sizeof(float) * 4);
+    }
+  };
+  for (int s = 0; s < 8; ++s) {
+    if (!scans_[s].any_geometry) {
+      ++stats_.subtiles_all_sky;
+      uint16_t* out = store_.output() + (size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W) * 4;
+      for (uint32_t y = 0; y < TS_SUBTILE_H; ++y) std::memset(out + size_t(y) * TS_TILE_SIZE * 4, 0, TS_SUBTILE_W * 8);
+      continue;
+    }
+    for (size_t c = 0; c < chunk_ends_.size(); ++c) {
+      load(c);
+      const uint32_t pass = (c == 0 ? TS_PASS_FIRST : 0u) | (c + 1 == chunk_ends_.size() ? TS_PASS_LAST : 0u);
+      runSubtilePass(s, c == 0 ? 0 : chunk_ends_[c - 1], chunk_ends_[c], pass);
+    }
+  }
+}
+
+void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) {
+  const RenderOptions& opt = *ctx_->options;
+  const SubtileScan& sc = scans_[s];
+  auto t0 = Clock::now();
+  if (pass & TS_PASS_FIRST) ++stats_.subtiles;
+
+  // Subtile culling: bounds, then (full culling) clip planes, stencil masks and the normal cone.
+  uint16_t* list = store_.list(s);
+  SubtileLightSummary sum;
+  uint32_t cursor = 0;
+  uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
+  size_t i = begin;
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+    type_first[t] = uint32_t(i - begin);
+    list_first[t] = cursor;
+    for (; i < end && tile_list_[i]->type == t; ++i) {
+      const FrameLight& f = *tile_list_[i];
+      if (opt.cull >= CullMode::Subtile && !lightTouchesRegion(f, sc.bounds)) continue;
+      bool needs_planes = f.num_planes > 0, needs_stencil = f.stencil_mask != 0;
+      if (opt.cull == CullMode::Full) {
+        if (needs_planes) {
+          const PlaneCoverage cov = clipPlaneCoverage(f, sc.bounds);
+          if (cov == PlaneCoverage::AllOutside) {
+            ++stats_.culled_by_clip_planes;
+            continue;
+          }
+          needs_planes = cov == PlaneCoverage::Partial;
+        }
+        if (needs_stencil) {
+          if (!sc.stencilAnyMatch(f.stencil_mask)) {
+            ++stats_.culled_by_stencil;
+            continue;
+          }
+          needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
+        }
+        if (sc.cone.usable && !sc.back_lit && lightBehindNormalCone(f, sc.cone, sc.bounds)) {
+          ++stats_.culled_by_normal_cone;
+          continue;
+        }
+      }
+      list[cursor++] = uint16_t(i - begin - type_first[t]);
+      ++sum.count[t];
+      sum.diffuse_only |= f.diffuse_only;
+      sum.specular |= !f.diffuse_only;
+      sum.clip_planes |= needs_planes;
+      sum.stencil |= needs_stencil;
+    }
+  }
+  const PermutationKey key = canonicalize(classifySubtile(sc, sum, opt.specular_sg));
+  ++key_counts_[key.bits & 0xFFFFu];
+  stats_.subtile_light_refs += cursor;
+  stats_.max_subtile_lights = std::max<uint64_t>(stats_.max_subtile_lights, cursor);
+  const KernelChoice choice = resolver_->resolve(key);
+  stats_.cull_subtile_ns += nsSince(t0);
+
+  t0 = Clock::now();
+  ts_SubtileJob job{};
+  const size_t pix = size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W;
+  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = store_.gbufferPlane(p) + pix;
+  job.row_stride = TS_TILE_SIZE;
+  job.pixel_x = uint32_t(sc.x0);
+  job.pixel_y = uint32_t(sc.y0);
+  job.options = opt.kernel_options;
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+    job.lights[t] = store_.lights() + type_first[t];
+    job.list[t] = list + list_first[t];
+    job.count[t] = sum.count[t];
+  }
+  job.pass = pass;
+  job.planes = store_.planes();
+  job.frame = store_.frame();
+  job.tables = store_.tables();
+  job.accum = store_.accum();
+  job.out_rgba = store_.output() + pix * 4;
+  job.out_stride = TS_TILE_SIZE;
+  job.counters = &counters_;
+  choice.entry(&job);
+  ++stats_.kernel_calls;
+  stats_.shade_ns += nsSince(t0);
+}
+
+}  // namespace tileshade

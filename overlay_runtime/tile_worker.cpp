@@ -1,0 +1,144 @@
+// overlay_runtime/tile_worker.cpp — the per-tile pipeline of the talk, on one CPU worker.
+#include "overlay_runtime/tile_worker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include "overlay_runtime/subtile_classifier.h"
+
+namespace tileshade {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+uint64_t nsSince(Clock::time_point t0) {
+  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+}
+constexpr uint32_t kSkyWord = 0xFFFFFF00u;
+}  // namespace
+
+TileWorker::TileWorker(const LocalStoreMap& map, KernelResolver* resolver)
+    : store_(map), resolver_(resolver), key_counts_(size_t(1) << 16, 0) {}
+
+void TileWorker::beginFrame(const FrameContext& ctx) {
+  ctx_ = &ctx;
+  size_t total = 0;
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) total += ctx.setup->lights[t].size();
+  tile_list_.clear();
+  tile_list_.reserve(total);
+  chunk_ends_.clear();
+  chunk_ends_.reserve(total + 1);
+  std::fill(key_counts_.begin(), key_counts_.end(), 0);
+  stats_ = FrameStats{};
+  counters_ = ts_KernelCounters{};
+  *store_.tables() = ctx.setup->tables;
+  *store_.frame() = ctx.setup->constants;
+}
+
+void TileWorker::endFrame() {
+  stats_.quads_shaded += counters_.quads_shaded;
+  stats_.quads_sky_skipped += counters_.quads_sky_skipped;
+  stats_.light_quads_tested += counters_.light_quads_tested;
+  stats_.light_quads_att_skipped += counters_.light_quads_att_skipped;
+  stats_.lit_light_pixels += counters_.lit_light_pixels;
+  counters_ = ts_KernelCounters{};
+}
+
+void TileWorker::dmaIn(int x0, int y0) {
+  const GBuffer& g = *ctx_->gbuffer;
+  const std::vector<uint32_t>* src[TS_GBUFFER_PLANES] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
+  const int w = std::min(int(TS_TILE_SIZE), g.width - x0);
+  const int h = std::min(int(TS_TILE_SIZE), g.height - y0);
+  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) {
+    uint32_t* dst = store_.gbufferPlane(p);
+    const uint32_t pad = p == TS_GBZ ? kSkyWord : 0u;  // outside the frame is sky
+    for (int y = 0; y < int(TS_TILE_SIZE); ++y) {
+      uint32_t* row = dst + size_t(y) * TS_TILE_SIZE;
+      int copied = 0;
+      if (y < h) {
+        std::memcpy(row, src[p]->data() + g.index(x0, y0 + y), size_t(w) * 4);
+        copied = w;
+      }
+      std::fill(row + copied, row + TS_TILE_SIZE, pad);
+    }
+  }
+}
+
+void TileWorker::dmaOut(int x0, int y0) {
+  HdrImage& out = *ctx_->output;
+  const int w = std::min(int(TS_TILE_SIZE), out.width - x0);
+  const int h = std::min(int(TS_TILE_SIZE), out.height - y0);
+  const uint16_t* src = store_.output();
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&out.rgba[(size_t(y0 + y) * out.width + x0) * 4], src + size_t(y) * TS_TILE_SIZE * 4,
+                size_t(w) * 8);
+}
+
+// Frame lights -> tile list, in frame order, 16 at a time with the next batch prefetched (the
+// talk's double-buffered DMA of light batches). bounds == nullptr keeps every light.
+void TileWorker::cullTile(const RegionBounds* bounds) {
+  tile_list_.clear();
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+    const std::vector<FrameLight>& lights = ctx_->setup->lights[t];
+    const size_t n = lights.size();
+    for (size_t b = 0; b < n; b += 16) {
+      const size_t e = std::min(n, b + 16);
+      for (size_t k = e; k < std::min(n, e + 16); ++k) __builtin_prefetch(&lights[k]);
+      for (size_t k = b; k < e; ++k)
+        if (!bounds || lightTouchesRegion(lights[k], *bounds)) tile_list_.push_back(&lights[k]);
+    }
+  }
+}
+
+void TileWorker::renderTile(int index) {
+  const RenderOptions& opt = *ctx_->options;
+  const int tx = index % ctx_->tiles_x, ty = index / ctx_->tiles_x;
+  const int x0 = tx * int(TS_TILE_SIZE), y0 = ty * int(TS_TILE_SIZE);
+  const GBuffer& g = *ctx_->gbuffer;
+  ++stats_.tiles;
+
+  auto t0 = Clock::now();
+  dmaIn(x0, y0);
+  stats_.dma_in_ns += nsSince(t0);
+
+  t0 = Clock::now();
+  const uint32_t* planes[TS_GBUFFER_PLANES];
+  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) planes[p] = store_.gbufferPlane(p);
+  bool any = false;
+  uint32_t zmin = 0xFFFFFFFFu, zmax = 0;
+  for (int s = 0; s < 8; ++s) {
+    scanSubtile(planes, s & 1, s >> 1, x0, y0, g.width, g.height, ctx_->setup->camera,
+                opt.cull == CullMode::Full, &scans_[s]);
+    if (scans_[s].any_geometry) {
+      any = true;
+      zmin = std::min(zmin, scans_[s].zmin);
+      zmax = std::max(zmax, scans_[s].zmax);
+    }
+    stats_.unknown_material_pixels += scans_[s].unknown_material_pixels;
+  }
+  stats_.scan_ns += nsSince(t0);
+
+  if (!any) {  // all sky: nothing to unpack, shade or pack
+    ++stats_.tiles_all_sky;
+    std::memset(store_.output(), 0, size_t(TS_TILE_SIZE) * TS_TILE_SIZE * 8);
+  } else {
+    t0 = Clock::now();
+    if (opt.cull == CullMode::None) {
+      cullTile(nullptr);
+    } else {
+      const int w = std::min(int(TS_TILE_SIZE), g.width - x0), h = std::min(int(TS_TILE_SIZE), g.height - y0);
+      const RegionBounds tb = regionBounds(ctx_->setup->camera, g.width, g.height, x0, y0, x0 + w, y0 + h, zmin, zmax);
+      cullTile(&tb);
+    }
+    stats_.tile_light_refs += tile_list_.size();
+    stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
+    stats_.cull_tile_ns += nsSince(t0);
+    shadePasses(x0, y0);
+  }
+
+  t0 = Clock::now();
+  dmaOut(x0, y0);
+  stats_.dma_out_ns += nsSince(t0);
+}
+
+}  // namespace tileshade

@@ -1,0 +1,5 @@
+# permutations/ — the bridge shared by the build tool and the runtime: the feature table and keys.
+add_library(ts_permutations STATIC
+  permutation_key.cpp
+)
+target_link_libraries(ts_permutations PUBLIC tileshade_flags)

@@ -1,0 +1,183 @@
+// permutations/permutation_key.cpp — key names, ids, defines, canonical form and superset rules.
+#include "permutations/permutation_key.h"
+
+#include <cctype>
+#include <cstdlib>
+
+namespace tileshade {
+
+namespace {
+constexpr FeatureKind PRESENCE = FeatureKind::Presence;
+constexpr FeatureKind MODE = FeatureKind::Mode;
+[[maybe_unused]] constexpr FeatureKind RETIRED = FeatureKind::Retired;
+
+constexpr uint32_t bit(Feature f) { return 1u << unsigned(f); }
+
+// Compile-time checks of the table: bits unique and below 32.
+constexpr bool bitsAreUnique() {
+  uint32_t seen = 0;
+  const int bits[] = {
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Desc) Bit,
+#include "permutations/features.def"
+  };
+  for (int b : bits) {
+    if (b < 0 || b >= 32 || (seen >> b) & 1u) return false;
+    seen |= 1u << b;
+  }
+  return true;
+}
+static_assert(bitsAreUnique(), "features.def: bits must be unique and below 32");
+
+constexpr uint32_t kMaterialBits = bit(Feature::MatStandard) | bit(Feature::MatMetallic) |
+                                   bit(Feature::MatSkin) | bit(Feature::MatTranslucent) |
+                                   bit(Feature::MatFoliage) | bit(Feature::MatEmissive);
+constexpr uint32_t kLightTypeBits =
+    bit(Feature::LightPoint) | bit(Feature::LightSpot) | bit(Feature::LightLine);
+constexpr uint32_t kLightStyleBits = bit(Feature::DiffuseOnlyLights) |
+                                     bit(Feature::SpecularLights) | bit(Feature::ClipPlanes) |
+                                     bit(Feature::StencilMask);
+}  // namespace
+
+const std::vector<FeatureInfo>& featureTable() {
+  static const std::vector<FeatureInfo> table = {
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Desc) {Feature::Name, Bit, #Name, #Macro, Kind, Desc},
+#include "permutations/features.def"
+  };
+  return table;
+}
+
+const FeatureInfo* findFeatureByName(std::string_view name) {
+  for (const FeatureInfo& f : featureTable())
+    if (name == f.name || name == f.macro) return &f;
+  return nullptr;
+}
+
+const FeatureInfo* findFeatureByMacro(std::string_view macro) {
+  for (const FeatureInfo& f : featureTable())
+    if (macro == f.macro) return &f;
+  return nullptr;
+}
+
+static uint32_t bitsOfKind(FeatureKind kind) {
+  uint32_t m = 0;
+  for (const FeatureInfo& f : featureTable())
+    if (f.kind == kind) m |= 1u << f.bit;
+  return m;
+}
+
+uint32_t allFeatureBits() { return bitsOfKind(PRESENCE) | bitsOfKind(MODE); }
+uint32_t presenceBits() { return bitsOfKind(PRESENCE); }
+uint32_t modeBits() { return bitsOfKind(MODE); }
+
+PermutationKey uberKey(PermutationKey mode) {
+  return PermutationKey{presenceBits() | (mode.bits & modeBits())};
+}
+
+static bool hasSpecularCode(uint32_t b) {
+  return (b & bit(Feature::SpecularLights)) && (b & bit(Feature::SpecularAlbedo));
+}
+
+PermutationKey canonicalize(PermutationKey key) {
+  uint32_t b = key.bits & allFeatureBits();
+  if (!(b & kMaterialBits)) return PermutationKey{b & bit(Feature::Sky)};
+  if (!(b & kLightTypeBits)) b &= ~kLightStyleBits;
+  if (!hasSpecularCode(b)) {
+    if (b & bit(Feature::SpecularLights)) b |= bit(Feature::DiffuseOnlyLights);
+    b &= ~(bit(Feature::SpecularLights) | bit(Feature::SpecularAlbedo) | bit(Feature::SpecSg));
+  }
+  return PermutationKey{b};
+}
+
+bool isCanonical(PermutationKey key) { return canonicalize(key) == key; }
+
+bool canServe(PermutationKey built, PermutationKey needed) {
+  const uint32_t p = presenceBits();
+  if ((needed.bits & p) & ~(built.bits & p)) return false;
+  // Without specular code in the needed kernel the specular mode cannot change the output.
+  if (!hasSpecularCode(needed.bits)) return true;
+  return (built.bits & modeBits()) == (needed.bits & modeBits());
+}
+
+std::string keyToNames(PermutationKey key) {
+  std::string s;
+  for (const FeatureInfo& f : featureTable()) {
+    if (!((key.bits >> f.bit) & 1u)) continue;
+    if (!s.empty()) s += '|';
+    s += f.name;
+  }
+  return s.empty() ? "none" : s;
+}
+
+std::string keyToId(PermutationKey key) {
+  static const char* hex = "0123456789abcdef";
+  std::string s = "k";
+  const int digits = key.bits > 0xFFFFu ? 8 : 4;
+  for (int i = digits - 1; i >= 0; --i) s += hex[(key.bits >> (4 * i)) & 0xFu];
+  return s;
+}
+
+std::optional<PermutationKey> parseKey(std::string_view text, std::string* err) {
+  auto trim = [](std::string_view v) {
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r')) v.remove_suffix(1);
+    return v;
+  };
+  text = trim(text);
+  if (text.empty()) {
+    *err = "empty key";
+    return std::nullopt;
+  }
+  const bool numeric = (text[0] >= '0' && text[0] <= '9') ||
+                       (text.size() > 1 && text[0] == 'k' && std::isxdigit((unsigned char)text[1]) &&
+                        text.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string_view::npos);
+  if (numeric) {
+    const std::string s(text[0] == 'k' ? text.substr(1) : text);
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, text[0] == 'k' ? 16 : 0);
+    if (*end != '\0' || v > 0xFFFFFFFFull || (v & ~uint64_t(allFeatureBits()))) {
+      *err = "key '" + std::string(text) + "' has bits outside the feature table";
+      return std::nullopt;
+    }
+    return PermutationKey{uint32_t(v)};
+  }
+  if (text == "none") return PermutationKey{0};
+  PermutationKey key;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find_first_of("|,+", start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view name = trim(text.substr(start, end - start));
+    const FeatureInfo* f = findFeatureByName(name);
+    if (!f || f->kind == FeatureKind::Retired) {
+      *err = "unknown feature '" + std::string(name) + "' in key '" + std::string(text) + "'";
+      return std::nullopt;
+    }
+    key.set(f->feature);
+    start = end + 1;
+  }
+  return key;
+}
+
+std::vector<std::string> keyToDefines(PermutationKey key) {
+  std::vector<std::string> d;
+  for (const FeatureInfo& f : featureTable())
+    d.push_back(std::string("-D") + f.macro + "=" + (((key.bits >> f.bit) & 1u) ? "1" : "0"));
+  return d;
+}
+
+uint64_t featureTableHash() {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::string_view s) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xFFu) * 1099511628211ull;  // delimiter
+  };
+  for (const FeatureInfo& f : featureTable()) {
+    mix(std::to_string(f.bit));
+    mix(f.name);
+    mix(f.macro);
+    mix(std::to_string(int(f.kind)));
+  }
+  return h;
+}
+
+}  // namespace tileshade

@@ -1,0 +1,47 @@
+// scene/gbuffer.h — one frame's G-buffer in memory (SPEC 3.1) and its OpenEXR reader/writer.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace tileshade {
+
+/// A pixel is sky when its Z24S8 word is at or above this value (depth24 == 0xFFFFFF).
+constexpr uint32_t kSkyThreshold = 0xFFFFFF00u;
+/// Largest pixel count any reader accepts (8192 x 8192). Checked from the header before any
+/// pixel memory is allocated, so a damaged file cannot make us allocate without bound.
+constexpr int64_t kMaxPixels = int64_t(8192) * 8192;
+/// Largest width or height accepted.
+constexpr int kMaxDimension = 65536;
+
+/// The camera of a frame. Matrices use GLM's column-vector convention (p' = M * p); their
+/// element layout equals Imath's row-vector M44f, so m[i][j] copies straight across.
+struct Camera {
+  glm::dmat4 world_to_camera{1.0};
+  glm::dmat4 world_to_ndc{1.0};
+};
+
+/// The five UINT channels of SPEC 3.1, row-major, row 0 at the top of the data window.
+struct GBuffer {
+  int width = 0;
+  int height = 0;
+  std::vector<uint32_t> gb0, gb1, gb2, gb3, z;
+  Camera camera;
+  double irradiance_scale = 1.0;
+
+  size_t pixelCount() const { return size_t(width) * size_t(height); }
+  size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
+  /// Allocates all channels for width x height, zero-filled.
+  void resize(int w, int h);
+};
+
+/// Reads a single-part scanline or tiled G-buffer EXR. On failure returns false and sets *err to
+/// "<path>: <what is wrong>"; *out is then unspecified.
+bool readGBufferExr(const std::string& path, GBuffer* out, std::string* err);
+
+/// Writes a G-buffer EXR (ZIP-compressed scanlines) through a temporary file renamed on success.
+bool writeGBufferExr(const std::string& path, const GBuffer& gbuffer, std::string* err);
+
+}  // namespace tileshade

@@ -1,0 +1,39 @@
+// scene/hdr_image.h — the shaded HDR frame (SPEC 4): fp16 RGBA, its store rule and EXR I/O.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tileshade {
+
+/// Largest finite fp16 value; every stored channel is clamped to [0, kHalfMax].
+constexpr float kHalfMax = 65504.0f;
+
+/// The output frame: interleaved RGBA, each channel an IEEE binary16 bit pattern.
+struct HdrImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint16_t> rgba;  ///< 4 * width * height
+  void resize(int w, int h) { width = w; height = h; rgba.assign(size_t(w) * size_t(h) * 4, 0); }
+};
+
+/// A float RGBA image as read back for comparison (NaN and Inf preserved).
+struct FloatImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;  ///< 4 * width * height; A = 1 when the file has no A channel
+};
+
+/// float -> binary16 with round-to-nearest-even, no clamping (NaN stays NaN, overflow gives Inf).
+uint16_t floatToHalf(float f);
+/// binary16 -> float, exact (subnormals included).
+float halfToFloat(uint16_t h);
+/// The store rule of SHADING_REFERENCE 4.2: max(x, 0) (NaN -> 0), then min(x, 65504), then RNE.
+uint16_t storeHalf(float f);
+
+/// Writes HALF channels R, G, B, A (ZIP) through a temporary file renamed on success.
+bool writeHdrExr(const std::string& path, const HdrImage& image, std::string* err);
+/// Reads R, G, B and optionally A (any pixel type) of a single-part image as float.
+bool readFloatExr(const std::string& path, FloatImage* out, std::string* err);
+
+}  // namespace tileshade

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Configures (once) and builds tileshade into build/ (or $BUILD_DIR); extra args go to cmake --build.
+# Builds are serialised with a lock so two never run at once on a 2-core machine.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+exec 9>/tmp/tileshade-build.lock
+flock 9
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
+fi
+cmake --build "$build" "$@"

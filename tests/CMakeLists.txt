@@ -1,0 +1,60 @@
+# tests/ — Catch2 (v2) unit and integration tests, registered with CTest.
+include(Catch)
+
+add_library(ts_test_support STATIC
+  support/synthetic_scene.cpp
+  support/test_paths.cpp
+)
+target_link_libraries(ts_test_support PUBLIC ts_scene Catch2::Catch2)
+target_compile_definitions(ts_test_support PUBLIC
+  TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TILESHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# Format and robustness tests: small, fast, and also run under ASan+UBSan in CI.
+add_executable(format_tests
+  main.cpp
+  test_atomic_file.cpp
+  test_gbuffer_exr.cpp
+  test_lights_json.cpp
+  test_hdr_image.cpp
+  test_third_party_exr.cpp
+  test_image_compare.cpp
+)
+target_link_libraries(format_tests PRIVATE ts_test_support)
+catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120)
+
+add_executable(unit_tests
+  main.cpp
+  test_camera.cpp
+  test_default_scene.cpp
+  test_reference_lambert.cpp
+  test_reference_specular.cpp
+  test_reference_lights.cpp
+  test_reference_masks.cpp
+  test_reference_symmetry.cpp
+)
+target_link_libraries(unit_tests PRIVATE ts_test_support ts_reference)
+catch_discover_tests(unit_tests PROPERTIES TIMEOUT 300)
+
+# Conservative light-culling geometry (overlay_runtime/cull_volume.h): brute-force conservativeness.
+add_executable(cull_tests
+  main.cpp
+  test_cull_volume.cpp
+  test_cull_cones.cpp
+)
+target_link_libraries(cull_tests PRIVATE ts_test_support ts_runtime)
+catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
+
+# The kernel: its math, its exactness against the übershader, its accuracy against the reference.
+add_executable(kernel_tests
+  main.cpp
+  test_kernel_math.cpp
+)
+target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_reference)
+target_compile_options(kernel_tests PRIVATE -Wno-psabi)
+catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
+
+# End-to-end checks of the tileshade command line (exit codes, no partial output).
+add_test(NAME "cli: commands answer --help and reject bad input"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})
+set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# tests/cli_tests.sh — end-to-end checks of the tileshade command line: --help, exit codes, no
+# partial output on bad input, export -> render -> compare on a small scene.
+set -u
+ts="$1"; root="$2"
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+failures=0; checks=0
+check() {  # check "description" command...
+  local what="$1"; shift
+  checks=$((checks + 1))
+  if "$@"; then :; else echo "FAIL: $what"; failures=$((failures + 1)); fi
+}
+fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, message, no OUTFILE
+  local out="$1" phrase="$2"; shift 2
+  local msg rc
+  msg="$("$@" 2>&1 >/dev/null)"; rc=$?
+  [ $rc -ne 0 ] || { echo "  expected failure, got exit 0: $*"; return 1; }
+  [ ! -e "$out" ] || { echo "  output $out exists after failure"; return 1; }
+  ls "$(dirname "$out")" | grep -q '\.tmp\.' && { echo "  temporary file left behind"; return 1; }
+  printf '%s' "$msg" | grep -qF -- "$phrase" || { echo "  message lacks '$phrase': $msg"; return 1; }
+  return 0
+}
+
+for c in render export-scene compare bench; do
+  check "$c --help exits 0 and prints usage" bash -c "'$ts' $c --help | grep -q '^usage: tileshade $c'"
+done
+check "top-level --help lists commands" bash -c "'$ts' --help | grep -q 'render'"
+check "unknown command fails" bash -c "! '$ts' frobnicate 2>/dev/null"
+
+bad="$root/../shared/data/exr/openexr/invalid.exr"
+check "render rejects a corrupt EXR, names it, writes nothing" \
+  fails_cleanly "$work/o1.exr" "invalid.exr" "$ts" render --gbuffer "$bad" --lights /dev/null --out "$work/o1.exr"
+echo '{"lights":[{"type":"laser","position":[0,0,0],"color":[1,1,1],"intensity":1,"radius":1}]}' > "$work/bad.json"
+check "export-scene writes a small scene" "$ts" export-scene --out "$work/s" --width 37 --height 23 --lights 50 >/dev/null
+check "render rejects an unknown light type, names file and light" \
+  fails_cleanly "$work/o2.exr" "bad.json" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/bad.json" --out "$work/o2.exr"
+check "render rejects an unknown option" fails_cleanly "$work/o3.exr" "--frobs" "$ts" render --frobs --out "$work/o3.exr"
+check "render rejects a bad --workers value" fails_cleanly "$work/o4.exr" "--workers" "$ts" render --workers -3 --out "$work/o4.exr"
+check "render of an exported scene succeeds" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --mode reference --out "$work/r.exr" --stats "$work/r.json"
+check "render writes stats JSON" grep -q '"lit_light_pixels"' "$work/r.json"
+check "compare of an image with itself reports 0 differing pixels" \
+  bash -c "'$ts' compare '$work/r.exr' '$work/r.exr' --json | grep -q '\"differing_pixels\": 0'"
+check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work/t' --width 8 --height 8 --lights 3 >/dev/null && '$ts' render --gbuffer '$work/t/gbuffer.exr' --lights '$work/t/lights.json' --out '$work/t.exr' >/dev/null && ! '$ts' compare '$work/r.exr' '$work/t.exr' 2>/dev/null"
+
+echo "$((checks - failures)) passed, $failures failed"
+[ $failures -eq 0 ]

@@ -1,0 +1,19 @@
+// tests/support/test_paths.cpp — shared data and scratch directory locations for tests.
+#include "tests/support/test_paths.h"
+
+#include <filesystem>
+
+namespace tileshade::test {
+
+std::string sharedDataDir() {
+  return (std::filesystem::path(TILESHADE_SOURCE_DIR) / ".." / "shared" / "data").lexically_normal();
+}
+
+std::string scratchDir(const std::string& name) {
+  const auto dir = std::filesystem::path(TILESHADE_BINARY_DIR) / "test_scratch" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace tileshade::test

@@ -1,0 +1,12 @@
+// tests/support/test_paths.h — where tests find the shared data and a scratch directory.
+#pragma once
+#include <string>
+
+namespace tileshade::test {
+
+/// ../shared/data relative to the project root (read-only third-party files).
+std::string sharedDataDir();
+/// A fresh, empty directory under the build tree for this test's outputs.
+std::string scratchDir(const std::string& name);
+
+}  // namespace tileshade::test
