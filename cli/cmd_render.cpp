@@ -1,4 +1,5 @@
 // cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats.
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -27,6 +28,7 @@ int runRender(const Argv& argv) {
       0};
   spec.options.push_back({"out", "F.exr", "output image (default render.exr)"});
   spec.options.push_back({"stats", "FILE", "write frame statistics as JSON"});
+  spec.options.push_back({"repeat", "N", "render N frames (for profiling); report the median frame time"});
   for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
@@ -56,10 +58,17 @@ int runRender(const Argv& argv) {
   } else {
     auto renderer = FrameRenderer::create(settings.runtime, &err);
     if (!renderer) return fail("render", err);
+    long long repeat;
+    if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
     FrameStats fs;
-    if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
-      return fail("render", label + ": " + err);
-    seconds = fs.frame_seconds;
+    std::vector<double> times;
+    for (long long r = 0; r < repeat; ++r) {
+      if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
+        return fail("render", label + ": " + err);
+      times.push_back(fs.frame_seconds);
+    }
+    std::sort(times.begin(), times.end());
+    seconds = times[times.size() / 2];
     stats_json = frameStatsToJson(fs);
   }
 

@@ -21,9 +21,9 @@ float roundUp(double v) {
   return f;
 }
 
-double maxCornerDistance(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
+double maxCornerDistance2(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
   double m = 0.0;
-  for (const glm::dvec3& q : c) m = std::max(m, glm::length(q - p));
+  for (const glm::dvec3& q : c) m = std::max(m, glm::dot(q - p, q - p));
   return m;
 }
 
@@ -88,19 +88,19 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
     far_c += c[k + 4] * 0.25;
   }
   glm::dvec3 best = (lo + hi) * 0.5;
-  double best_r = maxCornerDistance(c, best);
+  double best_r2 = maxCornerDistance2(c, best);
   double ta = 0.0, tb = 1.0;  // the max distance is convex along the segment: ternary search
-  for (int it = 0; it < 40; ++it) {
+  for (int it = 0; it < 24; ++it) {
     const double t1 = ta + (tb - ta) / 3.0, t2 = tb - (tb - ta) / 3.0;
-    if (maxCornerDistance(c, glm::mix(near_c, far_c, t1)) < maxCornerDistance(c, glm::mix(near_c, far_c, t2)))
+    if (maxCornerDistance2(c, glm::mix(near_c, far_c, t1)) < maxCornerDistance2(c, glm::mix(near_c, far_c, t2)))
       tb = t2;
     else
       ta = t1;
   }
   const glm::dvec3 cand = glm::mix(near_c, far_c, 0.5 * (ta + tb));
-  if (maxCornerDistance(c, cand) < best_r) best = cand;
+  if (maxCornerDistance2(c, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
-  rb.radius = roundUp(maxCornerDistance(c, glm::dvec3(rb.center)));
+  rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));
   return rb;
 }
 
@@ -136,13 +136,15 @@ float l1(const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fab
 // corner maximising n.x may be far from the light, so the float error of the dot products
 // (~3e-7 of the magnitudes involved) is added to the bound.
 bool separatedAlong(const RegionBounds& r, const glm::vec3& n, const glm::vec3& a, const glm::vec3& b, float rad) {
+  const float n2 = glm::dot(n, n);
+  if (!(n2 > 0.0f)) return false;
   float support = glm::dot(n, r.corners[0]), kmax = l1(r.corners[0]);
   for (int k = 1; k < 8; ++k) {
     support = std::max(support, glm::dot(n, r.corners[k]));
     kmax = std::max(kmax, l1(r.corners[k]));
   }
   const float err = 1e-6f * (kmax + std::max(l1(a), l1(b)));
-  return std::min(glm::dot(n, a), glm::dot(n, b)) - support > (rad + err) * std::sqrt(glm::dot(n, n));
+  return std::min(glm::dot(n, a), glm::dot(n, b)) - support > (rad + err) * std::sqrt(n2);
 }
 
 // Planes, Arvo, and the axis from the closest AABB point (tighter than Arvo for slanted frusta).

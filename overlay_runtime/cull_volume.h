@@ -13,7 +13,8 @@ namespace tileshade {
 /// The frustum slice of a pixel rectangle between two depths, in camera-relative space.
 struct RegionBounds {
   glm::vec4 planes[6];         ///< inward: dot(plane.xyz, p) + plane.w >= 0 inside (4 sides, near, far)
-  glm::vec3 corners[8];        ///< rectangle corners at zmin (0-3) and zmax (4-7)
+  glm::vec3 corners[8];        ///< rectangle corners at zmin (0-3) and zmax (4-7); index bit 0: x1
+                               ///< (else x0), bit 1: y1 (else y0), bit 2: zmax (else zmin)
   glm::vec3 aabb_min, aabb_max;
   glm::vec3 center;            ///< bounding sphere of the corners
   float radius = 0.0f;
@@ -26,7 +27,8 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
 
 /// False only when the light provably contributes exactly zero to every point of the region:
 /// plane test AND exact sphere-AABB (Arvo) test for the bounding sphere, capsule test for lines,
-/// cone test for spots (SHADING_REFERENCE 3.4, 3.5). NaN in any input keeps the light.
+/// cone test for spots (SHADING_REFERENCE 3.4, 3.5), plus further separating axes against the
+/// region's corners (each one conservative on its own). NaN or Inf in any input keeps the light.
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region);
 
 /// How a light's clip planes relate to a region.

@@ -46,7 +46,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     FrameSetup setup;
     // --cull none also skips the camera-frustum cull.
     if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None)) return false;
-    out->resize(gbuffer.width, gbuffer.height);
+    // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
+    if (out->width != gbuffer.width || out->height != gbuffer.height ||
+        out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
+      out->resize(gbuffer.width, gbuffer.height);
     ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};

@@ -364,5 +364,12 @@ TEST_CASE("lightTouchesRegion culling efficiency over a frame (informational)", 
     for (const auto& per_type : fs.lights)
       for (const FrameLight& f : per_type) sink += lightTouchesRegion(f, rb), ++calls;
   const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / calls;
-  WARN("lightTouchesRegion: " << ns << " ns per call (" << sink << " kept of " << calls << ")");
+  const auto t1 = std::chrono::steady_clock::now();
+  float sink_f = 0.0f;
+  for (int i = 0; i < 20000; ++i)
+    sink_f += regionBounds(v.rel, kW, kH, (i % 40) * 32, (i % 45) * 16, (i % 40) * 32 + 32, (i % 45) * 16 + 16,
+                           depthAt(v, 10.0), depthAt(v, 14.0) + uint32_t(i)).radius;
+  const double ns_rb = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t1).count() / 20000;
+  WARN("lightTouchesRegion: " << ns << " ns per call (" << sink << " kept of " << calls << "); regionBounds: "
+                              << ns_rb << " ns per call (" << (sink_f > 0.0f) << ")");
 }
