@@ -53,17 +53,15 @@ typedef struct ts_Light {
   float spot_offset;    /* -cosOuter * spot_scale */
   float line_inv_len2;  /* 1 / |B - A|^2, or 0 for a degenerate line (a point at A) */
   uint32_t plane_base;  /* index of the first clip plane in ts_SubtileJob.planes */
-  uint32_t reserved;
+  float cull_dist2;     /* squared distance at and beyond which att is exactly 0 in float */
 } ts_Light;
 
-/* 8-bit -> float lookup tables (the talk's LUT optimisation; docs/shading.md section 1). */
+/* 8-bit -> float lookup tables (the talk's LUT optimisation) for the two decodes that cost a
+ * transcendental each: sRGB (a pow 2.4) and specular power (an exp2). Linear decodes (normals,
+ * unorm fields) are one multiply-add, cheaper than a 16-lane lookup, and are always computed. */
 typedef struct ts_UnpackTables {
   float srgb[256];        /* sRGB-encoded byte -> linear */
-  float snorm[256];       /* normal component byte -> b / 255 * 2 - 1 */
-  float unorm[256];       /* b / 255 */
   float spec_power[256];  /* smoothness byte -> n = 2^(1 + 10 s) */
-  float spec_norm[256];   /* smoothness byte -> (n + 8) / 8 */
-  float sg_k[256];        /* smoothness byte -> (n + 1) / ln 2 */
 } ts_UnpackTables;
 
 /* ts_FrameConstants.options and ts_SubtileJob.options: optimisation switches (all on = default) */

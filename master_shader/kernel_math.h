@@ -13,15 +13,15 @@
 TS_INLINE vf ts_exp2(vf x) {
   const vf xc = vmin(vmax(x, vsplat(-126.0f)), vsplat(127.0f));
   const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
-  const vf f = (xc - n) * vsplat(0.69314718055994531f);
+  const vf f = (xc - n) * vsplat(0.69314718055994531f); /* |f| <= ln(2) / 2 */
   vf p = vsplat(1.0f / 5040.0f);
-  p = p * f + vsplat(1.0f / 720.0f);
-  p = p * f + vsplat(1.0f / 120.0f);
-  p = p * f + vsplat(1.0f / 24.0f);
-  p = p * f + vsplat(1.0f / 6.0f);
-  p = p * f + vsplat(0.5f);
-  p = p * f + vsplat(1.0f);
-  p = p * f + vsplat(1.0f);
+  p = vfma(p, f, vsplat(1.0f / 720.0f));
+  p = vfma(p, f, vsplat(1.0f / 120.0f));
+  p = vfma(p, f, vsplat(1.0f / 24.0f));
+  p = vfma(p, f, vsplat(1.0f / 6.0f));
+  p = vfma(p, f, vsplat(0.5f));
+  p = vfma(p, f, vsplat(1.0f));
+  p = vfma(p, f, vsplat(1.0f));
   const vi e = (__builtin_convertvector(n, vi) + visplat(127)) << 23;
   vf r = p * (vf)e;
   r = vsel(x < vsplat(-126.0f), vsplat(0.0f), r);
@@ -29,26 +29,30 @@ TS_INLINE vf ts_exp2(vf x) {
   return vsel(x != x, x, r);
 }
 
-/* log2(x). x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = 2 atanh(s), s = (m-1)/(m+1), by its
- * odd series to s^9 (relative error < 3e-9 in ln m, so accurate near x = 1 where pow is sensitive).
+/* log2(x). x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = u P(u), u = m - 1 (exact), P a degree-9
+ * Chebyshev fit of ln(1 + u) / u on that interval (relative error ~1e-7 in float, and no division;
+ * relative accuracy holds near x = 1, where pow(x, 2048) is most sensitive).
  * x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ convention). */
 TS_INLINE vf ts_log2(vf x) {
   const vi bits = (vi)x;
   vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
   vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000); /* m in [1, 2) */
   const vi big = (vf)mb > vsplat(1.41421356f);
-  mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb);                /* m /= 2 */
+  mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb); /* m /= 2 */
   e = e + (big & visplat(1));
-  const vf m = (vf)mb;
-  const vf s = (m - vsplat(1.0f)) / (m + vsplat(1.0f));
-  const vf s2 = s * s;
-  vf p = vsplat(1.0f / 9.0f);
-  p = p * s2 + vsplat(1.0f / 7.0f);
-  p = p * s2 + vsplat(1.0f / 5.0f);
-  p = p * s2 + vsplat(1.0f / 3.0f);
-  p = p * s2 + vsplat(1.0f);
-  const vf ln_m = vsplat(2.0f) * s * p;
-  vf r = __builtin_convertvector(e, vf) + ln_m * vsplat(1.44269504088896341f);
+  const vf u = (vf)mb - vsplat(1.0f);
+  vf p = vsplat(-0.07451186226757509f);
+  p = vfma(p, u, vsplat(0.12806610435006951f));
+  p = vfma(p, u, vsplat(-0.13266031360917081f));
+  p = vfma(p, u, vsplat(0.14199650097916023f));
+  p = vfma(p, u, vsplat(-0.16608369414088408f));
+  p = vfma(p, u, vsplat(0.20000939440373094f));
+  p = vfma(p, u, vsplat(-0.2500157909915946f));
+  p = vfma(p, u, vsplat(0.33333345349807466f));
+  p = vfma(p, u, vsplat(-0.49999988496142867f));
+  p = vfma(p, u, vsplat(0.99999999938325496f));
+  const vf ln_m = u * p;
+  vf r = vfma(ln_m, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
   const vi exp_field = (bits >> 23) & visplat(0xFF);
   r = vsel((exp_field == visplat(0)) | (vi)(x == vsplat(0.0f)), (vf)visplat((int32_t)0xFF800000), r);
   r = vsel(x == (vf)visplat(TS_INF_BITS), x, r);
@@ -65,9 +69,9 @@ TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
 TS_INLINE vf ts_rsqrt(vf x) {
   const vf half_x = vsplat(0.5f) * x;
   vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
-  y = y * (vsplat(1.5f) - half_x * y * y);
-  y = y * (vsplat(1.5f) - half_x * y * y);
-  y = y * (vsplat(1.5f) - half_x * y * y);
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
   const vi tiny = ((vi)x & visplat(0x7F800000)) == visplat(0);
   y = vsel(tiny, (vf)visplat(TS_INF_BITS), y);
   y = vsel(x == (vf)visplat(TS_INF_BITS), vsplat(0.0f), y);

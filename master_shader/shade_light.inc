@@ -20,17 +20,28 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   if (type == TS_LIGHT_LINE) {
     const vf wx = s->px - vsplat(L->pos[0]), wy = s->py - vsplat(L->pos[1]),
              wz = s->pz - vsplat(L->pos[2]);
-    const vf t = vsaturate((wx * vsplat(L->axis[0]) + wy * vsplat(L->axis[1]) +
-                            wz * vsplat(L->axis[2])) * vsplat(L->line_inv_len2));
-    lvx = (vsplat(L->pos[0]) + t * vsplat(L->axis[0])) - s->px;
-    lvy = (vsplat(L->pos[1]) + t * vsplat(L->axis[1])) - s->py;
-    lvz = (vsplat(L->pos[2]) + t * vsplat(L->axis[2])) - s->pz;
+    const vf t = vsaturate(vdot3(wx, wy, wz, vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2])) *
+                           vsplat(L->line_inv_len2));
+    lvx = vfma(t, vsplat(L->axis[0]), vsplat(L->pos[0])) - s->px;
+    lvy = vfma(t, vsplat(L->axis[1]), vsplat(L->pos[1])) - s->py;
+    lvz = vfma(t, vsplat(L->axis[2]), vsplat(L->pos[2])) - s->pz;
   } else {
     lvx = vsplat(L->pos[0]) - s->px;
     lvy = vsplat(L->pos[1]) - s->py;
     lvz = vsplat(L->pos[2]) - s->pz;
   }
-  const vf d2 = lvx * lvx + lvy * lvy + lvz * lvz;
+  const vf d2 = vdot3(lvx, lvy, lvz, lvx, lvy, lvz);
+  if (job->options & TS_OPT_ATT_SKIP) {
+    /* Division-free early out: d2 >= cull_dist2 proves att == 0 (kernel_abi.h). */
+    vi in_range = d2 < vsplat(L->cull_dist2);
+#if PERM_SKY
+    in_range &= ~s->sky;
+#endif
+    if (!vany(in_range)) {
+      ++st->att_skipped;
+      return;
+    }
+  }
   vf att = vmax(vsplat(1.0f) / (vsplat((float)TS_ATT_BIAS) + d2) + vsplat(L->threshold), vsplat(0.0f));
 #if PERM_SKY
   att = vand(~s->sky, att);
@@ -46,8 +57,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const uint32_t np = TS_LIGHT_PLANES(L->flags);
     for (uint32_t i = 0; i < np; ++i) {
       const float* pl = job->planes[L->plane_base + i];
-      const vf side = ((vsplat(pl[0]) * s->px + vsplat(pl[1]) * s->py) + vsplat(pl[2]) * s->pz) +
-                      vsplat(pl[3]);
+      const vf side = vfma(vsplat(pl[0]), s->px, vfma(vsplat(pl[1]), s->py, vfma(vsplat(pl[2]), s->pz, vsplat(pl[3]))));
       att = vand(side >= vsplat(0.0f), att);
     }
   }
@@ -64,8 +74,8 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   const vf ly = vsel(at_surface, s->ny, lvy * inv_d);
   const vf lz = vsel(at_surface, s->nz, lvz * inv_d);
   if (type == TS_LIGHT_SPOT) {
-    const vf cd = -(vsplat(L->axis[0]) * lx + vsplat(L->axis[1]) * ly + vsplat(L->axis[2]) * lz);
-    const vf shape = vsaturate(cd * vsplat(L->spot_scale) + vsplat(L->spot_offset));
+    const vf cd = -vdot3(vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2]), lx, ly, lz);
+    const vf shape = vsaturate(vfma(cd, vsplat(L->spot_scale), vsplat(L->spot_offset)));
     att = att * (shape * shape);
     if ((job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
       ++st->att_skipped;
@@ -75,21 +85,21 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   st->lit_pixels += vcount(att > vsplat(0.0f));
 
   /* Diffuse factor by material (docs/shading.md section 4). */
-  const vf nl = s->nx * lx + s->ny * ly + s->nz * lz;
+  const vf nl = vdot3(s->nx, s->ny, s->nz, lx, ly, lz);
   const vf sat_nl = vsaturate(nl);
   vf kd = sat_nl; /* standard, emissive, and the base of translucent */
 #if PERM_MAT_METALLIC
   kd = vsel(s->is_metal, vsplat(0.0f), kd);
 #endif
 #if PERM_MAT_FOLIAGE
-  if (s->any_fol) kd = vsel(s->is_fol, sat_nl + s->m * vsaturate(-nl), kd);
+  if (s->any_fol) kd = vsel(s->is_fol, vfma(s->m, vsaturate(-nl), sat_nl), kd);
 #endif
 #if PERM_MAT_TRANSLUCENT
   if (s->any_trans) {
-    const vf vl = s->vx * lx + s->vy * ly + s->vz * lz;
-    const vf y = vsaturate(-vl - vsplat((float)TS_TRANSLUCENT_DISTORTION) * s->vn);
+    const vf vl = vdot3(s->vx, s->vy, s->vz, lx, ly, lz);
+    const vf y = vsaturate(-vfma(vsplat((float)TS_TRANSLUCENT_DISTORTION), s->vn, vl));
     const vf y2 = y * y;
-    kd = vsel(s->is_trans, sat_nl + (y2 * y2 + vsplat((float)TS_TRANSLUCENT_AMBIENT)) * s->m, kd);
+    kd = vsel(s->is_trans, vfma(vfma(y2, y2, vsplat((float)TS_TRANSLUCENT_AMBIENT)), s->m, sat_nl), kd);
   }
 #endif
   vf dr = s->ar * kd, dg = s->ag * kd, db = s->ab * kd;
@@ -100,9 +110,9 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf inv_w = vsplat((float)(1.0 / TS_SKIN_SCATTER_WIDTH));
     const vf scatter = smoothstep_v(vsplat(0.0f), inv_w, q) *
                        smoothstep_v(vsplat((float)(2.0 * TS_SKIN_SCATTER_WIDTH)), -inv_w, q);
-    dr = vsel(s->is_skin, s->ar * ks + vsplat((float)TS_SKIN_SCATTER_R) * scatter, dr);
-    dg = vsel(s->is_skin, s->ag * ks + vsplat((float)TS_SKIN_SCATTER_G) * scatter, dg);
-    db = vsel(s->is_skin, s->ab * ks + vsplat((float)TS_SKIN_SCATTER_B) * scatter, db);
+    dr = vsel(s->is_skin, vfma(s->ar, ks, vsplat((float)TS_SKIN_SCATTER_R) * scatter), dr);
+    dg = vsel(s->is_skin, vfma(s->ag, ks, vsplat((float)TS_SKIN_SCATTER_G) * scatter), dg);
+    db = vsel(s->is_skin, vfma(s->ab, ks, vsplat((float)TS_SKIN_SCATTER_B) * scatter), db);
   }
 #endif
 
@@ -113,10 +123,10 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #endif
   if (spec_light && s->any_spec) {
     const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
-    const vf h2 = hx * hx + hy * hy + hz * hz;
+    const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);
     const vf inv_h = ts_rsqrt(h2);
-    const vf x = vsaturate((s->nx * hx + s->ny * hy + s->nz * hz) * inv_h);
-    const vf c = vsaturate((s->vx * hx + s->vy * hy + s->vz * hz) * inv_h);
+    const vf x = vsaturate(vdot3(s->nx, s->ny, s->nz, hx, hy, hz) * inv_h);
+    const vf c = vsaturate(vdot3(s->vx, s->vy, s->vz, hx, hy, hz) * inv_h);
     const vf om = vsplat(1.0f) - c;
     const vf om2 = om * om;
     const vf om5 = om2 * om2 * om;
@@ -127,12 +137,12 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #endif
     const vf ks = s->spec_norm * lobe * sat_nl;
     const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
-    dr = dr + vand(on, (s->f0r + (vsplat(1.0f) - s->f0r) * om5) * ks);
-    dg = dg + vand(on, (s->f0g + (vsplat(1.0f) - s->f0g) * om5) * ks);
-    db = db + vand(on, (s->f0b + (vsplat(1.0f) - s->f0b) * om5) * ks);
+    dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
+    dg = dg + vand(on, vfma(vsplat(1.0f) - s->f0g, om5, s->f0g) * ks);
+    db = db + vand(on, vfma(vsplat(1.0f) - s->f0b, om5, s->f0b) * ks);
   }
 #endif
-  *acc_r = *acc_r + dr * (vsplat(L->color[0]) * att);
-  *acc_g = *acc_g + dg * (vsplat(L->color[1]) * att);
-  *acc_b = *acc_b + db * (vsplat(L->color[2]) * att);
+  *acc_r = vfma(dr, vsplat(L->color[0]) * att, *acc_r);
+  *acc_g = vfma(dg, vsplat(L->color[1]) * att, *acc_g);
+  *acc_b = vfma(db, vsplat(L->color[2]) * att, *acc_b);
 }

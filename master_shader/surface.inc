@@ -52,60 +52,49 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   const vf t = (vu2f(z >> 8) - vsplat(fc->depth_origin_hi)) - vsplat(fc->depth_origin_lo);
   vf rows[4];
   for (int r = 0; r < 4; ++r)
-    rows[r] = ((vsplat(fc->cx[r]) * xn + vsplat(fc->cy[r]) * yn) + vsplat(fc->cd[r]) * t) +
-              vsplat(fc->c0[r]);
+    rows[r] = vfma(vsplat(fc->cx[r]), xn, vfma(vsplat(fc->cy[r]), yn, vfma(vsplat(fc->cd[r]), t, vsplat(fc->c0[r]))));
   const vf inv_w = vsplat(1.0f) / rows[3];
   s->px = rows[0] * inv_w;
   s->py = rows[1] * inv_w;
   s->pz = rows[2] * inv_w;
-  const vf inv_p = ts_rsqrt(s->px * s->px + s->py * s->py + s->pz * s->pz);
+  const vf inv_p = ts_rsqrt(vdot3(s->px, s->py, s->pz, s->px, s->py, s->pz));
   s->vx = -s->px * inv_p;
   s->vy = -s->py * inv_p;
   s->vz = -s->pz * inv_p;
 
   /* Normal: unorm8 -> [-1, 1], renormalised; an 8-bit normal is never shorter than 0.0068, so
    * the fallback V only guards non-G-buffer data. */
-  vf nx, ny, nz;
-  if (use_lut) {
-    nx = vlookup(lut->snorm, byte_idx(w0, 0));
-    ny = vlookup(lut->snorm, byte_idx(w0, 8));
-    nz = vlookup(lut->snorm, byte_idx(w0, 16));
-  } else {
-    nx = byte_of(w0, 0) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
-    ny = byte_of(w0, 8) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
-    nz = byte_of(w0, 16) * vsplat(2.0f / 255.0f) - vsplat(1.0f);
-  }
-  const vf len2 = nx * nx + ny * ny + nz * nz;
+  const vf two_255 = vsplat(2.0f / 255.0f), one = vsplat(1.0f);
+  const vf nx = vfma(byte_of(w0, 0), two_255, -one);
+  const vf ny = vfma(byte_of(w0, 8), two_255, -one);
+  const vf nz = vfma(byte_of(w0, 16), two_255, -one);
+  const vf len2 = vdot3(nx, ny, nz, nx, ny, nz);
   const vf inv_n = ts_rsqrt(len2);
   const vi ok = len2 > vsplat(1e-30f);
   s->nx = vsel(ok, nx * inv_n, s->vx);
   s->ny = vsel(ok, ny * inv_n, s->vy);
   s->nz = vsel(ok, nz * inv_n, s->vz);
-  s->vn = s->vx * s->nx + s->vy * s->ny + s->vz * s->nz;
+  s->vn = vdot3(s->vx, s->vy, s->vz, s->nx, s->ny, s->nz);
 
   /* Albedo, specular albedo, smoothness, material parameter. */
-  vf f0;
+  const vf inv_255 = vsplat(1.0f / 255.0f);
+  const vf f0 = byte_of(w1, 24) * inv_255;
+  s->m = byte_of(w2, 16) * inv_255;
   if (use_lut) {
     s->ar = vlookup(lut->srgb, byte_idx(w1, 0));
     s->ag = vlookup(lut->srgb, byte_idx(w1, 8));
     s->ab = vlookup(lut->srgb, byte_idx(w1, 16));
-    f0 = vlookup(lut->unorm, byte_idx(w1, 24));
-    s->m = vlookup(lut->unorm, byte_idx(w2, 16));
-    const vu si = byte_idx(w0, 24);
-    s->spec_power = vlookup(lut->spec_power, si);
-    s->spec_norm = vlookup(lut->spec_norm, si);
-    s->sg_k = vlookup(lut->sg_k, si);
+    s->spec_power = vlookup(lut->spec_power, byte_idx(w0, 24));
   } else {
-    s->ar = srgb_decode(byte_of(w1, 0) * vsplat(1.0f / 255.0f));
-    s->ag = srgb_decode(byte_of(w1, 8) * vsplat(1.0f / 255.0f));
-    s->ab = srgb_decode(byte_of(w1, 16) * vsplat(1.0f / 255.0f));
-    f0 = byte_of(w1, 24) * vsplat(1.0f / 255.0f);
-    s->m = byte_of(w2, 16) * vsplat(1.0f / 255.0f);
-    const vf sm = byte_of(w0, 24) * vsplat(1.0f / 255.0f);
-    s->spec_power = ts_exp2(vsplat((float)TS_SPEC_POWER_MIN_LOG2) + sm * vsplat((float)TS_SPEC_POWER_RANGE_LOG2));
-    s->spec_norm = (s->spec_power + vsplat((float)TS_SPEC_NORM_OFFSET)) * vsplat((float)(1.0 / TS_SPEC_NORM_DIVISOR));
-    s->sg_k = (s->spec_power + vsplat((float)TS_SG_OFFSET)) * vsplat((float)TS_INV_LN2);
+    s->ar = srgb_decode(byte_of(w1, 0) * inv_255);
+    s->ag = srgb_decode(byte_of(w1, 8) * inv_255);
+    s->ab = srgb_decode(byte_of(w1, 16) * inv_255);
+    s->spec_power = ts_exp2(vfma(byte_of(w0, 24) * inv_255, vsplat((float)TS_SPEC_POWER_RANGE_LOG2),
+                                 vsplat((float)TS_SPEC_POWER_MIN_LOG2)));
   }
+  s->spec_norm = vfma(s->spec_power, vsplat((float)(1.0 / TS_SPEC_NORM_DIVISOR)),
+                      vsplat((float)(TS_SPEC_NORM_OFFSET / TS_SPEC_NORM_DIVISOR)));
+  s->sg_k = (s->spec_power + vsplat((float)TS_SG_OFFSET)) * vsplat((float)TS_INV_LN2);
 
   const vu id = w2 >> 24;
   const vi live = ~sky;
@@ -142,16 +131,8 @@ TS_INLINE void initial_radiance(const ts_SubtileJob* job, uint32_t off, const Su
                                 vf* g, vf* b) {
   const vu w3 = vload_quad(job->gbuffer[TS_GB3] + off, job->row_stride);
   const vf scale = vsplat(job->frame->irradiance_scale);
-  vf er, eg, eb;
-  if (job->options & TS_OPT_LUT) {
-    er = vlookup(job->tables->unorm, byte_idx(w3, 0)) * scale;
-    eg = vlookup(job->tables->unorm, byte_idx(w3, 8)) * scale;
-    eb = vlookup(job->tables->unorm, byte_idx(w3, 16)) * scale;
-  } else {
-    er = byte_of(w3, 0) * vsplat(1.0f / 255.0f) * scale;
-    eg = byte_of(w3, 8) * vsplat(1.0f / 255.0f) * scale;
-    eb = byte_of(w3, 16) * vsplat(1.0f / 255.0f) * scale;
-  }
+  const vf k = vsplat(1.0f / 255.0f) * scale;
+  const vf er = byte_of(w3, 0) * k, eg = byte_of(w3, 8) * k, eb = byte_of(w3, 16) * k;
   *r = s->ar * er;
   *g = s->ag * eg;
   *b = s->ab * eb;

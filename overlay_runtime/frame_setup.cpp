@@ -40,12 +40,7 @@ ts_UnpackTables makeUnpackTables() {
   for (int b = 0; b < 256; ++b) {
     const double c = b / 255.0;
     t.srgb[b] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-    t.snorm[b] = float(c * 2.0 - 1.0);
-    t.unorm[b] = float(c);
-    const double n = std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * c);
-    t.spec_power[b] = float(n);
-    t.spec_norm[b] = float((n + TS_SPEC_NORM_OFFSET) / TS_SPEC_NORM_DIVISOR);
-    t.sg_k[b] = float((n + TS_SG_OFFSET) * TS_INV_LN2);
+    t.spec_power[b] = float(std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * c));
   }
   return t;
 }
@@ -63,6 +58,9 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
   ts_Light& k = f.kernel;
   const double R = in.radius;
   k.threshold = float(-1.0 / (TS_ATT_BIAS + R * R));
+  // Beyond d2 = R^2 + 1e-5 (0.01 + R^2), 1 / (0.01 + d2) is below -threshold by 1e-5 relative,
+  // far more than float rounding of the kernel's attenuation: att is exactly 0 there.
+  k.cull_dist2 = std::nextafter(float(R * R + 1e-5 * (TS_ATT_BIAS + R * R)), INFINITY);
   for (int c = 0; c < 3; ++c)
     k.color[c] = float(std::clamp(in.color[c] * in.intensity, 0.0, TS_MAX_LIGHT_RADIANCE));
   const glm::dvec3 p = in.position - cam;

@@ -14,36 +14,54 @@ constexpr double kConeMarginRad = 1e-3;
 constexpr float kTestMarginRad = 2e-3f;
 constexpr double kHalfPi = 1.5707963267948966;
 
-glm::dvec3 decodeGB0Normal(uint32_t w) {
-  const glm::dvec3 n(double(w & 0xFFu), double((w >> 8) & 0xFFu), double((w >> 16) & 0xFFu));
-  const glm::dvec3 v = n * (2.0 / 255.0) - 1.0;  // b / 255 * 2 - 1 up to double rounding
-  return v / std::sqrt(glm::dot(v, v));         // never zero: |component| >= 1/255
-}
 }  // namespace
 
+// Decodes and normalises every pixel's normal once, branch-free so the loops vectorise (sky
+// pixels get weight 0), then takes the axis and the widest angle from it. Float decoding
+// (b * 2/255 - 1, error ~1e-7) is far inside kConeMarginRad.
 NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride, int width, int height) {
   NormalCone cone;
-  glm::dvec3 sum(0.0);
-  int count = 0;
-  for (int y = 0; y < height; ++y)
+  if (width <= 0 || height <= 0 || width * height > int(TS_SUBTILE_PIXELS)) return cone;
+  alignas(64) float nx[TS_SUBTILE_PIXELS], ny[TS_SUBTILE_PIXELS], nz[TS_SUBTILE_PIXELS],
+      live[TS_SUBTILE_PIXELS];
+  const int n = width * height;
+  for (int y = 0; y < height; ++y) {
+    const uint32_t* g = gb0 + size_t(y) * size_t(stride);
+    const uint32_t* zz = z + size_t(y) * size_t(stride);
+    float* ox = nx + y * width;
+    float* oy = ny + y * width;
+    float* oz = nz + y * width;
+    float* ol = live + y * width;
     for (int x = 0; x < width; ++x) {
-      const size_t i = size_t(y) * size_t(stride) + size_t(x);
-      if (z[i] >= kSkyThreshold) continue;
-      sum += decodeGB0Normal(gb0[i]);
-      ++count;
+      const uint32_t w = g[x];
+      const float a = float(w & 0xFFu) * (2.0f / 255.0f) - 1.0f;
+      const float b = float((w >> 8) & 0xFFu) * (2.0f / 255.0f) - 1.0f;
+      const float c = float((w >> 16) & 0xFFu) * (2.0f / 255.0f) - 1.0f;
+      const float inv = 1.0f / std::sqrt(a * a + b * b + c * c);  // never zero: |component| >= 1/255
+      ox[x] = a * inv;
+      oy[x] = b * inv;
+      oz[x] = c * inv;
+      ol[x] = zz[x] < kSkyThreshold ? 1.0f : 0.0f;
     }
-  const double len = glm::length(sum);
-  if (count == 0 || !(len > 1e-6 * count)) return cone;
-  const glm::dvec3 axis = sum / len;
-  double cos_min = 1.0;
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const size_t i = size_t(y) * size_t(stride) + size_t(x);
-      if (z[i] < kSkyThreshold) cos_min = std::min(cos_min, glm::dot(axis, decodeGB0Normal(gb0[i])));
-    }
-  const double alpha = std::acos(std::clamp(cos_min, -1.0, 1.0)) + kConeMarginRad;
+  }
+  float sx = 0.0f, sy = 0.0f, sz = 0.0f, count = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    sx += nx[k] * live[k];
+    sy += ny[k] * live[k];
+    sz += nz[k] * live[k];
+    count += live[k];
+  }
+  const double len = std::sqrt(double(sx) * sx + double(sy) * sy + double(sz) * sz);
+  if (count == 0.0f || !(len > 1e-6 * count)) return cone;
+  const float ax = float(sx / len), ay = float(sy / len), az = float(sz / len);
+  float cos_min = 1.0f;
+  for (int k = 0; k < n; ++k) {
+    const float d = ax * nx[k] + ay * ny[k] + az * nz[k];
+    cos_min = std::min(cos_min, live[k] != 0.0f ? d : 1.0f);
+  }
+  const double alpha = std::acos(std::clamp(double(cos_min), -1.0, 1.0)) + kConeMarginRad;
   if (!(alpha < kHalfPi)) return cone;
-  cone.axis = glm::vec3(axis);
+  cone.axis = glm::vec3(ax, ay, az);
   cone.cos_alpha = float(std::cos(alpha));
   cone.usable = true;
   return cone;
@@ -67,7 +85,7 @@ bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, cons
   const float cos_a = std::clamp(cone.cos_alpha, -1.0f, 1.0f);
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const float sin_ab = sin_a * cos_b + cos_a * sin_b, cos_ab = cos_a * cos_b - sin_a * sin_b;
-  const float cm = std::cos(kTestMarginRad), sm = std::sin(kTestMarginRad);
+  static const float cm = std::cos(kTestMarginRad), sm = std::sin(kTestMarginRad);
   const float sin_t = sin_ab * cm + cos_ab * sm, cos_t = cos_ab * cm - sin_ab * sm;
   // cos_t > 0 with sin_t > 0: alpha + beta + margin < 90 degrees.
   if (!(cos_t > 0.0f && sin_t > 0.0f)) return false;

@@ -9,15 +9,15 @@
 
 namespace tileshade {
 
-bool SubtileScan::stencilAnyMatch(uint8_t mask) const {
-  for (int v = 0; v < 256; ++v)
-    if (((stencils[v >> 6] >> (v & 63)) & 1u) && (v & mask)) return true;
-  return false;
-}
+// Some pixel has stencil & mask != 0 iff the OR of all stencils does.
+bool SubtileScan::stencilAnyMatch(uint8_t mask) const { return (stencil_or & mask) != 0; }
 
 bool SubtileScan::stencilAllMatch(uint8_t mask) const {
-  for (int v = 0; v < 256; ++v)
-    if (((stencils[v >> 6] >> (v & 63)) & 1u) && !(v & mask)) return false;
+  for (int w = 0; w < 4; ++w)
+    for (uint64_t bits = stencils[w]; bits; bits &= bits - 1) {
+      const int v = w * 64 + __builtin_ctzll(bits);
+      if (!(v & mask)) return false;
+    }
   return true;
 }
 
@@ -34,7 +34,7 @@ static uint32_t materialBit(uint32_t id) {
 
 void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
-                 bool want_cone, SubtileScan* out) {
+                 SubtileScan* out) {
   SubtileScan s;
   s.x0 = tile_x0 + sx * int(TS_SUBTILE_W);
   s.y0 = tile_y0 + sy * int(TS_SUBTILE_H);
@@ -63,6 +63,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
       if ((gb1[i] >> 24) != 0 || id == TS_MATERIAL_METALLIC) s.any_specular = true;
       const uint32_t st = zw & 0xFFu;
       s.stencils[st >> 6] |= uint64_t(1) << (st & 63);
+      s.stencil_or |= uint8_t(st);
     }
   }
   s.any_geometry = zmax >= zmin && zmin != 0xFFFFFFFFu;
@@ -75,10 +76,21 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
     s.zmax = zmax;
     s.bounds = regionBounds(camera, frame_width, frame_height, s.x0, s.y0, s.x0 + s.width,
                             s.y0 + s.height, zmin, zmax);
-    if (want_cone && !s.back_lit)
-      s.cone = normalConeFromGB0(planes[TS_GB0] + base, z, int(TS_TILE_SIZE), s.width, s.height);
   }
   *out = s;
+}
+
+const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
+                              SubtileScan* scan) {
+  if (!scan->cone_ready) {
+    scan->cone_ready = true;
+    if (scan->any_geometry && !scan->back_lit) {
+      const size_t base = size_t(sy) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(sx) * TS_SUBTILE_W;
+      scan->cone = normalConeFromGB0(planes[TS_GB0] + base, planes[TS_GBZ] + base, int(TS_TILE_SIZE),
+                                     scan->width, scan->height);
+    }
+  }
+  return scan->cone;
 }
 
 }  // namespace tileshade

@@ -18,7 +18,9 @@ struct SubtileScan {
   bool back_lit = false;       ///< skin, foliage or translucent: lit from behind, no cone culling
   uint32_t unknown_material_pixels = 0;
   uint64_t stencils[4] = {0, 0, 0, 0};  ///< set of stencil values of non-sky pixels
-  NormalCone cone;
+  uint8_t stencil_or = 0;               ///< OR of those values
+  NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
+  bool cone_ready = false;
   RegionBounds bounds;         ///< valid when any_geometry
 
   bool stencilAnyMatch(uint8_t mask) const;   ///< some pixel has stencil & mask != 0
@@ -26,9 +28,12 @@ struct SubtileScan {
 };
 
 /// Scans subtile (sx, sy) of the tile in `planes` (local-store G-buffer, stride TS_TILE_SIZE).
-/// `want_cone` computes the normal cone (skipped for cull modes that do not use it).
 void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
-                 bool want_cone, SubtileScan* out);
+                 SubtileScan* out);
+
+/// The subtile's normal cone, computed on first call (never usable for back-lit materials).
+const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
+                              SubtileScan* scan);
 
 }  // namespace tileshade

@@ -75,8 +75,10 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
 
 void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) {
   const RenderOptions& opt = *ctx_->options;
-  const SubtileScan& sc = scans_[s];
+  SubtileScan& sc = scans_[s];
   auto t0 = Clock::now();
+  const uint32_t* planes_in[TS_GBUFFER_PLANES];
+  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) planes_in[p] = store_.gbufferPlane(p);
   if (pass & TS_PASS_FIRST) ++stats_.subtiles;
 
   // Subtile culling: bounds, then (full culling) clip planes, stencil masks and the normal cone.
@@ -108,7 +110,7 @@ void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) 
           }
           needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
         }
-        if (sc.cone.usable && !sc.back_lit && lightBehindNormalCone(f, sc.cone, sc.bounds)) {
+        if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, s & 1, s >> 1, &sc), sc.bounds)) {
           ++stats_.culled_by_normal_cone;
           continue;
         }

@@ -54,6 +54,17 @@ target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_referen
 target_compile_options(kernel_tests PRIVATE -Wno-psabi)
 catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
+# The tile pipeline end to end: accuracy against the reference, exactness across options, hard cases.
+add_executable(pipeline_tests
+  main.cpp
+  test_uber_accuracy.cpp
+  test_uber_exactness.cpp
+  test_hard_cases.cpp
+)
+target_link_libraries(pipeline_tests PRIVATE ts_test_support ts_runtime ts_reference)
+target_compile_options(pipeline_tests PRIVATE -Wno-psabi)
+catch_discover_tests(pipeline_tests TEST_PREFIX "pipeline: " PROPERTIES TIMEOUT 300)
+
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})

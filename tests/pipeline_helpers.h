@@ -1,0 +1,134 @@
+// tests/pipeline_helpers.h — shared helpers of the pipeline_tests: render uber / reference, compare.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <tuple>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/frame_renderer.h"
+#include "reference/reference_shader.h"
+#include "scene/default_scene.h"
+#include "scene/hdr_image.h"
+#include "scene/image_compare.h"
+
+namespace tileshade::pipeline {
+
+/// The default scene at a size, generated once per process.
+inline const Scene& defaultScene(int width, int height) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Scene>> cache;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[{width, height}];
+  if (!slot) {
+    DefaultSceneParams p;
+    p.width = width;
+    p.height = height;
+    slot = std::make_unique<Scene>(makeDefaultScene(p));
+  }
+  return *slot;
+}
+
+/// Renders with the tile pipeline (fails the test when the renderer cannot be made or render fails).
+inline HdrImage renderUber(const GBuffer& g, const LightList& lights, const RenderOptions& options = {},
+                           FrameStats* stats = nullptr) {
+  std::string err;
+  std::unique_ptr<FrameRenderer> r = FrameRenderer::create(options, &err);
+  INFO(err);
+  REQUIRE(r != nullptr);
+  HdrImage out;
+  FrameStats local;
+  REQUIRE(r->render(g, lights, &out, stats ? stats : &local, &err));
+  return out;
+}
+
+inline RenderOptions sgOptions(RenderOptions o = {}) {
+  o.specular_sg = true;
+  return o;
+}
+
+inline HdrImage renderRef(const GBuffer& g, const LightList& lights,
+                          SpecularModel model = SpecularModel::Exact) {
+  ReferenceOptions o;
+  o.specular = model;
+  HdrImage out;
+  std::string err;
+  INFO(err);
+  REQUIRE(renderReference(g, lights, o, &out, nullptr, &err));
+  return out;
+}
+
+inline FloatImage toFloat(const HdrImage& h) {
+  FloatImage f;
+  f.width = h.width;
+  f.height = h.height;
+  f.rgba.resize(h.rgba.size());
+  for (size_t i = 0; i < h.rgba.size(); ++i) f.rgba[i] = halfToFloat(h.rgba[i]);
+  return f;
+}
+
+inline CompareResult compare(const HdrImage& reference, const HdrImage& test) {
+  CompareResult c;
+  std::string err;
+  INFO(err);
+  REQUIRE(compareImages(toFloat(reference), toFloat(test), &c, &err));
+  return c;
+}
+
+/// Pixels whose four fp16 words differ (bitwise).
+inline int64_t differingPixels(const HdrImage& a, const HdrImage& b) {
+  REQUIRE(a.rgba.size() == b.rgba.size());
+  int64_t n = 0;
+  for (size_t i = 0; i < a.rgba.size(); i += 4)
+    n += a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1] || a.rgba[i + 2] != b.rgba[i + 2] ||
+         a.rgba[i + 3] != b.rgba[i + 3];
+  return n;
+}
+
+/// The first differing pixel as "(x, y): a ... vs b ...", or "" when identical.
+inline std::string firstDifference(const HdrImage& a, const HdrImage& b) {
+  for (size_t i = 0; i < a.rgba.size() && i < b.rgba.size(); i += 4)
+    for (int c = 0; c < 4; ++c)
+      if (a.rgba[i + c] != b.rgba[i + c]) {
+        const size_t p = i / 4;
+        std::string s = "(" + std::to_string(p % size_t(a.width)) + ", " + std::to_string(p / size_t(a.width)) + ")";
+        for (const HdrImage* im : {&a, &b}) {
+          s += " [";
+          for (int k = 0; k < 4; ++k) s += std::to_string(halfToFloat(im->rgba[i + k])) + (k < 3 ? " " : "]");
+        }
+        return s;
+      }
+  return "";
+}
+
+/// Channel words that are fp16 NaN or Inf (exponent field all ones).
+inline int64_t nonFiniteWords(const HdrImage& h) {
+  int64_t n = 0;
+  for (uint16_t w : h.rgba) n += (w & 0x7C00u) == 0x7C00u;
+  return n;
+}
+
+/// Channel words with the sign bit set (the store rule never writes negatives, not even -0).
+inline int64_t negativeWords(const HdrImage& h) {
+  int64_t n = 0;
+  for (uint16_t w : h.rgba) n += (w & 0x8000u) != 0;
+  return n;
+}
+
+inline glm::dvec4 pixel(const HdrImage& h, int x, int y) {
+  const size_t i = (size_t(y) * size_t(h.width) + size_t(x)) * 4;
+  return {halfToFloat(h.rgba[i]), halfToFloat(h.rgba[i + 1]), halfToFloat(h.rgba[i + 2]), halfToFloat(h.rgba[i + 3])};
+}
+
+/// Worst per-channel relative error |t - r| / max(|r|, floor) over RGB at one pixel.
+inline double pixelRel(const glm::dvec4& t, const glm::dvec4& r, double floor = kCompareFloor) {
+  double worst = 0;
+  for (int c = 0; c < 3; ++c) worst = std::fmax(worst, std::fabs(t[c] - r[c]) / std::fmax(std::fabs(r[c]), floor));
+  return worst;
+}
+
+}  // namespace tileshade::pipeline

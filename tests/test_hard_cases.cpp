@@ -1,0 +1,1 @@
+// tests/test_hard_cases.cpp — placeholder
