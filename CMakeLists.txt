@@ -53,6 +53,7 @@ add_subdirectory(permutations)     # the feature table and permutation keys (sha
 add_subdirectory(scene)            # formats, built-in scene, image comparison
 add_subdirectory(reference)        # double-precision reference shader (the oracle)
 add_subdirectory(overlay_runtime)  # workers, local stores, culling, classification, kernel dispatch
+add_subdirectory(build_tools)      # host tools of the permutation build (libclang source scanner)
 add_subdirectory(cli)              # the tileshade executable
 
 enable_testing()

@@ -8,5 +8,7 @@ add_executable(tileshade
   cmd_export_scene.cpp
   cmd_compare.cpp
   cmd_bench.cpp
+  cmd_scan.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene)
+target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner)
+target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

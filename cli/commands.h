@@ -14,6 +14,7 @@ int runRender(const Argv& argv);
 int runExportScene(const Argv& argv);
 int runCompare(const Argv& argv);
 int runBench(const Argv& argv);
+int runScan(const Argv& argv);
 
 /// Options every scene-consuming command shares (--scene / --gbuffer / --lights, and the
 /// default scene's --width/--height/--num-lights/--seed).

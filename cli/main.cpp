@@ -18,6 +18,7 @@ const Command kCommands[] = {
     {"export-scene", tileshade::cli::runExportScene, "write the built-in scene as gbuffer.exr + lights.json"},
     {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
+    {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
 };
 
 void printUsage(std::ostream& o) {

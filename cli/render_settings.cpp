@@ -2,13 +2,18 @@
 // local-store budget flags.
 #include "cli/render_settings.h"
 
+#include <cstdio>
 #include <sstream>
 
 namespace tileshade::cli {
 
 std::vector<OptionSpec> renderSettingOptions() {
   return {
-      {"mode", "MODE", "uber (tile pipeline, übershader everywhere; default) or reference"},
+      {"mode", "MODE", "perm (permutations through the overlay cache), uber (übershader everywhere) or reference"},
+      {"permutations", "DIR", "catalog directory written by `tileshade build` (default: the embedded blobs)"},
+      {"strict", "", "perm: fail when a subtile has no exact permutation in the catalog"},
+      {"eviction", "POLICY", "perm: overlay eviction policy, lru (default) or flush"},
+      {"no-group", "", "perm: do not group a tile's subtiles by key"},
       {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
@@ -20,13 +25,32 @@ std::vector<OptionSpec> renderSettingOptions() {
   };
 }
 
+const char* defaultModeName() { return "uber"; }
+
 bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
-  s->mode_name = args.get("mode", "uber");
+  s->mode_name = args.get("mode", defaultModeName());
   if (s->mode_name == "reference") s->reference = true;
   else if (s->mode_name == "uber") s->runtime.mode = RenderMode::Uber;
   else if (s->mode_name == "perm") {
-    *err = "--mode perm (the overlay runtime) is not available in this build yet (available: uber, reference)";
-    return false;
+    s->runtime.mode = RenderMode::Perm;
+    auto catalog = std::make_shared<Catalog>();
+    if (args.has("permutations")) {
+      if (!catalog->addDirectory(args.get("permutations"), err)) return false;
+    } else {
+      catalog->addEmbedded();
+    }
+    for (const CatalogRefusal& r : catalog->refusals())
+      std::fprintf(stderr, "tileshade: refused blob %s: %s\n", r.source.c_str(), r.reason.c_str());
+    s->runtime.catalog = catalog;
+    s->runtime.strict = args.has("strict");
+    s->runtime.group_by_key = !args.has("no-group");
+    const std::string ev = args.get("eviction", "lru");
+    if (ev == "lru") s->runtime.eviction = EvictionPolicy::Lru;
+    else if (ev == "flush") s->runtime.eviction = EvictionPolicy::FlushAll;
+    else {
+      *err = "unknown --eviction '" + ev + "' (lru|flush)";
+      return false;
+    }
   } else {
     *err = "unknown --mode '" + s->mode_name + "' (reference|uber|perm)";
     return false;

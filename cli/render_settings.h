@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cli/arguments.h"
+#include "overlay_runtime/catalog.h"
 #include "overlay_runtime/render_options.h"
 
 namespace tileshade::cli {
@@ -15,6 +16,8 @@ struct RenderSettings {
 };
 
 std::vector<OptionSpec> renderSettingOptions();
+/// The mode `render` uses without --mode.
+const char* defaultModeName();
 bool parseRenderSettings(const Arguments& args, RenderSettings* out, std::string* err);
 
 }  // namespace tileshade::cli

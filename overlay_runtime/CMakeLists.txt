@@ -1,12 +1,15 @@
 # overlay_runtime/ — the runtime: frame setup, workers and local stores, culling, classification,
 # kernel dispatch.
 add_library(ts_runtime STATIC
-  cpu_isa.cpp
   cull_volume.cpp
   frame_renderer.cpp
   frame_setup.cpp
   frame_stats.cpp
+  catalog.cpp
+  catalog_embedded.cpp
+  executable_memory-posix.cpp
   local_store.cpp
+  overlay_cache.cpp
   normal_cone.cpp
   stats_json.cpp
   subtile_classifier.cpp

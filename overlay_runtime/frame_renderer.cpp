@@ -19,13 +19,25 @@ namespace {
 
 class ThreadedFrameRenderer final : public FrameRenderer {
  public:
-  ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map) : options_(options) {
-    const int n = options.workers > 0 ? options.workers : std::max(1, int(std::thread::hardware_concurrency()));
+  ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map) : options_(options), map_(map) {}
+
+  /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.
+  bool start(std::string* err) {
+    const int n = options_.workers > 0 ? options_.workers : std::max(1, int(std::thread::hardware_concurrency()));
     for (int i = 0; i < n; ++i) {
-      resolvers_.push_back(std::make_unique<UberResolver>(options.isa, options.specular_sg));
-      workers_.push_back(std::make_unique<TileWorker>(map, resolvers_.back().get()));
+      if (options_.mode == RenderMode::Perm) {
+        auto cache = std::make_unique<OverlayCache>(options_.catalog.get(), options_.isa, options_.specular_sg,
+                                                    map_.overlay_bytes, options_.eviction);
+        if (!cache->init(err)) return false;
+        caches_.push_back(cache.get());
+        resolvers_.push_back(std::move(cache));
+      } else {
+        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg));
+      }
+      workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get()));
     }
     for (int i = 0; i < n; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
+    return true;
   }
 
   ~ThreadedFrameRenderer() override {
@@ -54,6 +66,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     for (auto& w : workers_) w->beginFrame(ctx_);
+    for (OverlayCache* c : caches_) c->stats() = resetFrameStats(c->stats());
     const auto t1 = std::chrono::steady_clock::now();
     next_tile_.store(0);
     tile_count_ = ctx_.tiles_x * ctx_.tiles_y;
@@ -72,6 +85,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       for (size_t k = 0; k < kc.size(); ++k)
         if (kc[k]) total.subtiles_per_key[uint32_t(k)] += kc[k];
     }
+    for (OverlayCache* c : caches_) {
+      total.overlay.add(c->stats());
+      total.overlay_per_worker.push_back(c->stats());
+    }
     const auto t2 = std::chrono::steady_clock::now();
     total.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
     total.frame_seconds = std::chrono::duration<double>(t2 - t0).count();
@@ -80,6 +97,13 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     total.lights_in_file = setup.lights_in_file;
     total.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
     if (stats) *stats = total;
+    if (options_.strict && total.overlay.strict_violations) {
+      *err = "--strict: " + std::to_string(total.overlay.strict_violations) +
+             " subtile(s) had no exact permutation in the catalog, e.g. " +
+             keyToId(PermutationKey{total.overlay.last_strict_key}) + " (" +
+             keyToNames(PermutationKey{total.overlay.last_strict_key}) + ")";
+      return false;
+    }
     return true;
   }
 
@@ -103,7 +127,16 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     }
   }
 
+  // Per-frame counters restart each frame; the resident set (and its high-water mark) persists.
+  static OverlayStats resetFrameStats(const OverlayStats& s) {
+    OverlayStats fresh;
+    fresh.resident_high_water = s.resident_high_water;
+    return fresh;
+  }
+
   RenderOptions options_;
+  LocalStoreMap map_;
+  std::vector<OverlayCache*> caches_;
   std::vector<std::unique_ptr<KernelResolver>> resolvers_;
   std::vector<std::unique_ptr<TileWorker>> workers_;
   std::vector<std::thread> threads_;
@@ -128,7 +161,23 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   LocalStoreMap map;
   if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
-  return std::make_unique<ThreadedFrameRenderer>(o, map);
+  if (o.mode == RenderMode::Perm) {
+    if (!o.catalog) {
+      *err = "--mode perm needs a catalog (--permutations DIR, or blobs embedded in the executable)";
+      return nullptr;
+    }
+    PermutationKey mode;
+    mode.set(Feature::SpecSg, o.specular_sg);
+    KernelIsa best;
+    if (!o.catalog->chooseIsa(mode, &best)) {
+      *err = "the catalog has no übershader " + keyToId(uberKey(mode)) + " for an ISA this CPU runs";
+      return nullptr;
+    }
+    if (!o.isa_forced) o.isa = best;
+  }
+  auto r = std::make_unique<ThreadedFrameRenderer>(o, map);
+  if (!r->start(err)) return nullptr;
+  return r;
 }
 
 }  // namespace tileshade

@@ -47,8 +47,54 @@ ts_UnpackTables makeUnpackTables() {
 
 static glm::vec3 toFloat(const glm::dvec3& v) { return glm::vec3(v); }
 
-// Converts one file light; returns false when it can never contribute (R = 0).
-static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, FrameLight* out) {
+// The camera-relative box holding every point the frame can shade (the view frustum's corners).
+struct ViewBox {
+  glm::dvec3 lo{0.0}, hi{0.0};
+};
+
+static ViewBox viewBox(const CameraRelative& cam, int width, int height) {
+  ViewBox b{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec4 ndc((i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? double(kMaxGeometryDepth24) / kDepth24Scale : 0.0, 1.0);
+    const glm::dvec4 h = cam.ndc_to_relative * ndc;
+    const glm::dvec3 p = glm::dvec3(h) / h.w;
+    b.lo = glm::min(b.lo, p);
+    b.hi = glm::max(b.hi, p);
+  }
+  (void)width;
+  (void)height;
+  return b;
+}
+
+// Clips segment [a, b] to the box grown by `grow` (slab method, double). For every shaded point
+// that the light can reach, the closest point of the whole segment lies inside the grown box, so
+// the closest point of the clipped segment is the same point: shading is unchanged, but a very
+// long line (say 2e9 units) keeps float precision in the kernel. Returns false if no overlap.
+static bool clipSegment(glm::dvec3* a, glm::dvec3* b, const ViewBox& box, double grow) {
+  double t0 = 0.0, t1 = 1.0;
+  const glm::dvec3 d = *b - *a;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = box.lo[k] - grow, hi = box.hi[k] + grow;
+    if (d[k] == 0.0) {
+      if ((*a)[k] < lo || (*a)[k] > hi) return false;
+      continue;
+    }
+    double u0 = (lo - (*a)[k]) / d[k], u1 = (hi - (*a)[k]) / d[k];
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+  }
+  if (!(t0 <= t1)) return false;
+  const glm::dvec3 a0 = *a;
+  *a = a0 + d * t0;
+  *b = a0 + d * t1;
+  return true;
+}
+
+// Converts one file light; returns false when it can never contribute (R = 0, or a line light
+// that cannot reach the view volume).
+static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, const ViewBox& view,
+                         FrameLight* out) {
   if (!(in.radius > 0.0)) return false;
   FrameLight f;
   f.file_index = index;
@@ -63,7 +109,10 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
   k.cull_dist2 = std::nextafter(float(R * R + 1e-5 * (TS_ATT_BIAS + R * R)), INFINITY);
   for (int c = 0; c < 3; ++c)
     k.color[c] = float(std::clamp(in.color[c] * in.intensity, 0.0, TS_MAX_LIGHT_RADIANCE));
-  const glm::dvec3 p = in.position - cam;
+  glm::dvec3 p = in.position - cam;
+  glm::dvec3 line_end = in.end - cam;
+  if (in.type == LightType::Line && !clipSegment(&p, &line_end, view, R * 1.001 + 1e-3 * (1.0 + glm::length(view.hi - view.lo))))
+    return false;
   for (int c = 0; c < 3; ++c) k.pos[c] = float(p[c]);
   f.diffuse_only = in.diffuse_only;
   f.stencil_mask = in.stencil_mask;
@@ -81,7 +130,7 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
 
   // Float rounding of positions, the threshold and the reconstruction can move the kernel's
   // zero crossing by a few ulps of the distances involved; inflate every volume by far more.
-  const double scale = R + glm::length(p) + (f.type == TS_LIGHT_LINE ? glm::length(in.end - in.position) : 0.0);
+  const double scale = R + glm::length(p) + (f.type == TS_LIGHT_LINE ? glm::length(line_end - p) : 0.0);
   f.margin = float(1e-4 * scale + 1e-6);
   f.reach = float(R) + f.margin;
   f.seg_a = f.seg_b = toFloat(p);
@@ -112,7 +161,7 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
       f.sphere_radius = float(R * std::sin(theta)) + f.margin;
     }
   } else if (f.type == TS_LIGHT_LINE) {
-    const glm::dvec3 e = in.end - cam;
+    const glm::dvec3 e = line_end;
     const glm::dvec3 ab = e - p;
     const double len2 = glm::dot(ab, ab);
     for (int c = 0; c < 3; ++c) k.axis[c] = float(ab[c]);
@@ -134,9 +183,10 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
   s.lights_in_file = lights.lights.size();
   const RegionBounds screen = regionBounds(s.camera, gbuffer.width, gbuffer.height, 0, 0, gbuffer.width,
                                            gbuffer.height, 0, kMaxGeometryDepth24);
+  const ViewBox view = viewBox(s.camera, gbuffer.width, gbuffer.height);
   for (size_t i = 0; i < lights.lights.size(); ++i) {
     FrameLight f;
-    if (!convertLight(lights.lights[i], uint32_t(i), s.camera.position, &f)) {
+    if (!convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, &f)) {
       ++s.lights_dropped_zero_radius;
       continue;
     }

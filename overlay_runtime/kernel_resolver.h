@@ -1,10 +1,13 @@
 // overlay_runtime/kernel_resolver.h — chooses the kernel a worker runs for a subtile's key.
 #pragma once
 #include "master_shader/kernel_abi.h"
-#include "overlay_runtime/render_options.h"
+#include "permutations/kernel_isa.h"
 #include "permutations/permutation_key.h"
 
 namespace tileshade {
+
+/// How a subtile's kernel was chosen.
+enum class KernelResolution : uint8_t { Uber = 0, Exact = 1, Superset = 2 };
 
 struct KernelChoice {
   ts_KernelEntry entry = nullptr;

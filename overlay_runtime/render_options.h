@@ -2,11 +2,13 @@
 #pragma once
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "master_shader/kernel_abi.h"
-#include "overlay_runtime/cpu_isa.h"
+#include "permutations/kernel_isa.h"
 #include "overlay_runtime/local_store.h"
+#include "overlay_runtime/overlay_cache.h"
 #include "permutations/permutation_key.h"
 
 namespace tileshade {
@@ -32,10 +34,12 @@ struct RenderOptions {
   size_t local_store_bytes = kDefaultLocalStoreBytes;
   size_t overlay_bytes = 0;          ///< 0: the rest of the local store
   uint32_t tile_light_capacity = kDefaultTileLightCapacity;
+  // --mode perm
+  std::shared_ptr<const Catalog> catalog;  ///< the blobs to load (required for Perm)
+  EvictionPolicy eviction = EvictionPolicy::Lru;
+  bool strict = false;         ///< any non-exact resolution fails the frame
+  bool group_by_key = true;    ///< run a tile's subtiles grouped by key (fewer overlay loads)
 };
-
-/// How a subtile's kernel was chosen.
-enum class KernelResolution : uint8_t { Uber = 0, Exact = 1, Superset = 2 };
 
 /// Statistics of one frame (SPEC section 4).
 struct FrameStats {
@@ -49,6 +53,8 @@ struct FrameStats {
   size_t lights_in_file = 0, lights_visible = 0;
   uint64_t max_tile_lights = 0, max_subtile_lights = 0;
   std::map<uint32_t, uint64_t> subtiles_per_key;  ///< canonical key bits -> subtile count
+  OverlayStats overlay;                            ///< --mode perm: totals over workers
+  std::vector<OverlayStats> overlay_per_worker;
   void add(const FrameStats& o);
 };
 

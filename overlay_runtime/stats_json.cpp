@@ -29,6 +29,25 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
                     {"features", keyToNames(PermutationKey{bits})},
                     {"subtile_passes", count}});
   j["permutations"] = keys;
+  auto overlayJson = [](const OverlayStats& o) {
+    const uint64_t lookups = o.hits + o.misses;
+    return nlohmann::json{{"hits", o.hits},
+                          {"misses", o.misses},
+                          {"hit_rate", lookups ? double(o.hits) / double(lookups) : 0.0},
+                          {"evictions", o.evictions},
+                          {"bytes_loaded", o.bytes_loaded},
+                          {"load_ns", o.load_ns},
+                          {"resolved_exact", o.resolved_exact},
+                          {"fallback_superset", o.resolved_superset},
+                          {"fallback_uber", o.resolved_uber},
+                          {"too_large_for_overlay", o.too_large},
+                          {"resident_high_water_bytes", o.resident_high_water}};
+  };
+  if (!s.overlay_per_worker.empty()) {
+    nlohmann::json per = nlohmann::json::array();
+    for (const OverlayStats& o : s.overlay_per_worker) per.push_back(overlayJson(o));
+    j["overlay_cache"] = {{"total", overlayJson(s.overlay)}, {"per_worker", per}};
+  }
   j["distinct_keys"] = s.subtiles_per_key.size();
   return j;
 }

@@ -58,11 +58,28 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
         std::memcpy(planes[used], &f.planes[size_t(p)], sizeof(float) * 4);
     }
   };
+  // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
+  // by key, so one loaded permutation serves every subtile of its kind before the next is needed.
+  if (chunk_ends_.size() == 1 && ctx_->options->group_by_key) {
+    load(0);
+    PreparedSubtile prepared[8];
+    int count = 0;
+    for (int s = 0; s < 8; ++s) {
+      if (!scans_[s].any_geometry) {
+        clearSubtileOutput(s);
+        continue;
+      }
+      prepareSubtilePass(s, 0, chunk_ends_[0], TS_PASS_FIRST | TS_PASS_LAST, &prepared[count++]);
+    }
+    // Insertion sort by key (8 items; stable, no allocation).
+    for (int i = 1; i < count; ++i)
+      for (int j = i; j > 0 && prepared[j].key.bits < prepared[j - 1].key.bits; --j) std::swap(prepared[j], prepared[j - 1]);
+    for (int i = 0; i < count; ++i) executeSubtilePass(prepared[i]);
+    return;
+  }
   for (int s = 0; s < 8; ++s) {
     if (!scans_[s].any_geometry) {
-      ++stats_.subtiles_all_sky;
-      uint16_t* out = store_.output() + (size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W) * 4;
-      for (uint32_t y = 0; y < TS_SUBTILE_H; ++y) std::memset(out + size_t(y) * TS_TILE_SIZE * 4, 0, TS_SUBTILE_W * 8);
+      clearSubtileOutput(s);
       continue;
     }
     for (size_t c = 0; c < chunk_ends_.size(); ++c) {
@@ -73,7 +90,19 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
   }
 }
 
+void TileWorker::clearSubtileOutput(int s) {
+  ++stats_.subtiles_all_sky;
+  uint16_t* out = store_.output() + (size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W) * 4;
+  for (uint32_t y = 0; y < TS_SUBTILE_H; ++y) std::memset(out + size_t(y) * TS_TILE_SIZE * 4, 0, TS_SUBTILE_W * 8);
+}
+
 void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) {
+  PreparedSubtile prepared;
+  prepareSubtilePass(s, begin, end, pass, &prepared);
+  executeSubtilePass(prepared);
+}
+
+void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out) {
   const RenderOptions& opt = *ctx_->options;
   SubtileScan& sc = scans_[s];
   auto t0 = Clock::now();
@@ -127,23 +156,36 @@ void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) 
   ++key_counts_[key.bits & 0xFFFFu];
   stats_.subtile_light_refs += cursor;
   stats_.max_subtile_lights = std::max<uint64_t>(stats_.max_subtile_lights, cursor);
-  const KernelChoice choice = resolver_->resolve(key);
+  out->subtile = s;
+  out->pass = pass;
+  out->key = key;
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+    out->type_first[t] = type_first[t];
+    out->list_first[t] = list_first[t];
+    out->count[t] = sum.count[t];
+  }
   stats_.cull_subtile_ns += nsSince(t0);
+}
 
-  t0 = Clock::now();
+void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
+  const RenderOptions& opt = *ctx_->options;
+  const int s = p.subtile;
+  const SubtileScan& sc = scans_[s];
+  auto t0 = Clock::now();
+  const KernelChoice choice = resolver_->resolve(p.key);
   ts_SubtileJob job{};
   const size_t pix = size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W;
-  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = store_.gbufferPlane(p) + pix;
+  for (int pl = 0; pl < TS_GBUFFER_PLANES; ++pl) job.gbuffer[pl] = store_.gbufferPlane(pl) + pix;
   job.row_stride = TS_TILE_SIZE;
   job.pixel_x = uint32_t(sc.x0);
   job.pixel_y = uint32_t(sc.y0);
   job.options = opt.kernel_options;
   for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
-    job.lights[t] = store_.lights() + type_first[t];
-    job.list[t] = list + list_first[t];
-    job.count[t] = sum.count[t];
+    job.lights[t] = store_.lights() + p.type_first[t];
+    job.list[t] = store_.list(s) + p.list_first[t];
+    job.count[t] = p.count[t];
   }
-  job.pass = pass;
+  job.pass = p.pass;
   job.planes = store_.planes();
   job.frame = store_.frame();
   job.tables = store_.tables();

@@ -38,7 +38,18 @@ class TileWorker {
   void dmaOut(int x0, int y0);
   void cullTile(const RegionBounds* bounds);
   void shadePasses(int tile_x0, int tile_y0);
+  /// A subtile pass after culling and classification, ready to run.
+  struct PreparedSubtile {
+    int subtile = 0;
+    uint32_t pass = 0;
+    PermutationKey key;
+    uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
+    uint32_t count[TS_LIGHT_TYPES] = {0, 0, 0};
+  };
   void runSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass);
+  void prepareSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out);
+  void executeSubtilePass(const PreparedSubtile& prepared);
+  void clearSubtileOutput(int subtile);
 
   LocalStore store_;
   KernelResolver* resolver_;

@@ -60,12 +60,31 @@ add_executable(pipeline_tests
   test_uber_accuracy.cpp
   test_uber_exactness.cpp
   test_hard_cases.cpp
+  test_hard_cases_lights.cpp
 )
 target_link_libraries(pipeline_tests PRIVATE ts_test_support ts_runtime ts_reference)
 target_compile_options(pipeline_tests PRIVATE -Wno-psabi)
 catch_discover_tests(pipeline_tests TEST_PREFIX "pipeline: " PROPERTIES TIMEOUT 300)
 
+# The overlay runtime: blob validation, W^X code memory, the per-worker code cache.
+add_executable(overlay_tests
+  main.cpp
+  test_blob_format.cpp
+  test_executable_memory.cpp
+  test_overlay_cache.cpp
+)
+target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
+catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
+
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
+
+# `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).
+add_executable(scan_tests
+  main.cpp
+  test_source_scanner.cpp
+)
+target_link_libraries(scan_tests PRIVATE ts_test_support ts_source_scanner)
+catch_discover_tests(scan_tests TEST_PREFIX "scan: " PROPERTIES TIMEOUT 120)

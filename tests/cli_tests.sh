@@ -42,5 +42,16 @@ check "compare of an image with itself reports 0 differing pixels" \
   bash -c "'$ts' compare '$work/r.exr' '$work/r.exr' --json | grep -q '\"differing_pixels\": 0'"
 check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work/t' --width 8 --height 8 --lights 3 >/dev/null && '$ts' render --gbuffer '$work/t/gbuffer.exr' --lights '$work/t/lights.json' --out '$work/t.exr' >/dev/null && ! '$ts' compare '$work/r.exr' '$work/t.exr' 2>/dev/null"
 
+# tileshade scan: the master shader's PERM_* macros against the feature table.
+check "scan --help exits 0 and prints usage" bash -c "'$ts' scan --help | grep -q '^usage: tileshade scan'"
+check "scan of the real master shader exits 0" bash -c "'$ts' scan >/dev/null 2>&1"
+mkdir -p "$work/scan" && cp -r "$root/master_shader" "$work/scan/" &&
+  sed -i '0,/#if PERM_MAT_SKIN/s//#if PERM_MATERAIL_SKIN/' "$work/scan/master_shader/surface.inc"
+scan_line="$(grep -n '#if PERM_MATERAIL_SKIN' "$work/scan/master_shader/surface.inc" | head -1 | cut -d: -f1)"
+check "scan of a typo copy exits 1 naming file:line and the suggestion" bash -c "
+  msg=\"\$('$ts' scan --source '$work/scan/master_shader/master_shader.c' 2>&1 >/dev/null)\"; rc=\$?
+  [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q 'master_shader/surface.inc:$scan_line:5: error: PERM_MATERAIL_SKIN .*did you mean PERM_MAT_SKIN'"
+check "scan --json reports the undeclared macro" bash -c "'$ts' scan --source '$work/scan/master_shader/master_shader.c' --json 2>/dev/null | grep -q '\"macro\": \"PERM_MATERAIL_SKIN\"'"
+
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

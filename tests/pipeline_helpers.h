@@ -15,6 +15,7 @@
 #include "scene/default_scene.h"
 #include "scene/hdr_image.h"
 #include "scene/image_compare.h"
+#include "tests/support/synthetic_scene.h"
 
 namespace tileshade::pipeline {
 
@@ -129,6 +130,47 @@ inline double pixelRel(const glm::dvec4& t, const glm::dvec4& r, double floor = 
   double worst = 0;
   for (int c = 0; c < 3; ++c) worst = std::fmax(worst, std::fabs(t[c] - r[c]) / std::fmax(std::fabs(r[c]), floor));
   return worst;
+}
+
+/// Uber and reference images of one frame, and their comparison (reference first).
+struct Rendered {
+  HdrImage uber, ref;
+  CompareResult cmp;
+};
+
+/// Renders both, and checks the uber output is finite and non-negative (the store rule).
+inline Rendered renderBoth(const GBuffer& g, const LightList& lights, bool sg = false, RenderOptions o = {}) {
+  o.specular_sg = sg;
+  Rendered r{renderUber(g, lights, o), renderRef(g, lights, sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact), {}};
+  r.cmp = compare(r.ref, r.uber);
+  CHECK(nonFiniteWords(r.uber) == 0);
+  CHECK(negativeWords(r.uber) == 0);
+  return r;
+}
+
+/// The accuracy bar of the suite: p99 and max relative error over pixels above the floor.
+inline void checkClose(const Rendered& r, double p99 = 1e-3, double max = 4e-3) {
+  INFO("p99 rel " << r.cmp.p99_rel << ", max rel " << r.cmp.max_rel << ", max abs " << r.cmp.max_abs
+                  << ", pixels above floor " << r.cmp.pixels_above_floor);
+  CHECK(r.cmp.p99_rel <= p99);
+  CHECK(r.cmp.max_rel <= max);
+}
+
+/// A 1x1 orthographic frame whose one pixel reconstructs exactly in float and double alike:
+/// the eye at the origin, x_ndc = y_ndc = 0, depth24 = 2^23, z_rel = -8 z_ndc, so P = (0, 0, ~-4)
+/// and V = (0, 0, 1) exactly. Lets a test put a light exactly at, or exactly behind, the point.
+inline GBuffer orthoPixel(const test::SurfaceSample& s) {
+  Camera cam;
+  glm::dmat4 m(0.0);
+  m[0][0] = 0.5;
+  m[1][1] = 0.5;
+  m[2][2] = -0.125;
+  m[3][3] = 1.0;
+  cam.world_to_ndc = m;
+  GBuffer g = test::makeGBuffer(1, 1, cam);
+  test::writePixel(&g, 0, 0, s);
+  g.z[0] = test::packZ(1u << 23, s.stencil);
+  return g;
 }
 
 }  // namespace tileshade::pipeline

@@ -1,5 +1,5 @@
-// overlay_runtime/cpu_isa.cpp — CPU feature detection for kernel dispatch.
-#include "overlay_runtime/cpu_isa.h"
+// permutations/kernel_isa.cpp — CPU feature detection for kernel dispatch.
+#include "permutations/kernel_isa.h"
 
 #include <cpuid.h>
 

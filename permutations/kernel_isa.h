@@ -1,4 +1,4 @@
-// overlay_runtime/cpu_isa.h — which kernel ISAs this CPU runs (cpuid + xgetbv), and their names.
+// permutations/kernel_isa.h — which kernel ISAs this CPU runs (cpuid + xgetbv), and their names.
 #pragma once
 #include <cstdint>
 #include <string>

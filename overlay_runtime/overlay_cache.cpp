@@ -1,0 +1,185 @@
+// overlay_runtime/overlay_cache.cpp — per-worker overlay code cache (see overlay_cache.h).
+#include "overlay_runtime/overlay_cache.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace tileshade {
+
+void OverlayStats::add(const OverlayStats& o) {
+  hits += o.hits;
+  misses += o.misses;
+  evictions += o.evictions;
+  bytes_loaded += o.bytes_loaded;
+  load_ns += o.load_ns;
+  resolved_exact += o.resolved_exact;
+  resolved_superset += o.resolved_superset;
+  resolved_uber += o.resolved_uber;
+  too_large += o.too_large;
+  strict_violations += o.strict_violations;
+  resident_high_water = std::max(resident_high_water, o.resident_high_water);
+  if (o.strict_violations) last_strict_key = o.last_strict_key;
+}
+
+OverlayCache::OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_sg, size_t overlay_bytes,
+                           EvictionPolicy policy)
+    : catalog_(catalog), isa_(isa), specular_sg_(specular_sg), capacity_(overlay_bytes), policy_(policy),
+      resolution_(size_t(1) << 16, -1), resident_of_(catalog->entries().size(), -1) {}
+
+bool OverlayCache::init(std::string* err) {
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, specular_sg_);
+  uber_entry_ = catalog_->find(uberKey(mode), isa_);
+  if (uber_entry_ < 0) {
+    *err = std::string("the catalog has no übershader (") + keyToId(uberKey(mode)) + ") for " + isaName(isa_);
+    return false;
+  }
+  const uint32_t uber_size = catalog_->entries()[size_t(uber_entry_)].info.code_size;
+  if (uber_size > capacity_) {
+    *err = "the overlay area (" + std::to_string(capacity_) + " bytes) cannot hold the übershader (" +
+           std::to_string(uber_size) + " bytes)";
+    return false;
+  }
+  if (!memory_.create(capacity_, err)) return false;
+  const int r = place(uber_entry_);
+  if (r < 0) {
+    *err = "could not load the übershader";
+    return false;
+  }
+  residents_[r].pinned = true;
+  stats_ = OverlayStats{};
+  stats_.resident_high_water = used_bytes_;
+  return true;
+}
+
+int OverlayCache::resolveEntry(PermutationKey key, KernelResolution* kind) const {
+  const auto& entries = catalog_->entries();
+  int best = -1;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const CatalogEntry& e = entries[i];
+    if (e.info.isa != isa_) continue;
+    if (e.info.key == key) {
+      *kind = KernelResolution::Exact;
+      return int(i);
+    }
+    if (!canServe(e.info.key, key)) continue;
+    if (best < 0 || e.cost < entries[size_t(best)].cost ||
+        (e.cost == entries[size_t(best)].cost && e.info.code_size < entries[size_t(best)].info.code_size))
+      best = int(i);
+  }
+  if (best < 0 || best == uber_entry_) {
+    *kind = KernelResolution::Uber;
+    return uber_entry_;
+  }
+  *kind = KernelResolution::Superset;
+  return best;
+}
+
+bool OverlayCache::findGap(uint32_t size, uint32_t* offset) const {
+  // residents_ is kept sorted by offset.
+  uint32_t at = 0;
+  for (int i = 0; i < resident_count_; ++i) {
+    if (residents_[i].offset >= at + size) break;
+    at = std::max(at, (residents_[i].offset + residents_[i].size + kAlign - 1) / kAlign * kAlign);
+  }
+  if (uint64_t(at) + size > capacity_) return false;
+  *offset = at;
+  return true;
+}
+
+void OverlayCache::evict(int r) {
+  resident_of_[size_t(residents_[r].entry)] = -1;
+  used_bytes_ -= residents_[r].size;
+  for (int i = r; i + 1 < resident_count_; ++i) {
+    residents_[i] = residents_[i + 1];
+    resident_of_[size_t(residents_[i].entry)] = int16_t(i);
+  }
+  --resident_count_;
+  ++stats_.evictions;
+}
+
+int OverlayCache::place(int entry) {
+  const CatalogEntry& e = catalog_->entries()[size_t(entry)];
+  const uint32_t size = e.info.code_size;
+  uint32_t offset = 0;
+  while (!findGap(size, &offset) || resident_count_ == kMaxResident) {
+    if (policy_ == EvictionPolicy::FlushAll) {
+      bool any = false;
+      for (int i = resident_count_ - 1; i >= 0; --i)
+        if (!residents_[i].pinned) {
+          evict(i);
+          any = true;
+        }
+      if (!any) return -1;
+      continue;
+    }
+    int victim = -1;
+    for (int i = 0; i < resident_count_; ++i)
+      if (!residents_[i].pinned && (victim < 0 || residents_[i].last_use < residents_[victim].last_use)) victim = i;
+    if (victim < 0) return -1;
+    evict(victim);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  memory_.load(offset, e.code.data(), size);
+  stats_.load_ns += uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now() - t0).count());
+  stats_.bytes_loaded += size;
+  int at = resident_count_;
+  while (at > 0 && residents_[at - 1].offset > offset) {
+    residents_[at] = residents_[at - 1];
+    resident_of_[size_t(residents_[at].entry)] = int16_t(at);
+    --at;
+  }
+  residents_[at] = Resident{entry, offset, size, ++clock_, false};
+  resident_of_[size_t(entry)] = int16_t(at);
+  ++resident_count_;
+  used_bytes_ += size;
+  stats_.resident_high_water = std::max<uint64_t>(stats_.resident_high_water, used_bytes_);
+  return at;
+}
+
+KernelChoice OverlayCache::resolve(PermutationKey key) {
+  int32_t& slot = resolution_[key.bits & 0xFFFFu];
+  if (slot < 0) {
+    KernelResolution kind;
+    const int e = resolveEntry(key, &kind);
+    slot = int32_t(e) << 2 | int32_t(kind);
+  }
+  int entry = slot >> 2;
+  KernelResolution kind = KernelResolution(slot & 3);
+  int r = resident_of_[size_t(entry)];
+  if (r >= 0) {
+    ++stats_.hits;
+  } else {
+    ++stats_.misses;
+    r = place(entry);
+    if (r < 0) {  // can never fit beside the pinned übershader: serve with the übershader
+      ++stats_.too_large;
+      slot = int32_t(uber_entry_) << 2 | int32_t(KernelResolution::Uber);
+      entry = uber_entry_;
+      kind = KernelResolution::Uber;
+      r = resident_of_[size_t(entry)];
+    }
+  }
+  residents_[r].last_use = ++clock_;
+  switch (kind) {
+    case KernelResolution::Exact: ++stats_.resolved_exact; break;
+    case KernelResolution::Superset: ++stats_.resolved_superset; break;
+    case KernelResolution::Uber: ++stats_.resolved_uber; break;
+  }
+  if (kind != KernelResolution::Exact) {
+    ++stats_.strict_violations;
+    stats_.last_strict_key = key.bits;
+  }
+  const CatalogEntry& e = catalog_->entries()[size_t(entry)];
+  return {reinterpret_cast<ts_KernelEntry>(const_cast<uint8_t*>(memory_.executable()) + residents_[r].offset +
+                                           e.info.entry_offset),
+          kind};
+}
+
+void OverlayCache::flush() {
+  for (int i = resident_count_ - 1; i >= 0; --i)
+    if (!residents_[i].pinned) evict(i);
+}
+
+}  // namespace tileshade

@@ -1,0 +1,75 @@
+// overlay_runtime/overlay_cache.h — one worker's code cache in the overlay area of its local
+// store: the übershader pinned, permutations loaded on demand, evicted by a chosen policy, and
+// each subtile key resolved exact -> cheapest built superset -> übershader.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "overlay_runtime/catalog.h"
+#include "overlay_runtime/executable_memory.h"
+#include "overlay_runtime/kernel_resolver.h"
+
+namespace tileshade {
+
+enum class EvictionPolicy : uint8_t {
+  Lru,       ///< evict the least recently used permutation until the new one fits
+  FlushAll,  ///< when full, evict every unpinned permutation at once (LuaJIT's policy)
+};
+
+/// Per-worker overlay statistics (SPEC section 4); summed per frame by the renderer.
+struct OverlayStats {
+  uint64_t hits = 0, misses = 0, evictions = 0, bytes_loaded = 0, load_ns = 0;
+  uint64_t resolved_exact = 0, resolved_superset = 0, resolved_uber = 0;
+  uint64_t too_large = 0;          ///< blobs that can never fit beside the übershader
+  uint64_t strict_violations = 0;  ///< non-exact resolutions (an error under --strict)
+  uint64_t resident_high_water = 0;  ///< most overlay bytes in use at once
+  uint32_t last_strict_key = 0;
+  void add(const OverlayStats& o);
+};
+
+class OverlayCache final : public KernelResolver {
+ public:
+  /// `overlay_bytes` is the overlay area of the worker's local store (code lives in executable
+  /// memory of exactly that size, accounted to the store's budget).
+  OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_sg, size_t overlay_bytes,
+               EvictionPolicy policy);
+  /// Maps the executable memory and pins the übershader. Fails when the catalog has no
+  /// übershader for (isa, mode) or it does not fit the overlay area.
+  bool init(std::string* err);
+  KernelChoice resolve(PermutationKey key) override;
+  OverlayStats& stats() { return stats_; }
+  /// Forgets every unpinned permutation (e.g. before swapping the catalog).
+  void flush();
+
+ private:
+  struct Resident {
+    int entry;
+    uint32_t offset, size;
+    uint64_t last_use;
+    bool pinned;
+  };
+  static constexpr int kMaxResident = 256;
+  static constexpr uint32_t kAlign = 64;
+
+  int resolveEntry(PermutationKey key, KernelResolution* kind) const;
+  bool findGap(uint32_t size, uint32_t* offset) const;
+  void evict(int resident_index);
+  int place(int entry);  ///< loads an entry; returns its resident index or -1
+
+  const Catalog* catalog_;
+  KernelIsa isa_;
+  bool specular_sg_;
+  size_t capacity_;
+  EvictionPolicy policy_;
+  ExecutableMemory memory_;
+  int uber_entry_ = -1;
+  Resident residents_[kMaxResident];
+  int resident_count_ = 0;
+  uint64_t clock_ = 0;
+  uint64_t used_bytes_ = 0;
+  std::vector<int32_t> resolution_;    ///< key bits -> (entry << 2 | kind), -1 = not yet resolved
+  std::vector<int16_t> resident_of_;   ///< catalog entry -> resident index, -1 = not loaded
+  OverlayStats stats_;
+};
+
+}  // namespace tileshade
