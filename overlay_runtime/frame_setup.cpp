@@ -91,11 +91,13 @@ static bool clipSegment(glm::dvec3* a, glm::dvec3* b, const ViewBox& box, double
   return true;
 }
 
-// Converts one file light; returns false when it can never contribute (R = 0, or a line light
-// that cannot reach the view volume).
-static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, const ViewBox& view,
-                         FrameLight* out) {
-  if (!(in.radius > 0.0)) return false;
+enum class Conversion { Ok, ZeroRadius, OutsideView };
+
+// Converts one file light; fails when it can never contribute (R = 0, or a line light that cannot
+// reach the view volume).
+static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, const ViewBox& view,
+                               FrameLight* out) {
+  if (!(in.radius > 0.0)) return Conversion::ZeroRadius;
   FrameLight f;
   f.file_index = index;
   f.type = in.type == LightType::Point ? TS_LIGHT_POINT
@@ -112,7 +114,7 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
   glm::dvec3 p = in.position - cam;
   glm::dvec3 line_end = in.end - cam;
   if (in.type == LightType::Line && !clipSegment(&p, &line_end, view, R * 1.001 + 1e-3 * (1.0 + glm::length(view.hi - view.lo))))
-    return false;
+    return Conversion::OutsideView;
   for (int c = 0; c < 3; ++c) k.pos[c] = float(p[c]);
   f.diffuse_only = in.diffuse_only;
   f.stencil_mask = in.stencil_mask;
@@ -171,7 +173,7 @@ static bool convertLight(const Light& in, uint32_t index, const glm::dvec3& cam,
     f.sphere_radius = float(std::sqrt(len2) * 0.5) + f.reach;
   }
   *out = f;
-  return true;
+  return Conversion::Ok;
 }
 
 bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
@@ -186,8 +188,13 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
   const ViewBox view = viewBox(s.camera, gbuffer.width, gbuffer.height);
   for (size_t i = 0; i < lights.lights.size(); ++i) {
     FrameLight f;
-    if (!convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, &f)) {
+    const Conversion c = convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, &f);
+    if (c == Conversion::ZeroRadius) {
       ++s.lights_dropped_zero_radius;
+      continue;
+    }
+    if (c == Conversion::OutsideView) {
+      ++s.lights_outside_camera;
       continue;
     }
     if (camera_cull && !lightTouchesRegion(f, screen)) {

@@ -126,8 +126,10 @@ TEST_CASE("lightBehindNormalCone is true only when N.L <= 0 for every normal and
         ++culled[int(l.type)];
         // N . (X - P) is linear in P and in X: its maximum over the region and the light's points
         // is at a region corner and (line) an end of the segment, which `points` and the ends cover.
-        const glm::dvec3 a = l.position - fs.camera.position;
-        const glm::dvec3 b = (l.type == LightType::Line ? l.end : l.position) - fs.camera.position;
+        // A line's segment is the one the kernel shades: prepareFrame clips it to the view volume
+        // grown by the radius (every lit pixel's closest point lies on that part).
+        const glm::dvec3 a = l.type == LightType::Line ? glm::dvec3(f.seg_a) : l.position - fs.camera.position;
+        const glm::dvec3 b = l.type == LightType::Line ? glm::dvec3(f.seg_b) : l.position - fs.camera.position;
         for (const glm::dvec3& n : s.normals)
           for (const glm::dvec3& p : points) {
             failures += glm::dot(n, a - p) > 0.0;
