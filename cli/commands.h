@@ -15,6 +15,9 @@ int runExportScene(const Argv& argv);
 int runCompare(const Argv& argv);
 int runBench(const Argv& argv);
 int runScan(const Argv& argv);
+int runBuild(const Argv& argv);
+int runBuildOne(const Argv& argv);      ///< hidden: the per-edge step ninja runs
+int runBuildCatalog(const Argv& argv);  ///< hidden: the final catalog step
 
 /// Options every scene-consuming command shares (--scene / --gbuffer / --lights, and the
 /// default scene's --width/--height/--num-lights/--seed).

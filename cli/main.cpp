@@ -19,6 +19,7 @@ const Command kCommands[] = {
     {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
+    {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
 };
 
 void printUsage(std::ostream& o) {
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   const tileshade::cli::Argv rest(argv + 2, argv + argc);
   for (const Command& c : kCommands)
     if (name == c.name) return c.run(rest);
+  if (name == "build-one") return tileshade::cli::runBuildOne(rest);  // hidden steps of `build`
+  if (name == "build-catalog") return tileshade::cli::runBuildCatalog(rest);
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;

@@ -60,7 +60,46 @@ TS_INLINE vf ts_log2(vf x) {
   return r;
 }
 
-/* x^y for x >= 0 as exp2(y log2 x); x = 0 -> 0 for y > 0. */
+/* x^y for x in [0, 1] and y >= 0 (the specular lobe (N.H)^n) as exp2(y log2 x). On that domain
+ * the argument of exp2 is in [-Inf, 0] and log2's argument is finite and non-negative, so the
+ * NaN/Inf/overflow handling of the general functions is not needed; x = 0 -> 0, x = 1 -> 1. */
+TS_INLINE vf ts_pow_unit(vf x, vf y) {
+  const vi bits = (vi)x;
+  vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
+  vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000);
+  const vi big = (vf)mb > vsplat(1.41421356f);
+  mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb);
+  e = e + (big & visplat(1));
+  const vf u = (vf)mb - vsplat(1.0f);
+  vf p = vsplat(-0.07451186226757509f);
+  p = vfma(p, u, vsplat(0.12806610435006951f));
+  p = vfma(p, u, vsplat(-0.13266031360917081f));
+  p = vfma(p, u, vsplat(0.14199650097916023f));
+  p = vfma(p, u, vsplat(-0.16608369414088408f));
+  p = vfma(p, u, vsplat(0.20000939440373094f));
+  p = vfma(p, u, vsplat(-0.2500157909915946f));
+  p = vfma(p, u, vsplat(0.33333345349807466f));
+  p = vfma(p, u, vsplat(-0.49999988496142867f));
+  p = vfma(p, u, vsplat(0.99999999938325496f));
+  const vf l2 = vfma(u * p, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
+  /* exp2 of t = y * log2(x) <= 0, clamped at -126 (x = 0 or tiny: the result flushes to 0). */
+  const vf t = y * l2;
+  const vf tc = vmax(t, vsplat(-126.0f));
+  const vf n = __builtin_elementwise_floor(tc + vsplat(0.5f));
+  const vf f = (tc - n) * vsplat(0.69314718055994531f);
+  vf q = vsplat(1.0f / 5040.0f);
+  q = vfma(q, f, vsplat(1.0f / 720.0f));
+  q = vfma(q, f, vsplat(1.0f / 120.0f));
+  q = vfma(q, f, vsplat(1.0f / 24.0f));
+  q = vfma(q, f, vsplat(1.0f / 6.0f));
+  q = vfma(q, f, vsplat(0.5f));
+  q = vfma(q, f, vsplat(1.0f));
+  q = vfma(q, f, vsplat(1.0f));
+  const vf r = q * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
+  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
+}
+
+/* x^y for x >= 0 as exp2(y log2 x) (general; x = 0 -> 0 for y > 0). */
 TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
 
 /* 1/sqrt(x): bit-trick estimate refined by three Newton steps y' = y (1.5 - 0.5 x y^2)
@@ -76,6 +115,18 @@ TS_INLINE vf ts_rsqrt(vf x) {
   y = vsel(tiny, (vf)visplat(TS_INF_BITS), y);
   y = vsel(x == (vf)visplat(TS_INF_BITS), vsplat(0.0f), y);
   return vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), y);
+}
+
+/* 1/sqrt(x) for finite x >= 0 without the special-value guards (same Newton steps, same bits as
+ * ts_rsqrt there). x = 0 gives a large finite value, so callers that select a fallback for tiny
+ * x (the light at the surface point, L = -V) never see a NaN. */
+TS_INLINE vf ts_rsqrt_nonneg(vf x) {
+  const vf half_x = vsplat(0.5f) * x;
+  vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  return y;
 }
 
 /* The HDR store rule (SHADING_REFERENCE 4.2): max(x, 0) first (NaN -> 0), then min(x, 65504),

@@ -4,7 +4,8 @@
  * permutation produces the übershader's bits. */
 
 typedef struct QuadStats {
-  uint64_t tested, att_skipped, lit_pixels;
+  uint64_t tested, att_skipped;
+  vi lit;  /* per-lane count of lit (light, pixel) pairs in the current quad */
 } QuadStats;
 
 TS_INLINE vf smoothstep_v(vf e0, vf inv_width, vf x) {
@@ -68,7 +69,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   }
 
   /* Unit light vector; at the surface point (d2 = 0) L := N. */
-  const vf inv_d = ts_rsqrt(d2);
+  const vf inv_d = ts_rsqrt_nonneg(d2); /* d2 finite, >= 0; d2 ~ 0 selects L = N below */
   const vi at_surface = d2 < vsplat((float)TS_MIN_LIGHT_DIST2);
   const vf lx = vsel(at_surface, s->nx, lvx * inv_d);
   const vf ly = vsel(at_surface, s->ny, lvy * inv_d);
@@ -82,12 +83,16 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
       return;
     }
   }
-  st->lit_pixels += vcount(att > vsplat(0.0f));
+  st->lit = st->lit - (vi)(att > vsplat(0.0f)); /* a true lane is -1 */
 
   /* Diffuse factor by material (docs/shading.md section 4). */
   const vf nl = vdot3(s->nx, s->ny, s->nz, lx, ly, lz);
   const vf sat_nl = vsaturate(nl);
-  vf kd = sat_nl; /* standard, emissive, and the base of translucent */
+#if PERM_MAT_STANDARD || PERM_MAT_EMISSIVE || PERM_MAT_TRANSLUCENT || PERM_MAT_FOLIAGE
+  vf kd = sat_nl; /* standard, emissive, and the base of translucent and foliage */
+#else
+  vf kd = vsplat(0.0f); /* only metallic and skin pixels: metals have no diffuse, skin is below */
+#endif
 #if PERM_MAT_METALLIC
   kd = vsel(s->is_metal, vsplat(0.0f), kd);
 #endif
@@ -121,10 +126,11 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #if PERM_DIFFUSE_ONLY_LIGHTS
   spec_light = !(L->flags & TS_LIGHT_FLAG_DIFFUSE_ONLY);
 #endif
-  if (spec_light && s->any_spec) {
+  /* No lane facing the light: every specular term is exactly 0 (it carries saturate(N . L)). */
+  if (spec_light && s->any_spec && vany(nl > vsplat(0.0f))) {
     const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
     const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);
-    const vf inv_h = ts_rsqrt(h2);
+    const vf inv_h = ts_rsqrt_nonneg(h2); /* h2 ~ 0 is masked off by `on` below */
     const vf x = vsaturate(vdot3(s->nx, s->ny, s->nz, hx, hy, hz) * inv_h);
     const vf c = vsaturate(vdot3(s->vx, s->vy, s->vz, hx, hy, hz) * inv_h);
     const vf om = vsplat(1.0f) - c;
@@ -133,13 +139,24 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #if PERM_SPEC_SG
     const vf lobe = ts_exp2(s->sg_k * (x - vsplat(1.0f)));
 #else
-    const vf lobe = ts_pow(x, s->spec_power);
+    const vf lobe = ts_pow_unit(x, s->spec_power);
 #endif
     const vf ks = s->spec_norm * lobe * sat_nl;
     const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
-    dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
-    dg = dg + vand(on, vfma(vsplat(1.0f) - s->f0g, om5, s->f0g) * ks);
-    db = db + vand(on, vfma(vsplat(1.0f) - s->f0b, om5, s->f0b) * ks);
+#if PERM_MAT_METALLIC
+    if (s->any_metal) {
+      dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
+      dg = dg + vand(on, vfma(vsplat(1.0f) - s->f0g, om5, s->f0g) * ks);
+      db = db + vand(on, vfma(vsplat(1.0f) - s->f0b, om5, s->f0b) * ks);
+    } else
+#endif
+    {
+      /* No metal lane: F0 is grey, so one Fresnel serves all three channels (same bits). */
+      const vf spec = vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
+      dr = dr + spec;
+      dg = dg + spec;
+      db = db + spec;
+    }
   }
 #endif
   *acc_r = vfma(dr, vsplat(L->color[0]) * att, *acc_r);

@@ -14,7 +14,7 @@ typedef struct Surface {
   vi sky;                 /* lanes that are sky (never lit) */
   vi has_spec;            /* lanes with specular presence */
   vi is_metal, is_skin, is_trans, is_fol, is_em;
-  int any_spec, any_skin, any_trans, any_fol, any_em;
+  int any_spec, any_skin, any_trans, any_fol, any_em, any_metal;
 } Surface;
 
 static const float kLaneCol[16] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
@@ -107,6 +107,7 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   s->any_trans = PERM_MAT_TRANSLUCENT && vany(s->is_trans);
   s->any_fol = PERM_MAT_FOLIAGE && vany(s->is_fol);
   s->any_em = PERM_MAT_EMISSIVE && vany(s->is_em);
+  s->any_metal = PERM_MAT_METALLIC && vany(s->is_metal);
 
   s->f0r = s->f0g = s->f0b = f0;
 #if PERM_MAT_METALLIC

@@ -76,6 +76,18 @@ add_executable(overlay_tests
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
 
+# --mode perm against the übershader: parity, per-key equivalence, corrupted catalogs. Builds small
+# catalogs through the content cache in the build tree (fast after the first run).
+add_executable(perm_tests
+  main.cpp
+  test_perm_parity.cpp
+  test_perm_corrupt.cpp
+  test_perm_keys.cpp
+)
+target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
+target_compile_options(perm_tests PRIVATE -Wno-psabi)
+catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
+
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})
@@ -88,3 +100,25 @@ add_executable(scan_tests
 )
 target_link_libraries(scan_tests PRIVATE ts_test_support ts_source_scanner)
 catch_discover_tests(scan_tests TEST_PREFIX "scan: " PROPERTIES TIMEOUT 120)
+
+# The permutation build (build_tools/): verified blobs, the content cache, ninja, distcc, embedding.
+add_executable(build_tests
+  main.cpp
+  test_blob_build.cpp
+  test_blob_build_cli.cpp
+  test_blob_distcc.cpp
+)
+target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
+target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")
+add_dependencies(build_tests tileshade-build)
+tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
+catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
+
+# The PNG encoder and line chart of `tileshade bench --plot` (cli/png_plot.h).
+find_package(ZLIB REQUIRED)
+add_executable(plot_tests
+  main.cpp
+  test_png_plot.cpp
+)
+target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
+catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
