@@ -16,6 +16,8 @@ add_executable(tileshade
   cmd_scan.cpp
   cmd_build.cpp
   bench_perm.cpp
+  bench_measure.cpp
+  bench_sweep.cpp
 )
 target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

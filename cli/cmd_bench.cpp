@@ -5,6 +5,7 @@
 #include <iostream>
 #include <thread>
 
+#include "cli/bench_perm.h"
 #include "cli/commands.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -19,20 +20,6 @@ struct BenchRow {
   std::string name;
   RenderOptions options;
 };
-
-FloatImage toFloat(const HdrImage& h) {
-  FloatImage f;
-  f.width = h.width;
-  f.height = h.height;
-  f.rgba.resize(h.rgba.size());
-  for (size_t i = 0; i < h.rgba.size(); ++i) f.rgba[i] = halfToFloat(h.rgba[i]);
-  return f;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   std::vector<BenchRow> rows;
@@ -59,51 +46,17 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   return rows;
 }
 
-}  // namespace
-
-int runBench(const Argv& argv) {
-  CommandSpec spec{
-      "bench",
-      "tileshade bench [--scene default | --gbuffer G --lights L] [--frames N] [--quick]",
-      "Renders the scene with the reference and with each uber configuration (each optimisation\n"
-      "off in turn, 1 and 2 workers, sg specular, each culling level, each ISA), --frames times\n"
-      "per configuration, and prints median frame time, speed-up, culling share, lit light-pixels,\n"
-      "ns per lit light-pixel per core, and the error of each against the reference (p99/max rel).\n"
-      "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
-      sceneOptions(),
-      0,
-      0};
-  spec.options.push_back({"frames", "N", "frames per configuration (default 7)"});
-  spec.options.push_back({"quick", "", "only uber, uber 1 worker and the reference"});
-  Arguments args;
-  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
-  long long frames;
-  std::string err, label;
-  if (!args.getInt("frames", 1, 1000, 7, &frames, &err)) return fail("bench", err);
-  Scene scene;
-  if (!loadScene(args, &scene, &label, &err)) return fail("bench", err);
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-
-  std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
-              scene.lights.lights.size(), cores, frames);
-  HdrImage reference;
-  ReferenceStats rs;
-  if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err))
-    return fail("bench", err);
-  HdrImage reference_sg;
-  ReferenceOptions rso;
-  rso.specular = SpecularModel::SphericalGaussian;
-  ReferenceStats rs_sg;
-  if (!renderReference(scene.gbuffer, scene.lights, rso, &reference_sg, &rs_sg, &err)) return fail("bench", err);
-  const FloatImage ref_f = toFloat(reference), ref_sg_f = toFloat(reference_sg);
-
+/// The reference row and every uber configuration, each measured on its own (warm-up + frames).
+bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage& ref_f, const FloatImage& ref_sg_f,
+                 long long frames, bool quick, int cores, std::string* errp) {
+  std::string& err = *errp;
   std::printf("\n%-22s %10s %9s %9s %7s %12s %9s %9s %10s %10s\n", "configuration", "median ms",
               "vs ref", "vs uber", "cull %", "lit lt-px", "ns/lp/c", "shade ns", "p99 rel", "max rel");
   std::printf("%-22s %10.1f %9s %9s %7s %12llu %9.2f %9s %10s %10s\n", "reference (exact)", rs.seconds * 1e3,
               "1.0x", "", "", (unsigned long long)rs.lit_light_pixels,
               rs.seconds * 1e9 * cores / double(std::max<uint64_t>(1, rs.lit_light_pixels)), "", "0", "0");
   std::vector<BenchRow> rows = benchRows(RenderOptions{}, cores);
-  if (args.has("quick")) rows.resize(2);
+  if (quick) rows.resize(2);
   double uber_ms = 0;
   for (const BenchRow& row : rows) {
     auto renderer = FrameRenderer::create(row.options, &err);
@@ -116,10 +69,10 @@ int runBench(const Argv& argv) {
     std::vector<double> times;
     renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err);  // warm-up
     for (long long f = 0; f < frames; ++f) {
-      if (!renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err)) return fail("bench", err);
+      if (!renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err)) return false;
       times.push_back(fs.frame_seconds);
     }
-    const double ms = median(times) * 1e3;
+    const double ms = benchMedian(times) * 1e3;
     if (row.name == "uber") uber_ms = ms;
     const double phases = double(fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns +
                                  fs.shade_ns + fs.dma_out_ns);
@@ -127,7 +80,7 @@ int runBench(const Argv& argv) {
     const int workers = fs.workers;
     const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
     CompareResult cr;
-    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, toFloat(img), &cr, &err);
+    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, benchToFloat(img), &cr, &err);
     std::printf("%-22s %10.2f %8.1fx %8.2fx %6.1f%% %12llu %9.3f %9.3f %10.2e %10.2e\n", row.name.c_str(), ms,
                 rs.seconds * 1e3 / ms, uber_ms > 0 ? uber_ms / ms : 1.0, cull_share,
                 (unsigned long long)fs.lit_light_pixels, ms * 1e6 * workers / lit, double(fs.shade_ns) / lit,
@@ -139,7 +92,77 @@ int runBench(const Argv& argv) {
       "per lit light-pixel; shade ns: kernel time (summed over workers) per lit light-pixel. Errors are\n"
       "relative, per channel, over pixels whose reference exceeds %g (sg rows against the sg reference).\n",
       kCompareFloor);
-  return 0;
+  return true;
+}
+
+}  // namespace
+
+int runBench(const Argv& argv) {
+  CommandSpec spec{
+      "bench",
+      "tileshade bench [--scene default | --gbuffer G --lights L] [--frames N] [--quick]\n"
+      "                [--permutations DIR] [--perm-only] [--plot FILE.png]",
+      "Renders the scene with the reference and with each uber configuration (each optimisation\n"
+      "off in turn, 1 and 2 workers, sg specular, each culling level, each ISA), --frames times\n"
+      "per configuration, and prints median frame time, speed-up, culling share, lit light-pixels,\n"
+      "ns per lit light-pixel per core, and the error of each against the reference (p99/max rel).\n"
+      "With a catalog (--permutations DIR, or blobs embedded beyond the übershaders) it adds perm\n"
+      "rows, measured interleaved frame by frame: perm vs uber (errors, differing pixels), the same on\n"
+      "a diffuse-dominant variant of the scene, overlay-cache hit rates and miss cost, LRU vs\n"
+      "flush-all, grouping by key on/off, and an overlay-size sweep (table + PNG chart).\n"
+      "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
+      sceneOptions(),
+      0,
+      0};
+  spec.options.push_back({"frames", "N", "frames per configuration (default 7)"});
+  spec.options.push_back({"quick", "", "only uber, uber 1 worker and the reference; perm: no eviction/grouping rows, 3-point sweep"});
+  spec.options.push_back({"permutations", "DIR", "catalog written by `tileshade build --out DIR`: adds the perm rows"});
+  spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
+  spec.options.push_back({"plot", "FILE.png", "overlay-size sweep chart (default bench_overlay.png)"});
+  Arguments args;
+  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  long long frames;
+  std::string err, label;
+  if (!args.getInt("frames", 1, 1000, 7, &frames, &err)) return fail("bench", err);
+  Scene scene;
+  if (!loadScene(args, &scene, &label, &err)) return fail("bench", err);
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::shared_ptr<const Catalog> catalog;
+  std::string catalog_label, catalog_note;
+  const BenchCatalog have = loadBenchCatalog(args, &catalog, &catalog_label, &catalog_note);
+  if (have == BenchCatalog::Error) return fail("bench", catalog_note);
+  if (args.has("perm-only") && have != BenchCatalog::Loaded) return fail("bench", "--perm-only: " + catalog_note);
+
+  std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
+              scene.lights.lights.size(), cores, frames);
+  HdrImage reference;
+  ReferenceStats rs;
+  if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err))
+    return fail("bench", err);
+  const FloatImage ref_f = benchToFloat(reference);
+
+  if (!args.has("perm-only")) {
+    HdrImage reference_sg;
+    ReferenceOptions rso;
+    rso.specular = SpecularModel::SphericalGaussian;
+    ReferenceStats rs_sg;
+    if (!renderReference(scene.gbuffer, scene.lights, rso, &reference_sg, &rs_sg, &err)) return fail("bench", err);
+    if (!runUberRows(scene, rs, ref_f, benchToFloat(reference_sg), frames, args.has("quick"), cores, &err))
+      return fail("bench", err);
+  }
+  if (have != BenchCatalog::Loaded) {
+    std::printf("\n%s\n", catalog_note.c_str());
+    return 0;
+  }
+  PermBenchInput pin;
+  pin.scene = &scene;
+  pin.reference = &ref_f;
+  pin.catalog = catalog;
+  pin.catalog_label = catalog_label;
+  pin.frames = frames;
+  pin.quick = args.has("quick");
+  pin.plot_path = args.get("plot", "bench_overlay.png");
+  return runPermBench(pin);
 }
 
 }  // namespace tileshade::cli

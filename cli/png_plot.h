@@ -8,7 +8,7 @@ namespace tileshade::plot {
 
 struct Rgb {
   uint8_t r = 0, g = 0, b = 0;
-  friend bool operator==(Rgb a, Rgb b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+  friend bool operator==(Rgb p, Rgb q) { return p.r == q.r && p.g == q.g && p.b == q.b; }
 };
 
 /// An 8-bit RGB image, row-major, row 0 at the top. Drawing outside it is clipped.

@@ -26,7 +26,7 @@ build::BuildOneResult buildVariant(const std::string& name, const std::string& a
 }
 
 void requireRefused(const build::BuildOneResult& r, VerifyFailure failure, const std::string& detail) {
-  INFO(r.error);
+  INFO(r.error << "\n" << r.compile.diagnostics);
   REQUIRE_FALSE(r.ok());
   CHECK(r.compile.failed_stage == BlobStage::Verify);
   CHECK(r.compile.verify_failure == failure);

@@ -1,0 +1,42 @@
+# build_tools/ — host-side tools of the permutation build.
+
+# ---- ts_source_scanner: libclang scan of the master shader's PERM_* macros (tileshade scan) ----
+find_library(LIBCLANG NAMES clang-19 clang PATHS /usr/lib/llvm-19/lib NO_DEFAULT_PATH REQUIRED)
+execute_process(COMMAND ${CMAKE_C_COMPILER} -print-resource-dir
+                OUTPUT_VARIABLE TS_CLANG_RESOURCE_DIR OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+add_library(ts_source_scanner STATIC source_scanner.cpp)
+target_include_directories(ts_source_scanner SYSTEM PRIVATE /usr/lib/llvm-19/include)
+target_link_libraries(ts_source_scanner PUBLIC ts_permutations PRIVATE ${LIBCLANG})
+if(TS_CLANG_RESOURCE_DIR)
+  # libclang must see the compiler's own headers (stdint.h of -ffreestanding) like clang-19 does.
+  target_compile_definitions(ts_source_scanner PRIVATE TS_CLANG_RESOURCE_DIR="${TS_CLANG_RESOURCE_DIR}")
+endif()
+
+# ---- ts_build_tool: the permutation build (tileshade build / build-one), docs/permutation_build.md ----
+add_library(ts_build_tool STATIC
+  blob_cache.cpp
+  blob_compiler.cpp
+  blob_object.cpp
+  build_args.cpp
+  build_command.cpp
+  build_one.cpp
+  build_outputs.cpp
+  build_record.cpp
+  build_report.cpp
+  catalog_writer.cpp
+  elf_verifier.cpp
+  key_selection.cpp
+  ninja_runner.cpp
+  ninja_writer.cpp
+  process.cpp
+  profile_keys.cpp
+  toolchain.cpp
+)
+target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene)
+target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The standalone tool: tileshade itself embeds blobs built by it (tileshade_add_permutations).
+add_executable(tileshade-build build_main.cpp)
+target_link_libraries(tileshade-build PRIVATE ts_build_tool)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TileshadePermutations.cmake)

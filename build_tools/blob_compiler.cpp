@@ -1,0 +1,197 @@
+// build_tools/blob_compiler.cpp — clang-19 -> verify object -> ld.lld-19 flat image -> verify
+// image -> flat bytes (as llvm-objcopy -O binary) -> makeBlob; plus the "built from" hash.
+#include "build_tools/blob_compiler.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "build_tools/blob_object.h"
+#include "build_tools/build_record.h"
+#include "build_tools/process.h"
+#include "master_shader/kernel_abi.h"
+#include "overlay_runtime/local_store.h"
+#include "permutations/content_hash.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::build {
+
+namespace fs = std::filesystem;
+
+uint64_t defaultOverlayBytes() {
+  LocalStoreMap map;
+  std::string err;
+  if (!planLocalStore(kDefaultLocalStoreBytes, 0, kDefaultTileLightCapacity, &map, &err)) return 0;
+  return map.overlay_bytes;
+}
+
+const char* blobStageName(BlobStage s) {
+  switch (s) {
+    case BlobStage::None: return "ok";
+    case BlobStage::Setup: return "setup";
+    case BlobStage::Preprocess: return "preprocess";
+    case BlobStage::Compile: return "compile";
+    case BlobStage::Verify: return "verify";
+    case BlobStage::Link: return "link";
+    case BlobStage::Extract: return "extract";
+    case BlobStage::Write: return "write";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string describe(const BlobCompileRequest& req) {
+  return "key " + keyToId(req.key) + " (" + keyToNames(req.key) + ") for " + isaName(req.isa);
+}
+
+bool fail(BlobCompileResult* r, const BlobCompileRequest& req, BlobStage stage, const std::string& what,
+          const std::string& diagnostics = "") {
+  r->failed_stage = stage;
+  r->error = describe(req) + ": " + what;
+  r->diagnostics = diagnostics;
+  return false;
+}
+
+std::string readAll(const std::string& path, std::string* err) {
+  std::string bytes;
+  if (!readFileBytes(path, 64u << 20, &bytes, err)) return "";
+  return bytes;
+}
+
+}  // namespace
+
+std::vector<std::string> blobCompileCommand(const Toolchain& tc, const BlobCompileRequest& req,
+                                            const std::string& object, const std::string& depfile) {
+  std::vector<std::string> cmd = req.launcher;
+  cmd.push_back(tc.clang);
+  for (const std::string& a : kernelCompileArgs(req.key, req.isa, req.include_dir)) cmd.push_back(a);
+  for (const char* a : {"-MD", "-MF"}) cmd.push_back(a);
+  cmd.push_back(depfile);
+  cmd.push_back("-c");
+  cmd.push_back(req.source);
+  cmd.push_back("-o");
+  cmd.push_back(object);
+  return cmd;
+}
+
+bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const std::string& depfile,
+                       const std::string& depfile_target, uint64_t* hash, BlobCompileResult* result) {
+  std::string identity, err;
+  if (!compilerIdentity(tc.clang, req.cache_dir, &identity, &err))
+    return fail(result, req, BlobStage::Setup, err);
+  std::vector<std::string> cmd = {tc.clang};
+  const std::vector<std::string> args = kernelCompileArgs(req.key, req.isa, req.include_dir);
+  cmd.insert(cmd.end(), args.begin(), args.end());
+  for (const std::string& a : {std::string("-E"), std::string("-P"), std::string("-MD"), std::string("-MF"),
+                               depfile, std::string("-MT"), depfile_target, req.source, std::string("-o"),
+                               std::string("-")})
+    cmd.push_back(a);
+  const ProcessResult pp = runProcess(cmd);
+  if (pp.exit_code != 0)
+    return fail(result, req, BlobStage::Preprocess, pp.started() ? "preprocessing failed" : pp.err, pp.err);
+  ContentHash h;
+  h.add("tileshade blob").add(uint64_t(kBlobRecipeVersion)).add(uint64_t(kBlobFormatVersion));
+  h.add(pp.out);
+  for (const std::string& d : keyToDefines(req.key)) h.add(d);
+  h.add(identity);
+  for (const std::string& f : kernelFlags()) h.add(f);
+  h.add(std::string("-march=") + isaMarch(req.isa)).add(kBlobEntrySymbol);
+  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(TS_KERNEL_ABI_LAYOUT)).add(featureTableHash());
+  h.add(flatImageLinkerScript());
+  *hash = h.value();
+  return true;
+}
+
+BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BlobCompileResult r;
+  const std::string stem = req.stem();
+  const std::string tmp = !req.keep_dir.empty()
+                              ? req.keep_dir
+                              : req.out_dir + "/.tmp/" + stem + "." + std::to_string(getpid());
+  std::error_code ec;
+  fs::create_directories(tmp, ec);
+  if (ec) {
+    fail(&r, req, BlobStage::Setup, "cannot create " + tmp + ": " + ec.message());
+    return r;
+  }
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() {
+      std::error_code e;
+      if (!dir.empty()) fs::remove_all(dir, e);
+    }
+  } cleanup{req.keep_dir.empty() ? tmp : ""};
+
+  const std::string obj = tmp + "/" + stem + ".obj", elf = tmp + "/" + stem + ".elf",
+                    script = tmp + "/" + stem + ".ld";
+  std::string err;
+  const ProcessResult cc = runProcess(blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d"));
+  if (cc.exit_code != 0) {
+    fail(&r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
+    return r;
+  }
+  std::string bytes = readAll(obj, &err);
+  if (bytes.empty()) {
+    fail(&r, req, BlobStage::Compile, "no object: " + err);
+    return r;
+  }
+  VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);
+  if (!v.ok()) {
+    r.verify_failure = v.failure;
+    fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
+    return r;
+  }
+  if (!writeBytesAtomically(script, flatImageLinkerScript(), &err)) {
+    fail(&r, req, BlobStage::Setup, err);
+    return r;
+  }
+  const ProcessResult ld = runProcess({tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
+                                       "--threads=1",
+                                       "-T", script, obj, "-o", elf});
+  if (ld.exit_code != 0) {
+    fail(&r, req, BlobStage::Link, "linking the flat image failed", ld.out + ld.err);
+    return r;
+  }
+  bytes = readAll(elf, &err);
+  const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
+  v = verifyKernelImage(bytes, kBlobEntrySymbol, max_size);
+  if (!v.ok()) {
+    r.verify_failure = v.failure;
+    fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
+    return r;
+  }
+  std::string code;
+  if (!extractFlatImage(bytes, &code, &err) || code.size() != v.image_size) {
+    fail(&r, req, BlobStage::Extract,
+         !err.empty() ? err
+                      : "flat image of " + std::to_string(code.size()) + " bytes, expected " +
+                            std::to_string(v.image_size));
+    return r;
+  }
+  r.blob = makeBlob(req.key, req.isa, code, uint32_t(v.entry_offset), source_hash);
+  const uint8_t* parsed_code = nullptr;
+  const BlobError be = parseBlob(reinterpret_cast<const uint8_t*>(r.blob.data()), r.blob.size(),
+                                 uint32_t(max_size), &r.info, &parsed_code);
+  if (be != BlobError::None) fail(&r, req, BlobStage::Extract, std::string("blob refused: ") + blobErrorText(be));
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+bool writeBlobOutputs(const std::string& dir, const std::string& stem, const std::string& blob,
+                      const BlobInfo& info, std::string* err) {
+  const std::string symbol = blobSymbol(stem);
+  const std::string comment =
+      "/* generated by tileshade build — permutation blob " + stem + " (do not edit)\n" +
+      " * key " + keyToId(info.key) + ": " + keyToNames(info.key) + "\n" + " * isa " + isaName(info.isa) +
+      " (-march=" + isaMarch(info.isa) + "), code " + std::to_string(info.code_size) + " bytes, entry +" +
+      std::to_string(info.entry_offset) + "\n" + " * source_hash " + hex16(info.source_hash) + ", code_checksum " + hex16(info.code_checksum) +
+      "\n */\n";
+  return writeBytesAtomically(dir + "/" + stem + ".bin", blob, err) &&
+         writeBytesAtomically(dir + "/" + stem + ".h", makeBlobHeader(symbol, blob, comment), err) &&
+         writeBytesAtomically(dir + "/" + stem + ".o", makeBlobObject(symbol, blob), err);
+}
+
+}  // namespace tileshade::build

@@ -1,0 +1,47 @@
+# build_tools/cmake/TileshadePermutations.cmake — tileshade_add_permutations(): builds permutation
+# blobs of the master shader at build time (with tileshade-build) and links them into a target.
+#
+#   tileshade_add_permutations(TARGET <tgt> [KEYS <key>...] [ISA <isa>...] [NAME <catalog name>])
+#
+# KEYS are written like `tileshade build --keys` lines: feature names joined by '|'
+# ("MatStandard|LightPoint"), numbers, ids (k0241), or `uber` / `uber-exact` / `uber-sg`; the
+# übershader keys of both specular modes are always included, so no KEYS = the übershaders. ISA
+# defaults to avx2 avx512. The blobs are rebuilt when the master shader, the feature table, the
+# key list or tileshade-build changes (through the content cache shared by every call). The
+# target gets a generated source defining tileshade::embeddedBlobs()
+# (build_tools/embedded_blobs.h) and links the archive of the blobs' .o files.
+function(tileshade_add_permutations)
+  cmake_parse_arguments(TSP "" "TARGET;NAME" "KEYS;ISA" ${ARGN})
+  if(NOT TSP_TARGET OR NOT TARGET ${TSP_TARGET})
+    message(FATAL_ERROR "tileshade_add_permutations: TARGET <existing target> is required")
+  endif()
+  if(TSP_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "tileshade_add_permutations: unexpected arguments ${TSP_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT TSP_NAME)
+    set(TSP_NAME ${TSP_TARGET})
+  endif()
+  if(NOT TSP_ISA)
+    set(TSP_ISA avx2 avx512)
+  endif()
+  set(root ${CMAKE_BINARY_DIR}/embedded_blobs)
+  set(out ${root}/${TSP_NAME})
+  set(keys_file ${root}/${TSP_NAME}.keys)
+  string(REPLACE ";" "\n" keys_text "${TSP_KEYS}")
+  file(CONFIGURE OUTPUT ${keys_file} CONTENT "# keys of tileshade_add_permutations(${TSP_NAME})\n${keys_text}\n" @ONLY)
+  string(REPLACE ";" "," isa_list "${TSP_ISA}")
+  file(GLOB shader_inputs CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/master_shader/*.c ${CMAKE_SOURCE_DIR}/master_shader/*.h
+       ${CMAKE_SOURCE_DIR}/master_shader/*.inc)
+  set(cpp ${out}/embedded_catalog.cpp)
+  set(archive ${out}/libts_blobs_${TSP_NAME}.a)
+  add_custom_command(
+    OUTPUT ${cpp} ${archive}
+    COMMAND tileshade-build build --keys ${keys_file} --isa ${isa_list} --out ${out}
+            --cache ${root}/.cache --name ${TSP_NAME} -j 2 --embed-cpp ${cpp} --archive ${archive}
+    DEPENDS tileshade-build ${shader_inputs} ${CMAKE_SOURCE_DIR}/permutations/features.def ${keys_file}
+    COMMENT "Building permutation blobs '${TSP_NAME}' (${isa_list})"
+    VERBATIM)
+  target_sources(${TSP_TARGET} PRIVATE ${cpp})
+  target_link_libraries(${TSP_TARGET} PRIVATE ${archive})
+endfunction()

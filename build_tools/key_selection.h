@@ -1,0 +1,42 @@
+// build_tools/key_selection.h — which permutation keys a build compiles: from a keys file, from
+// profiling scenes, or every canonical key; always the übershaders; canonicalised, de-duplicated.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "permutations/permutation_key.h"
+
+namespace tileshade::build {
+
+/// `--all` builds at most this many keys unless --max raises it.
+constexpr size_t kDefaultMaxAllKeys = 4096;
+
+/// The mode keys of --spec exact|sg|both.
+bool parseSpecModes(const std::string& spec, std::vector<PermutationKey>* modes, std::string* err);
+
+/// Reads one key per line (feature names A|B|C, a number, or an id k0241; '#' starts a comment;
+/// blank lines ignored; `uber`, `uber-exact`, `uber-sg` name the übershaders). An unknown name
+/// fails with the file and line.
+bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std::string* err);
+
+/// Every canonical key whose mode is one of `modes`, ascending.
+std::vector<PermutationKey> allCanonicalKeys(const std::vector<PermutationKey>& modes);
+
+/// The size of the whole key space (2^presence features x modes) and how many of it are
+/// canonical (the funnel's first two lines).
+uint64_t keySpaceSize();
+uint64_t canonicalKeySpaceSize();
+
+struct KeySelection {
+  std::vector<PermutationKey> keys;  ///< canonical, unique, ascending
+  size_t given = 0;                  ///< keys as requested (all sources, before de-duplication)
+  size_t from_file = 0, from_profile = 0, from_all = 0, uber = 0;
+};
+
+/// Adds keys (canonicalising them); call finish() once after the last add.
+void addKeys(KeySelection* sel, const std::vector<PermutationKey>& keys);
+/// Adds uberKey(mode) for every mode, sorts and de-duplicates.
+void finishSelection(KeySelection* sel, const std::vector<PermutationKey>& modes);
+
+}  // namespace tileshade::build

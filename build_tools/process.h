@@ -1,0 +1,39 @@
+// build_tools/process.h — running a child process with captured output, and finding tools.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tileshade::build {
+
+struct ProcessResult {
+  int exit_code = -1;       ///< exit status, 128 + signal, or -1 when it could not be started
+  std::string out;          ///< captured stdout
+  std::string err;          ///< captured stderr (or why it could not be started)
+  bool started() const { return exit_code != -1; }
+};
+
+/// Runs argv[0] (searched on PATH when it has no '/') with the given arguments, optionally in
+/// directory cwd, and waits for it. stdin is /dev/null.
+ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& cwd = "");
+
+/// Runs a command with stdout and stderr merged into one pipe, calling on_line for every line
+/// as it arrives (without the newline). Returns the exit code as runProcess does; *err says why
+/// it could not be started.
+int runProcessLines(const std::vector<std::string>& argv, const std::string& cwd,
+                    const std::function<void(const std::string& line)>& on_line, std::string* err);
+
+/// The full path of an executable named `name` on PATH, else in the fallback directories;
+/// empty when none is found.
+std::string findExecutable(const std::string& name, const std::vector<std::string>& fallback_dirs = {});
+
+/// The path of the running executable (/proc/self/exe).
+std::string selfExecutable();
+
+/// "a b 'c d'": argv as a shell-quoted command line (for messages and ninja files).
+std::string shellJoin(const std::vector<std::string>& argv);
+std::string shellQuote(const std::string& arg);
+/// Splits a launcher such as "ccache" or "env X=1 distcc" at spaces (no quoting).
+std::vector<std::string> splitWords(const std::string& text);
+
+}  // namespace tileshade::build

@@ -1,0 +1,96 @@
+// build_tools/toolchain.cpp — tool discovery, kernel flags and the flat-image linker script.
+#include "build_tools/toolchain.h"
+
+#include <sys/stat.h>
+
+#include "build_tools/process.h"
+#include "master_shader/kernel_flags.h"
+#include "permutations/content_hash.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::build {
+
+namespace {
+const std::vector<std::string> kLlvmDirs = {"/usr/lib/llvm-19/bin"};
+}
+
+bool findToolchain(Toolchain* out, std::string* err) {
+  struct Want {
+    std::string* slot;
+    const char* versioned;
+    const char* plain;
+  };
+  const Want wants[] = {{&out->clang, "clang-19", "clang"},
+                        {&out->lld, "ld.lld-19", "ld.lld"},
+                        {&out->objcopy, "llvm-objcopy-19", "llvm-objcopy"}};
+  std::string missing;
+  for (const Want& w : wants) {
+    // The versioned name on PATH, else LLVM 19's own directory (never another LLVM's plain name).
+    // Found on PATH, the bare name is kept: distccd accepts only compiler names, not paths.
+    *w.slot = findExecutable(w.versioned, kLlvmDirs);
+    if (!w.slot->empty() && findExecutable(w.versioned) == *w.slot) *w.slot = w.versioned;
+    if (w.slot->empty()) *w.slot = findExecutable(kLlvmDirs[0] + "/" + w.plain);
+    if (w.slot->empty()) missing += std::string(missing.empty() ? "" : ", ") + w.versioned;
+  }
+  if (!missing.empty()) {
+    *err = "cannot find " + missing + " on PATH or in /usr/lib/llvm-19/bin (install clang-19, lld-19 and llvm-19)";
+    return false;
+  }
+  return true;
+}
+
+std::string findNinja() {
+  std::string n = findExecutable("ninja");
+  return n.empty() ? findExecutable("ninja-build") : n;
+}
+
+std::vector<std::string> kernelFlags() {
+  static const char* const flags[] = TILESHADE_KERNEL_FLAGS;
+  return std::vector<std::string>(std::begin(flags), std::end(flags));
+}
+
+std::vector<std::string> kernelCompileArgs(PermutationKey key, KernelIsa isa, const std::string& include_dir) {
+  std::vector<std::string> a = kernelFlags();
+  a.push_back(std::string("-march=") + isaMarch(isa));
+  for (const std::string& d : keyToDefines(key)) a.push_back(d);
+  a.push_back(std::string("-DTS_KERNEL_ENTRY=") + kBlobEntrySymbol);
+  a.push_back("-I" + include_dir);
+  return a;
+}
+
+bool compilerIdentity(const std::string& clang, const std::string& cache_dir, std::string* out,
+                      std::string* err) {
+  struct stat st;
+  std::string memo;
+  const std::string path = findExecutable(clang);
+  if (!cache_dir.empty() && stat(path.c_str(), &st) == 0) {
+    ContentHash h;
+    h.add(path).add(uint64_t(st.st_size)).add(uint64_t(st.st_mtim.tv_sec)).add(uint64_t(st.st_mtim.tv_nsec));
+    memo = cache_dir + "/compiler-" + h.hex() + ".txt";
+    std::string e;
+    if (readFileBytes(memo, 1 << 16, out, &e) && !out->empty()) return true;
+  }
+  const ProcessResult r = runProcess({clang, "--version"});
+  if (r.exit_code != 0) {
+    *err = "'" + clang + " --version' failed: " + r.err;
+    return false;
+  }
+  *out = r.out;
+  std::string ignored;
+  if (!memo.empty()) writeBytesAtomically(memo, r.out, &ignored);  // best effort
+  return true;
+}
+
+std::string flatImageLinkerScript() {
+  return std::string("/* tileshade flat position-independent image (build_tools/toolchain.cpp) */\n"
+                     "ENTRY(") + kBlobEntrySymbol + ")\n"
+         "SECTIONS {\n"
+         "  . = 0;\n"
+         "  .text : { *(.text." + kBlobEntrySymbol + ") *(.text .text.*) }\n"
+         "  .rodata : { *(.rodata .rodata.*) }\n"
+         "  /DISCARD/ : { *(.dynsym) *(.dynstr) *(.hash) *(.gnu.hash) *(.dynamic) *(.interp)\n"
+         "                *(.comment) *(.note*) *(.eh_frame) *(.eh_frame_hdr) *(.llvm_addrsig) }\n"
+         "}\n";
+}
+
+}  // namespace tileshade::build

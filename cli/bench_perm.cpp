@@ -1,0 +1,249 @@
+// cli/bench_perm.cpp — `tileshade bench`'s perm rows: perm vs uber on the scene and on a
+// diffuse-dominant variant, the overlay cache at the default budget, eviction and grouping
+// rows, and the overlay-size sweep (table + PNG), all measured interleaved in one run.
+#include "cli/bench_perm.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "cli/bench_measure.h"
+#include "cli/bench_sweep.h"
+#include "reference/reference_shader.h"
+#include "scene/image_compare.h"
+
+namespace tileshade::cli {
+
+namespace {
+
+bool hasPermutationsBeyondUber(const Catalog& c) {
+  for (const CatalogEntry& e : c.entries())
+    if ((e.info.key.bits & presenceBits()) != presenceBits()) return true;
+  return false;
+}
+
+/// The diffuse-dominant variant: no specular albedo anywhere, metallic pixels made standard.
+Scene makeDiffuseVariant(const Scene& s) {
+  Scene v = s;
+  for (uint32_t& w : v.gbuffer.gb1) w &= 0x00FFFFFFu;
+  for (uint32_t& w : v.gbuffer.gb2)
+    if ((w >> 24) == 1u) w &= 0x00FFFFFFu;
+  return v;
+}
+
+/// Share (percent) of shaded subtile passes whose key needs no specular code.
+double diffuseOnlyShare(const FrameStats& fs) {
+  const uint32_t materials = (1u << 6) - 1;  // MatStandard .. MatEmissive (features.def bits 0-5)
+  uint64_t shaded = 0, diffuse = 0;
+  for (const auto& [bits, n] : fs.subtiles_per_key) {
+    if (!(bits & materials)) continue;
+    shaded += n;
+    if (!PermutationKey{bits}.has(Feature::SpecularAlbedo)) diffuse += n;
+  }
+  return shaded ? 100.0 * double(diffuse) / double(shaded) : 0.0;
+}
+
+double kib(double bytes) { return bytes / 1024.0; }
+
+void printErrorRow(const std::string& name, const BenchResult& r, double uber_ms, const FloatImage& ref,
+                   const HdrImage* uber_image) {
+  if (!r.ok()) {
+    std::printf("%-28s skipped: %s\n", name.c_str(), r.skipped.c_str());
+    return;
+  }
+  CompareResult cr;
+  std::string err;
+  compareImages(ref, benchToFloat(r.image), &cr, &err);
+  const double ms = r.medianMs();
+  char diff[32] = "";
+  if (uber_image) std::snprintf(diff, sizeof diff, "%lld", differingPixels(*uber_image, r.image));
+  std::printf("%-28s %10.2f %8.2fx %10.2e %10.2e %12s %6zu\n", name.c_str(), ms, uber_ms / ms, cr.p99_rel,
+              cr.max_rel, diff, r.steady.subtiles_per_key.size());
+}
+
+/// The overlay-cache figures of perm at the default budget (cold first frame vs steady state).
+void printCacheFigures(const BenchResult& perm, const BenchResult& uber, size_t overlay_bytes) {
+  const OverlayStats &c = perm.cold.overlay, &s = perm.steady.overlay;
+  std::printf("\noverlay cache, perm at the default budget (%.1f KiB overlay per worker, %d workers, LRU, grouped):\n",
+              kib(double(overlay_bytes)), perm.steady.workers);
+  std::printf("  hit rate      first frame %.1f%% (%llu hits, %llu misses); steady state (frame %zu) %.1f%% "
+              "(%llu hits, %llu misses)\n",
+              hitRatePercent(c), (unsigned long long)c.hits, (unsigned long long)c.misses, perm.ms.size() + 1,
+              hitRatePercent(s), (unsigned long long)s.hits, (unsigned long long)s.misses);
+  std::printf("  per worker    steady hit rate");
+  for (const OverlayStats& w : perm.steady.overlay_per_worker) std::printf(" %.1f%%", hitRatePercent(w));
+  std::printf("; resident high water %.1f KiB\n", kib(double(s.resident_high_water)));
+  std::printf("  per frame     first: %llu misses, %llu evictions, %.1f KiB loaded; steady: %llu misses, "
+              "%llu evictions, %.1f KiB loaded\n",
+              (unsigned long long)c.misses, (unsigned long long)c.evictions, kib(double(c.bytes_loaded)),
+              (unsigned long long)s.misses, (unsigned long long)s.evictions, kib(double(s.bytes_loaded)));
+  std::printf("  resolutions   steady: %llu exact, %llu superset, %llu uber; %zu distinct keys in the frame\n",
+              (unsigned long long)s.resolved_exact, (unsigned long long)s.resolved_superset,
+              (unsigned long long)s.resolved_uber, perm.steady.subtiles_per_key.size());
+  auto perMissUs = [](const OverlayStats& o) { return o.misses ? double(o.load_ns) / double(o.misses) / 1e3 : 0.0; };
+  std::printf("  cost of a miss  load_ns / misses: %.2f us (first frame), %.2f us (steady)\n", perMissUs(c),
+              perMissUs(s));
+  const double d_perm = perm.cold_ms - perm.medianMs(), d_uber = uber.cold_ms - uber.medianMs();
+  const long long extra = (long long)c.misses - (long long)s.misses;
+  std::printf("                  cold frame %.2f ms vs steady median %.2f ms: +%.2f ms (uber's own cold frame: "
+              "+%.2f ms)\n", perm.cold_ms, perm.medianMs(), d_perm, d_uber);
+  if (extra > 0) {
+    const int w = std::max(1, perm.steady.workers);
+    std::printf("                  over %lld extra misses: %.2f us of frame time per miss (%.2f us net of uber's "
+                "cold penalty; x%d workers = %.2f us of worker time)\n",
+                extra, d_perm * 1e3 / double(extra), (d_perm - d_uber) * 1e3 / double(extra), w,
+                (d_perm - d_uber) * 1e3 * w / double(extra));
+  } else {
+    std::printf("                  the cold frame has no more misses than steady state: no per-miss figure\n");
+  }
+}
+
+}  // namespace
+
+BenchCatalog loadBenchCatalog(const Arguments& args, std::shared_ptr<const Catalog>* out, std::string* label,
+                              std::string* message) {
+  auto catalog = std::make_shared<Catalog>();
+  if (args.has("permutations")) {
+    if (!catalog->addDirectory(args.get("permutations"), message)) return BenchCatalog::Error;
+    *label = args.get("permutations");
+  } else {
+    catalog->addEmbedded();
+    *label = "embedded";
+    if (!hasPermutationsBeyondUber(*catalog)) {
+      *message = "perm rows need --permutations DIR (a `tileshade build --out DIR` catalog): this executable "
+                 "embeds only the übershaders";
+      return BenchCatalog::None;
+    }
+  }
+  for (const CatalogRefusal& r : catalog->refusals())
+    std::fprintf(stderr, "tileshade bench: refused blob %s: %s\n", r.source.c_str(), r.reason.c_str());
+  *out = catalog;
+  return BenchCatalog::Loaded;
+}
+
+int runPermBench(const PermBenchInput& in) {
+  const Catalog& catalog = *in.catalog;
+  const PermutationKey exact_mode{};  // the bench scene shades with exact specular
+  KernelIsa isa;
+  if (!catalog.chooseIsa(exact_mode, &isa)) {
+    std::printf("\nperm rows skipped: catalog %s has no übershader %s for an ISA this CPU runs\n",
+                in.catalog_label.c_str(), keyToId(uberKey(exact_mode)).c_str());
+    return 0;
+  }
+  const SweepBudget budget = sweepBudget(catalog, isa, exact_mode);
+  std::string err;
+  LocalStoreMap map;
+  if (!planLocalStore(kDefaultLocalStoreBytes, 0, kDefaultTileLightCapacity, &map, &err)) {
+    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
+    return 1;
+  }
+  const Scene variant = makeDiffuseVariant(*in.scene);
+
+  RenderOptions uber_o;
+  uber_o.isa = isa;
+  uber_o.isa_forced = true;
+  RenderOptions perm_o = uber_o;
+  perm_o.mode = RenderMode::Perm;
+  perm_o.catalog = in.catalog;
+  std::vector<BenchConfig> configs = {{"uber", in.scene, uber_o, 0},
+                                      {"perm", in.scene, perm_o, map.overlay_bytes},
+                                      {"diffuse variant: uber", &variant, uber_o, 0},
+                                      {"diffuse variant: perm", &variant, perm_o, map.overlay_bytes}};
+  const size_t policy_first = configs.size();
+  if (!in.quick) {
+    RenderOptions o = perm_o;
+    o.eviction = EvictionPolicy::FlushAll;
+    configs.push_back({"perm flush-all eviction", in.scene, o, map.overlay_bytes});
+    o = perm_o;
+    o.group_by_key = false;
+    configs.push_back({"perm no group-by-key", in.scene, o, map.overlay_bytes});
+  }
+  const size_t sweep_first = configs.size();
+  const std::vector<SweepStep> steps = sweepSteps(budget, map.overlay_bytes, in.quick);
+  for (const SweepStep& st : steps) {
+    RenderOptions o = perm_o;
+    o.overlay_bytes = st.bytes;
+    configs.push_back({"perm overlay " + st.label, in.scene, o, st.bytes});
+  }
+
+  std::printf("\nperm rows: catalog %s (%zu blobs; %zu for %s exact specular, mean %.1f KiB, largest %.1f KiB, "
+              "übershader %.1f KiB), %zu configurations, one cold frame each, then %lld frames interleaved "
+              "round-robin\n",
+              in.catalog_label.c_str(), catalog.entries().size(), budget.blobs, isaName(isa),
+              kib(budget.mean_blob), kib(double(budget.largest_blob)), kib(double(budget.uber_bytes)),
+              configs.size(), in.frames);
+  HdrImage variant_ref;
+  ReferenceStats vrs;
+  if (!renderReference(variant.gbuffer, variant.lights, ReferenceOptions{}, &variant_ref, &vrs, &err)) {
+    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
+    return 1;
+  }
+  const FloatImage variant_ref_f = benchToFloat(variant_ref);
+  std::vector<BenchResult> res;
+  if (!measureInterleaved(configs, in.frames, &res, &err)) {
+    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
+    return 1;
+  }
+  if (!res[0].ok() || !res[1].ok()) {
+    std::printf("perm rows skipped: %s\n", (!res[0].ok() ? res[0] : res[1]).skipped.c_str());
+    return 0;
+  }
+
+  const double uber_ms = res[0].medianMs();
+  const double vuber_ms = res[2].ok() ? res[2].medianMs() : 0;
+  std::printf("\n%-28s %10s %9s %10s %10s %12s %6s\n", "perm vs uber", "median ms", "vs uber", "p99 rel",
+              "max rel", "px != uber", "keys");
+  printErrorRow("uber", res[0], uber_ms, *in.reference, nullptr);
+  printErrorRow("perm", res[1], uber_ms, *in.reference, &res[0].image);
+  printErrorRow("diffuse variant: uber", res[2], vuber_ms, variant_ref_f, nullptr);
+  printErrorRow("diffuse variant: perm", res[3], vuber_ms, variant_ref_f, res[2].ok() ? &res[2].image : nullptr);
+  std::printf("diffuse variant: the scene with every GB1 specular albedo byte 0 and metallic (material 1) made\n"
+              "standard (0): %.1f%% of shaded subtile passes need no specular code (scene: %.1f%%). Its rows are\n"
+              "compared with its own reference; 'vs uber' is against the uber row of the same G-buffer.\n",
+              diffuseOnlyShare(res[3].steady), diffuseOnlyShare(res[1].steady));
+
+  printCacheFigures(res[1], res[0], map.overlay_bytes);
+
+  std::printf("\n%-30s %8s %10s %8s %9s %9s %8s %8s %9s %8s %8s\n", "overlay cache (perm)", "ovl KiB",
+              "median ms", "vs uber", "hit% 1st", "hit% stdy", "miss/fr", "evict/fr", "KiB ld/fr", "exact%",
+              "px!=uber");
+  auto cacheRow = [&](const BenchConfig& c, const BenchResult& r) {
+    if (!r.ok()) {
+      std::printf("%-30s skipped: %s\n", c.name.c_str(), r.skipped.c_str());
+      return;
+    }
+    const OverlayStats& s = r.steady.overlay;
+    std::printf("%-30s %8.1f %10.2f %7.2fx %8.1f%% %8.1f%% %8llu %8llu %9.1f %7.1f%% %8lld\n", c.name.c_str(),
+                kib(double(c.overlay_bytes)), r.medianMs(), uber_ms / r.medianMs(), hitRatePercent(r.cold.overlay),
+                hitRatePercent(s), (unsigned long long)s.misses, (unsigned long long)s.evictions,
+                kib(double(s.bytes_loaded)), exactPercent(s), differingPixels(res[0].image, r.image));
+  };
+  cacheRow({"perm LRU (default)", in.scene, perm_o, map.overlay_bytes}, res[1]);
+  for (size_t i = policy_first; i < sweep_first; ++i) cacheRow(configs[i], res[i]);
+  std::printf("overlay-size sweep (LRU, grouped; '1 blob' = room for the largest %s blob beside the übershader):\n",
+              isaName(isa));
+  cacheRow({"perm overlay default", in.scene, perm_o, map.overlay_bytes}, res[1]);
+  for (size_t i = sweep_first; i < configs.size(); ++i) cacheRow(configs[i], res[i]);
+  std::printf("hit%%: hits / (hits + misses) of the first (cold) and the last frame; miss/fr, evict/fr, KiB ld/fr\n"
+              "and exact%% (resolutions served by an exact permutation) of the last frame; px!=uber: pixels that\n"
+              "differ from the uber row (expected 0). A key whose blob can never fit counts one miss, then\n"
+              "hits on the pinned übershader.\n");
+
+  std::vector<SweepPoint> points;
+  points.push_back({kib(double(map.overlay_bytes)), res[1].medianMs(), hitRatePercent(res[1].steady.overlay),
+                    exactPercent(res[1].steady.overlay)});
+  for (size_t i = sweep_first; i < configs.size(); ++i)
+    if (res[i].ok())
+      points.push_back({kib(double(configs[i].overlay_bytes)), res[i].medianMs(),
+                        hitRatePercent(res[i].steady.overlay), exactPercent(res[i].steady.overlay)});
+  const std::string title = "tileshade perm: overlay size sweep (" + std::string(isaName(isa)) + ", " +
+                            std::to_string(res[1].steady.workers) + " workers, " +
+                            std::to_string(in.scene->gbuffer.width) + "x" + std::to_string(in.scene->gbuffer.height) + ")";
+  if (!writeSweepPlot(in.plot_path, title, points, uber_ms, &err)) {
+    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("wrote %s (frame ms and hit rate against overlay KiB)\n", in.plot_path.c_str());
+  return 0;
+}
+
+}  // namespace tileshade::cli
