@@ -24,6 +24,7 @@ add_library(ts_build_tool STATIC
   build_record.cpp
   build_report.cpp
   catalog_writer.cpp
+  direct_hash.cpp
   elf_verifier.cpp
   key_selection.cpp
   ninja_runner.cpp

@@ -9,6 +9,7 @@
 
 #include "build_tools/blob_cache.h"
 #include "build_tools/build_args.h"
+#include "build_tools/direct_hash.h"
 #include "build_tools/process.h"
 
 namespace tileshade::build {
@@ -53,8 +54,11 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
   fs::create_directories(req.out_dir, ec);
   if (ec) return failWith("cannot create output directory " + req.out_dir + ": " + ec.message());
   uint64_t hash = 0;
-  if (!computeSourceHash(tc, req, req.out_dir + "/" + stem + ".d", stem + ".bin", &hash, &res.compile))
-    return failWith(res.compile.error);
+  const std::string depfile = req.out_dir + "/" + stem + ".d";
+  if (!directLookup(tc, req, cache_dir, depfile, stem + ".bin", &hash)) {
+    if (!computeSourceHash(tc, req, depfile, stem + ".bin", &hash, &res.compile)) return failWith(res.compile.error);
+    directStore(tc, req, cache_dir, depfile, hash);
+  }
   const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
   BlobRecord rec;
   if (cacheFetch(cache_dir, hash, stem, uint32_t(max_size), req.out_dir, &rec)) {

@@ -22,6 +22,8 @@ double benchMedian(std::vector<double> v) {
 }
 
 double BenchResult::medianMs() const { return benchMedian(ms); }
+double BenchResult::medianShadeMs() const { return benchMedian(shade_ms); }
+double BenchResult::medianOtherMs() const { return benchMedian(other_ms); }
 
 bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frames,
                         std::vector<BenchResult>* results, std::string* err) {
@@ -46,6 +48,9 @@ bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frame
         r.cold_ms = fs.frame_seconds * 1e3;
       } else {
         r.ms.push_back(fs.frame_seconds * 1e3);
+        r.shade_ms.push_back(double(fs.shade_ns) / 1e6);
+        const uint64_t other = fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns + fs.dma_out_ns;
+        r.other_ms.push_back(double(other) / 1e6);
         r.steady = fs;
       }
     }

@@ -44,10 +44,10 @@ double diffuseOnlyShare(const FrameStats& fs) {
 
 double kib(double bytes) { return bytes / 1024.0; }
 
-void printErrorRow(const std::string& name, const BenchResult& r, double uber_ms, const FloatImage& ref,
-                   const HdrImage* uber_image) {
-  if (!r.ok()) {
-    std::printf("%-28s skipped: %s\n", name.c_str(), r.skipped.c_str());
+void printErrorRow(const std::string& name, const BenchResult& r, const BenchResult& uber, const FloatImage& ref,
+                   bool diff_vs_uber) {
+  if (!r.ok() || !uber.ok()) {
+    std::printf("%-36s skipped: %s\n", name.c_str(), (r.ok() ? uber : r).skipped.c_str());
     return;
   }
   CompareResult cr;
@@ -55,9 +55,10 @@ void printErrorRow(const std::string& name, const BenchResult& r, double uber_ms
   compareImages(ref, benchToFloat(r.image), &cr, &err);
   const double ms = r.medianMs();
   char diff[32] = "";
-  if (uber_image) std::snprintf(diff, sizeof diff, "%lld", differingPixels(*uber_image, r.image));
-  std::printf("%-28s %10.2f %8.2fx %10.2e %10.2e %12s %6zu\n", name.c_str(), ms, uber_ms / ms, cr.p99_rel,
-              cr.max_rel, diff, r.steady.subtiles_per_key.size());
+  if (diff_vs_uber) std::snprintf(diff, sizeof diff, "%lld", differingPixels(uber.image, r.image));
+  std::printf("%-36s %9.2f %7.2fx %9.2f %7.2fx %9.2f %10.2e %10.2e %10s %5zu\n", name.c_str(), ms,
+              uber.medianMs() / ms, r.medianShadeMs(), uber.medianShadeMs() / r.medianShadeMs(),
+              r.medianOtherMs(), cr.p99_rel, cr.max_rel, diff, r.steady.subtiles_per_key.size());
 }
 
 /// The overlay-cache figures of perm at the default budget (cold first frame vs steady state).
@@ -70,7 +71,8 @@ void printCacheFigures(const BenchResult& perm, const BenchResult& uber, size_t 
               hitRatePercent(c), (unsigned long long)c.hits, (unsigned long long)c.misses, perm.ms.size() + 1,
               hitRatePercent(s), (unsigned long long)s.hits, (unsigned long long)s.misses);
   std::printf("  per worker    steady hit rate");
-  for (const OverlayStats& w : perm.steady.overlay_per_worker) std::printf(" %.1f%%", hitRatePercent(w));
+  for (const OverlayStats& w : perm.steady.overlay_per_worker)
+    w.hits + w.misses ? std::printf(" %.1f%%", hitRatePercent(w)) : std::printf(" (no lookups)");
   std::printf("; resident high water %.1f KiB\n", kib(double(s.resident_high_water)));
   std::printf("  per frame     first: %llu misses, %llu evictions, %.1f KiB loaded; steady: %llu misses, "
               "%llu evictions, %.1f KiB loaded\n",
@@ -84,17 +86,18 @@ void printCacheFigures(const BenchResult& perm, const BenchResult& uber, size_t 
               perMissUs(s));
   const double d_perm = perm.cold_ms - perm.medianMs(), d_uber = uber.cold_ms - uber.medianMs();
   const long long extra = (long long)c.misses - (long long)s.misses;
-  std::printf("                  cold frame %.2f ms vs steady median %.2f ms: +%.2f ms (uber's own cold frame: "
-              "+%.2f ms)\n", perm.cold_ms, perm.medianMs(), d_perm, d_uber);
-  if (extra > 0) {
-    const int w = std::max(1, perm.steady.workers);
-    std::printf("                  over %lld extra misses: %.2f us of frame time per miss (%.2f us net of uber's "
-                "cold penalty; x%d workers = %.2f us of worker time)\n",
-                extra, d_perm * 1e3 / double(extra), (d_perm - d_uber) * 1e3 / double(extra), w,
-                (d_perm - d_uber) * 1e3 * w / double(extra));
-  } else {
-    std::printf("                  the cold frame has no more misses than steady state: no per-miss figure\n");
-  }
+  std::printf("                  cold frame %.2f ms vs steady median %.2f ms: %+.2f ms (uber's own cold frame: "
+              "%+.2f ms)\n", perm.cold_ms, perm.medianMs(), d_perm, d_uber);
+  const int w = std::max(1, perm.steady.workers);
+  if (c.misses)
+    std::printf("                  per first-frame miss (%llu): %.2f us of frame time, %.2f us net of uber's cold "
+                "penalty (x%d workers: %.2f us of worker time)\n",
+                (unsigned long long)c.misses, d_perm * 1e3 / double(c.misses), (d_perm - d_uber) * 1e3 / double(c.misses),
+                w, (d_perm - d_uber) * 1e3 * w / double(c.misses));
+  if (extra <= 0)
+    std::printf("                  (the cold frame misses no more than steady state, %llu vs %llu: its extra time is\n"
+                "                  cold-start cost shared with uber, not overlay misses)\n",
+                (unsigned long long)c.misses, (unsigned long long)s.misses);
 }
 
 }  // namespace
@@ -148,6 +151,13 @@ int runPermBench(const PermBenchInput& in) {
                                       {"perm", in.scene, perm_o, map.overlay_bytes},
                                       {"diffuse variant: uber", &variant, uber_o, 0},
                                       {"diffuse variant: perm", &variant, perm_o, map.overlay_bytes}};
+  if (!in.quick) {  // rows 4, 5: how much of perm's gain uber's run-time diffuse-fast path already has
+    RenderOptions u = uber_o, p = perm_o;
+    u.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
+    p.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
+    configs.push_back({"diffuse variant: uber no diffuse-fast", &variant, u, 0});
+    configs.push_back({"diffuse variant: perm no diffuse-fast", &variant, p, map.overlay_bytes});
+  }
   const size_t policy_first = configs.size();
   if (!in.quick) {
     RenderOptions o = perm_o;
@@ -189,13 +199,19 @@ int runPermBench(const PermBenchInput& in) {
   }
 
   const double uber_ms = res[0].medianMs();
-  const double vuber_ms = res[2].ok() ? res[2].medianMs() : 0;
-  std::printf("\n%-28s %10s %9s %10s %10s %12s %6s\n", "perm vs uber", "median ms", "vs uber", "p99 rel",
-              "max rel", "px != uber", "keys");
-  printErrorRow("uber", res[0], uber_ms, *in.reference, nullptr);
-  printErrorRow("perm", res[1], uber_ms, *in.reference, &res[0].image);
-  printErrorRow("diffuse variant: uber", res[2], vuber_ms, variant_ref_f, nullptr);
-  printErrorRow("diffuse variant: perm", res[3], vuber_ms, variant_ref_f, res[2].ok() ? &res[2].image : nullptr);
+  std::printf("\n%-36s %9s %8s %9s %8s %9s %10s %10s %10s %5s\n", "perm vs uber", "median ms", "vs uber",
+              "shade ms", "shade x", "other ms", "p99 rel", "max rel", "px!=uber", "keys");
+  printErrorRow("uber", res[0], res[0], *in.reference, false);
+  printErrorRow("perm", res[1], res[0], *in.reference, true);
+  printErrorRow("diffuse variant: uber", res[2], res[2], variant_ref_f, false);
+  printErrorRow("diffuse variant: perm", res[3], res[2], variant_ref_f, true);
+  if (policy_first == 6) {
+    printErrorRow(configs[4].name, res[4], res[4], variant_ref_f, false);
+    printErrorRow(configs[5].name, res[5], res[4], variant_ref_f, true);
+  }
+  std::printf("vs uber / shade x: speed-up of the median frame / of the median shade phase (kernels + overlay\n"
+              "loads, summed over workers) against the uber row above it; other ms: DMA, scan and culling\n"
+              "phases summed over workers (the same work in both modes).\n");
   std::printf("diffuse variant: the scene with every GB1 specular albedo byte 0 and metallic (material 1) made\n"
               "standard (0): %.1f%% of shaded subtile passes need no specular code (scene: %.1f%%). Its rows are\n"
               "compared with its own reference; 'vs uber' is against the uber row of the same G-buffer.\n",
@@ -227,6 +243,23 @@ int runPermBench(const PermBenchInput& in) {
               "and exact%% (resolutions served by an exact permutation) of the last frame; px!=uber: pixels that\n"
               "differ from the uber row (expected 0). A key whose blob can never fit counts one miss, then\n"
               "hits on the pinned übershader.\n");
+
+  {  // a third miss-cost estimate: slope of frame time over misses across the sweep rows without uber
+    std::vector<std::pair<double, double>> xy;  // misses per frame, median ms
+    auto take = [&](const BenchResult& r) {
+      if (r.ok() && r.steady.overlay.resolved_uber == 0) xy.push_back({double(r.steady.overlay.misses), r.medianMs()});
+    };
+    take(res[1]);
+    for (size_t i = sweep_first; i < configs.size(); ++i) take(res[i]);
+    double mx = 0, my = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : xy) mx += x / double(xy.size()), my += y / double(xy.size());
+    for (const auto& [x, y] : xy) sxx += (x - mx) * (x - mx), sxy += (x - mx) * (y - my);
+    if (xy.size() >= 3 && sxx > 0)
+      std::printf("miss cost from the sweep: slope of median frame ms over misses/frame across the %zu rows that\n"
+                  "never fall back to the übershader = %.2f us of frame time per miss (%.0f..%.0f misses/frame; noise-limited)\n",
+                  xy.size(), sxy / sxx * 1e3, std::min_element(xy.begin(), xy.end())->first,
+                  std::max_element(xy.begin(), xy.end())->first);
+  }
 
   std::vector<SweepPoint> points;
   points.push_back({kib(double(map.overlay_bytes)), res[1].medianMs(), hitRatePercent(res[1].steady.overlay),

@@ -43,7 +43,7 @@ std::vector<SweepStep> sweepSteps(const SweepBudget& b, size_t default_bytes, bo
     if (s.bytes < default_bytes && s.bytes >= uber_only &&
         std::none_of(kept.begin(), kept.end(), [&](const SweepStep& k) { return k.bytes == s.bytes; }))
       kept.push_back(s);
-  std::stable_sort(kept.begin(), kept.end(), [](const SweepStep& x, const SweepStep& y) { return x.bytes > y.bytes; });
+  std::sort(kept.begin(), kept.end(), [](const SweepStep& x, const SweepStep& y) { return x.bytes > y.bytes; });
   return kept;
 }
 

@@ -16,7 +16,7 @@ namespace {
 
 struct Glyph {
   char c;
-  uint8_t rows[7];  ///< bit 4 = leftmost column
+  uint8_t rows[9];  ///< bit 4 = leftmost column; rows 7-8 are descenders
 };
 
 // clang-format off
@@ -43,17 +43,17 @@ constexpr Glyph kFont[] = {
   {'a', {0x00,0x00,0x0E,0x01,0x0F,0x11,0x0F}}, {'b', {0x10,0x10,0x16,0x19,0x11,0x11,0x1E}},
   {'c', {0x00,0x00,0x0E,0x10,0x10,0x11,0x0E}}, {'d', {0x01,0x01,0x0D,0x13,0x11,0x11,0x0F}},
   {'e', {0x00,0x00,0x0E,0x11,0x1F,0x10,0x0E}}, {'f', {0x06,0x09,0x08,0x1C,0x08,0x08,0x08}},
-  {'g', {0x00,0x0F,0x11,0x11,0x0F,0x01,0x0E}}, {'h', {0x10,0x10,0x16,0x19,0x11,0x11,0x11}},
-  {'i', {0x04,0x00,0x0C,0x04,0x04,0x04,0x0E}}, {'j', {0x02,0x00,0x06,0x02,0x02,0x12,0x0C}},
+  {'g', {0x00,0x00,0x0F,0x11,0x11,0x11,0x0F,0x01,0x0E}}, {'h', {0x10,0x10,0x16,0x19,0x11,0x11,0x11}},
+  {'i', {0x04,0x00,0x0C,0x04,0x04,0x04,0x0E}}, {'j', {0x02,0x00,0x06,0x02,0x02,0x02,0x02,0x12,0x0C}},
   {'k', {0x10,0x10,0x12,0x14,0x18,0x14,0x12}}, {'l', {0x0C,0x04,0x04,0x04,0x04,0x04,0x0E}},
   {'m', {0x00,0x00,0x1A,0x15,0x15,0x11,0x11}}, {'n', {0x00,0x00,0x16,0x19,0x11,0x11,0x11}},
-  {'o', {0x00,0x00,0x0E,0x11,0x11,0x11,0x0E}}, {'p', {0x00,0x00,0x1E,0x11,0x1E,0x10,0x10}},
-  {'q', {0x00,0x00,0x0D,0x13,0x0F,0x01,0x01}}, {'r', {0x00,0x00,0x16,0x19,0x10,0x10,0x10}},
+  {'o', {0x00,0x00,0x0E,0x11,0x11,0x11,0x0E}}, {'p', {0x00,0x00,0x1E,0x11,0x11,0x11,0x1E,0x10,0x10}},
+  {'q', {0x00,0x00,0x0F,0x11,0x11,0x11,0x0F,0x01,0x01}}, {'r', {0x00,0x00,0x16,0x19,0x10,0x10,0x10}},
   {'s', {0x00,0x00,0x0E,0x10,0x0E,0x01,0x1E}}, {'t', {0x08,0x08,0x1C,0x08,0x08,0x09,0x06}},
   {'u', {0x00,0x00,0x11,0x11,0x11,0x13,0x0D}}, {'v', {0x00,0x00,0x11,0x11,0x11,0x0A,0x04}},
   {'w', {0x00,0x00,0x11,0x11,0x15,0x15,0x0A}}, {'x', {0x00,0x00,0x11,0x0A,0x04,0x0A,0x11}},
-  {'y', {0x00,0x00,0x11,0x11,0x0F,0x01,0x0E}}, {'z', {0x00,0x00,0x1F,0x02,0x04,0x08,0x1F}},
-  {'.', {0x00,0x00,0x00,0x00,0x00,0x0C,0x0C}}, {',', {0x00,0x00,0x00,0x00,0x0C,0x04,0x08}},
+  {'y', {0x00,0x00,0x11,0x11,0x11,0x11,0x0F,0x01,0x0E}}, {'z', {0x00,0x00,0x1F,0x02,0x04,0x08,0x1F}},
+  {'.', {0x00,0x00,0x00,0x00,0x00,0x0C,0x0C}}, {',', {0x00,0x00,0x00,0x00,0x00,0x0C,0x0C,0x04,0x08}},
   {'%', {0x18,0x19,0x02,0x04,0x08,0x13,0x03}}, {'(', {0x02,0x04,0x08,0x08,0x08,0x04,0x02}},
   {')', {0x08,0x04,0x02,0x02,0x02,0x04,0x08}}, {'-', {0x00,0x00,0x00,0x1F,0x00,0x00,0x00}},
   {'+', {0x00,0x04,0x04,0x1F,0x04,0x04,0x00}}, {'/', {0x00,0x01,0x02,0x04,0x08,0x10,0x00}},
@@ -85,12 +85,6 @@ void appendChunk(std::vector<uint8_t>* png, const char type[4], const uint8_t* d
   appendU32(png, uint32_t(crc));
 }
 
-std::string formatTick(double v, double step) {
-  char buf[32];
-  const int decimals = step >= 1 ? 0 : step >= 0.1 ? 1 : step >= 0.01 ? 2 : 3;
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -154,7 +148,7 @@ void Raster::line(int x0, int y0, int x1, int y1, Rgb c, int thickness) {
 void Raster::text(int x, int y, const std::string& s, Rgb c, int scale) {
   for (size_t k = 0; k < s.size(); ++k) {
     const Glyph& g = glyphFor(s[k]);
-    for (int row = 0; row < 7; ++row)
+    for (int row = 0; row < 9; ++row)
       for (int col = 0; col < 5; ++col)
         if (g.rows[row] >> (4 - col) & 1) {
           const int px = x + (int(k) * kAdvance + col) * scale, py = y + row * scale;
@@ -167,7 +161,7 @@ void Raster::textUp(int x, int y, const std::string& s, Rgb c, int scale) {
   // Glyph pixel (u along the text, v down the glyph) lands at (x + v, y - u).
   for (size_t k = 0; k < s.size(); ++k) {
     const Glyph& g = glyphFor(s[k]);
-    for (int row = 0; row < 7; ++row)
+    for (int row = 0; row < 9; ++row)
       for (int col = 0; col < 5; ++col)
         if (g.rows[row] >> (4 - col) & 1) {
           const int px = x + row * scale, py = y - (int(k) * kAdvance + col + 1) * scale + 1;
@@ -213,6 +207,16 @@ bool writePng(const std::string& path, const Raster& image, std::string* err) {
   return writeBytesAtomically(path, std::string(png.begin(), png.end()), err);
 }
 
+std::string formatTickLabel(double v, double step) {
+  char buf[32];
+  int decimals = 0;  // enough to tell neighbouring ticks apart (2.5 -> "2.5", not "2")
+  for (double scaled = std::abs(step); decimals < 4 && std::abs(scaled - std::round(scaled)) > 1e-6 * scaled;
+       scaled *= 10)
+    ++decimals;
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
 std::vector<double> niceTicks(double* lo, double* hi, int target) {
   if (!(*hi > *lo)) *hi = *lo + 1;
   const double raw = (*hi - *lo) / std::max(1, target);
@@ -236,7 +240,7 @@ Raster renderLineChart(const LineChart& chart) {
   Raster img(chart.width, chart.height, white);
   const bool any_right = std::any_of(chart.series.begin(), chart.series.end(),
                                      [](const Series& se) { return se.right_axis; });
-  const int left = 96, right = chart.width - (any_right ? 96 : 30), top = 64, bottom = chart.height - 72;
+  const int left = 96, right = chart.width - (any_right ? 96 : 30), top = 64, bottom = chart.height - 124;
 
   // Ranges.
   double x_lo = 1e300, x_hi = -1e300, l_lo = 1e300, l_hi = -1e300, r_lo = 1e300, r_hi = -1e300;
@@ -273,14 +277,14 @@ Raster renderLineChart(const LineChart& chart) {
     const int x = px(t);
     img.line(x, top, x, bottom, grid);
     img.line(x, bottom, x, bottom + 6, black);
-    const std::string lab = formatTick(t, x_step);
+    const std::string lab = formatTickLabel(t, x_step);
     img.text(x - Raster::textWidth(lab, s) / 2, bottom + 12, lab, black, s);
   }
   for (double t : lt) {
     const int y = py(t, false);
     img.line(left, y, right, y, grid);
     img.line(left - 6, y, left, y, black);
-    const std::string lab = formatTick(t, l_step);
+    const std::string lab = formatTickLabel(t, l_step);
     img.text(left - 10 - Raster::textWidth(lab, s), y - Raster::textHeight(s) / 2, lab, black, s);
   }
   if (any_right) {
@@ -288,7 +292,7 @@ Raster renderLineChart(const LineChart& chart) {
     for (double t : rt) {
       const int y = py(t, true);
       img.line(right, y, right + 6, y, black);
-      img.text(right + 10, y - Raster::textHeight(s) / 2, formatTick(t, r_step), black, s);
+      img.text(right + 10, y - Raster::textHeight(s) / 2, formatTickLabel(t, r_step), black, s);
     }
   }
   img.rect(left, top, right, bottom, black);
@@ -316,19 +320,19 @@ Raster renderLineChart(const LineChart& chart) {
     }
   }
 
-  // Legend (top left inside the plot area, on white).
-  int lw = 0;
-  for (const Series& se : chart.series) lw = std::max(lw, Raster::textWidth(se.label, s));
-  const int lx = left + 12, ly = top + 12, row_h = 22;
-  const int lh = int(chart.series.size()) * row_h + 8;
-  img.fillRect(lx, ly, lx + 48 + lw + 12, ly + lh, white);
-  img.rect(lx, ly, lx + 48 + lw + 12, ly + lh, grey);
-  for (size_t i = 0; i < chart.series.size(); ++i) {
-    const Series& se = chart.series[i];
-    const int y = ly + 8 + int(i) * row_h + Raster::textHeight(s) / 2;
-    img.line(lx + 8, y, lx + 38, y, se.colour, 3);
-    img.fillRect(lx + 19, y - 4, lx + 27, y + 4, se.colour);
-    img.text(lx + 48, y - Raster::textHeight(s) / 2, se.label, black, s);
+  // Legend: one row under the x-axis label, entries side by side (wrapping when needed).
+  int lx = left, ly = bottom + 72;
+  for (const Series& se : chart.series) {
+    const int w = 44 + Raster::textWidth(se.label, s) + 28;
+    if (lx + w > right && lx > left) {
+      lx = left;
+      ly += 24;
+    }
+    const int y = ly + Raster::textHeight(s) / 2;
+    img.line(lx, y, lx + 32, y, se.colour, 3);
+    img.fillRect(lx + 12, y - 4, lx + 20, y + 4, se.colour);
+    img.text(lx + 42, ly, se.label, black, s);
+    lx += w;
   }
   return img;
 }

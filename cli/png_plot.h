@@ -24,8 +24,8 @@ class Raster {
   void rect(int x0, int y0, int x1, int y1, Rgb c);      ///< outline
   /// A line `thickness` pixels wide (square pen).
   void line(int x0, int y0, int x1, int y1, Rgb c, int thickness = 1);
-  /// Text in the built-in 5x7 font (ASCII letters, digits, space and .,%()-+/:=_<>?*), each font
-  /// pixel `scale` x `scale`, top-left at (x, y). Other characters draw as '?'.
+  /// Text in the built-in 5x7 font (ASCII letters, digits, space and .,%()-+/:=_<>?*; descenders
+  /// 2 rows below), each font pixel `scale` x `scale`, top-left at (x, y). Others draw as '?'.
   void text(int x, int y, const std::string& s, Rgb c, int scale = 1);
   /// The same text rotated 90 degrees counter-clockwise (reads bottom to top); (x, y) is the
   /// bottom-left corner of the first glyph.
@@ -56,15 +56,17 @@ struct LineChart {
   bool left_from_zero = true;   ///< the left axis starts at 0 (else at the data minimum)
   bool right_fixed = false;     ///< the right axis spans [right_min, right_max] exactly
   double right_min = 0, right_max = 100;
-  int width = 960, height = 560;
+  int width = 960, height = 600;
 };
 
 /// Draws the chart: grid, x axis and one or two y axes with tick labels, each series as a
-/// line with square markers, axis labels in the colour of their series, a legend.
+/// line with square markers, axis labels in the colour of their series, a legend under the x label.
 Raster renderLineChart(const LineChart& chart);
 
 /// Tick positions for [lo, hi] at a 1-2-5 step giving about `target` ticks; widens lo/hi to
 /// whole steps.
 std::vector<double> niceTicks(double* lo, double* hi, int target);
+/// A tick value with as many decimals as its step needs (step 2.5: "7.5", step 10: "20").
+std::string formatTickLabel(double v, double step);
 
 }  // namespace tileshade::plot

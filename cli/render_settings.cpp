@@ -3,6 +3,7 @@
 #include "cli/render_settings.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace tileshade::cli {
@@ -14,6 +15,7 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"strict", "", "perm: fail when a subtile has no exact permutation in the catalog"},
       {"eviction", "POLICY", "perm: overlay eviction policy, lru (default) or flush"},
       {"no-group", "", "perm: do not group a tile's subtiles by key"},
+      {"resident-slack", "F", "perm: use a resident superset up to F costlier instead of loading (default 0.25; -1 off)"},
       {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
@@ -44,6 +46,16 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
     s->runtime.catalog = catalog;
     s->runtime.strict = args.has("strict");
     s->runtime.group_by_key = !args.has("no-group");
+    if (args.has("resident-slack")) {
+      char* end = nullptr;
+      const std::string v = args.get("resident-slack");
+      const double f = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(f >= -1.0 && f <= 100.0)) {
+        *err = "option --resident-slack: expected a number in [-1, 100], got '" + v + "'";
+        return false;
+      }
+      s->runtime.resident_slack = float(f);
+    }
     const std::string ev = args.get("eviction", "lru");
     if (ev == "lru") s->runtime.eviction = EvictionPolicy::Lru;
     else if (ev == "flush") s->runtime.eviction = EvictionPolicy::FlushAll;

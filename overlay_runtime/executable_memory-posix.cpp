@@ -41,6 +41,8 @@ bool ExecutableMemory::create(size_t bytes, std::string* err) {
     return false;
   }
   exec_view_ = static_cast<uint8_t*>(x);
+  // Fault every page in now (fill with int3), so the first loads of a frame do not pay for it.
+  std::memset(write_view_, 0xCC, size_);
   return true;
 }
 

@@ -27,7 +27,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     for (int i = 0; i < n; ++i) {
       if (options_.mode == RenderMode::Perm) {
         auto cache = std::make_unique<OverlayCache>(options_.catalog.get(), options_.isa, options_.specular_sg,
-                                                    map_.overlay_bytes, options_.eviction);
+                                                    map_.overlay_bytes, options_.eviction, options_.resident_slack);
         if (!cache->init(err)) return false;
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));

@@ -16,14 +16,16 @@ void OverlayStats::add(const OverlayStats& o) {
   resolved_superset += o.resolved_superset;
   resolved_uber += o.resolved_uber;
   too_large += o.too_large;
+  resident_substitutes += o.resident_substitutes;
   strict_violations += o.strict_violations;
   resident_high_water = std::max(resident_high_water, o.resident_high_water);
   if (o.strict_violations) last_strict_key = o.last_strict_key;
 }
 
 OverlayCache::OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_sg, size_t overlay_bytes,
-                           EvictionPolicy policy)
+                           EvictionPolicy policy, float resident_slack)
     : catalog_(catalog), isa_(isa), specular_sg_(specular_sg), capacity_(overlay_bytes), policy_(policy),
+      resident_slack_(resident_slack),
       resolution_(size_t(1) << 16, -1), resident_of_(catalog->entries().size(), -1) {}
 
 bool OverlayCache::init(std::string* err) {
@@ -138,28 +140,61 @@ int OverlayCache::place(int entry) {
   return at;
 }
 
+int OverlayCache::residentSubstitute(PermutationKey key, int wanted) const {
+  if (resident_slack_ < 0.0f) return -1;
+  const auto& entries = catalog_->entries();
+  const float limit = float(entries[size_t(wanted)].cost) * (1.0f + resident_slack_);
+  int best = -1;
+  for (int i = 0; i < resident_count_; ++i) {
+    const CatalogEntry& e = entries[size_t(residents_[i].entry)];
+    if (residents_[i].entry == uber_entry_ || float(e.cost) > limit || !canServe(e.info.key, key)) continue;
+    if (best < 0 || e.cost < entries[size_t(residents_[best].entry)].cost) best = i;
+  }
+  return best;
+}
+
 KernelChoice OverlayCache::resolve(PermutationKey key) {
+  // Slot encoding: entry << 3 | too_large << 2 | kind.
   int32_t& slot = resolution_[key.bits & 0xFFFFu];
   if (slot < 0) {
     KernelResolution kind;
     const int e = resolveEntry(key, &kind);
-    slot = int32_t(e) << 2 | int32_t(kind);
+    slot = int32_t(e) << 3 | int32_t(kind);
   }
-  int entry = slot >> 2;
+  int entry = slot >> 3;
   KernelResolution kind = KernelResolution(slot & 3);
-  int r = resident_of_[size_t(entry)];
-  if (r >= 0) {
-    ++stats_.hits;
+  int r = -1;
+  if (slot & 4) {  // known never to fit beside the übershader: a fallback, neither hit nor miss
+    ++stats_.too_large;
+    r = resident_of_[size_t(uber_entry_)];
   } else {
-    ++stats_.misses;
-    r = place(entry);
-    if (r < 0) {  // can never fit beside the pinned übershader: serve with the übershader
-      ++stats_.too_large;
-      slot = int32_t(uber_entry_) << 2 | int32_t(KernelResolution::Uber);
-      entry = uber_entry_;
-      kind = KernelResolution::Uber;
-      r = resident_of_[size_t(entry)];
+    r = resident_of_[size_t(entry)];
+    if (r < 0 && entry != uber_entry_) {
+      const int sub = residentSubstitute(key, entry);
+      if (sub >= 0) {  // a resident superset within the slack: no load (exact bits either way)
+        r = sub;
+        entry = residents_[r].entry;
+        kind = KernelResolution::Superset;
+        ++stats_.resident_substitutes;
+      }
     }
+    if (r >= 0) {
+      ++stats_.hits;
+    } else {
+      ++stats_.misses;
+      r = place(entry);
+      if (r < 0) {  // can never fit beside the pinned übershader: serve with the übershader
+        ++stats_.too_large;
+        slot = int32_t(uber_entry_) << 3 | 4 | int32_t(KernelResolution::Uber);
+        entry = uber_entry_;
+        kind = KernelResolution::Uber;
+        r = resident_of_[size_t(entry)];
+      }
+    }
+  }
+  if (slot & 4) {
+    entry = uber_entry_;
+    kind = KernelResolution::Uber;
   }
   residents_[r].last_use = ++clock_;
   switch (kind) {

@@ -19,6 +19,7 @@ enum class EvictionPolicy : uint8_t {
 /// Per-worker overlay statistics (SPEC section 4); summed per frame by the renderer.
 struct OverlayStats {
   uint64_t hits = 0, misses = 0, evictions = 0, bytes_loaded = 0, load_ns = 0;
+  uint64_t resident_substitutes = 0;  ///< misses avoided by a resident superset (counted as hits)
   uint64_t resolved_exact = 0, resolved_superset = 0, resolved_uber = 0;
   uint64_t too_large = 0;          ///< blobs that can never fit beside the übershader
   uint64_t strict_violations = 0;  ///< non-exact resolutions (an error under --strict)
@@ -31,8 +32,11 @@ class OverlayCache final : public KernelResolver {
  public:
   /// `overlay_bytes` is the overlay area of the worker's local store (code lives in executable
   /// memory of exactly that size, accounted to the store's budget).
+  /// resident_slack: when the resolved permutation is not resident, a resident superset whose
+  /// estimated cost exceeds it by at most this fraction serves instead (no load; same bits).
+  /// Negative disables it.
   OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_sg, size_t overlay_bytes,
-               EvictionPolicy policy);
+               EvictionPolicy policy, float resident_slack = -1.0f);
   /// Maps the executable memory and pins the übershader. Fails when the catalog has no
   /// übershader for (isa, mode) or it does not fit the overlay area.
   bool init(std::string* err);
@@ -55,12 +59,14 @@ class OverlayCache final : public KernelResolver {
   bool findGap(uint32_t size, uint32_t* offset) const;
   void evict(int resident_index);
   int place(int entry);  ///< loads an entry; returns its resident index or -1
+  int residentSubstitute(PermutationKey key, int wanted) const;  ///< resident index or -1
 
   const Catalog* catalog_;
   KernelIsa isa_;
   bool specular_sg_;
   size_t capacity_;
   EvictionPolicy policy_;
+  float resident_slack_;
   ExecutableMemory memory_;
   int uber_entry_ = -1;
   Resident residents_[kMaxResident];

@@ -39,6 +39,7 @@ struct RenderOptions {
   EvictionPolicy eviction = EvictionPolicy::Lru;
   bool strict = false;         ///< any non-exact resolution fails the frame
   bool group_by_key = true;    ///< run a tile's subtiles grouped by key (fewer overlay loads)
+  float resident_slack = 0.25f;  ///< serve with a resident superset up to 25% costlier (<0: off)
 };
 
 /// Statistics of one frame (SPEC section 4).

@@ -41,6 +41,7 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
                           {"fallback_superset", o.resolved_superset},
                           {"fallback_uber", o.resolved_uber},
                           {"too_large_for_overlay", o.too_large},
+                          {"resident_substitutes", o.resident_substitutes},
                           {"resident_high_water_bytes", o.resident_high_water}};
   };
   if (!s.overlay_per_worker.empty()) {

@@ -51,7 +51,7 @@ TEST_CASE("keys given by several spellings are canonicalised and built once") {
   CHECK(std::regex_search(r.err, std::regex("distinct canonical keys +2")));
 }
 
-TEST_CASE("a compile error in one key reports clang's file:line:col and the key; the other keys still build") {
+TEST_CASE("a compile error in one key reports clang's file:line:col and the key while the other keys still build") {
   const std::string root = shaderCopy("build-compile-error",
                                       "#if !PERM_SKY\nstatic const int ts_broken = ts_no_such_identifier;\n#endif");
   writeText(root + "/keys.txt", "MatStandard|LightPoint|DiffuseOnlyLights\nMatStandard|LightPoint|DiffuseOnlyLights|Sky\n");
@@ -71,7 +71,7 @@ TEST_CASE("a compile error in one key reports clang's file:line:col and the key;
   CHECK(catalog["blobs"].size() == 2);
 }
 
-TEST_CASE("--all above the limit is refused with the number of keys it would build") {
+TEST_CASE("build --all above the limit is refused with the number of keys it would build") {
   const std::string dir = scratchDir("build-all");
   std::vector<PermutationKey> modes;
   std::string err;
@@ -107,7 +107,7 @@ TEST_CASE("bad build input fails with one message naming it and leaves no output
   CHECK_FALSE(fs::exists(dir + "/out"));
 }
 
-TEST_CASE("--compile-commands-key writes the exact compile of that permutation for clangd") {
+TEST_CASE("build --compile-commands-key writes the exact compile of that permutation for clangd") {
   const std::string dir = scratchDir("build-compdb");
   const auto r = runBuildTool({"build", "--isa", "avx512", "--spec", "exact", "--out", dir + "/out", "--cache",
                                sharedBlobCache(), "--compile-commands-key", "MatStandard|LightPoint|DiffuseOnlyLights"});

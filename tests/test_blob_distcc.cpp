@@ -103,6 +103,7 @@ TEST_CASE("distcc: blobs compiled by a local distccd equal a local build byte fo
   // distccd drops root privileges (to user distcc/nobody): its log must be writable by anyone.
   const std::string log_dir = dir + "/log", log = log_dir + "/distccd.log";
   std::filesystem::create_directories(log_dir);
+  std::filesystem::create_directories(dir + "/distcc-state");
   chmod(dir.c_str(), 0777);
   chmod(log_dir.c_str(), 0777);
   writeText(log, "");

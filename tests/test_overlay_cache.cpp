@@ -118,8 +118,10 @@ TEST_CASE("OverlayCache serves a permutation that can never fit with the übersh
   CHECK(k.resolution == KernelResolution::Uber);
   CHECK(cache.stats().too_large == 1);
   callIt(k);
-  cache.resolve(kA);  // remembered: no second attempt to load
-  CHECK(cache.stats().too_large == 1);
+  cache.resolve(kA);  // remembered: no second attempt to load, and not counted as a hit
+  CHECK(cache.stats().too_large == 2);
+  CHECK(cache.stats().misses == 1);
+  CHECK(cache.stats().hits == 0);
 }
 
 TEST_CASE("OverlayCache refuses an overlay area smaller than the übershader", "[overlay]") {

@@ -142,6 +142,13 @@ TEST_CASE("text draws glyph pixels and unknown characters fall back to '?'") {
   CHECK(Raster::textWidth("10%", 2) == (3 * 6 - 1) * 2);
 }
 
+TEST_CASE("tick labels keep the decimals of their step") {
+  CHECK(formatTickLabel(2.5, 2.5) == "2.5");
+  CHECK(formatTickLabel(10, 2.5) == "10.0");
+  CHECK(formatTickLabel(20, 10) == "20");
+  CHECK(formatTickLabel(0.2, 0.1) == "0.2");
+}
+
 TEST_CASE("nice ticks cover the range at a 1-2-5 step") {
   double lo = 13.4, hi = 84.6;
   const std::vector<double> t = niceTicks(&lo, &hi, 8);

@@ -1,6 +1,8 @@
 // tests/support/test_paths.cpp — shared data and scratch directory locations for tests.
 #include "tests/support/test_paths.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 namespace tileshade::test {
@@ -10,7 +12,9 @@ std::string sharedDataDir() {
 }
 
 std::string scratchDir(const std::string& name) {
-  const auto dir = std::filesystem::path(TILESHADE_BINARY_DIR) / "test_scratch" / name;
+  // Per process: CTest runs test cases of one executable in parallel processes.
+  const auto dir = std::filesystem::path(TILESHADE_BINARY_DIR) / "test_scratch" /
+                   (name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -6,7 +6,7 @@ namespace tileshade::test {
 
 /// ../shared/data relative to the project root (read-only third-party files).
 std::string sharedDataDir();
-/// A fresh, empty directory under the build tree for this test's outputs.
+/// A fresh, empty directory under the build tree for this test's outputs (unique per process).
 std::string scratchDir(const std::string& name);
 
 }  // namespace tileshade::test
