@@ -13,6 +13,9 @@ jobs=2
 work="$(mktemp -d /tmp/tileshade-permbench.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/src"
+# A private copy of the tool: a concurrent rebuild of build/ must not swap it mid-run.
+cp "$tool" "$work/tileshade-build"
+tool="$work/tileshade-build"
 cp -r "$root/master_shader" "$work/src/master_shader"
 include_file="$work/src/master_shader/shading_constants.h"
 common=(--profile default --source "$work/src/master_shader/master_shader.c" --include "$work/src" -j "$jobs")

@@ -176,6 +176,34 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
   return Conversion::Ok;
 }
 
+// The pixel rectangle of the bounding sphere's box: the box's corners projected (a projective map
+// keeps convexity where w > 0, so their hull bounds the box's image), widened by a pixel.
+static void screenRect(const FrameLight& f, const Camera& camera, const glm::dvec3& cam_pos, int width,
+                       int height, FrameLight* out) {
+  out->rect_x0 = 0;
+  out->rect_y0 = 0;
+  out->rect_x1 = width;
+  out->rect_y1 = height;
+  const double r = double(f.sphere_radius) * 1.001 + 1e-6;
+  double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec3 corner = glm::dvec3(f.sphere_center) + cam_pos +
+                              glm::dvec3((i & 1) ? r : -r, (i & 2) ? r : -r, (i & 4) ? r : -r);
+    const glm::dvec4 clip = camera.world_to_ndc * glm::dvec4(corner, 1.0);
+    if (!(clip.w > 1e-9 * (std::fabs(clip.x) + std::fabs(clip.y) + std::fabs(clip.z) + 1e-30))) return;
+    const double px = (clip.x / clip.w + 1.0) * 0.5 * width, py = (1.0 - clip.y / clip.w) * 0.5 * height;
+    x_lo = std::min(x_lo, px);
+    x_hi = std::max(x_hi, px);
+    y_lo = std::min(y_lo, py);
+    y_hi = std::max(y_hi, py);
+  }
+  if (!std::isfinite(x_lo + x_hi + y_lo + y_hi)) return;
+  out->rect_x0 = int(std::clamp(std::floor(x_lo) - 1.0, 0.0, double(width)));
+  out->rect_x1 = int(std::clamp(std::ceil(x_hi) + 2.0, 0.0, double(width)));
+  out->rect_y0 = int(std::clamp(std::floor(y_lo) - 1.0, 0.0, double(height)));
+  out->rect_y1 = int(std::clamp(std::ceil(y_hi) + 2.0, 0.0, double(height)));
+}
+
 bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull) {
   FrameSetup s;
@@ -197,6 +225,7 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
       ++s.lights_outside_camera;
       continue;
     }
+    screenRect(f, gbuffer.camera, s.camera.position, gbuffer.width, gbuffer.height, &f);
     if (camera_cull && !lightTouchesRegion(f, screen)) {
       ++s.lights_outside_camera;
       continue;

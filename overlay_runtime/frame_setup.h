@@ -34,6 +34,13 @@ struct FrameLight {
   glm::vec3 spot_axis{0.0f, 0.0f, -1.0f};
   float spot_cos_outer = -1.0f, spot_sin_outer = 0.0f;  ///< cone half-angle (outer)
   float margin = 0.0f;
+  /// Conservative screen rectangle [x0, x1) x [y0, y1) in pixels: the projection of the bounding
+  /// sphere's box (the whole screen when that box reaches behind the camera). A tile or subtile
+  /// outside it cannot receive the light: a cheap integer test before the exact ones.
+  int rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0;
+  bool overlapsRect(int x0, int y0, int x1, int y1) const {
+    return rect_x0 < x1 && x0 < rect_x1 && rect_y0 < y1 && y0 < rect_y1;
+  }
 };
 
 struct FrameSetup {

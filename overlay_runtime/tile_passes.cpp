@@ -121,7 +121,9 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     list_first[t] = cursor;
     for (; i < end && tile_list_[i]->type == t; ++i) {
       const FrameLight& f = *tile_list_[i];
-      if (opt.cull >= CullMode::Subtile && !lightTouchesRegion(f, sc.bounds)) continue;
+      if (opt.cull >= CullMode::Subtile &&
+          !(f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) && lightTouchesRegion(f, sc.bounds)))
+        continue;
       bool needs_planes = f.num_planes > 0, needs_stencil = f.stencil_mask != 0;
       if (opt.cull == CullMode::Full) {
         if (needs_planes) {

@@ -75,8 +75,9 @@ void TileWorker::dmaOut(int x0, int y0) {
 }
 
 // Frame lights -> tile list, in frame order, 16 at a time with the next batch prefetched (the
-// talk's double-buffered DMA of light batches). bounds == nullptr keeps every light.
-void TileWorker::cullTile(const RegionBounds* bounds) {
+// talk's double-buffered DMA of light batches): the screen-rectangle test, then the exact
+// volume tests. bounds == nullptr keeps every light.
+void TileWorker::cullTile(const RegionBounds* bounds, int x0, int y0, int x1, int y1) {
   tile_list_.clear();
   for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
     const std::vector<FrameLight>& lights = ctx_->setup->lights[t];
@@ -85,7 +86,8 @@ void TileWorker::cullTile(const RegionBounds* bounds) {
       const size_t e = std::min(n, b + 16);
       for (size_t k = e; k < std::min(n, e + 16); ++k) __builtin_prefetch(&lights[k]);
       for (size_t k = b; k < e; ++k)
-        if (!bounds || lightTouchesRegion(lights[k], *bounds)) tile_list_.push_back(&lights[k]);
+        if (!bounds || (lights[k].overlapsRect(x0, y0, x1, y1) && lightTouchesRegion(lights[k], *bounds)))
+          tile_list_.push_back(&lights[k]);
     }
   }
 }
@@ -123,11 +125,11 @@ void TileWorker::renderTile(int index) {
   } else {
     t0 = Clock::now();
     if (opt.cull == CullMode::None) {
-      cullTile(nullptr);
+      cullTile(nullptr, 0, 0, 0, 0);
     } else {
       const int w = std::min(int(TS_TILE_SIZE), g.width - x0), h = std::min(int(TS_TILE_SIZE), g.height - y0);
       const RegionBounds tb = regionBounds(ctx_->setup->camera, g.width, g.height, x0, y0, x0 + w, y0 + h, zmin, zmax);
-      cullTile(&tb);
+      cullTile(&tb, x0, y0, x0 + w, y0 + h);
     }
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());

@@ -36,7 +36,7 @@ class TileWorker {
  private:
   void dmaIn(int x0, int y0);
   void dmaOut(int x0, int y0);
-  void cullTile(const RegionBounds* bounds);
+  void cullTile(const RegionBounds* bounds, int x0, int y0, int x1, int y1);
   void shadePasses(int tile_x0, int tile_y0);
   /// A subtile pass after culling and classification, ready to run.
   struct PreparedSubtile {

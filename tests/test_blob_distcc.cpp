@@ -66,8 +66,8 @@ class DistccDaemon {
     kill(-pid_, SIGTERM);  // its workers, in the group it leads
     for (int i = 0; i < 50 && waitpid(pid_, nullptr, WNOHANG) == 0; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    kill(-pid_, SIGKILL);
-    waitpid(pid_, nullptr, WNOHANG);
+    kill(-pid_, SIGKILL);  // no-op when all are gone
+    waitpid(pid_, nullptr, 0);
   }
   bool started() const { return pid_ > 0; }
   bool running() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
