@@ -21,5 +21,9 @@ add_executable(tileshade
 )
 target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# The übershader blobs of both specular modes, for both ISAs, embedded (build_tools/embedded_blobs.h).
-tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ISA avx2 avx512)
+# Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
+# default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the
+# default `--mode perm` has specialised kernels without a --permutations directory.
+file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)
+tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ${default_keys} ISA avx2 avx512)

@@ -21,8 +21,10 @@ int runRender(const Argv& argv) {
       "render",
       "tileshade render (--scene default | --gbuffer G.exr --lights L.json) [--out F.exr] [options]",
       "Shades a scene and writes HALF R,G,B,A (sky pixels 0 with A = 0). The default scene is\n"
-      "generated in memory. Modes: 'uber' = the tile pipeline with the übershader on every subtile\n"
-      "(default); 'reference' = the scalar double-precision oracle of docs/shading.md.",
+      "generated in memory. Modes: 'perm' (default) = each subtile's permutation through the\n"
+      "per-worker overlay cache (blobs from --permutations DIR, else those embedded in this\n"
+      "executable); 'uber' = the übershader on every subtile; 'reference' = the scalar\n"
+      "double-precision oracle of docs/shading.md. perm and uber give the same bits.",
       sceneOptions(),
       0,
       0};

@@ -10,7 +10,7 @@ namespace tileshade::cli {
 
 std::vector<OptionSpec> renderSettingOptions() {
   return {
-      {"mode", "MODE", "perm (permutations through the overlay cache), uber (übershader everywhere) or reference"},
+      {"mode", "MODE", "perm (default: permutations through the overlay cache), uber (übershader everywhere) or reference"},
       {"permutations", "DIR", "catalog directory written by `tileshade build` (default: the embedded blobs)"},
       {"strict", "", "perm: fail when a subtile has no exact permutation in the catalog"},
       {"eviction", "POLICY", "perm: overlay eviction policy, lru (default) or flush"},
@@ -27,7 +27,7 @@ std::vector<OptionSpec> renderSettingOptions() {
   };
 }
 
-const char* defaultModeName() { return "uber"; }
+const char* defaultModeName() { return "perm"; }
 
 bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
   s->mode_name = args.get("mode", defaultModeName());

@@ -56,6 +56,7 @@ bool OverlayCache::init(std::string* err) {
 
 int OverlayCache::resolveEntry(PermutationKey key, KernelResolution* kind) const {
   const auto& entries = catalog_->entries();
+  const uint32_t uber_cost = entries[size_t(uber_entry_)].cost;
   int best = -1;
   for (size_t i = 0; i < entries.size(); ++i) {
     const CatalogEntry& e = entries[i];
@@ -64,7 +65,9 @@ int OverlayCache::resolveEntry(PermutationKey key, KernelResolution* kind) const
       *kind = KernelResolution::Exact;
       return int(i);
     }
-    if (!canServe(e.info.key, key)) continue;
+    // A superset no cheaper than the pinned übershader (e.g. the other mode's übershader) is no
+    // better than it and would cost a load.
+    if (!canServe(e.info.key, key) || e.cost >= uber_cost) continue;
     if (best < 0 || e.cost < entries[size_t(best)].cost ||
         (e.cost == entries[size_t(best)].cost && e.info.code_size < entries[size_t(best)].info.code_size))
       best = int(i);
