@@ -45,6 +45,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   const uint32_t* z = planes[TS_GBZ] + base;
   const uint32_t* gb1 = planes[TS_GB1] + base;
   const uint32_t* gb2 = planes[TS_GB2] + base;
+  const uint32_t* gb0 = planes[TS_GB0] + base;
   uint32_t zmin = 0xFFFFFFFFu, zmax = 0;
   for (int y = 0; y < s.height; ++y) {
     for (int x = 0; x < s.width; ++x) {
@@ -61,6 +62,12 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
       s.material_bits |= materialBit(id);
       if (id >= TS_MATERIAL_COUNT) ++s.unknown_material_pixels;
       if ((gb1[i] >> 24) != 0 || id == TS_MATERIAL_METALLIC) s.any_specular = true;
+      const uint32_t n = gb0[i];
+      for (int c = 0; c < 3; ++c) {
+        const uint8_t b = uint8_t(n >> (8 * c));
+        s.normal_min[c] = std::min(s.normal_min[c], b);
+        s.normal_max[c] = std::max(s.normal_max[c], b);
+      }
       const uint32_t st = zw & 0xFFu;
       s.stencils[st >> 6] |= uint64_t(1) << (st & 63);
       s.stencil_or |= uint8_t(st);
@@ -84,7 +91,9 @@ const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], i
                               SubtileScan* scan) {
   if (!scan->cone_ready) {
     scan->cone_ready = true;
-    if (scan->any_geometry && !scan->back_lit) {
+    bool narrow = true;
+    for (int c = 0; c < 3; ++c) narrow &= int(scan->normal_max[c]) - int(scan->normal_min[c]) <= kMaxConeByteRange;
+    if (scan->any_geometry && !scan->back_lit && narrow) {
       const size_t base = size_t(sy) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(sx) * TS_SUBTILE_W;
       scan->cone = normalConeFromGB0(planes[TS_GB0] + base, planes[TS_GBZ] + base, int(TS_TILE_SIZE),
                                      scan->width, scan->height);

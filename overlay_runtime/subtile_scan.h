@@ -19,6 +19,7 @@ struct SubtileScan {
   uint32_t unknown_material_pixels = 0;
   uint64_t stencils[4] = {0, 0, 0, 0};  ///< set of stencil values of non-sky pixels
   uint8_t stencil_or = 0;               ///< OR of those values
+  uint8_t normal_min[3] = {255, 255, 255}, normal_max[3] = {0, 0, 0};  ///< GB0 normal byte ranges
   NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
   bool cone_ready = false;
   RegionBounds bounds;         ///< valid when any_geometry
@@ -32,7 +33,12 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
                  SubtileScan* out);
 
-/// The subtile's normal cone, computed on first call (never usable for back-lit materials).
+/// Normal-byte spread above which the cone is not computed: a byte range of 96 is about 45 degrees
+/// of one component, so the cone would be too wide to cull anything (skipping it is always safe).
+constexpr int kMaxConeByteRange = 96;
+
+/// The subtile's normal cone, computed on first call (never usable for back-lit materials, nor
+/// when the normal bytes spread more than kMaxConeByteRange).
 const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
                               SubtileScan* scan);
 
