@@ -7,11 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/png_plot.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/stats_json.h"
 #include "reference/reference_shader.h"
 #include "scene/atomic_file.h"
+#include "scene/image_compare.h"
 
 namespace tileshade::cli {
 
@@ -30,6 +32,7 @@ int runRender(const Argv& argv) {
       0};
   spec.options.push_back({"out", "F.exr", "output image (default render.exr)"});
   spec.options.push_back({"stats", "FILE", "write frame statistics as JSON"});
+  spec.options.push_back({"preview", "FILE.png", "also write a tonemapped PNG (x/(1+x), sRGB: the compare tonemap)"});
   spec.options.push_back({"repeat", "N", "render N frames (for profiling); report the median frame time"});
   for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
   Arguments args;
@@ -76,6 +79,16 @@ int runRender(const Argv& argv) {
 
   const std::string out = args.get("out", "render.exr");
   if (!writeHdrExr(out, image, &err)) return fail("render", err);
+  if (args.has("preview")) {
+    plot::Raster r(image.width, image.height, plot::Rgb{0, 0, 0});
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const uint16_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+        auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
+        r.set(x, y, plot::Rgb{c(0), c(1), c(2)});
+      }
+    if (!plot::writePng(args.get("preview"), r, &err)) return fail("render", err);
+  }
   if (args.has("stats")) {
     stats_json["mode"] = settings.mode_name;
     stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";

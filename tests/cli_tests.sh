@@ -38,6 +38,8 @@ check "render rejects an unknown option" fails_cleanly "$work/o3.exr" "--frobs" 
 check "render rejects a bad --workers value" fails_cleanly "$work/o4.exr" "--workers" "$ts" render --workers -3 --out "$work/o4.exr"
 check "render of an exported scene succeeds" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --mode reference --out "$work/r.exr" --stats "$work/r.json"
 check "render writes stats JSON" grep -q '"lit_light_pixels"' "$work/r.json"
+check "render --preview writes a PNG" bash -c "'$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --out '$work/p.exr' --preview '$work/p.png' >/dev/null && head -c 8 '$work/p.png' | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a'"
+check "render defaults to perm mode" bash -c "'$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --out '$work/m.exr' --stats '$work/m.json' >/dev/null && grep -q '\"mode\": \"perm\"' '$work/m.json'"
 check "compare of an image with itself reports 0 differing pixels" \
   bash -c "'$ts' compare '$work/r.exr' '$work/r.exr' --json | grep -q '\"differing_pixels\": 0'"
 check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work/t' --width 8 --height 8 --lights 3 >/dev/null && '$ts' render --gbuffer '$work/t/gbuffer.exr' --lights '$work/t/lights.json' --out '$work/t.exr' >/dev/null && ! '$ts' compare '$work/r.exr' '$work/t.exr' 2>/dev/null"
