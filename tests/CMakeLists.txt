@@ -61,8 +61,10 @@ add_executable(pipeline_tests
   test_uber_exactness.cpp
   test_hard_cases.cpp
   test_hard_cases_lights.cpp
+  embedded_key_set.cpp
 )
-target_link_libraries(pipeline_tests PRIVATE ts_test_support ts_runtime ts_reference)
+# Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).
+target_link_libraries(pipeline_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(pipeline_tests PRIVATE -Wno-psabi)
 catch_discover_tests(pipeline_tests TEST_PREFIX "pipeline: " PROPERTIES TIMEOUT 300)
 
@@ -83,6 +85,7 @@ add_executable(perm_tests
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
+  embedded_key_set.cpp
 )
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(perm_tests PRIVATE -Wno-psabi)

@@ -28,7 +28,9 @@ inline std::string buildCatalogDir(const std::string& name, std::vector<Permutat
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   const std::string out = scratchDir(name);
-  const std::string cache = std::string(TILESHADE_BINARY_DIR) + "/test_blob_cache";
+  // The content cache the executable's embedded blobs were built through (build_tools/cmake):
+  // keys they share compile nothing here.
+  const std::string cache = std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache";
   std::filesystem::create_directories(cache);
   std::atomic<size_t> next{0};
   std::mutex m;
@@ -55,8 +57,8 @@ inline std::string buildCatalogDir(const std::string& name, std::vector<Permutat
   return out;
 }
 
-inline std::shared_ptr<Catalog> loadCatalog(const std::string& dir) {
-  auto c = std::make_shared<Catalog>();
+inline std::shared_ptr<Catalog> loadCatalog(const std::string& dir, std::shared_ptr<Catalog> c = nullptr) {
+  if (!c) c = std::make_shared<Catalog>();
   std::string err;
   REQUIRE(c->addDirectory(dir, &err));
   return c;

@@ -34,7 +34,13 @@ inline const Scene& defaultScene(int width, int height) {
   return *slot;
 }
 
-/// Renders with the tile pipeline (fails the test when the renderer cannot be made or render fails).
+/// The catalog of the key set the tileshade executable embeds (permutations/default_scene_keys.txt
+/// plus the übershaders), built once per process through the content cache.
+std::shared_ptr<const Catalog> embeddedKeySetCatalog();
+
+/// Renders with the tile pipeline (fails the test when the renderer cannot be made or render
+/// fails). In uber mode the same frame is also rendered in perm mode with the embedded key set,
+/// and the two must agree bit for bit: every pipeline test is a perm-parity test as well.
 inline HdrImage renderUber(const GBuffer& g, const LightList& lights, const RenderOptions& options = {},
                            FrameStats* stats = nullptr) {
   std::string err;
@@ -44,6 +50,22 @@ inline HdrImage renderUber(const GBuffer& g, const LightList& lights, const Rend
   HdrImage out;
   FrameStats local;
   REQUIRE(r->render(g, lights, &out, stats ? stats : &local, &err));
+  if (options.mode == RenderMode::Uber) {
+    RenderOptions po = options;
+    po.mode = RenderMode::Perm;
+    po.catalog = embeddedKeySetCatalog();
+    std::unique_ptr<FrameRenderer> pr = FrameRenderer::create(po, &err);
+    INFO(err);
+    REQUIRE(pr != nullptr);
+    HdrImage perm;
+    FrameStats ps;
+    REQUIRE(pr->render(g, lights, &perm, &ps, &err));
+    size_t differing = 0;
+    for (size_t i = 0; i < out.rgba.size(); ++i) differing += out.rgba[i] != perm.rgba[i];
+    INFO("perm vs uber: exact " << ps.overlay.resolved_exact << ", superset " << ps.overlay.resolved_superset
+                                << ", uber " << ps.overlay.resolved_uber);
+    CHECK(differing == 0);
+  }
   return out;
 }
 
