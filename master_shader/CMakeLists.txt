@@ -31,7 +31,7 @@ add_library(ts_kernel_abi INTERFACE)
 target_include_directories(ts_kernel_abi INTERFACE ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 
 # Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>.
-add_library(ts_uber_kernels STATIC uber_kernels_stub.c)
+add_library(ts_uber_kernels STATIC uber_kernels_archive.c)
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
   foreach(mode exact sg)
     set(target ts_uber_${mode}_${isa})

@@ -36,7 +36,8 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
                           int x1, int y1, uint32_t zmin, uint32_t zmax) {
   if (zmin > zmax) std::swap(zmin, zmax);
   const glm::dmat4& inv = camera.ndc_to_relative;
-  const glm::dmat4 fwd = glm::inverse(inv);  // camera-relative -> clip
+  // camera-relative -> clip (cached by makeCameraRelative; computed for hand-made cameras)
+  const glm::dmat4 fwd = camera.relative_to_ndc != glm::dmat4(0.0) ? camera.relative_to_ndc : glm::inverse(inv);
   const double X[2] = {2.0 * x0 / width - 1.0, 2.0 * x1 / width - 1.0};
   const double Y[2] = {1.0 - 2.0 * y0 / height, 1.0 - 2.0 * y1 / height};  // Y[0] >= Y[1]
   const double Z[2] = {double(zmin) / kDepth24Scale, double(zmax) / kDepth24Scale};
@@ -90,7 +91,7 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   glm::dvec3 best = (lo + hi) * 0.5;
   double best_r2 = maxCornerDistance2(c, best);
   double ta = 0.0, tb = 1.0;  // the max distance is convex along the segment: ternary search
-  for (int it = 0; it < 24; ++it) {
+  for (int it = 0; it < 12; ++it) {  // any centre gives a valid sphere; this one is near-minimal
     const double t1 = ta + (tb - ta) / 3.0, t2 = tb - (tb - ta) / 3.0;
     if (maxCornerDistance2(c, glm::mix(near_c, far_c, t1)) < maxCornerDistance2(c, glm::mix(near_c, far_c, t2)))
       tb = t2;

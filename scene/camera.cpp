@@ -35,6 +35,7 @@ bool makeCameraRelative(const Camera& camera, CameraRelative* out, std::string* 
   out->position = glm::dvec3(eye) / eye.w;
   const glm::dmat4 ndc_to_world = glm::inverse(camera.world_to_ndc);
   out->ndc_to_relative = glm::translate(glm::dmat4(1.0), -out->position) * ndc_to_world;
+  out->relative_to_ndc = camera.world_to_ndc * glm::translate(glm::dmat4(1.0), out->position);
   if (!allFinite(out->ndc_to_relative)) {
     *err = "worldToNDC inverse is not finite";
     return false;

@@ -14,6 +14,7 @@ constexpr double kDepth24Scale = 16777215.0;  ///< z_ndc = depth24 / kDepth24Sca
 /// What the shaders need of the camera, in double: NDC -> camera-relative world.
 struct CameraRelative {
   glm::dmat4 ndc_to_relative{1.0};  ///< inverse(worldToNDC) followed by translate(-position)
+  glm::dmat4 relative_to_ndc{0.0};  ///< its inverse (camera-relative world -> clip); 0 = not set
   glm::dvec3 position{0.0};         ///< camera position in world space
 };
 
