@@ -13,6 +13,16 @@ namespace tileshade {
 bool SubtileScan::stencilAnyMatch(uint8_t mask) const { return (stencil_or & mask) != 0; }
 
 bool SubtileScan::stencilAllMatch(uint8_t mask) const {
+  if (!stencils_ready) {  // the set of stencil values, built on first use (masked lights are rare)
+    stencils_ready = true;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const uint32_t zw = stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
+        if (zw >= kSkyThreshold) continue;
+        const uint32_t st = zw & 0xFFu;
+        stencils[st >> 6] |= uint64_t(1) << (st & 63);
+      }
+  }
   for (int w = 0; w < 4; ++w)
     for (uint64_t bits = stencils[w]; bits; bits &= bits - 1) {
       const int v = w * 64 + __builtin_ctzll(bits);
@@ -21,16 +31,6 @@ bool SubtileScan::stencilAllMatch(uint8_t mask) const {
   return true;
 }
 
-static uint32_t materialBit(uint32_t id) {
-  switch (id) {
-    case TS_MATERIAL_METALLIC: return 1u << unsigned(Feature::MatMetallic);
-    case TS_MATERIAL_SKIN: return 1u << unsigned(Feature::MatSkin);
-    case TS_MATERIAL_TRANSLUCENT: return 1u << unsigned(Feature::MatTranslucent);
-    case TS_MATERIAL_FOLIAGE: return 1u << unsigned(Feature::MatFoliage);
-    case TS_MATERIAL_EMISSIVE: return 1u << unsigned(Feature::MatEmissive);
-    default: return 1u << unsigned(Feature::MatStandard);
-  }
-}
 
 void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
@@ -46,33 +46,51 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   const uint32_t* gb1 = planes[TS_GB1] + base;
   const uint32_t* gb2 = planes[TS_GB2] + base;
   const uint32_t* gb0 = planes[TS_GB0] + base;
-  uint32_t zmin = 0xFFFFFFFFu, zmax = 0;
+  // Branch-free per row (the compiler vectorises the reductions): sky pixels contribute the
+  // identity of every reduction. Material ids 0-5 are the feature bits 0-5; others are standard.
+  static_assert(unsigned(Feature::MatStandard) == TS_MATERIAL_STANDARD &&
+                    unsigned(Feature::MatMetallic) == TS_MATERIAL_METALLIC &&
+                    unsigned(Feature::MatSkin) == TS_MATERIAL_SKIN &&
+                    unsigned(Feature::MatTranslucent) == TS_MATERIAL_TRANSLUCENT &&
+                    unsigned(Feature::MatFoliage) == TS_MATERIAL_FOLIAGE &&
+                    unsigned(Feature::MatEmissive) == TS_MATERIAL_EMISSIVE,
+                "material feature bits equal material ids");
+  uint32_t zmin = 0xFFFFFFFFu, zmax = 0, mats = 0, spec = 0, unknown = 0, sky = 0, st_or = 0;
+  uint32_t n_lo[3] = {255, 255, 255}, n_hi[3] = {0, 0, 0};
   for (int y = 0; y < s.height; ++y) {
+    const size_t row = size_t(y) * TS_TILE_SIZE;
     for (int x = 0; x < s.width; ++x) {
-      const size_t i = size_t(y) * TS_TILE_SIZE + size_t(x);
+      const size_t i = row + size_t(x);
       const uint32_t zw = z[i];
-      if (zw >= kSkyThreshold) {
-        s.any_sky = true;
-        continue;
-      }
+      const uint32_t live = zw < kSkyThreshold ? 0xFFFFFFFFu : 0u;
+      sky |= ~live & 1u;
       const uint32_t d = zw >> 8;
-      zmin = std::min(zmin, d);
-      zmax = std::max(zmax, d);
+      zmin = std::min(zmin, d | ~live);
+      zmax = std::max(zmax, d & live);
       const uint32_t id = gb2[i] >> 24;
-      s.material_bits |= materialBit(id);
-      if (id >= TS_MATERIAL_COUNT) ++s.unknown_material_pixels;
-      if ((gb1[i] >> 24) != 0 || id == TS_MATERIAL_METALLIC) s.any_specular = true;
-      const uint32_t n = gb0[i];
+      const uint32_t known = id < TS_MATERIAL_COUNT ? 1u : 0u;
+      mats |= (1u << (known ? id : 0u)) & live;
+      unknown += (1u - known) & live;
+      spec |= (((gb1[i] >> 24) != 0u) | (id == TS_MATERIAL_METALLIC)) & live;
+      st_or |= zw & 0xFFu & live;
+      const uint32_t nw = gb0[i];
       for (int c = 0; c < 3; ++c) {
-        const uint8_t b = uint8_t(n >> (8 * c));
-        s.normal_min[c] = std::min(s.normal_min[c], b);
-        s.normal_max[c] = std::max(s.normal_max[c], b);
+        const uint32_t b = (nw >> (8 * c)) & 0xFFu;
+        n_lo[c] = std::min(n_lo[c], b | (~live & 0xFFu));
+        n_hi[c] = std::max(n_hi[c], b & live);
       }
-      const uint32_t st = zw & 0xFFu;
-      s.stencils[st >> 6] |= uint64_t(1) << (st & 63);
-      s.stencil_or |= uint8_t(st);
     }
   }
+  s.any_sky |= sky != 0;
+  s.material_bits = mats;
+  s.any_specular = spec != 0;
+  s.unknown_material_pixels = unknown;
+  s.stencil_or = uint8_t(st_or);
+  for (int c = 0; c < 3; ++c) {
+    s.normal_min[c] = uint8_t(n_lo[c]);
+    s.normal_max[c] = uint8_t(n_hi[c]);
+  }
+  s.stencil_plane = z;
   s.any_geometry = zmax >= zmin && zmin != 0xFFFFFFFFu;
   const uint32_t back_lit_bits = (1u << unsigned(Feature::MatSkin)) |
                                  (1u << unsigned(Feature::MatTranslucent)) |

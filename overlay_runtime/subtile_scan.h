@@ -17,7 +17,9 @@ struct SubtileScan {
   bool any_specular = false;   ///< a pixel with specular albedo > 0 or metallic
   bool back_lit = false;       ///< skin, foliage or translucent: lit from behind, no cone culling
   uint32_t unknown_material_pixels = 0;
-  uint64_t stencils[4] = {0, 0, 0, 0};  ///< set of stencil values of non-sky pixels
+  mutable uint64_t stencils[4] = {0, 0, 0, 0};  ///< set of stencil values (built on first use)
+  mutable bool stencils_ready = false;
+  const uint32_t* stencil_plane = nullptr;      ///< the subtile's Z words in the local store
   uint8_t stencil_or = 0;               ///< OR of those values
   uint8_t normal_min[3] = {255, 255, 255}, normal_max[3] = {0, 0, 0};  ///< GB0 normal byte ranges
   NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
