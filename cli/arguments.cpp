@@ -47,6 +47,11 @@ bool Arguments::parse(const CommandSpec& spec, const std::vector<std::string>& a
           *err = "option --" + name + " needs a value (" + o->value_name + ")";
           return false;
         }
+        if (argv[i + 1].rfind("--", 0) == 0) {  // "--out --help": a missing value, not a file
+          *err = "option --" + name + " needs a value (" + o->value_name + "), got the option " +
+                 argv[i + 1] + " (write --" + name + "=VALUE for a value starting with --)";
+          return false;
+        }
         value = argv[++i];
       }
       values_[name] = value;

@@ -1,5 +1,6 @@
 // cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats.
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -77,8 +78,24 @@ int runRender(const Argv& argv) {
     stats_json = frameStatsToJson(fs);
   }
 
+  // Outputs: stats and preview first, the EXR last; if any fails, the ones already written are
+  // removed, so a failed render leaves no output at all (each file is itself written atomically).
   const std::string out = args.get("out", "render.exr");
-  if (!writeHdrExr(out, image, &err)) return fail("render", err);
+  std::vector<std::string> written;
+  auto failAndClean = [&](const std::string& message) {
+    for (const std::string& f : written) std::remove(f.c_str());
+    return fail("render", message);
+  };
+  if (args.has("stats")) {
+    stats_json["mode"] = settings.mode_name;
+    stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";
+    stats_json["scene"] = label;
+    stats_json["width"] = image.width;
+    stats_json["height"] = image.height;
+    stats_json["lights"] = scene.lights.lights.size();
+    if (!writeBytesAtomically(args.get("stats"), stats_json.dump(2) + "\n", &err)) return failAndClean(err);
+    written.push_back(args.get("stats"));
+  }
   if (args.has("preview")) {
     plot::Raster r(image.width, image.height, plot::Rgb{0, 0, 0});
     for (int y = 0; y < image.height; ++y)
@@ -87,17 +104,10 @@ int runRender(const Argv& argv) {
         auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
         r.set(x, y, plot::Rgb{c(0), c(1), c(2)});
       }
-    if (!plot::writePng(args.get("preview"), r, &err)) return fail("render", err);
+    if (!plot::writePng(args.get("preview"), r, &err)) return failAndClean(err);
+    written.push_back(args.get("preview"));
   }
-  if (args.has("stats")) {
-    stats_json["mode"] = settings.mode_name;
-    stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";
-    stats_json["scene"] = label;
-    stats_json["width"] = image.width;
-    stats_json["height"] = image.height;
-    stats_json["lights"] = scene.lights.lights.size();
-    if (!writeBytesAtomically(args.get("stats"), stats_json.dump(2) + "\n", &err)) return fail("render", err);
-  }
+  if (!writeHdrExr(out, image, &err)) return failAndClean(err);
   std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
             << settings.mode_name << ", " << seconds << " s)\n";
   return 0;

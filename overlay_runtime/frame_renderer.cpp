@@ -27,7 +27,8 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     for (int i = 0; i < n; ++i) {
       if (options_.mode == RenderMode::Perm) {
         auto cache = std::make_unique<OverlayCache>(options_.catalog.get(), options_.isa, options_.specular_sg,
-                                                    map_.overlay_bytes, options_.eviction, options_.resident_slack);
+                                                    map_.overlay_bytes, options_.eviction,
+                                                    options_.strict ? -1.0f : options_.resident_slack);
         if (!cache->init(err)) return false;
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));
@@ -161,6 +162,13 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   LocalStoreMap map;
   if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
+  const uint64_t workers = uint64_t(o.workers > 0 ? o.workers : std::max(1, int(std::thread::hardware_concurrency())));
+  constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;  // every store is committed up front
+  if (workers * (o.local_store_bytes + o.overlay_bytes) > kMaxTotalLocalStore) {
+    *err = "local stores of " + std::to_string(o.local_store_bytes) + " bytes for " + std::to_string(workers) +
+           " workers exceed the 4 GiB total this renderer commits up front";
+    return nullptr;
+  }
   if (o.mode == RenderMode::Perm) {
     if (!o.catalog) {
       *err = "--mode perm needs a catalog (--permutations DIR, or blobs embedded in the executable)";

@@ -121,10 +121,15 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
   f.num_planes = in.num_clip_planes;
   for (int i = 0; i < in.num_clip_planes; ++i) {
     const glm::dvec4& pl = in.clip_planes[i];
-    const glm::dvec3 n(pl);
+    // Scale by the largest component first, so a tiny (even denormal) normal still normalises;
+    // a positive scale never changes which side a point is on.
+    const glm::dvec3 n0(pl);
+    const double m = std::max({std::fabs(n0.x), std::fabs(n0.y), std::fabs(n0.z)});
+    const glm::dvec3 n = n0 / m;
     const double len = glm::length(n);
-    const double d = pl.w + glm::dot(n, cam);
-    f.planes[size_t(i)] = glm::vec4(glm::vec3(n / len), float(d / len));  // unit normal: same sign
+    double d = (pl.w / m + glm::dot(n, cam)) / len;
+    d = std::clamp(d, -1e30, 1e30);  // a plane that far away keeps every point on one side
+    f.planes[size_t(i)] = glm::vec4(glm::vec3(n / len), float(d));
   }
   k.flags = (in.diffuse_only ? TS_LIGHT_FLAG_DIFFUSE_ONLY : 0u) |
             (uint32_t(in.stencil_mask) << TS_LIGHT_STENCIL_SHIFT) |

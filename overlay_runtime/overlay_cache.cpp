@@ -106,6 +106,10 @@ void OverlayCache::evict(int r) {
 int OverlayCache::place(int entry) {
   const CatalogEntry& e = catalog_->entries()[size_t(entry)];
   const uint32_t size = e.info.code_size;
+  if (uber_entry_ >= 0 && entry != uber_entry_) {  // can never fit beside the pinned übershader:
+    const uint64_t pinned = (uint64_t(catalog_->entries()[size_t(uber_entry_)].info.code_size) + kAlign - 1) / kAlign * kAlign;
+    if (pinned + size > capacity_) return -1;  // fail without evicting anything
+  }
   uint32_t offset = 0;
   while (!findGap(size, &offset) || resident_count_ == kMaxResident) {
     if (policy_ == EvictionPolicy::FlushAll) {
@@ -166,6 +170,7 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
   }
   int entry = slot >> 3;
   KernelResolution kind = KernelResolution(slot & 3);
+  const bool exact_in_catalog = kind == KernelResolution::Exact;
   int r = -1;
   if (slot & 4) {  // known never to fit beside the übershader: a fallback, neither hit nor miss
     ++stats_.too_large;
@@ -205,7 +210,8 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
     case KernelResolution::Superset: ++stats_.resolved_superset; break;
     case KernelResolution::Uber: ++stats_.resolved_uber; break;
   }
-  if (kind != KernelResolution::Exact) {
+  // --strict asks whether the catalog has the exact key (substitution is off under --strict).
+  if (!exact_in_catalog || (slot & 4)) {
     ++stats_.strict_violations;
     stats_.last_strict_key = key.bits;
   }

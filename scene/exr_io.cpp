@@ -188,7 +188,13 @@ bool readHeader(HeaderReader& r, size_t max_name, HeaderFields* h, bool* empty, 
       unsigned char wh[8];
       if (size < 8 || !r.bytes(wh, 8)) { *what = "corrupt header: preview attribute is truncated"; return false; }
       const int64_t pw = uint32_t(le32(wh)), ph = uint32_t(le32(wh + 4));
-      if (8 + 4 * pw * ph != size) { *what = "corrupt header: preview image size does not match its attribute size"; return false; }
+      // Compared without overflow: pw * ph * 4 must equal size - 8 exactly.
+      const int64_t preview_pixels = int64_t(size - 8) / 4;
+      const bool no_preview = pw == 0 || ph == 0;
+      if ((size - 8) % 4 != 0 || (no_preview ? preview_pixels != 0 : (preview_pixels % pw != 0 || preview_pixels / pw != ph))) {
+        *what = "corrupt header: preview image size does not match its attribute size";
+        return false;
+      }
       if (!r.skip(size - 8)) { *what = "header is truncated"; return false; }
       continue;
     }

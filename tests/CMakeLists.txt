@@ -61,6 +61,7 @@ add_executable(pipeline_tests
   test_uber_exactness.cpp
   test_hard_cases.cpp
   test_hard_cases_lights.cpp
+  test_clip_plane_scale.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).

@@ -55,5 +55,10 @@ check "scan of a typo copy exits 1 naming file:line and the suggestion" bash -c 
   [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q 'master_shader/surface.inc:$scan_line:5: error: PERM_MATERAIL_SKIN .*did you mean PERM_MAT_SKIN'"
 check "scan --json reports the undeclared macro" bash -c "'$ts' scan --source '$work/scan/master_shader/master_shader.c' --json 2>/dev/null | grep -q '\"macro\": \"PERM_MATERAIL_SKIN\"'"
 
+check "render removes its outputs when a later one fails (bad --preview path)" \
+  fails_cleanly "$work/o5.exr" "nonexistent" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --out "$work/o5.exr" --stats "$work/o5.json" --preview "$work/nonexistent/x.png"
+check "render --stats is removed too when the preview fails" test ! -e "$work/o5.json"
+check "an option never takes the next option as its value" fails_cleanly "$work/--help" "needs a value" "$ts" render --out --help
+
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

@@ -101,8 +101,10 @@ TEST_CASE("distcc: blobs compiled by a local distccd equal a local build byte fo
     FAIL("distcc/distccd not found: .ci/run must install distcc (scripts/install_deps.sh lists it)");
   const std::string dir = scratchDir("build-distcc");
   // distccd drops root privileges (to user distcc/nobody): its log must be writable by anyone.
-  const std::string log_dir = dir + "/log", log = log_dir + "/distccd.log";
-  std::filesystem::create_directories(log_dir);
+  // The log lives under /tmp: the clone's own path may not be traversable by that user.
+  char log_template[] = "/tmp/tileshade-distccd-XXXXXX";
+  REQUIRE(mkdtemp(log_template) != nullptr);
+  const std::string log_dir = log_template, log = log_dir + "/distccd.log";
   std::filesystem::create_directories(dir + "/distcc-state");
   chmod(dir.c_str(), 0777);
   chmod(log_dir.c_str(), 0777);
