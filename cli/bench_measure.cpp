@@ -7,15 +7,6 @@
 
 namespace tileshade::cli {
 
-FloatImage benchToFloat(const HdrImage& h) {
-  FloatImage f;
-  f.width = h.width;
-  f.height = h.height;
-  f.rgba.resize(h.rgba.size());
-  for (size_t i = 0; i < h.rgba.size(); ++i) f.rgba[i] = halfToFloat(h.rgba[i]);
-  return f;
-}
-
 double benchMedian(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];

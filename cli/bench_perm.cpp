@@ -52,7 +52,7 @@ void printErrorRow(const std::string& name, const BenchResult& r, const BenchRes
   }
   CompareResult cr;
   std::string err;
-  compareImages(ref, benchToFloat(r.image), &cr, &err);
+  compareImages(ref, toFloatImage(r.image), &cr, &err);
   const double ms = r.medianMs();
   char diff[32] = "";
   if (diff_vs_uber) std::snprintf(diff, sizeof diff, "%lld", differingPixels(uber.image, r.image));
@@ -187,7 +187,7 @@ int runPermBench(const PermBenchInput& in) {
     std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
     return 1;
   }
-  const FloatImage variant_ref_f = benchToFloat(variant_ref);
+  const FloatImage variant_ref_f = toFloatImage(variant_ref);
   std::vector<BenchResult> res;
   if (!measureInterleaved(configs, in.frames, &res, &err)) {
     std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());

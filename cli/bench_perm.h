@@ -13,8 +13,6 @@
 
 namespace tileshade::cli {
 
-/// fp16 image to float, for compareImages().
-FloatImage benchToFloat(const HdrImage& h);
 double benchMedian(std::vector<double> v);
 
 enum class BenchCatalog { Loaded, None, Error };

@@ -80,7 +80,7 @@ bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage&
     const int workers = fs.workers;
     const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
     CompareResult cr;
-    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, benchToFloat(img), &cr, &err);
+    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, toFloatImage(img), &cr, &err);
     std::printf("%-22s %10.2f %8.1fx %8.2fx %6.1f%% %12llu %9.3f %9.3f %10.2e %10.2e\n", row.name.c_str(), ms,
                 rs.seconds * 1e3 / ms, uber_ms > 0 ? uber_ms / ms : 1.0, cull_share,
                 (unsigned long long)fs.lit_light_pixels, ms * 1e6 * workers / lit, double(fs.shade_ns) / lit,
@@ -139,7 +139,7 @@ int runBench(const Argv& argv) {
   ReferenceStats rs;
   if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err))
     return fail("bench", err);
-  const FloatImage ref_f = benchToFloat(reference);
+  const FloatImage ref_f = toFloatImage(reference);
 
   if (!args.has("perm-only")) {
     HdrImage reference_sg;
@@ -147,7 +147,7 @@ int runBench(const Argv& argv) {
     rso.specular = SpecularModel::SphericalGaussian;
     ReferenceStats rs_sg;
     if (!renderReference(scene.gbuffer, scene.lights, rso, &reference_sg, &rs_sg, &err)) return fail("bench", err);
-    if (!runUberRows(scene, rs, ref_f, benchToFloat(reference_sg), frames, args.has("quick"), cores, &err))
+    if (!runUberRows(scene, rs, ref_f, toFloatImage(reference_sg), frames, args.has("quick"), cores, &err))
       return fail("bench", err);
   }
   if (have != BenchCatalog::Loaded) {

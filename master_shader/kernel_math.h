@@ -7,11 +7,10 @@
 
 #define TS_INF_BITS 0x7F800000
 
-/* 2^x. x < -126 -> 0 (a denormal result would be flushed anyway), x > 127.5 -> +Inf, NaN -> NaN.
- * Round-to-nearest split x = n + f, |f| <= 0.5, 2^f by a degree-7 Taylor polynomial of e^(f ln 2)
- * (truncation < 5e-9 relative), then scaled through the exponent bits. */
-TS_INLINE vf ts_exp2(vf x) {
-  const vf xc = vmin(vmax(x, vsplat(-126.0f)), vsplat(127.0f));
+/* 2^xc for xc already in [-126, 127]: round-to-nearest split xc = n + f, |f| <= 0.5, 2^f by a
+ * degree-7 Taylor polynomial of e^(f ln 2) (truncation < 5e-9 relative), scaled through the
+ * exponent bits. The core of ts_exp2 and ts_pow_unit. */
+TS_INLINE vf ts_exp2_in_range(vf xc) {
   const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
   const vf f = (xc - n) * vsplat(0.69314718055994531f); /* |f| <= ln(2) / 2 */
   vf p = vsplat(1.0f / 5040.0f);
@@ -22,18 +21,22 @@ TS_INLINE vf ts_exp2(vf x) {
   p = vfma(p, f, vsplat(0.5f));
   p = vfma(p, f, vsplat(1.0f));
   p = vfma(p, f, vsplat(1.0f));
-  const vi e = (__builtin_convertvector(n, vi) + visplat(127)) << 23;
-  vf r = p * (vf)e;
+  return p * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
+}
+
+/* 2^x. x < -126 -> 0 (a denormal result would be flushed anyway), x > 127.5 -> +Inf, NaN -> NaN. */
+TS_INLINE vf ts_exp2(vf x) {
+  vf r = ts_exp2_in_range(vmin(vmax(x, vsplat(-126.0f)), vsplat(127.0f)));
   r = vsel(x < vsplat(-126.0f), vsplat(0.0f), r);
   r = vsel(x > vsplat(127.5f), (vf)visplat(TS_INF_BITS), r);
   return vsel(x != x, x, r);
 }
 
-/* log2(x). x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = u P(u), u = m - 1 (exact), P a degree-9
- * Chebyshev fit of ln(1 + u) / u on that interval (relative error ~1e-7 in float, and no division;
- * relative accuracy holds near x = 1, where pow(x, 2048) is most sensitive).
- * x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ convention). */
-TS_INLINE vf ts_log2(vf x) {
+/* log2 of a finite, normal x > 0: x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = u P(u),
+ * u = m - 1 (exact), P a degree-9 Chebyshev fit of ln(1 + u) / u on that interval (relative error
+ * ~1e-7 in float, and no division; relative accuracy holds near x = 1, where pow(x, 2048) is
+ * most sensitive). The core of ts_log2 and ts_pow_unit. */
+TS_INLINE vf ts_log2_normal(vf x) {
   const vi bits = (vi)x;
   vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
   vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000); /* m in [1, 2) */
@@ -51,9 +54,13 @@ TS_INLINE vf ts_log2(vf x) {
   p = vfma(p, u, vsplat(0.33333345349807466f));
   p = vfma(p, u, vsplat(-0.49999988496142867f));
   p = vfma(p, u, vsplat(0.99999999938325496f));
-  const vf ln_m = u * p;
-  vf r = vfma(ln_m, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
-  const vi exp_field = (bits >> 23) & visplat(0xFF);
+  return vfma(u * p, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
+}
+
+/* log2(x). x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ). */
+TS_INLINE vf ts_log2(vf x) {
+  vf r = ts_log2_normal(x);
+  const vi exp_field = ((vi)x >> 23) & visplat(0xFF);
   r = vsel((exp_field == visplat(0)) | (vi)(x == vsplat(0.0f)), (vf)visplat((int32_t)0xFF800000), r);
   r = vsel(x == (vf)visplat(TS_INF_BITS), x, r);
   r = vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), r);
@@ -64,62 +71,18 @@ TS_INLINE vf ts_log2(vf x) {
  * the argument of exp2 is in [-Inf, 0] and log2's argument is finite and non-negative, so the
  * NaN/Inf/overflow handling of the general functions is not needed; x = 0 -> 0, x = 1 -> 1. */
 TS_INLINE vf ts_pow_unit(vf x, vf y) {
-  const vi bits = (vi)x;
-  vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
-  vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000);
-  const vi big = (vf)mb > vsplat(1.41421356f);
-  mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb);
-  e = e + (big & visplat(1));
-  const vf u = (vf)mb - vsplat(1.0f);
-  vf p = vsplat(-0.07451186226757509f);
-  p = vfma(p, u, vsplat(0.12806610435006951f));
-  p = vfma(p, u, vsplat(-0.13266031360917081f));
-  p = vfma(p, u, vsplat(0.14199650097916023f));
-  p = vfma(p, u, vsplat(-0.16608369414088408f));
-  p = vfma(p, u, vsplat(0.20000939440373094f));
-  p = vfma(p, u, vsplat(-0.2500157909915946f));
-  p = vfma(p, u, vsplat(0.33333345349807466f));
-  p = vfma(p, u, vsplat(-0.49999988496142867f));
-  p = vfma(p, u, vsplat(0.99999999938325496f));
-  const vf l2 = vfma(u * p, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
-  /* exp2 of t = y * log2(x) <= 0, clamped at -126 (x = 0 or tiny: the result flushes to 0). */
-  const vf t = y * l2;
-  const vf tc = vmax(t, vsplat(-126.0f));
-  const vf n = __builtin_elementwise_floor(tc + vsplat(0.5f));
-  const vf f = (tc - n) * vsplat(0.69314718055994531f);
-  vf q = vsplat(1.0f / 5040.0f);
-  q = vfma(q, f, vsplat(1.0f / 720.0f));
-  q = vfma(q, f, vsplat(1.0f / 120.0f));
-  q = vfma(q, f, vsplat(1.0f / 24.0f));
-  q = vfma(q, f, vsplat(1.0f / 6.0f));
-  q = vfma(q, f, vsplat(0.5f));
-  q = vfma(q, f, vsplat(1.0f));
-  q = vfma(q, f, vsplat(1.0f));
-  const vf r = q * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
+  const vf t = y * ts_log2_normal(x);
+  const vf r = ts_exp2_in_range(vmax(t, vsplat(-126.0f)));
   return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
 /* x^y for x >= 0 as exp2(y log2 x) (general; x = 0 -> 0 for y > 0). */
 TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
 
-/* 1/sqrt(x): bit-trick estimate refined by three Newton steps y' = y (1.5 - 0.5 x y^2)
- * (relative error ~1e-7). Guards: x = 0 (or denormal) -> +Inf, x = +Inf -> 0, x < 0 / NaN -> NaN.
- * (A raw rsqrt(0) = Inf would make the Newton step produce NaN; rsqrt(Inf) = 0 likewise.) */
-TS_INLINE vf ts_rsqrt(vf x) {
-  const vf half_x = vsplat(0.5f) * x;
-  vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  const vi tiny = ((vi)x & visplat(0x7F800000)) == visplat(0);
-  y = vsel(tiny, (vf)visplat(TS_INF_BITS), y);
-  y = vsel(x == (vf)visplat(TS_INF_BITS), vsplat(0.0f), y);
-  return vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), y);
-}
-
-/* 1/sqrt(x) for finite x >= 0 without the special-value guards (same Newton steps, same bits as
- * ts_rsqrt there). x = 0 gives a large finite value, so callers that select a fallback for tiny
- * x (the light at the surface point, L = -V) never see a NaN. */
+/* 1/sqrt(x) for finite x >= 0: bit-trick estimate refined by three Newton steps
+ * y' = y (1.5 - 0.5 x y^2) (relative error ~1e-7), without special-value guards. x = 0 gives a
+ * large finite value, so callers that select a fallback for tiny x (the light at the surface
+ * point, L = -V) never see a NaN. */
 TS_INLINE vf ts_rsqrt_nonneg(vf x) {
   const vf half_x = vsplat(0.5f) * x;
   vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
@@ -127,6 +90,16 @@ TS_INLINE vf ts_rsqrt_nonneg(vf x) {
   y = y * vfma(-half_x * y, y, vsplat(1.5f));
   y = y * vfma(-half_x * y, y, vsplat(1.5f));
   return y;
+}
+
+/* 1/sqrt(x) with guards: x = 0 (or denormal) -> +Inf, x = +Inf -> 0, x < 0 / NaN -> NaN.
+ * (A raw rsqrt(0) = Inf would make the Newton step produce NaN; rsqrt(Inf) = 0 likewise.) */
+TS_INLINE vf ts_rsqrt(vf x) {
+  vf y = ts_rsqrt_nonneg(x);
+  const vi tiny = ((vi)x & visplat(0x7F800000)) == visplat(0);
+  y = vsel(tiny, (vf)visplat(TS_INF_BITS), y);
+  y = vsel(x == (vf)visplat(TS_INF_BITS), vsplat(0.0f), y);
+  return vsel((x < vsplat(0.0f)) | (x != x), (vf)visplat(0x7FC00000), y);
 }
 
 /* The HDR store rule (SHADING_REFERENCE 4.2): max(x, 0) first (NaN -> 0), then min(x, 65504),

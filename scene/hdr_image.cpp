@@ -176,4 +176,13 @@ bool readFloatExr(const std::string& path, FloatImage* out, std::string* err) {
   return ok;
 }
 
+FloatImage toFloatImage(const HdrImage& image) {
+  FloatImage f;
+  f.width = image.width;
+  f.height = image.height;
+  f.rgba.resize(image.rgba.size());
+  for (size_t i = 0; i < image.rgba.size(); ++i) f.rgba[i] = halfToFloat(image.rgba[i]);
+  return f;
+}
+
 }  // namespace tileshade

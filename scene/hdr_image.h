@@ -31,6 +31,9 @@ float halfToFloat(uint16_t h);
 /// The store rule of SHADING_REFERENCE 4.2: max(x, 0) (NaN -> 0), then min(x, 65504), then RNE.
 uint16_t storeHalf(float f);
 
+/// The fp16 frame as float RGBA (exact), for comparison.
+FloatImage toFloatImage(const HdrImage& image);
+
 /// Writes HALF channels R, G, B, A (ZIP) through a temporary file renamed on success.
 bool writeHdrExr(const std::string& path, const HdrImage& image, std::string* err);
 /// Reads R, G, B and optionally A (any pixel type) of a single-part image as float.

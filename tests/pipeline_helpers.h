@@ -85,14 +85,7 @@ inline HdrImage renderRef(const GBuffer& g, const LightList& lights,
   return out;
 }
 
-inline FloatImage toFloat(const HdrImage& h) {
-  FloatImage f;
-  f.width = h.width;
-  f.height = h.height;
-  f.rgba.resize(h.rgba.size());
-  for (size_t i = 0; i < h.rgba.size(); ++i) f.rgba[i] = halfToFloat(h.rgba[i]);
-  return f;
-}
+inline FloatImage toFloat(const HdrImage& h) { return toFloatImage(h); }
 
 inline CompareResult compare(const HdrImage& reference, const HdrImage& test) {
   CompareResult c;

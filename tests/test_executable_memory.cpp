@@ -6,25 +6,11 @@
 #include <string>
 
 #include "overlay_runtime/executable_memory.h"
+#include "tests/support/test_paths.h"
 
 using namespace tileshade;
 
-namespace {
-
-// Lines of /proc/self/maps whose permissions contain both 'w' and 'x'.
-std::string writableExecutableMappings() {
-  std::ifstream maps("/proc/self/maps");
-  std::string line, bad;
-  while (std::getline(maps, line)) {
-    std::istringstream in(line);
-    std::string range, perms;
-    in >> range >> perms;
-    if (perms.size() >= 3 && perms[1] == 'w' && perms[2] == 'x') bad += line + "\n";
-  }
-  return bad;
-}
-
-}  // namespace
+using tileshade::test::writableExecutableMappings;
 
 TEST_CASE("ExecutableMemory runs code written through its writable view", "[wx]") {
   ExecutableMemory mem;

@@ -127,14 +127,7 @@ TEST_CASE("perm keeps code memory W^X while rendering", "[perm]") {
   HdrImage img;
   FrameStats fs;
   REQUIRE(r->render(s.gbuffer, s.lights, &img, &fs, &err));
-  std::ifstream maps("/proc/self/maps");
-  std::string line, bad;
-  while (std::getline(maps, line)) {
-    std::istringstream in(line);
-    std::string range, perms;
-    in >> range >> perms;
-    if (perms.size() >= 3 && perms[1] == 'w' && perms[2] == 'x') bad += line + "\n";
-  }
+  const std::string bad = writableExecutableMappings();
   INFO(bad);
   CHECK(bad.empty());
 }

@@ -4,11 +4,25 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace tileshade::test {
 
 std::string sharedDataDir() {
   return (std::filesystem::path(TILESHADE_SOURCE_DIR) / ".." / "shared" / "data").lexically_normal();
+}
+
+std::string writableExecutableMappings() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line, bad;
+  while (std::getline(maps, line)) {
+    std::istringstream in(line);
+    std::string range, perms;
+    in >> range >> perms;
+    if (perms.size() >= 3 && perms[1] == 'w' && perms[2] == 'x') bad += line + "\n";
+  }
+  return bad;
 }
 
 std::string scratchDir(const std::string& name) {

@@ -6,6 +6,9 @@ namespace tileshade::test {
 
 /// ../shared/data relative to the project root (read-only third-party files).
 std::string sharedDataDir();
+/// Lines of /proc/self/maps whose permissions are both writable and executable (empty = W^X holds).
+std::string writableExecutableMappings();
+
 /// A fresh, empty directory under the build tree for this test's outputs (unique per process).
 std::string scratchDir(const std::string& name);
 
