@@ -15,7 +15,7 @@ std::string hex16(uint64_t v) {
   return buf;
 }
 
-std::string recordToJson(const BlobRecord& r) {
+nlohmann::ordered_json recordJson(const BlobRecord& r) {
   nlohmann::ordered_json j;
   j["key"] = keyToId(r.key);
   j["bits"] = r.key.bits;
@@ -31,8 +31,10 @@ std::string recordToJson(const BlobRecord& r) {
   j["compile_seconds"] = r.compile_seconds;
   j["seconds"] = r.seconds;
   j["cached"] = r.cached;
-  return j.dump(2) + "\n";
+  return j;
 }
+
+std::string recordToJson(const BlobRecord& r) { return recordJson(r).dump(2) + "\n"; }
 
 bool readRecord(const std::string& path, BlobRecord* out, std::string* err) {
   std::string text;

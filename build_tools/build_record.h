@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "permutations/kernel_isa.h"
 #include "permutations/permutation_key.h"
 
@@ -26,6 +28,8 @@ struct BlobRecord {
 /// 16 lowercase hex digits.
 std::string hex16(uint64_t v);
 
+/// One blob's record: key, names, ISA, files, sizes, hashes, timings (also a catalog.json entry).
+nlohmann::ordered_json recordJson(const BlobRecord& r);
 std::string recordToJson(const BlobRecord& r);
 bool readRecord(const std::string& path, BlobRecord* out, std::string* err);
 bool writeRecord(const std::string& path, const BlobRecord& r, std::string* err);

@@ -27,22 +27,7 @@ std::string catalogJson(const std::string& name, std::vector<BlobRecord> records
   j["abi_layout"] = TS_KERNEL_ABI_LAYOUT;
   j["blob_format_version"] = kBlobFormatVersion;
   nlohmann::ordered_json blobs = nlohmann::ordered_json::array();
-  for (const BlobRecord& r : records) {
-    nlohmann::ordered_json b;
-    b["key"] = keyToId(r.key);
-    b["bits"] = r.key.bits;
-    b["features"] = keyToNames(r.key);
-    b["isa"] = isaName(r.isa);
-    b["code_size"] = r.code_size;
-    b["blob_size"] = r.blob_size;
-    b["entry_offset"] = r.entry_offset;
-    b["files"] = {{"bin", r.stem + ".bin"}, {"h", r.stem + ".h"}, {"o", r.stem + ".o"}};
-    b["source_hash"] = hex16(r.source_hash);
-    b["code_checksum"] = hex16(r.code_checksum);
-    b["compile_seconds"] = r.compile_seconds;
-    b["cached"] = r.cached;
-    blobs.push_back(b);
-  }
+  for (const BlobRecord& r : records) blobs.push_back(recordJson(r));
   j["blobs"] = blobs;
   return j.dump(2) + "\n";
 }
