@@ -22,6 +22,8 @@ endif()
 
 option(TILESHADE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TILESHADE_WERROR "Treat warnings as errors" ON)
+option(TILESHADE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (ASan + UBSan + fuzzer coverage everywhere)" OFF)
+option(TILESHADE_TSAN "Build with ThreadSanitizer" OFF)
 
 # ==== Dependencies (Debian packages; see scripts/install_deps.sh) =================================
 find_package(OpenEXR 3 REQUIRED CONFIG)
@@ -46,6 +48,15 @@ if(TILESHADE_SANITIZE)
                                                    -fno-sanitize-recover=undefined)
   target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(TILESHADE_FUZZ)
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(TILESHADE_TSAN)
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(tileshade_flags INTERFACE -fsanitize=thread)
+endif()
 
 # ==== Layers, in dependency order ================================================================
 add_subdirectory(master_shader)    # the megashader, its kernel ABI, the host-linked übershaders
@@ -58,3 +69,6 @@ add_subdirectory(cli)              # the tileshade executable
 
 enable_testing()
 add_subdirectory(tests)
+if(TILESHADE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
