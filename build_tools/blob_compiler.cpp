@@ -108,14 +108,23 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
   const auto t0 = std::chrono::steady_clock::now();
   BlobCompileResult r;
   const std::string stem = req.stem();
-  const std::string tmp = !req.keep_dir.empty()
-                              ? req.keep_dir
-                              : req.out_dir + "/.tmp/" + stem + "." + std::to_string(getpid());
+  // The work directory is created exclusively with an unpredictable name (mkdtemp), so nothing
+  // planted beforehand can receive the compiler's outputs.
+  std::string tmp = req.keep_dir;
   std::error_code ec;
-  fs::create_directories(tmp, ec);
-  if (ec) {
-    fail(&r, req, BlobStage::Setup, "cannot create " + tmp + ": " + ec.message());
-    return r;
+  if (tmp.empty()) {
+    std::string mkerr;
+    fs::create_directories(req.out_dir + "/.tmp", ec);
+    if (ec || !createTempDirectory(req.out_dir + "/.tmp", stem + ".", &tmp, &mkerr)) {
+      fail(&r, req, BlobStage::Setup, ec ? "cannot create " + req.out_dir + "/.tmp: " + ec.message() : mkerr);
+      return r;
+    }
+  } else {
+    fs::create_directories(tmp, ec);
+    if (ec) {
+      fail(&r, req, BlobStage::Setup, "cannot create " + tmp + ": " + ec.message());
+      return r;
+    }
   }
   struct Cleanup {
     std::string dir;

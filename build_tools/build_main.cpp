@@ -5,8 +5,11 @@
 #include <vector>
 
 #include "build_tools/build_command.h"
+#include "build_tools/main_guard.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int dispatch(int argc, char** argv) {
   const std::string program = "tileshade-build";
   const std::string cmd = argc > 1 ? argv[1] : "";
   const std::vector<std::string> rest(argv + (argc > 1 ? 2 : 1), argv + argc);
@@ -20,4 +23,10 @@ int main(int argc, char** argv) {
   if (cmd == "--help" || cmd == "-h") return 0;
   if (!cmd.empty()) std::cerr << "tileshade-build: unknown command '" << cmd << "'\n";
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tileshade::runGuardedMain("tileshade-build", [&] { return dispatch(argc, argv); });
 }

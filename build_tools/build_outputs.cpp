@@ -65,21 +65,32 @@ bool writeEmbedding(const std::string& out_dir, const std::vector<BlobRecord>& r
     *err = "cannot find llvm-ar-19 (install llvm-19) to archive the blob objects";
     return false;
   }
-  const std::string tmp = archive_path + ".tmp." + std::to_string(getpid());
+  // llvm-ar writes into a private directory made by mkdtemp beside the archive (no predictable
+  // name to plant a symlink at); the archive is then renamed into place.
+  const fs::path dest(archive_path);
+  std::string work;
+  if (!createTempDirectory(dest.has_parent_path() ? dest.parent_path().string() : ".",
+                           "." + dest.filename().string() + ".", &work, err))
+    return false;
+  struct RemoveDir {
+    std::string dir;
+    ~RemoveDir() {
+      std::error_code e;
+      fs::remove_all(dir, e);
+    }
+  } remove_work{work};
+  const std::string tmp = work + "/archive.a";
   std::error_code ec;
-  fs::remove(tmp, ec);
   std::vector<std::string> cmd = {ar, "rcsD", tmp};
   for (const BlobRecord& r : records) cmd.push_back(out_dir + "/" + r.stem + ".o");
   const ProcessResult p = runProcess(cmd);
   if (p.exit_code != 0) {
-    fs::remove(tmp, ec);
     *err = "llvm-ar failed: " + p.err;
     return false;
   }
   fs::rename(tmp, archive_path, ec);
   if (ec) {
     *err = archive_path + ": " + ec.message();
-    fs::remove(tmp, ec);
     return false;
   }
   return true;

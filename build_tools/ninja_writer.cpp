@@ -4,6 +4,9 @@
 #include "build_tools/process.h"
 #include "permutations/blob_format.h"
 #include "scene/atomic_file.h"
+#include "scene/printable_text.h"
+
+#include <cstdio>
 
 namespace tileshade::build {
 
@@ -65,8 +68,33 @@ std::string ninjaFileText(const NinjaPlan& p) {
   return n;
 }
 
+std::string ninjaPlanProblem(const NinjaPlan& p) {
+  // Ninja has no escape for a newline: one in a path or the launcher would start a new statement
+  // (a rule of the attacker's choosing). Every control character is refused, not only newlines.
+  const std::pair<const char*, const std::string*> strings[] = {
+      {"the tool path", &p.tool},   {"--source", &p.source},   {"--include", &p.include_dir},
+      {"--out", &p.out_dir},        {"--cache", &p.cache_dir}, {"--launcher", &p.launcher},
+      {"--name", &p.catalog_name}};
+  for (const auto& [what, value] : strings) {
+    for (size_t i = 0; i < value->size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>((*value)[i]);
+      if (c < 0x20 || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        return std::string(what) + " '" + printableText(*value) + "' contains a control character (" + code +
+               " at byte " + std::to_string(i) + "); paths and launcher strings written to build.ninja may not";
+      }
+    }
+  }
+  return "";
+}
+
 bool writeNinjaFile(const NinjaPlan& plan, std::string* err) {
   const std::string path = plan.out_dir + "/build.ninja";
+  if (std::string why = ninjaPlanProblem(plan); !why.empty()) {
+    *err = printableText(path) + ": " + why;
+    return false;
+  }
   const std::string text = ninjaFileText(plan);
   std::string old, e;
   if (readFileBytes(path, 1u << 30, &old, &e) && old == text) return true;

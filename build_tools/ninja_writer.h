@@ -24,7 +24,11 @@ struct NinjaPlan {
 
 /// The text of build.ninja for a plan.
 std::string ninjaFileText(const NinjaPlan& plan);
-/// Writes <out>/build.ninja (atomically, and only when its text changed).
+/// Empty, or why the plan cannot be written: a control character (newline, ...) in any path or the
+/// launcher, which ninja could not escape.
+std::string ninjaPlanProblem(const NinjaPlan& plan);
+/// Writes <out>/build.ninja (atomically, and only when its text changed); refuses a plan with a
+/// ninjaPlanProblem().
 bool writeNinjaFile(const NinjaPlan& plan, std::string* err);
 
 /// $ and space escapes of ninja paths and values.

@@ -30,6 +30,9 @@ int runExportScene(const Argv& argv) {
       !args.getInt("lights", 0, 65536, p.num_lights, &n, &err) ||
       !args.getInt("seed", 0, (1LL << 62), (long long)p.seed, &s, &err))
     return fail("export-scene", err);
+  // Checked before the scene is generated (which would cost its whole time and memory first).
+  if (std::string why = gbufferSizeProblem(w, h); !why.empty())
+    return fail("export-scene", "--width " + std::to_string(w) + " --height " + std::to_string(h) + ": " + why);
   p.width = int(w);
   p.height = int(h);
   p.num_lights = int(n);
@@ -40,11 +43,10 @@ int runExportScene(const Argv& argv) {
   if (ec) return fail("export-scene", dir.string() + ": " + ec.message());
   const Scene scene = makeDefaultScene(p);
   const std::string gpath = (dir / "gbuffer.exr").string(), lpath = (dir / "lights.json").string();
-  if (!writeGBufferExr(gpath, scene.gbuffer, &err)) return fail("export-scene", err);
-  if (!writeLightsJson(lpath, scene.lights, &err)) {
-    std::filesystem::remove(gpath, ec);  // no partial output
+  OutputTransaction outputs;  // both files or neither
+  if (!outputs.stage(gpath, gbufferExrWriter(scene.gbuffer), &err) ||
+      !outputs.stage(lpath, lightsToJson(scene.lights), &err) || !outputs.commitAll(&err))
     return fail("export-scene", err);
-  }
   std::cout << "wrote " << gpath << " (" << p.width << "x" << p.height << ") and " << lpath << " ("
             << scene.lights.lights.size() << " lights)\n";
   return 0;

@@ -1,6 +1,5 @@
 // cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats.
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -42,6 +41,11 @@ int runRender(const Argv& argv) {
   RenderSettings settings;
   std::string err, label;
   if (!parseRenderSettings(args, &settings, &err)) return fail("render", err);
+  // Outputs that name one file twice are refused before any work (the second would replace the first).
+  std::vector<std::string> output_paths = {args.get("out", "render.exr")};
+  for (const char* o : {"stats", "preview"})
+    if (args.has(o)) output_paths.push_back(args.get(o));
+  if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
 
@@ -78,14 +82,10 @@ int runRender(const Argv& argv) {
     stats_json = frameStatsToJson(fs);
   }
 
-  // Outputs: stats and preview first, the EXR last; if any fails, the ones already written are
-  // removed, so a failed render leaves no output at all (each file is itself written atomically).
+  // Outputs: every file is written to its own exclusive temporary first and all are renamed into
+  // place only when all were written, so a failed render leaves every destination untouched.
   const std::string out = args.get("out", "render.exr");
-  std::vector<std::string> written;
-  auto failAndClean = [&](const std::string& message) {
-    for (const std::string& f : written) std::remove(f.c_str());
-    return fail("render", message);
-  };
+  OutputTransaction outputs;
   if (args.has("stats")) {
     stats_json["mode"] = settings.mode_name;
     stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";
@@ -93,8 +93,7 @@ int runRender(const Argv& argv) {
     stats_json["width"] = image.width;
     stats_json["height"] = image.height;
     stats_json["lights"] = scene.lights.lights.size();
-    if (!writeBytesAtomically(args.get("stats"), stats_json.dump(2) + "\n", &err)) return failAndClean(err);
-    written.push_back(args.get("stats"));
+    if (!outputs.stage(args.get("stats"), stats_json.dump(2) + "\n", &err)) return fail("render", err);
   }
   if (args.has("preview")) {
     plot::Raster r(image.width, image.height, plot::Rgb{0, 0, 0});
@@ -104,10 +103,11 @@ int runRender(const Argv& argv) {
         auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
         r.set(x, y, plot::Rgb{c(0), c(1), c(2)});
       }
-    if (!plot::writePng(args.get("preview"), r, &err)) return failAndClean(err);
-    written.push_back(args.get("preview"));
+    const std::vector<uint8_t> png = plot::encodePng(r);
+    if (png.empty()) return fail("render", args.get("preview") + ": PNG compression failed");
+    if (!outputs.stage(args.get("preview"), std::string(png.begin(), png.end()), &err)) return fail("render", err);
   }
-  if (!writeHdrExr(out, image, &err)) return failAndClean(err);
+  if (!outputs.stage(out, hdrExrWriter(image), &err) || !outputs.commitAll(&err)) return fail("render", err);
   std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
             << settings.mode_name << ", " << seconds << " s)\n";
   return 0;

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "build_tools/main_guard.h"
 #include "cli/commands.h"
 
 namespace {
@@ -33,9 +34,7 @@ void printUsage(std::ostream& o) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int dispatch(int argc, char** argv) {
   if (argc < 2) {
     printUsage(std::cerr);
     return 2;
@@ -53,4 +52,10 @@ int main(int argc, char** argv) {
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tileshade::runGuardedMain("tileshade", [&] { return dispatch(argc, argv); });
 }

@@ -45,6 +45,12 @@ bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::str
       !args.getInt("num-lights", 0, 65536, p.num_lights, &n, err) ||
       !args.getInt("seed", 0, (1LL << 62), (long long)p.seed, &s, err))
     return false;
+  // Checked before the scene is generated: a size no writer accepts would otherwise cost the
+  // whole scene's time and memory first.
+  if (std::string why = gbufferSizeProblem(w, h); !why.empty()) {
+    *err = "--width " + std::to_string(w) + " --height " + std::to_string(h) + ": " + why;
+    return false;
+  }
   p.width = int(w);
   p.height = int(h);
   p.num_lights = int(n);

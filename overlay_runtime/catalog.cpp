@@ -57,8 +57,10 @@ bool Catalog::addDirectory(const std::string& dir, std::string* err) {
     return false;
   }
   std::vector<fs::path> files;
-  for (const auto& de : fs::directory_iterator(dir, ec))
-    if (de.is_regular_file() && de.path().extension() == ".bin") files.push_back(de.path());
+  for (const auto& de : fs::directory_iterator(dir, ec)) {
+    std::error_code fe;  // never throws: a symlink loop is kept, and refused by readFileBytes below
+    if (de.path().extension() == ".bin" && (de.is_regular_file(fe) || de.is_symlink(fe))) files.push_back(de.path());
+  }
   if (ec) {
     *err = dir + ": " + ec.message();
     return false;

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "scene/gbuffer.h"
+#include "scene/printable_text.h"
 
 namespace tileshade::exr {
 
@@ -63,20 +64,7 @@ class HeaderReader {
   int64_t pos_ = 0;
 };
 
-/// Names from a damaged file, safe to put in a one-line message.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c >= 0x20 && c < 0x7f) {
-      out.push_back(char(c));
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    }
-  }
-  return out;
-}
+std::string printable(const std::string& s) { return printableText(s); }
 
 /// Encoded size of the fixed-size attribute types OpenEXR 3.1 knows. OpenEXR reads those values by
 /// their natural size and ignores the declared one, so the two must agree or OpenEXR and this
@@ -205,7 +193,7 @@ bool readHeader(HeaderReader& r, size_t max_name, HeaderFields* h, bool* empty, 
       if (!r.skip(size)) { *what = "header is truncated"; return false; }
       continue;
     }
-    if (size > kMaxParsedAttribute) { *what = "attribute '" + name + "' is absurdly large (" + std::to_string(size) + " bytes)"; return false; }
+    if (size > kMaxParsedAttribute) { *what = "attribute '" + printable(name) + "' is absurdly large (" + std::to_string(size) + " bytes)"; return false; }
     std::vector<unsigned char> v(static_cast<size_t>(size));
     if (!r.bytes(v.data(), size)) { *what = "header is truncated"; return false; }
     if (name == "channels") {
@@ -274,9 +262,9 @@ bool probeExrFile(const std::string& path, ProbeResult* out, std::string* what) 
     }
   }
   if (parts > 1) { *what = "multipart file with " + std::to_string(parts) + " parts (only single-part files are supported)"; return false; }
-  if (h.type == "deepscanline" || h.type == "deeptile") { *what = "deep data is not supported (part type " + h.type + ")"; return false; }
+  if (h.type == "deepscanline" || h.type == "deeptile") { *what = "deep data is not supported (part type " + printable(h.type) + ")"; return false; }
   if (multipart && h.type != "scanlineimage" && h.type != "tiledimage") {
-    *what = h.type.empty() ? "part has no type attribute" : "unsupported part type '" + h.type + "'";
+    *what = h.type.empty() ? "part has no type attribute" : "unsupported part type '" + printable(h.type) + "'";
     return false;
   }
   const bool tiled = multipart ? h.type == "tiledimage" : bool(version & kTiledFlag);
@@ -330,6 +318,21 @@ bool probeExrFile(const std::string& path, ProbeResult* out, std::string* what) 
   }
   if (chunks > r.remaining() / 8) {
     *what = "truncated file: the chunk offset table (" + std::to_string(chunks) + " entries) does not fit";
+    return false;
+  }
+  // The smallest file this header can describe: the offset table, every chunk's own header (y, size;
+  // tiled: 4 tile coordinates, size), and for uncompressed data every sample of the first level.
+  // Checked before OpenEXR allocates a frame buffer for the whole image.
+  int64_t min_data = 0;
+  if (h.compression == 0) {
+    for (const ChannelInfo& c : h.channels)
+      min_data += (w / c.x_sampling) * (ht / c.y_sampling) * (c.pixel_type == 1 ? 2 : 4);
+  }
+  const int64_t min_size = r.pos() + chunks * 8 + chunks * (tiled ? 20 : 8) + min_data;
+  if (file_size < min_size) {
+    *what = "truncated file: its header implies at least " + std::to_string(min_size) + " bytes (" +
+            std::to_string(w) + "x" + std::to_string(ht) + ", " + std::to_string(chunks) + " chunks) but the file has " +
+            std::to_string(file_size);
     return false;
   }
   out->parts = parts;

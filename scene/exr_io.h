@@ -52,14 +52,15 @@ void configureOpenExrLimits();
 /// "UINT", "HALF", "FLOAT" or "type N".
 std::string pixelTypeName(int pixel_type);
 
-/// Makes an exception message one line.
+/// Makes an exception message one line, with non-printable bytes escaped (printable_text.h).
 std::string oneLine(std::string s);
 
-/// An Imf::OStream over a FILE* that remembers any failure, so a writer can detect errors that
-/// OpenEXR swallows (its OutputFile destructor writes the offset table and ignores exceptions).
+/// An Imf::OStream over an already open descriptor (an exclusive temporary of atomic_file.h; it
+/// is duplicated, never opened by name) that remembers any failure, so a writer can detect errors
+/// that OpenEXR swallows (its OutputFile destructor writes the offset table and ignores exceptions).
 class CheckedOStream : public Imf::OStream {
  public:
-  explicit CheckedOStream(const std::string& path);
+  CheckedOStream(int fd, const std::string& name);
   ~CheckedOStream() override;
   bool isOpen() const { return file_ != nullptr; }
   void write(const char c[], int n) override;

@@ -1,4 +1,7 @@
 // scene/exr_util.cpp — OpenEXR helpers: limits, header cross-check, messages, a checked OStream.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <mutex>
@@ -10,6 +13,7 @@
 
 #include "scene/exr_io.h"
 #include "scene/gbuffer.h"
+#include "scene/printable_text.h"
 
 namespace tileshade::exr {
 
@@ -26,7 +30,7 @@ std::string oneLine(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r' || c == '\t') c = ' ';
   while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
+  return printableText(s);  // OpenEXR quotes names from the file: no escape sequences through
 }
 
 void configureOpenExrLimits() {
@@ -57,9 +61,13 @@ bool agreesWithProbe(const Imf::Header& header, const ProbeResult& p, std::strin
   return same;
 }
 
-CheckedOStream::CheckedOStream(const std::string& path) : Imf::OStream(path.c_str()) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) error_ = std::string("cannot create file: ") + std::strerror(errno);
+CheckedOStream::CheckedOStream(int fd, const std::string& name) : Imf::OStream(name.c_str()) {
+  const int own = fd >= 0 ? ::fcntl(fd, F_DUPFD_CLOEXEC, 0) : -1;
+  file_ = own >= 0 ? ::fdopen(own, "wb") : nullptr;
+  if (!file_) {
+    error_ = std::string("cannot open output stream: ") + std::strerror(errno);
+    if (own >= 0) ::close(own);
+  }
 }
 
 CheckedOStream::~CheckedOStream() {

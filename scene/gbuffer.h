@@ -6,6 +6,8 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/atomic_file.h"
+
 namespace tileshade {
 
 /// A pixel is sky when its Z24S8 word is at or above this value (depth24 == 0xFFFFFF).
@@ -41,7 +43,15 @@ struct GBuffer {
 /// "<path>: <what is wrong>"; *out is then unspecified.
 bool readGBufferExr(const std::string& path, GBuffer* out, std::string* err);
 
-/// Writes a G-buffer EXR (ZIP-compressed scanlines) through a temporary file renamed on success.
+/// Empty when the writer can write a G-buffer of this size, else why not (checked by commands while
+/// parsing their options, before a scene is generated).
+std::string gbufferSizeProblem(int64_t width, int64_t height);
+
+/// A FileWriter (atomic_file.h) of the G-buffer EXR (ZIP-compressed scanlines); it checks the size
+/// and channels first. The G-buffer must outlive the writer.
+FileWriter gbufferExrWriter(const GBuffer& gbuffer);
+
+/// Writes gbufferExrWriter() through an exclusive temporary file renamed on success.
 bool writeGBufferExr(const std::string& path, const GBuffer& gbuffer, std::string* err);
 
 }  // namespace tileshade

@@ -15,6 +15,7 @@
 #include "scene/camera.h"
 #include "scene/exr_io.h"
 #include "scene/gbuffer.h"
+#include "scene/printable_text.h"
 
 namespace tileshade {
 
@@ -57,7 +58,7 @@ bool readMatrix(const Imf::Header& h, const char* name, glm::dmat4* out, std::st
     return true;
   }
   if (auto it = h.find(name); it != h.end()) {
-    *what = std::string("camera attribute ") + name + " has type " + it.attribute().typeName() + ", expected m44f";
+    *what = std::string("camera attribute ") + name + " has type " + printableText(it.attribute().typeName()) + ", expected m44f";
     return false;
   }
   *what = std::string("missing camera attribute ") + name;
@@ -82,7 +83,7 @@ bool readHeaderFields(const Imf::Header& h, GBuffer* out, std::string* what) {
     } else if (const auto* d = dynamic_cast<const Imf::DoubleAttribute*>(a)) {
       s = d->value();
     } else {
-      *what = std::string("attribute irradianceScale has type ") + a->typeName() + ", expected float";
+      *what = std::string("attribute irradianceScale has type ") + printableText(a->typeName()) + ", expected float";
       return false;
     }
     if (!std::isfinite(s) || s < 0.0) {
@@ -152,59 +153,65 @@ bool readGBufferExr(const std::string& path, GBuffer* out, std::string* err) {
   return ok;
 }
 
-bool writeGBufferExr(const std::string& path, const GBuffer& g, std::string* err) {
-  if (g.width < 1 || g.height < 1 || g.width > kMaxDimension || g.height > kMaxDimension ||
-      int64_t(g.width) * g.height > kMaxPixels) {
-    if (err) *err = path + ": cannot write a G-buffer of size " + std::to_string(g.width) + "x" + std::to_string(g.height);
-    return false;
-  }
-  for (int i = 0; i < 5; ++i) {
-    if (channelVector(g, i)->size() != g.pixelCount()) {
-      if (err) *err = path + ": channel " + kChannelNames[i] + " has " + std::to_string(channelVector(g, i)->size()) +
-                      " words, expected " + std::to_string(g.pixelCount());
+std::string gbufferSizeProblem(int64_t width, int64_t height) {
+  if (width < 1 || height < 1 || width > kMaxDimension || height > kMaxDimension || width * height > kMaxPixels)
+    return "cannot write a G-buffer of size " + std::to_string(width) + "x" + std::to_string(height) + " (limit " +
+           std::to_string(kMaxPixels) + " pixels, " + std::to_string(kMaxDimension) + " per side)";
+  return "";
+}
+
+FileWriter gbufferExrWriter(const GBuffer& g) {
+  return [&g](int fd, std::string* werr) {
+    if (std::string why = gbufferSizeProblem(g.width, g.height); !why.empty()) {
+      *werr = why;
       return false;
     }
-  }
-  if (!std::isfinite(g.irradiance_scale) || g.irradiance_scale < 0.0) {
-    if (err) *err = path + ": irradiance_scale must be finite and >= 0";
-    return false;
-  }
-  return writeFileAtomically(
-      path,
-      [&g](const std::string& tmp, std::string* werr) {
-        try {
-          Imf::Header header(g.width, g.height);
-          header.compression() = Imf::ZIP_COMPRESSION;
-          for (const char* name : kChannelNames) header.channels().insert(name, Imf::Channel(Imf::UINT));
-          Imath::M44f wc, wn;
-          for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) {
-              wc[i][j] = float(g.camera.world_to_camera[i][j]);
-              wn[i][j] = float(g.camera.world_to_ndc[i][j]);
-            }
-          header.insert("worldToCamera", Imf::M44fAttribute(wc));
-          header.insert("worldToNDC", Imf::M44fAttribute(wn));
-          header.insert("irradianceScale", Imf::FloatAttribute(float(g.irradiance_scale)));
-          exr::CheckedOStream os(tmp);
-          if (!os.isOpen()) return os.finish(werr);
-          {
-            Imf::OutputFile out(os, header);
-            Imf::FrameBuffer fb;
-            const Imath::Box2i dw = header.dataWindow();
-            for (int i = 0; i < 5; ++i)
-              fb.insert(kChannelNames[i],
-                        Imf::Slice::Make(Imf::UINT, channelVector(g, i)->data(), dw, sizeof(uint32_t),
-                                         sizeof(uint32_t) * size_t(g.width)));
-            out.setFrameBuffer(fb);
-            out.writePixels(g.height);
-          }  // the destructor writes the offset table; CheckedOStream records any failure
-          return os.finish(werr);
-        } catch (const std::exception& e) {
-          *werr = exr::oneLine(e.what());
-          return false;
+    for (int i = 0; i < 5; ++i) {
+      if (channelVector(g, i)->size() != g.pixelCount()) {
+        *werr = std::string("channel ") + kChannelNames[i] + " has " + std::to_string(channelVector(g, i)->size()) +
+                " words, expected " + std::to_string(g.pixelCount());
+        return false;
+      }
+    }
+    if (!std::isfinite(g.irradiance_scale) || g.irradiance_scale < 0.0) {
+      *werr = "irradiance_scale must be finite and >= 0";
+      return false;
+    }
+    try {
+      Imf::Header header(g.width, g.height);
+      header.compression() = Imf::ZIP_COMPRESSION;
+      for (const char* name : kChannelNames) header.channels().insert(name, Imf::Channel(Imf::UINT));
+      Imath::M44f wc, wn;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+          wc[i][j] = float(g.camera.world_to_camera[i][j]);
+          wn[i][j] = float(g.camera.world_to_ndc[i][j]);
         }
-      },
-      err);
+      header.insert("worldToCamera", Imf::M44fAttribute(wc));
+      header.insert("worldToNDC", Imf::M44fAttribute(wn));
+      header.insert("irradianceScale", Imf::FloatAttribute(float(g.irradiance_scale)));
+      exr::CheckedOStream os(fd, "output");
+      if (!os.isOpen()) return os.finish(werr);
+      {
+        Imf::OutputFile out(os, header);
+        Imf::FrameBuffer fb;
+        const Imath::Box2i dw = header.dataWindow();
+        for (int i = 0; i < 5; ++i)
+          fb.insert(kChannelNames[i], Imf::Slice::Make(Imf::UINT, channelVector(g, i)->data(), dw, sizeof(uint32_t),
+                                                       sizeof(uint32_t) * size_t(g.width)));
+        out.setFrameBuffer(fb);
+        out.writePixels(g.height);
+      }  // the destructor writes the offset table; CheckedOStream records any failure
+      return os.finish(werr);
+    } catch (const std::exception& e) {
+      *werr = exr::oneLine(e.what());
+      return false;
+    }
+  };
+}
+
+bool writeGBufferExr(const std::string& path, const GBuffer& g, std::string* err) {
+  return writeFileAtomically(path, gbufferExrWriter(g), err);
 }
 
 }  // namespace tileshade

@@ -72,46 +72,45 @@ uint16_t storeHalf(float f) {
   return floatToHalf(y);
 }
 
+FileWriter hdrExrWriter(const HdrImage& image) {
+  return [&image](int fd, std::string* werr) {
+    if (image.width < 1 || image.height < 1 || image.width > kMaxDimension || image.height > kMaxDimension ||
+        int64_t(image.width) * image.height > kMaxPixels) {
+      *werr = "cannot write an image of size " + std::to_string(image.width) + "x" + std::to_string(image.height);
+      return false;
+    }
+    const size_t n = size_t(image.width) * size_t(image.height);
+    if (image.rgba.size() != 4 * n) {
+      *werr = "image has " + std::to_string(image.rgba.size()) + " values, expected " + std::to_string(4 * n);
+      return false;
+    }
+    try {
+      Imf::Header header(image.width, image.height);
+      header.compression() = Imf::ZIP_COMPRESSION;
+      static const char* const names[4] = {"R", "G", "B", "A"};
+      for (const char* c : names) header.channels().insert(c, Imf::Channel(Imf::HALF));
+      exr::CheckedOStream os(fd, "output");
+      if (!os.isOpen()) return os.finish(werr);
+      {
+        Imf::OutputFile out(os, header);
+        Imf::FrameBuffer fb;
+        const Imath::Box2i dw = header.dataWindow();
+        for (int c = 0; c < 4; ++c)
+          fb.insert(names[c], Imf::Slice::Make(Imf::HALF, image.rgba.data() + c, dw, 4 * sizeof(uint16_t),
+                                               4 * sizeof(uint16_t) * size_t(image.width)));
+        out.setFrameBuffer(fb);
+        out.writePixels(image.height);
+      }
+      return os.finish(werr);
+    } catch (const std::exception& e) {
+      *werr = exr::oneLine(e.what());
+      return false;
+    }
+  };
+}
+
 bool writeHdrExr(const std::string& path, const HdrImage& image, std::string* err) {
-  if (image.width < 1 || image.height < 1 || image.width > kMaxDimension || image.height > kMaxDimension ||
-      int64_t(image.width) * image.height > kMaxPixels) {
-    if (err) *err = path + ": cannot write an image of size " + std::to_string(image.width) + "x" +
-                    std::to_string(image.height);
-    return false;
-  }
-  const size_t n = size_t(image.width) * size_t(image.height);
-  if (image.rgba.size() != 4 * n) {
-    if (err) *err = path + ": image has " + std::to_string(image.rgba.size()) + " values, expected " +
-                    std::to_string(4 * n);
-    return false;
-  }
-  return writeFileAtomically(
-      path,
-      [&image](const std::string& tmp, std::string* werr) {
-        try {
-          Imf::Header header(image.width, image.height);
-          header.compression() = Imf::ZIP_COMPRESSION;
-          static const char* const names[4] = {"R", "G", "B", "A"};
-          for (const char* c : names) header.channels().insert(c, Imf::Channel(Imf::HALF));
-          exr::CheckedOStream os(tmp);
-          if (!os.isOpen()) return os.finish(werr);
-          {
-            Imf::OutputFile out(os, header);
-            Imf::FrameBuffer fb;
-            const Imath::Box2i dw = header.dataWindow();
-            for (int c = 0; c < 4; ++c)
-              fb.insert(names[c], Imf::Slice::Make(Imf::HALF, image.rgba.data() + c, dw, 4 * sizeof(uint16_t),
-                                                   4 * sizeof(uint16_t) * size_t(image.width)));
-            out.setFrameBuffer(fb);
-            out.writePixels(image.height);
-          }
-          return os.finish(werr);
-        } catch (const std::exception& e) {
-          *werr = exr::oneLine(e.what());
-          return false;
-        }
-      },
-      err);
+  return writeFileAtomically(path, hdrExrWriter(image), err);
 }
 
 namespace {

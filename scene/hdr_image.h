@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/atomic_file.h"
+
 namespace tileshade {
 
 /// Largest finite fp16 value; every stored channel is clamped to [0, kHalfMax].
@@ -34,7 +36,10 @@ uint16_t storeHalf(float f);
 /// The fp16 frame as float RGBA (exact), for comparison.
 FloatImage toFloatImage(const HdrImage& image);
 
-/// Writes HALF channels R, G, B, A (ZIP) through a temporary file renamed on success.
+/// A FileWriter (atomic_file.h) of the image as HALF channels R, G, B, A (ZIP); it checks the
+/// image's size first. The image must outlive the writer.
+FileWriter hdrExrWriter(const HdrImage& image);
+/// Writes hdrExrWriter() through an exclusive temporary file renamed on success.
 bool writeHdrExr(const std::string& path, const HdrImage& image, std::string* err);
 /// Reads R, G, B and optionally A (any pixel type) of a single-part image as float.
 bool readFloatExr(const std::string& path, FloatImage* out, std::string* err);

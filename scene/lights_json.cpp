@@ -1,15 +1,18 @@
 // scene/lights_json.cpp — fully validating lights JSON reader (SPEC 3.2) and round-trip writer.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "scene/atomic_file.h"
 #include "scene/lights.h"
+#include "scene/printable_text.h"
 
 namespace tileshade {
 
@@ -19,7 +22,13 @@ using nlohmann::json;
 
 constexpr size_t kMaxLightsFileBytes = size_t(64) << 20;
 constexpr int kMaxJsonDepth = 16;
-constexpr size_t kMaxJsonValues = size_t(8) << 20;
+/// The largest valid file (kMaxLights spot lights with every field and four clip planes) has
+/// 41 values per light, about 2.7 million in all; anything beyond this cap is refused while parsing.
+constexpr size_t kMaxJsonValues = 3'000'000;
+/// A light has 12 possible fields; no object of a valid file comes near this.
+constexpr size_t kMaxKeysPerObject = 64;
+/// No array but "lights" holds more than 4 elements in a valid file (a plane, the plane list).
+constexpr size_t kMaxArrayElements = 64;
 
 /// Thrown (and caught inside this file) to stop at the first problem found.
 struct Invalid {
@@ -43,7 +52,8 @@ std::string shown(const json& v) {
   if (v.is_number_float() && !std::isfinite(v.get<double>()))
     return v.get<double>() > 0 ? "inf (number out of range)" : "-inf (number out of range)";
   if (v.is_array() || v.is_object()) return kindOf(v);
-  std::string s = v.dump();
+  // ASCII-only dump (control and non-ASCII characters as \uXXXX), then escaped once more.
+  std::string s = printableText(v.dump(-1, ' ', true, json::error_handler_t::replace));
   if (s.size() > 40) s = s.substr(0, 37) + "...";
   return s;
 }
@@ -59,7 +69,7 @@ class LightReader {
   LightReader(const std::string& name, size_t index, const json& obj) : name_(name), index_(index), obj_(obj) {}
 
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    throw Invalid{name_ + ": light " + std::to_string(index_) + ": field '" + field + "': " + problem};
+    throw Invalid{name_ + ": light " + std::to_string(index_) + ": field '" + printableText(field) + "': " + problem};
   }
 
   const json* get(const char* field, bool required) const {
@@ -200,20 +210,23 @@ class BoundedSax {
   bool number_float(json::number_float_t v, const json::string_t& s) { return value() && dom_.number_float(v, s); }
   bool string(json::string_t& v) { return value() && dom_.string(v); }
   bool binary(json::binary_t& v) { return value() && dom_.binary(v); }
-  bool start_object(std::size_t n) { return value() && enter() && dom_.start_object(n); }
-  bool start_array(std::size_t n) { return value() && enter() && dom_.start_array(n); }
-  bool end_object() { --depth_; return dom_.end_object(); }
-  bool end_array() { --depth_; return dom_.end_array(); }
+  bool start_object(std::size_t n) { return value() && enter(false) && dom_.start_object(n); }
+  bool start_array(std::size_t n) { return value() && enter(true) && dom_.start_array(n); }
+  bool end_object() { leave(); return dom_.end_object(); }
+  bool end_array() { leave(); return dom_.end_array(); }
   bool key(json::string_t& k) {
-    if (depth_ == 1) {
-      if (!firstTime(&top_keys_, k)) return duplicate("field '" + k + "' appears twice");
-      top_key_ = k;
+    // Keys of one object: counted and capped, duplicates found by hash (linear overall).
+    Level& level = levels_[size_t(depth_)];
+    if (++level.count > kMaxKeysPerObject) {
+      error_ = where() + "more than " + std::to_string(kMaxKeysPerObject) + " fields in one object";
+      return false;
     }
-    if (depth_ == 3 && top_key_ == "lights") {
-      if (!firstTime(&light_keys_, k))
-        return duplicate("light " + std::to_string(light_) + ": field '" + k + "': appears twice");
-      field_ = k;
+    if (!level.keys.insert(k).second) {
+      error_ = where() + "field '" + printableText(k) + "': appears twice (duplicate keys are ambiguous)";
+      return false;
     }
+    if (depth_ == 1) top_key_ = k;
+    if (depth_ == 3 && top_key_ == "lights") field_ = k;
     return dom_.key(k);
   }
   template <class Exception>
@@ -222,10 +235,10 @@ class BoundedSax {
     const size_t p = what.find("] ");
     if (p != std::string::npos) what = what.substr(p + 2);
     if (ex.id == 406 && light_ >= 0 && !field_.empty())
-      error_ = "light " + std::to_string(light_) + ": field '" + field_ + "': must be finite (got " + token +
-               ", out of range for a double)";
+      error_ = "light " + std::to_string(light_) + ": field '" + printableText(field_) + "': must be finite (got " +
+               printableText(token) + ", out of range for a double)";
     else
-      error_ = "not valid JSON: at byte " + std::to_string(byte) + ": " + what;
+      error_ = "not valid JSON: at byte " + std::to_string(byte) + ": " + printableText(what);
     return false;
   }
   const std::string& error() const { return error_; }
@@ -237,45 +250,61 @@ class BoundedSax {
       return false;
     }
     if (depth_ == 2 && top_key_ == "lights") {
-      ++light_;
+      // Lights are counted as they are parsed: the limit stops the parse, not the DOM afterwards.
+      if (++light_ >= long(kMaxLights)) {
+        error_ = "too many lights: more than " + std::to_string(kMaxLights);
+        return false;
+      }
       field_.clear();
-      light_keys_.clear();
     }
-    return true;
-  }
-  static bool firstTime(std::vector<std::string>* seen, const std::string& k) {
-    if (std::find(seen->begin(), seen->end(), k) != seen->end()) return false;
-    seen->push_back(k);
-    return true;
-  }
-  bool duplicate(const std::string& message) {
-    error_ = message + " (duplicate keys are ambiguous)";
-    return false;
-  }
-  bool enter() {
-    if (++depth_ > kMaxJsonDepth) {
-      error_ = "not a lights file: nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+    if (depth_ >= 1 && levels_[size_t(depth_)].array && !(depth_ == 2 && top_key_ == "lights") &&
+        ++levels_[size_t(depth_)].count > kMaxArrayElements) {
+      error_ = where() + "more than " + std::to_string(kMaxArrayElements) + " elements in one array";
       return false;
     }
     return true;
   }
+  bool enter(bool array) {
+    if (++depth_ > kMaxJsonDepth) {
+      error_ = "not a lights file: nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+      return false;
+    }
+    Level& level = levels_[size_t(depth_)];
+    level.array = array;
+    level.count = 0;
+    level.keys.clear();
+    return true;
+  }
+  void leave() { --depth_; }
+  /// "light N: " inside a light, else "".
+  std::string where() const {
+    return depth_ >= 3 && top_key_ == "lights" && light_ >= 0 ? "light " + std::to_string(light_) + ": " : "";
+  }
 
+  struct Level {
+    bool array = false;
+    size_t count = 0;                     ///< keys of an object, elements of an array
+    std::unordered_set<std::string> keys;  ///< an object's keys so far
+  };
   nlohmann::detail::json_sax_dom_parser<json> dom_;
   size_t values_ = 0;
   int depth_ = 0;
   long light_ = -1;
   std::string top_key_, field_, error_;
-  std::vector<std::string> top_keys_, light_keys_;
+  std::array<Level, kMaxJsonDepth + 1> levels_;
 };
 
 void parseOrThrow(std::string_view text, const std::string& name, LightList* out) {
+  // A NUL byte would end the parse silently with the rest of the file ignored.
+  if (const size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw Invalid{name + ": not a lights file: NUL byte at byte " + std::to_string(nul)};
   json doc;
   BoundedSax sax(doc);
   if (!json::sax_parse(text.begin(), text.end(), &sax) || doc.is_discarded())
     throw Invalid{name + ": " + (sax.error().empty() ? "not valid JSON" : sax.error())};
   if (!doc.is_object()) throw Invalid{name + ": top level must be an object with a \"lights\" array (got " + kindOf(doc) + ")"};
   for (auto it = doc.begin(); it != doc.end(); ++it)
-    if (it.key() != "lights") throw Invalid{name + ": unknown top-level field '" + it.key() + "' (only \"lights\" is allowed)"};
+    if (it.key() != "lights") throw Invalid{name + ": unknown top-level field '" + printableText(it.key()) + "' (only \"lights\" is allowed)"};
   auto lights = doc.find("lights");
   if (lights == doc.end()) throw Invalid{name + ": missing field 'lights' (expected an array of lights)"};
   if (!lights->is_array()) throw Invalid{name + ": field 'lights' must be an array (got " + kindOf(*lights) + ")"};

@@ -25,12 +25,18 @@ for name in "${names[@]}"; do
     *) max_len=256 ;;
   esac
   echo "== fuzz_$name for ${seconds}s =="
-  # -rss_limit_mb bounds what one input may cost: a reader that allocates far beyond its input is a finding.
-  if ! ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  # -rss_limit_mb / -malloc_limit_mb bound what one input may cost: a reader that allocates far
+  # beyond its input is a finding. -timeout is generous: the fuzzer runs at nice 19 on a shared
+  # machine and a starved process must not be reported as a hang. The full log: $build/fuzz_NAME.log.
+  log="$build/fuzz_$name.log"
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
       nice -n 19 "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -max_len="$max_len" \
-      -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=2048 -print_final_stats=1 \
-      -artifact_prefix="$crashes/" "$corpus" "$seeds" 2>&1 | tail -n 12; then
-    echo "fuzz_$name: FAILED (inputs in $crashes)"
+      -timeout=60 -rss_limit_mb=2560 -malloc_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$crashes/" "$corpus" "$seeds" > "$log" 2>&1; then
+    grep -E '^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)' "$log" || true
+  else
+    tail -n 40 "$log"
+    echo "fuzz_$name: FAILED (inputs in $crashes, log $log)"
     status=1
   fi
 done

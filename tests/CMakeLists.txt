@@ -14,14 +14,17 @@ target_compile_definitions(ts_test_support PUBLIC
 add_executable(format_tests
   main.cpp
   test_atomic_file.cpp
+  test_atomic_file_safety.cpp
   test_gbuffer_exr.cpp
+  test_exr_limits.cpp
   test_lights_json.cpp
+  test_lights_json_limits.cpp
   test_hdr_image.cpp
   test_third_party_exr.cpp
   test_image_compare.cpp
 )
 target_link_libraries(format_tests PRIVATE ts_test_support)
-catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120)
+catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 
 add_executable(unit_tests
   main.cpp
@@ -111,6 +114,7 @@ add_executable(build_tests
   test_blob_build.cpp
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
+  test_ninja_injection.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")

@@ -16,7 +16,7 @@ fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, mes
   msg="$("$@" 2>&1 >/dev/null)"; rc=$?
   [ $rc -ne 0 ] || { echo "  expected failure, got exit 0: $*"; return 1; }
   [ ! -e "$out" ] || { echo "  output $out exists after failure"; return 1; }
-  ls "$(dirname "$out")" | grep -q '\.tmp\.' && { echo "  temporary file left behind"; return 1; }
+  ls -A "$(dirname "$out")" 2>/dev/null | grep -q '\.tmp[-.]' && { echo "  temporary file left behind"; return 1; }
   printf '%s' "$msg" | grep -qF -- "$phrase" || { echo "  message lacks '$phrase': $msg"; return 1; }
   return 0
 }
@@ -27,7 +27,9 @@ done
 check "top-level --help lists commands" bash -c "'$ts' --help | grep -q 'render'"
 check "unknown command fails" bash -c "! '$ts' frobnicate 2>/dev/null"
 
-bad="$root/../shared/data/exr/openexr/invalid.exr"
+# A corrupt EXR made here (EXR magic and version, then garbage), so the check needs only the repository.
+bad="$work/invalid.exr"
+printf 'v/1\001\002\000\000\000garbage, not a header' > "$bad"
 check "render rejects a corrupt EXR, names it, writes nothing" \
   fails_cleanly "$work/o1.exr" "invalid.exr" "$ts" render --gbuffer "$bad" --lights /dev/null --out "$work/o1.exr"
 echo '{"lights":[{"type":"laser","position":[0,0,0],"color":[1,1,1],"intensity":1,"radius":1}]}' > "$work/bad.json"
@@ -58,6 +60,16 @@ check "scan --json reports the undeclared macro" bash -c "'$ts' scan --source '$
 check "render removes its outputs when a later one fails (bad --preview path)" \
   fails_cleanly "$work/o5.exr" "nonexistent" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --out "$work/o5.exr" --stats "$work/o5.json" --preview "$work/nonexistent/x.png"
 check "render --stats is removed too when the preview fails" test ! -e "$work/o5.json"
+printf 'old stats' > "$work/old.json"
+check "render keeps an existing --stats file when the EXR output fails" \
+  fails_cleanly "/nonexistent/x.exr" "/nonexistent" "$ts" render --scene default --width 16 --height 16 --num-lights 4 --stats "$work/old.json" --out /nonexistent/x.exr
+check "the old stats file is untouched" bash -c "[ \"\$(cat '$work/old.json')\" = 'old stats' ]"
+check "render refuses --out and --stats naming the same file" \
+  fails_cleanly "$work/same.exr" "same file" "$ts" render --scene default --width 16 --height 16 --num-lights 4 --out "$work/same.exr" --stats "$work/same.exr"
+check "render refuses a default-scene size no writer accepts before generating it" \
+  fails_cleanly "$work/big.exr" "cannot write a G-buffer of size 16384x4097" "$ts" render --scene default --width 16384 --height 4097 --out "$work/big.exr"
+check "export-scene refuses a size the G-buffer writer cannot write, writing nothing" \
+  fails_cleanly "$work/big/gbuffer.exr" "16384x4097" "$ts" export-scene --out "$work/big" --width 16384 --height 4097
 check "an option never takes the next option as its value" fails_cleanly "$work/--help" "needs a value" "$ts" render --out --help
 
 echo "$((checks - failures)) passed, $failures failed"

@@ -50,21 +50,21 @@ TEST_CASE("writeBytesAtomically replaces an existing file completely", "[formats
   CHECK(slurp(path) == "short");
 }
 
-TEST_CASE("writeFileAtomically gives the writer a temporary sibling path, not the destination", "[formats]") {
+TEST_CASE("writeFileAtomically gives the writer a fresh temporary sibling, not the destination", "[formats]") {
   const std::string dir = test::scratchDir("atomic_tmpname");
   const std::string path = dir + "/x.exr";
   std::string seen;
   std::string err;
   REQUIRE(writeFileAtomically(
       path,
-      [&](const std::string& tmp, std::string*) {
-        seen = tmp;
-        std::ofstream(tmp) << "data";
-        return !fs::exists(path);  // the destination must not exist while writing
+      [&](int fd, std::string* werr) {
+        seen = fs::read_symlink("/proc/self/fd/" + std::to_string(fd)).string();
+        // The destination must not exist while writing, and the temporary starts empty.
+        return !fs::exists(path) && fs::file_size(seen) == 0 && writeAllToFd(fd, "data", werr);
       },
       &err));
   CHECK(fs::path(seen).parent_path() == fs::path(path).parent_path());
-  CHECK(seen.rfind(path + ".tmp.", 0) == 0);
+  CHECK(fs::path(seen).filename().string().rfind(".x.exr.tmp-", 0) == 0);
   CHECK_FALSE(fs::exists(seen));
   CHECK(slurp(path) == "data");
 }
@@ -75,8 +75,8 @@ TEST_CASE("writeFileAtomically removes the temporary file when the writer fails"
   std::string err;
   const bool ok = writeFileAtomically(
       path,
-      [](const std::string& tmp, std::string* werr) {
-        std::ofstream(tmp) << "partial";
+      [](int fd, std::string* werr) {
+        writeAllToFd(fd, "partial", werr);
         *werr = "disk on fire";
         return false;
       },
@@ -92,8 +92,8 @@ TEST_CASE("writeFileAtomically turns a writer exception into an error and leaves
   std::string err;
   const bool ok = writeFileAtomically(
       path,
-      [](const std::string& tmp, std::string*) -> bool {
-        std::ofstream(tmp) << "partial";
+      [](int fd, std::string* werr) -> bool {
+        writeAllToFd(fd, "partial", werr);
         throw std::runtime_error("boom");
       },
       &err);
@@ -107,7 +107,7 @@ TEST_CASE("writeFileAtomically keeps the old file when the writer fails", "[form
   const std::string path = dir + "/out.txt";
   std::string err;
   REQUIRE(writeBytesAtomically(path, "old", &err));
-  CHECK_FALSE(writeFileAtomically(path, [](const std::string&, std::string*) { return false; }, &err));
+  CHECK_FALSE(writeFileAtomically(path, [](int, std::string*) { return false; }, &err));
   CHECK(slurp(path) == "old");
   CHECK(countEntries(dir) == 1);
 }

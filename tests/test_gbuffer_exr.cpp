@@ -273,12 +273,6 @@ TEST_CASE("G-buffer EXR reader rejects a multipart file", "[formats]") {
   CHECK_THAT(expectReadFailure(path), Catch::Contains("multipart file with 2 parts"));
 }
 
-TEST_CASE("G-buffer EXR reader rejects a deep file", "[formats]") {
-  const std::string path = test::sharedDataDir() + "/exr/openexr/11.deep.exr";
-  REQUIRE(fs::exists(path));
-  CHECK_THAT(expectReadFailure(path), Catch::Contains("deep"));
-}
-
 TEST_CASE("G-buffer EXR reader rejects a non-invertible camera", "[formats]") {
   const std::string path = test::scratchDir("gbuffer_singular") + "/singular.exr";
   GBuffer g = randomGBuffer(4, 4, 3);

@@ -276,7 +276,7 @@ TEST_CASE("lights JSON rejects more than kMaxLights lights", "[formats]") {
   std::string text = "{\"lights\": [";
   for (size_t i = 0; i <= kMaxLights; ++i) text += i ? ",{}" : "{}";
   text += "]}";
-  CHECK_THAT(reject(text), Catch::Contains("too many lights: 65537 (at most 65536)"));
+  CHECK_THAT(reject(text), Catch::Contains("too many lights: more than 65536"));
 }
 
 TEST_CASE("lights JSON rejects unknown fields by name", "[formats]") {

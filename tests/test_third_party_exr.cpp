@@ -33,7 +33,11 @@ std::string cell(std::string s) {
 TEST_CASE("third-party EXR files are all rejected as G-buffers with a clear error, within 10 s each",
           "[formats][third_party]") {
   const std::string root = test::sharedDataDir() + "/exr";
-  REQUIRE(fs::is_directory(root));
+  if (!fs::is_directory(root)) {
+    // The corpus is optional (it lives beside the clone, not in it); CTest reports this as skipped.
+    test::skipTest(root + " is not present (clone without ../shared): the third-party EXR corpus is not run");
+    return;
+  }
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(root))
     if (e.is_regular_file()) files.push_back(e.path().string());

@@ -1,16 +1,24 @@
 // tests/support/test_paths.cpp — shared data and scratch directory locations for tests.
 #include "tests/support/test_paths.h"
 
+#include <catch2/catch.hpp>
+
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace tileshade::test {
 
 std::string sharedDataDir() {
   return (std::filesystem::path(TILESHADE_SOURCE_DIR) / ".." / "shared" / "data").lexically_normal();
+}
+
+void skipTest(const std::string& reason) {
+  std::cout << "SKIPPED: " << reason << std::endl;
+  WARN("SKIPPED: " << reason);
 }
 
 std::string writableExecutableMappings() {

@@ -6,6 +6,9 @@ namespace tileshade::test {
 
 /// ../shared/data relative to the project root (read-only third-party files).
 std::string sharedDataDir();
+/// Prints "SKIPPED: <reason>" (CTest's SKIP_REGULAR_EXPRESSION for the Catch2 tests turns this into
+/// a skipped test; Catch2 v2 has no SKIP of its own). The caller returns right after.
+void skipTest(const std::string& reason);
 /// Lines of /proc/self/maps whose permissions are both writable and executable (empty = W^X holds).
 std::string writableExecutableMappings();
 
