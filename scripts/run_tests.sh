@@ -1,13 +1,38 @@
 #!/usr/bin/env bash
-# Installs dependencies if missing, builds tileshade and runs the whole test suite (CTest), then
-# the format and robustness tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Installs dependencies if missing, builds tileshade and runs the whole test suite (CTest); then the
+# whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer; the renderer, overlay-cache
+# and pipeline tests (and a small default-scene render) under ThreadSanitizer; and every fuzzer for
+# a short bounded time (FUZZ_SECONDS, default 20 each). This is what CI runs (.ci/run).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+extra="${CMAKE_ARGS:-}"
+step() { echo "== $1 ($(date -u +%H:%M:%S)) =="; }
 "$root/scripts/install_deps.sh"
+
+step "Release build and the whole suite"
 "$root/scripts/build.sh"
 (cd "$root/build" && ctest --output-on-failure --no-tests=error -j2)
-echo "== format and robustness tests under ASan + UBSan =="
-BUILD_DIR="$root/build-asan" CMAKE_ARGS="-DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug" \
-  "$root/scripts/build.sh" --target format_tests
+
+step "the whole suite under ASan + UBSan"
+BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+  "$root/scripts/build.sh"
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2 -R '^format:')
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2)
+
+step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
+BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+  "$root/scripts/build.sh" --target tileshade pipeline_tests overlay_tests perm_tests
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+(cd "$root/build-tsan" && ctest --output-on-failure --no-tests=error -j2 -R '^(pipeline|overlay|perm):')
+tsan_out="$(mktemp -d)"
+"$root/build-tsan/cli/tileshade" render --scene default --width 320 --height 180 --num-lights 256 --workers 2 \
+  --out "$tsan_out/perm.exr" --stats "$tsan_out/perm.json"
+"$root/build-tsan/cli/tileshade" render --scene default --width 320 --height 180 --num-lights 256 --workers 2 \
+  --mode uber --out "$tsan_out/uber.exr"
+"$root/build-tsan/cli/tileshade" compare "$tsan_out/perm.exr" "$tsan_out/uber.exr" --json | grep -q '"differing_pixels": 0'
+rm -rf "$tsan_out"
+unset TSAN_OPTIONS
+
+step "fuzzers, ${FUZZ_SECONDS:-20} s each"
+CMAKE_ARGS="$extra" "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-20}"
+step "done"

@@ -97,7 +97,8 @@ catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
-         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR}
+                 $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
 
 # `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).

@@ -2,7 +2,7 @@
 # tests/cli_tests.sh — end-to-end checks of the tileshade command line: --help, exit codes, no
 # partial output on bad input, export -> render -> compare on a small scene.
 set -u
-ts="$1"; root="$2"
+ts="$1"; root="$2"; sanitized="${3:-0}"  # 1: a sanitizer build (no address-space limits)
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 failures=0; checks=0
 check() {  # check "description" command...
@@ -70,6 +70,15 @@ check "render refuses a default-scene size no writer accepts before generating i
   fails_cleanly "$work/big.exr" "cannot write a G-buffer of size 16384x4097" "$ts" render --scene default --width 16384 --height 4097 --out "$work/big.exr"
 check "export-scene refuses a size the G-buffer writer cannot write, writing nothing" \
   fails_cleanly "$work/big/gbuffer.exr" "16384x4097" "$ts" export-scene --out "$work/big" --width 16384 --height 4097
+mkdir -p "$work/loop" && ln -s loop.bin "$work/loop/loop.bin"
+check "render with a symlink loop in the catalog directory fails with a message, not an abort" bash -c "
+  msg=\"\$('$ts' render --scene default --width 16 --height 16 --num-lights 4 --permutations '$work/loop' --out '$work/loop.exr' 2>&1)\"; rc=\$?
+  [ \$rc -eq 1 ] && [ -n \"\$msg\" ] && [ ! -e '$work/loop.exr' ]"
+if [ "$sanitized" != 1 ]; then
+  check "running out of memory ends with 'tileshade: out of memory' and exit 1, not an abort" bash -c "
+    msg=\"\$(ulimit -v 300000; '$ts' render --scene default --width 8192 --height 8192 --num-lights 4 --out '$work/oom.exr' 2>&1)\"; rc=\$?
+    [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q '^tileshade: out of memory' && [ ! -e '$work/oom.exr' ]"
+fi
 check "an option never takes the next option as its value" fails_cleanly "$work/--help" "needs a value" "$ts" render --out --help
 
 echo "$((checks - failures)) passed, $failures failed"
