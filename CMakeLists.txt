@@ -44,8 +44,10 @@ target_include_directories(tileshade_flags INTERFACE ${CMAKE_SOURCE_DIR} ${GLM_I
                                                      ${NLOHMANN_JSON_INCLUDE_DIR})
 target_compile_definitions(tileshade_flags INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SILENT_WARNINGS)
 if(TILESHADE_SANITIZE)
-  target_compile_options(tileshade_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                   -fno-sanitize-recover=undefined)
+  # -fno-sanitize=function: kernels are flat code copied into an overlay mapping at run time, without
+  # the type-hash prologue that check reads before the entry (it would read before the mapping).
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=function
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
 endif()
 if(TILESHADE_FUZZ)

@@ -186,7 +186,10 @@ bool readHeader(HeaderReader& r, size_t max_name, HeaderFields* h, bool* empty, 
       if (!r.skip(size - 8)) { *what = "header is truncated"; return false; }
       continue;
     }
-    const bool wanted = (name == "channels" && type == "chlist") || (name == "compression" && type == "compression") ||
+    // Every chlist is parsed, not only "channels": OpenEXR reads a channel list by its contents and
+    // ignores the declared size, so one whose contents disagree with its size (under any name)
+    // would make OpenEXR walk the rest of the header differently from this pre-check.
+    const bool wanted = type == "chlist" || (name == "compression" && type == "compression") ||
                         (name == "dataWindow" && type == "box2i") || (name == "tiles" && type == "tiledesc") ||
                         (name == "type" && type == "string");
     if (!wanted) {
@@ -196,10 +199,16 @@ bool readHeader(HeaderReader& r, size_t max_name, HeaderFields* h, bool* empty, 
     if (size > kMaxParsedAttribute) { *what = "attribute '" + printable(name) + "' is absurdly large (" + std::to_string(size) + " bytes)"; return false; }
     std::vector<unsigned char> v(static_cast<size_t>(size));
     if (!r.bytes(v.data(), size)) { *what = "header is truncated"; return false; }
-    if (name == "channels") {
-      h->channels.clear();
-      if (!parseChannels(v, &h->channels, what)) return false;
-      h->have_channels = true;
+    if (type == "chlist") {
+      std::vector<ChannelInfo> list;
+      if (!parseChannels(v, &list, what)) {
+        if (name != "channels") *what = "attribute '" + printable(name) + "': " + *what;
+        return false;
+      }
+      if (name == "channels") {
+        h->channels = std::move(list);
+        h->have_channels = true;
+      }
     } else if (name == "compression") {
       if (size < 1) { *what = "compression attribute is empty"; return false; }
       h->compression = v[0];

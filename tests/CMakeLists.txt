@@ -17,6 +17,7 @@ add_executable(format_tests
   test_atomic_file_safety.cpp
   test_gbuffer_exr.cpp
   test_exr_limits.cpp
+  test_fuzz_regressions.cpp
   test_lights_json.cpp
   test_lights_json_limits.cpp
   test_hdr_image.cpp
