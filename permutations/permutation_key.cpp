@@ -127,6 +127,11 @@ std::optional<PermutationKey> parseKey(std::string_view text, std::string* err) 
     *err = "empty key";
     return std::nullopt;
   }
+  // strtoull stops at a NUL: "1\0junk" would otherwise be read as key 1.
+  if (text.find('\0') != std::string_view::npos) {
+    *err = "key contains a NUL byte";
+    return std::nullopt;
+  }
   const bool numeric = (text[0] >= '0' && text[0] <= '9') ||
                        (text.size() > 1 && text[0] == 'k' && std::isxdigit((unsigned char)text[1]) &&
                         text.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string_view::npos);

@@ -9,6 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   std::string err;
   const auto key = tileshade::parseKey(text, &err);
+  if (key && text.find('\0') != std::string_view::npos) __builtin_trap();  // no text after a NUL is ignored
   if (key) {
     // A parsed key survives both of its printed forms.
     std::string e2;
