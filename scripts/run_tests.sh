@@ -13,6 +13,10 @@ step "Release build and the whole suite"
 "$root/scripts/build.sh"
 (cd "$root/build" && ctest --output-on-failure --no-tests=error -j2)
 
+# The sanitizer trees reuse the Release tree's blob content cache (the kernels are not instrumented
+# and compile to the same bytes), so they do not compile the embedded permutations again.
+extra="$extra -DTILESHADE_BLOB_CACHE=$root/build/embedded_blobs/.cache"
+
 step "the whole suite under ASan + UBSan"
 BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
   "$root/scripts/build.sh"

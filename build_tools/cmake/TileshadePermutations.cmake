@@ -25,6 +25,9 @@ function(tileshade_add_permutations)
     set(TSP_ISA avx2 avx512)
   endif()
   set(root ${CMAKE_BINARY_DIR}/embedded_blobs)
+  # The content cache of the blob compiles. Build trees of one checkout can share one (CI points the
+  # sanitizer trees at the Release tree's: the kernels are compiled the same in every tree).
+  set(TILESHADE_BLOB_CACHE "${root}/.cache" CACHE PATH "content cache of the embedded permutation blobs")
   set(out ${root}/${TSP_NAME})
   set(keys_file ${root}/${TSP_NAME}.keys)
   string(REPLACE ";" "\n" keys_text "${TSP_KEYS}")
@@ -38,7 +41,7 @@ function(tileshade_add_permutations)
   add_custom_command(
     OUTPUT ${cpp} ${archive}
     COMMAND tileshade-build build --keys ${keys_file} --isa ${isa_list} --out ${out}
-            --cache ${root}/.cache --name ${TSP_NAME} -j 2 --embed-cpp ${cpp} --archive ${archive}
+            --cache ${TILESHADE_BLOB_CACHE} --name ${TSP_NAME} -j 2 --embed-cpp ${cpp} --archive ${archive}
     DEPENDS tileshade-build ${shader_inputs} ${CMAKE_SOURCE_DIR}/permutations/features.def ${keys_file}
     COMMENT "Building permutation blobs '${TSP_NAME}' (${isa_list})"
     VERBATIM)
