@@ -17,7 +17,7 @@ add_library(ts_build_tool STATIC
   blob_cache.cpp
   blob_compiler.cpp
   blob_object.cpp
-  build_args.cpp
+  cache_authentication.cpp
   build_command.cpp
   build_one.cpp
   build_outputs.cpp
@@ -33,7 +33,7 @@ add_library(ts_build_tool STATIC
   profile_keys.cpp
   toolchain.cpp
 )
-target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene)
+target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene ts_args)
 target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The standalone tool: tileshade itself embeds blobs built by it (tileshade_add_permutations).

@@ -79,7 +79,7 @@ std::vector<std::string> blobCompileCommand(const Toolchain& tc, const BlobCompi
 bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const std::string& depfile,
                        const std::string& depfile_target, uint64_t* hash, BlobCompileResult* result) {
   std::string identity, err;
-  if (!compilerIdentity(tc.clang, req.cache_dir, &identity, &err))
+  if (!toolchainIdentity(tc, req.cache_dir, &identity, &err))
     return fail(result, req, BlobStage::Setup, err);
   std::vector<std::string> cmd = {tc.clang};
   const std::vector<std::string> args = kernelCompileArgs(req.key, req.isa, req.include_dir);
@@ -102,6 +102,14 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   h.add(flatImageLinkerScript());
   *hash = h.value();
   return true;
+}
+
+uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher) {
+  if (launcher.empty()) return source_hash;
+  ContentHash h;
+  h.add("tileshade cache address").add(source_hash).add(uint64_t(launcher.size()));
+  for (const std::string& w : launcher) h.add(w);
+  return h.value();
 }
 
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash) {
@@ -136,6 +144,20 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
   std::string bytes = readAll(obj, &err);
   if (bytes.empty()) {
     fail(&r, req, BlobStage::Compile, "no object: " + err);
+    return r;
+  }
+  // Who compiled it: through a launcher (distcc) the object may come from another machine, whose
+  // compiler must be this one, or the blob would not match the übershader linked into the host.
+  std::string identity, producer;
+  if (!toolIdentity(tc.clang, req.cache_dir, &identity, &err)) {
+    fail(&r, req, BlobStage::Setup, err);
+    return r;
+  }
+  const std::string local = compilerProducerLine(identity);
+  if (!readObjectProducer(bytes, &producer) || producer.find(local) == std::string::npos) {
+    fail(&r, req, BlobStage::Verify,
+         "the object was compiled by '" + (producer.empty() ? std::string("an unknown compiler") : producer) +
+             "', not by this machine's '" + local + "' (a distcc host with another compiler?)");
     return r;
   }
   VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);

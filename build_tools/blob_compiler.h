@@ -12,7 +12,7 @@
 namespace tileshade::build {
 
 /// Bumped whenever the compile/link/verify recipe changes: part of every source hash.
-constexpr uint32_t kBlobRecipeVersion = 1;
+constexpr uint32_t kBlobRecipeVersion = 2;  // 2: launcher and linker identity in the key, producer check
 
 /// The overlay area of the default local store (planLocalStore(kDefaultLocalStoreBytes, 0,
 /// kDefaultTileLightCapacity)): no blob image may be larger.
@@ -26,6 +26,7 @@ struct BlobCompileRequest {
   std::string out_dir;                ///< where <stem>.bin/.h/.o/.d go
   std::vector<std::string> launcher;  ///< e.g. {"ccache"} or {"distcc"}; prefixed to the compile
   std::string cache_dir;              ///< memo of the compiler identity (optional)
+  bool trust_cache = false;           ///< --trust-cache: skip the cache's owner/mode checks
   uint64_t max_image_size = 0;        ///< 0: defaultOverlayBytes()
   std::string keep_dir;               ///< when set, the .obj, .ld and .elf are kept there
   std::string stem() const { return blobStem(key, isa); }
@@ -59,6 +60,11 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
                        const std::string& depfile_target, uint64_t* hash, BlobCompileResult* result);
 
 /// Compiles, links, verifies and extracts the blob (nothing is written to out_dir).
+/// Where a blob of this source hash lives in the content cache: the launcher (ccache, distcc, an
+/// env prefix that passes compiler options) can change what compiles, so blobs built through one
+/// never serve a build without it or through another. The blob header keeps the plain hash.
+uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher);
+
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash);
 
 /// Writes <dir>/<stem>.bin, .h and .o (each atomically) for a compiled blob.

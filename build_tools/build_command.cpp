@@ -9,7 +9,7 @@
 #include <map>
 #include <thread>
 
-#include "build_tools/build_args.h"
+#include "cli/arguments.h"
 #include "build_tools/build_outputs.h"
 #include "build_tools/build_report.h"
 #include "build_tools/catalog_writer.h"
@@ -19,6 +19,7 @@
 #include "build_tools/process.h"
 #include "build_tools/profile_keys.h"
 #include "permutations/blob_format.h"
+#include "permutations/trusted_files.h"
 
 namespace tileshade::build {
 
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-ArgCommand buildSpec(const std::string& program) {
+cli::CommandSpec buildSpec(const std::string& program) {
   return {"build",
           program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
@@ -45,6 +46,8 @@ ArgCommand buildSpec(const std::string& program) {
            {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS)"},
            {"cache", "DIR", "content cache (default <out>/.cache)"},
            {"no-cache", "", "do not use the content cache"},
+           {"trust-cache", "", "accept a cache directory or entries that group or others can write"},
+           {"sign", "KEY", "sign catalog.json with this secret key (from `tileshade keygen`): writes catalog.sig"},
            {"source", "FILE", "master shader source (default <project>/master_shader/master_shader.c)"},
            {"include", "DIR", "include directory (default: the project root)"},
            {"name", "NAME", "catalog name (default permutations)"},
@@ -53,7 +56,7 @@ ArgCommand buildSpec(const std::string& program) {
            {"max-size", "BYTES", "largest blob image (default: the default overlay area)"},
            {"embed-cpp", "FILE", "write the embeddedBlobs() table of the built blobs (CMake embedding)"},
            {"archive", "FILE", "write a static archive of the built .o blobs (CMake embedding)"}},
-          false};
+          0, 0, program};
 }
 
 std::string absolute(const std::string& p) {
@@ -84,16 +87,16 @@ bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string
 int runBuildCommand(const std::vector<std::string>& argv, const std::string& program) {
   const auto t0 = std::chrono::steady_clock::now();
   auto since = [](auto t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-  const ArgCommand cmd = buildSpec(program);
-  ParsedArgs args;
+  const cli::CommandSpec cmd = buildSpec(program);
+  cli::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build: " << m << "\n";
     return 1;
   };
-  if (!parseArgs(cmd, argv, &args, &err)) return fail(err);
-  if (args.help) {
-    std::cout << argHelp(cmd);
+  if (!args.parse(cmd, argv, &err)) return fail(err);
+  if (args.wantsHelp()) {
+    std::cout << cli::helpText(cmd);
     return 0;
   }
   std::vector<PermutationKey> modes;
@@ -150,6 +153,13 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   if (!cache.empty()) {
     fs::create_directories(cache, ec);
     if (ec) return fail("cannot create cache directory " + cache + ": " + ec.message());
+    if (!args.has("trust-cache") && !checkTrustedDirectory(cache, {"content cache", "--trust-cache"}, &err))
+      return fail(err);
+  }
+  if (args.has("sign")) {  // a bad key fails now, before any compile
+    std::string key_text;
+    if (!readTrustedFile(args.get("sign"), 4096, true, true, {"secret key", nullptr}, &key_text, &err))
+      return fail(err);
   }
 
   Toolchain tc;
@@ -165,6 +175,7 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   plan.out_dir = out;
   plan.cache_dir = cache;
   plan.launcher = args.get("launcher");
+  plan.trust_cache = args.has("trust-cache");
   plan.catalog_name = args.get("name", "permutations");
   plan.max_size = (unsigned long long)max_size;
   plan.keys = sel.keys;
@@ -214,6 +225,11 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   if (ok && (args.has("embed-cpp") || args.has("archive")) &&
       !writeEmbedding(out, summary.built, args.get("embed-cpp"), args.get("archive"), &err))
     return fail(err);
+  if (ok && args.has("sign")) {
+    if (!signCatalog(out, args.get("sign"), &err)) return fail(err);
+  } else {
+    removeCatalogSignature(out);
+  }
   summary.wall_seconds = since(t0);
   std::cerr << formatReport(summary);
   if (!ok) {

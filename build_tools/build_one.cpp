@@ -8,9 +8,11 @@
 #include <iostream>
 
 #include "build_tools/blob_cache.h"
-#include "build_tools/build_args.h"
+#include "cli/arguments.h"
 #include "build_tools/direct_hash.h"
 #include "build_tools/process.h"
+#include "permutations/catalog_crypto.h"
+#include "permutations/trusted_files.h"
 
 namespace tileshade::build {
 
@@ -61,18 +63,23 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
   }
   const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
   BlobRecord rec;
-  if (cacheFetch(cache_dir, hash, stem, uint32_t(max_size), req.out_dir, &rec)) {
+  std::string bin, warning;
+  const uint64_t address = cacheAddress(hash, req.launcher);
+  if (cacheFetch(cache_dir, address, hash, stem, uint32_t(max_size), req.out_dir, !req.trust_cache, &rec, &bin, &warning)) {
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.digest = toHex(blobDigest(bin.data(), bin.size()));
   } else {
+    if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
     res.compile = compileBlob(tc, req, hash);
     if (!res.compile.ok()) return failWith(res.compile.error);
     if (!writeBlobOutputs(req.out_dir, stem, res.compile.blob, res.compile.info, &err)) return failWith(err);
     rec = recordOf(res.compile.info, stem, res.compile.blob.size());
+    rec.digest = toHex(blobDigest(res.compile.blob.data(), res.compile.blob.size()));
     rec.compile_seconds = res.compile.seconds;
     rec.cached = false;
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string cache_err;
-    if (!cacheStore(cache_dir, hash, stem, req.out_dir, rec, &cache_err))
+    if (!cacheStore(cache_dir, address, stem, req.out_dir, rec, &cache_err))
       std::cerr << "warning: blob not cached: " << cache_err << "\n";
   }
   if (!writeRecord(req.out_dir + "/" + stem + ".json", rec, &err)) return failWith(err);
@@ -81,7 +88,7 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
 }
 
 int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& program) {
-  const ArgCommand cmd{
+  const cli::CommandSpec cmd{
       "build-one",
       program + " build-one --key K --isa avx2|avx512 --source S --include DIR --out DIR [options]",
       "Builds ONE permutation blob (the step `build` runs per key and ISA through ninja): hashes\n"
@@ -94,17 +101,18 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
        {"out", "DIR", "output directory"},
        {"launcher", "CMD", "compiler launcher prefixed to the compile (ccache, distcc)"},
        {"cache", "DIR", "content cache directory (default: none)"},
+       {"trust-cache", "", "accept a cache directory or entries that others can write"},
        {"max-size", "BYTES", "largest image accepted (default: the default overlay area)"}},
-      false};
-  ParsedArgs args;
+      0, 0, program};
+  cli::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build-one: " << m << "\n";
     return 1;
   };
-  if (!parseArgs(cmd, argv, &args, &err)) return fail(err);
-  if (args.help) {
-    std::cout << argHelp(cmd);
+  if (!args.parse(cmd, argv, &err)) return fail(err);
+  if (args.wantsHelp()) {
+    std::cout << cli::helpText(cmd);
     return 0;
   }
   for (const char* required : {"key", "isa", "source", "include", "out"})
@@ -123,6 +131,7 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
   req.launcher = splitWords(args.get("launcher"));
   const std::string cache = args.get("cache");
   req.cache_dir = cache;
+  req.trust_cache = args.has("trust-cache");
   long long max_size = 0;
   if (!args.getInt("max-size", 1, 1LL << 32, 0, &max_size, &err)) return fail(err);
   req.max_image_size = uint64_t(max_size);
@@ -134,6 +143,7 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
   if (!cache.empty()) {
     fs::create_directories(cache, ec);
     if (ec) return fail("cannot create cache directory " + cache + ": " + ec.message());
+    if (!req.trust_cache && !checkTrustedDirectory(cache, {"content cache", "--trust-cache"}, &err)) return fail(err);
   }
   const BuildOneResult r = buildOne(req, cache);
   if (!r.ok()) {

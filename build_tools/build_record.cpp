@@ -28,6 +28,7 @@ nlohmann::ordered_json recordJson(const BlobRecord& r) {
   j["entry_offset"] = r.entry_offset;
   j["source_hash"] = hex16(r.source_hash);
   j["code_checksum"] = hex16(r.code_checksum);
+  j["blake2b"] = r.digest;
   j["compile_seconds"] = r.compile_seconds;
   j["seconds"] = r.seconds;
   j["cached"] = r.cached;
@@ -49,6 +50,8 @@ bool readRecord(const std::string& path, BlobRecord* out, std::string* err) {
     out->entry_offset = j.at("entry_offset").get<uint32_t>();
     out->source_hash = std::stoull(j.at("source_hash").get<std::string>(), nullptr, 16);
     out->code_checksum = std::stoull(j.at("code_checksum").get<std::string>(), nullptr, 16);
+    out->digest = j.at("blake2b").get<std::string>();
+    if (out->digest.size() != 64) throw std::runtime_error("blake2b is not 64 hex digits");
     out->compile_seconds = j.at("compile_seconds").get<double>();
     out->seconds = j.at("seconds").get<double>();
     out->cached = j.at("cached").get<bool>();

@@ -20,6 +20,7 @@ struct BlobRecord {
   uint32_t entry_offset = 0;
   uint64_t source_hash = 0;
   uint64_t code_checksum = 0;
+  std::string digest;           ///< BLAKE2b-256 of <stem>.bin, 64 hex digits (catalog.json "blake2b")
   double compile_seconds = 0;   ///< of the compile that produced the blob (cached or not)
   double seconds = 0;           ///< of this build-one run
   bool cached = false;          ///< taken from the content cache

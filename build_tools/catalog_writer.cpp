@@ -7,9 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "build_tools/build_args.h"
+#include "cli/arguments.h"
 #include "master_shader/kernel_abi.h"
 #include "permutations/blob_format.h"
+#include "permutations/catalog_crypto.h"
+#include "permutations/catalog_index.h"
+#include "permutations/trusted_files.h"
 #include "scene/atomic_file.h"
 
 namespace tileshade::build {
@@ -20,7 +23,7 @@ std::string catalogJson(const std::string& name, std::vector<BlobRecord> records
   });
   nlohmann::ordered_json j;
   j["format"] = "tileshade-catalog";
-  j["version"] = 1;
+  j["version"] = kCatalogIndexVersion;
   j["name"] = name;
   j["feature_table_hash"] = hex16(featureTableHash());
   j["abi_version"] = TS_KERNEL_ABI_VERSION;
@@ -34,7 +37,41 @@ std::string catalogJson(const std::string& name, std::vector<BlobRecord> records
 
 bool writeCatalog(const std::string& out_dir, const std::string& name, const std::vector<BlobRecord>& records,
                   std::string* err) {
+  for (const BlobRecord& r : records) {
+    std::string bytes;
+    if (!readFileBytes(out_dir + "/" + r.stem + ".bin", size_t(kBlobHeaderSize) + kMaxBlobCodeSize, &bytes, err))
+      return false;
+    if (toHex(blobDigest(bytes.data(), bytes.size())) != r.digest) {
+      *err = out_dir + "/" + r.stem + ".bin: changed after it was built (its digest is not its record's)";
+      return false;
+    }
+  }
   return writeBytesAtomically(out_dir + "/catalog.json", catalogJson(name, records), err);
+}
+
+bool signCatalog(const std::string& out_dir, const std::string& key_file, std::string* err) {
+  std::string key_text, index_text;
+  SecretKey sk;
+  if (!readTrustedFile(key_file, 4096, true, true, {"secret key", nullptr}, &key_text, err)) return false;
+  if (!parseSecretKey(key_text, &sk, err)) return *err = key_file + ": " + *err, false;
+  if (!readFileBytes(out_dir + "/catalog.json", kMaxCatalogIndexBytes, &index_text, err)) return false;
+  CatalogIndex index;
+  if (!parseCatalogIndex(index_text, out_dir + "/catalog.json", &index, err)) return false;
+  for (const CatalogIndexEntry& b : index.blobs) {
+    std::string bytes;
+    if (!readFileBytes(out_dir + "/" + b.file, size_t(kBlobHeaderSize) + kMaxBlobCodeSize, &bytes, err)) return false;
+    if (!digestsEqual(blobDigest(bytes.data(), bytes.size()), b.digest))
+      return *err = out_dir + "/" + b.file + ": does not match its digest in catalog.json: not signed", false;
+  }
+  const Signature sig = signCatalogIndex(sk, index_text);
+  const bool ok = writeBytesAtomically(out_dir + "/catalog.sig", formatSignature(publicKeyOf(sk), sig), err);
+  sk.fill(0);
+  return ok;
+}
+
+void removeCatalogSignature(const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::remove(out_dir + "/catalog.sig", ec);
 }
 
 bool readRecords(const std::string& out_dir, const std::vector<std::string>& stems, std::vector<BlobRecord>* out,
@@ -51,23 +88,23 @@ bool readRecords(const std::string& out_dir, const std::vector<std::string>& ste
 }
 
 int runBuildCatalogCommand(const std::vector<std::string>& argv, const std::string& program) {
-  const ArgCommand cmd{"build-catalog",
+  const cli::CommandSpec cmd{"build-catalog",
                        program + " build-catalog --out DIR --records FILE [--name NAME]",
                        "Writes DIR/catalog.json from the blob records listed in FILE (the final step of a\n"
                        "`build`, run by ninja).",
                        {{"out", "DIR", "build directory"},
                         {"records", "FILE", "file listing one <stem>.json record per line"},
                         {"name", "NAME", "catalog name"}},
-                       false};
-  ParsedArgs args;
+                       0, 0, program};
+  cli::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build-catalog: " << m << "\n";
     return 1;
   };
-  if (!parseArgs(cmd, argv, &args, &err)) return fail(err);
-  if (args.help) {
-    std::cout << argHelp(cmd);
+  if (!args.parse(cmd, argv, &err)) return fail(err);
+  if (args.wantsHelp()) {
+    std::cout << cli::helpText(cmd);
     return 0;
   }
   if (!args.has("out") || !args.has("records")) return fail("--out and --records are required");

@@ -18,7 +18,7 @@ constexpr const char* kMagic = "tileshade-direct 1";
 bool manifestPath(const Toolchain& tc, const BlobCompileRequest& req, const std::string& cache_dir,
                   std::string* path) {
   std::string identity, err;
-  if (cache_dir.empty() || !compilerIdentity(tc.clang, cache_dir, &identity, &err)) return false;
+  if (cache_dir.empty() || !toolchainIdentity(tc, cache_dir, &identity, &err)) return false;
   ContentHash h;
   h.add(kMagic).add(uint64_t(kBlobRecipeVersion)).add(req.source).add(identity);
   for (const std::string& a : kernelCompileArgs(req.key, req.isa, req.include_dir)) h.add(a);

@@ -234,4 +234,22 @@ bool readObjectSymbol(const std::string& bytes, const std::string& name, std::st
   return found;
 }
 
+bool readObjectProducer(const std::string& bytes, std::string* producer) {
+  ElfView elf(bytes);
+  std::string why;
+  if (!elf.open(ET_REL, ET_REL, &why)) return false;
+  for (const Elf64_Shdr& s : elf.sections()) {
+    if (s.sh_type != SHT_PROGBITS || elf.sectionName(s) != ".comment") continue;
+    // NUL-separated strings (one per producer); a clang object has one.
+    std::string text(elf.data() + s.sh_offset, s.sh_size);
+    for (char& c : text)
+      if (c == '\0') c = '\n';
+    while (!text.empty() && (text.front() == '\n')) text.erase(text.begin());
+    while (!text.empty() && (text.back() == '\n')) text.pop_back();
+    *producer = text;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace tileshade::build

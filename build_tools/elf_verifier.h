@@ -51,4 +51,8 @@ bool extractFlatImage(const std::string& elf, std::string* code, std::string* er
 /// of a generated .o. Returns false when absent.
 bool readObjectSymbol(const std::string& elf, const std::string& name, std::string* bytes);
 
+/// The .comment section of a relocatable object (the compiler that produced it, e.g. "Debian
+/// clang version 19.1.7 (3~deb12u1)"), NUL separators turned into newlines. False when absent.
+bool readObjectProducer(const std::string& elf, std::string* producer);
+
 }  // namespace tileshade::build

@@ -36,6 +36,7 @@ std::string ninjaFileText(const NinjaPlan& p) {
   std::string extra;
   if (!p.cache_dir.empty()) extra += " --cache " + q(p.cache_dir);
   if (!p.launcher.empty()) extra += " --launcher " + q(p.launcher);
+  if (p.trust_cache) extra += " --trust-cache";
   if (p.max_size) extra += " --max-size " + std::to_string(p.max_size);
   n += "blob_options =" + extra + "\n\n";
   n += "rule blob\n"
@@ -55,7 +56,7 @@ std::string ninjaFileText(const NinjaPlan& p) {
     for (KernelIsa isa : p.isas) {
       const std::string stem = blobStem(key, isa);
       n += "build " + stem + ".bin " + stem + ".h " + stem + ".o " + stem + ".json: blob " +
-           ninjaEscapePath(p.source) + "\n";
+           ninjaEscapePath(p.source) + " | " + ninjaEscapePath(p.tool) + "\n";
       n += "  key = " + keyToId(key) + "\n  isa = " + isaName(isa) + "\n  stem = " + stem + "\n";
       n += "  names = " + ninjaEscapeValue(keyToNames(key)) + "\n";
       records += " " + stem + ".json";

@@ -16,6 +16,7 @@ struct NinjaPlan {
   std::string out_dir;    ///< absolute; ninja runs in it
   std::string cache_dir;  ///< empty: no cache
   std::string launcher;   ///< e.g. "ccache", "distcc"
+  bool trust_cache = false;  ///< pass --trust-cache to every build-one
   std::string catalog_name;
   unsigned long long max_size = 0;  ///< 0: the default overlay area
   std::vector<PermutationKey> keys;

@@ -58,15 +58,14 @@ std::vector<std::string> kernelCompileArgs(PermutationKey key, KernelIsa isa, co
   return a;
 }
 
-bool compilerIdentity(const std::string& clang, const std::string& cache_dir, std::string* out,
-                      std::string* err) {
+bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::string* out, std::string* err) {
   struct stat st;
   std::string memo;
   const std::string path = findExecutable(clang);
   if (!cache_dir.empty() && stat(path.c_str(), &st) == 0) {
     ContentHash h;
     h.add(path).add(uint64_t(st.st_size)).add(uint64_t(st.st_mtim.tv_sec)).add(uint64_t(st.st_mtim.tv_nsec));
-    memo = cache_dir + "/compiler-" + h.hex() + ".txt";
+    memo = cache_dir + "/tool-" + h.hex() + ".txt";
     std::string e;
     if (readFileBytes(memo, 1 << 16, out, &e) && !out->empty()) return true;
   }
@@ -79,6 +78,21 @@ bool compilerIdentity(const std::string& clang, const std::string& cache_dir, st
   std::string ignored;
   if (!memo.empty()) writeBytesAtomically(memo, r.out, &ignored);  // best effort
   return true;
+}
+
+bool toolchainIdentity(const Toolchain& tc, const std::string& cache_dir, std::string* out, std::string* err) {
+  std::string clang, lld, objcopy;
+  if (!toolIdentity(tc.clang, cache_dir, &clang, err) || !toolIdentity(tc.lld, cache_dir, &lld, err) ||
+      !toolIdentity(tc.objcopy, cache_dir, &objcopy, err))
+    return false;
+  *out = "clang: " + clang + "\nld.lld: " + lld + "\nllvm-objcopy: " + objcopy;
+  return true;
+}
+
+std::string compilerProducerLine(const std::string& identity) {
+  std::string first = identity.substr(0, identity.find('\n'));
+  if (first.rfind("clang: ", 0) == 0) first = first.substr(7);
+  return first;
 }
 
 std::string flatImageLinkerScript() {

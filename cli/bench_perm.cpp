@@ -3,6 +3,8 @@
 // rows, and the overlay-size sweep (table + PNG), all measured interleaved in one run.
 #include "cli/bench_perm.h"
 
+#include "cli/catalog_loading.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -104,12 +106,11 @@ void printCacheFigures(const BenchResult& perm, const BenchResult& uber, size_t 
 
 BenchCatalog loadBenchCatalog(const Arguments& args, std::shared_ptr<const Catalog>* out, std::string* label,
                               std::string* message) {
-  auto catalog = std::make_shared<Catalog>();
+  std::shared_ptr<Catalog> catalog;
+  if (!loadCatalog(args, "bench", PermutationKey{}, &catalog, message)) return BenchCatalog::Error;
   if (args.has("permutations")) {
-    if (!catalog->addDirectory(args.get("permutations"), message)) return BenchCatalog::Error;
     *label = args.get("permutations");
   } else {
-    catalog->addEmbedded();
     *label = "embedded";
     if (!hasPermutationsBeyondUber(*catalog)) {
       *message = "perm rows need --permutations DIR (a `tileshade build --out DIR` catalog): this executable "
@@ -117,8 +118,6 @@ BenchCatalog loadBenchCatalog(const Arguments& args, std::shared_ptr<const Catal
       return BenchCatalog::None;
     }
   }
-  for (const CatalogRefusal& r : catalog->refusals())
-    std::fprintf(stderr, "tileshade bench: refused blob %s: %s\n", r.source.c_str(), r.reason.c_str());
   *out = catalog;
   return BenchCatalog::Loaded;
 }

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cli/bench_perm.h"
+#include "cli/catalog_loading.h"
 #include "cli/commands.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -116,7 +117,10 @@ int runBench(const Argv& argv) {
       0};
   spec.options.push_back({"frames", "N", "frames per configuration (default 7)"});
   spec.options.push_back({"quick", "", "only uber, uber 1 worker and the reference; perm: no eviction/grouping rows, 3-point sweep"});
-  spec.options.push_back({"permutations", "DIR", "catalog written by `tileshade build --out DIR`: adds the perm rows"});
+  for (OptionSpec o : catalogOptions()) {
+    if (o.name == "permutations") o.help = "catalog written by `tileshade build --out DIR`: adds the perm rows";
+    spec.options.push_back(o);
+  }
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.png", "overlay-size sweep chart (default bench_overlay.png)"});
   Arguments args;

@@ -16,6 +16,7 @@ int runCompare(const Argv& argv);
 int runBench(const Argv& argv);
 int runScan(const Argv& argv);
 int runBuild(const Argv& argv);
+int runKeygen(const Argv& argv);
 int runBuildOne(const Argv& argv);      ///< hidden: the per-edge step ninja runs
 int runBuildCatalog(const Argv& argv);  ///< hidden: the final catalog step
 

@@ -2,6 +2,8 @@
 // local-store budget flags.
 #include "cli/render_settings.h"
 
+#include "cli/catalog_loading.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -9,9 +11,8 @@
 namespace tileshade::cli {
 
 std::vector<OptionSpec> renderSettingOptions() {
-  return {
+  std::vector<OptionSpec> o = {
       {"mode", "MODE", "perm (default: permutations through the overlay cache), uber (übershader everywhere) or reference"},
-      {"permutations", "DIR", "catalog directory written by `tileshade build` (default: the embedded blobs)"},
       {"strict", "", "perm: fail when a subtile has no exact permutation in the catalog"},
       {"eviction", "POLICY", "perm: overlay eviction policy, lru (default) or flush"},
       {"no-group", "", "perm: do not group a tile's subtiles by key"},
@@ -25,6 +26,9 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
       {"tile-lights", "N", "lights one tile pass holds in the local store (default 512)"},
   };
+  const std::vector<OptionSpec> catalog = catalogOptions();
+  o.insert(o.begin() + 1, catalog.begin(), catalog.end());
+  return o;
 }
 
 const char* defaultModeName() { return "perm"; }
@@ -35,14 +39,10 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
   else if (s->mode_name == "uber") s->runtime.mode = RenderMode::Uber;
   else if (s->mode_name == "perm") {
     s->runtime.mode = RenderMode::Perm;
-    auto catalog = std::make_shared<Catalog>();
-    if (args.has("permutations")) {
-      if (!catalog->addDirectory(args.get("permutations"), err)) return false;
-    } else {
-      catalog->addEmbedded();
-    }
-    for (const CatalogRefusal& r : catalog->refusals())
-      std::fprintf(stderr, "tileshade: refused blob %s: %s\n", r.source.c_str(), r.reason.c_str());
+    PermutationKey mode;
+    mode.set(Feature::SpecSg, args.get("spec", "exact") == "sg");
+    std::shared_ptr<Catalog> catalog;
+    if (!loadCatalog(args, "render", mode, &catalog, err)) return false;
     s->runtime.catalog = catalog;
     s->runtime.strict = args.has("strict");
     s->runtime.group_by_key = !args.has("no-group");

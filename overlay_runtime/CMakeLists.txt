@@ -6,6 +6,7 @@ add_library(ts_runtime STATIC
   frame_setup.cpp
   frame_stats.cpp
   catalog.cpp
+  catalog_directory.cpp
   catalog_embedded.cpp
   executable_memory-posix.cpp
   local_store.cpp

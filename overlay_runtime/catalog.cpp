@@ -2,7 +2,7 @@
 #include "overlay_runtime/catalog.h"
 
 #include <algorithm>
-#include <filesystem>
+#include <map>
 
 #include "scene/atomic_file.h"
 
@@ -24,20 +24,35 @@ uint32_t estimatedKernelCost(PermutationKey key) {
   return c;
 }
 
+void Catalog::refuse(const std::string& source, const std::string& kind, const std::string& detail) {
+  refusals_.push_back({source, detail.empty() ? kind : kind + ": " + detail, kind});
+}
+
 bool Catalog::addBlob(const uint8_t* data, size_t size, const std::string& source) {
+  return addBlobAs(data, size, source, nullptr, nullptr);
+}
+
+bool Catalog::addBlobAs(const uint8_t* data, size_t size, const std::string& source, const PermutationKey* want_key,
+                        const KernelIsa* want_isa) {
   BlobInfo info;
   const uint8_t* code = nullptr;
   const BlobError e = parseBlob(data, size, kMaxBlobCodeSize, &info, &code);
   if (e != BlobError::None) {
-    refusals_.push_back({source, blobErrorText(e)});
+    refuse(source, blobErrorText(e));
+    return false;
+  }
+  if ((want_key && info.key != *want_key) || (want_isa && info.isa != *want_isa)) {
+    refuse(source, "key or ISA differs from its name",
+           "the header says " + blobStem(info.key, info.isa) + ", the catalog index lists it as " +
+               blobStem(want_key ? *want_key : info.key, want_isa ? *want_isa : info.isa));
     return false;
   }
   if (!cpuSupports(info.isa)) {
-    refusals_.push_back({source, std::string("ISA ") + isaName(info.isa) + " is not supported by this CPU"});
+    refuse(source, "ISA not supported by this CPU", isaName(info.isa));
     return false;
   }
   if (find(info.key, info.isa) >= 0) {
-    refusals_.push_back({source, "duplicate of an already loaded blob for " + blobStem(info.key, info.isa)});
+    refuse(source, "duplicate", "an already loaded blob is " + blobStem(info.key, info.isa));
     return false;
   }
   CatalogEntry entry;
@@ -49,30 +64,21 @@ bool Catalog::addBlob(const uint8_t* data, size_t size, const std::string& sourc
   return true;
 }
 
-bool Catalog::addDirectory(const std::string& dir, std::string* err) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    *err = dir + ": not a directory (expected the --out directory of `tileshade build`)";
-    return false;
+std::string Catalog::refusalSummary(size_t examples) const {
+  if (refusals_.empty()) return "";
+  std::map<std::string, size_t> by_kind;
+  for (const CatalogRefusal& r : refusals_) ++by_kind[r.kind];
+  std::string s = "refused " + std::to_string(refusals_.size()) + " blob" + (refusals_.size() == 1 ? "" : "s") + " (";
+  bool first = true;
+  for (const auto& [kind, n] : by_kind) {
+    s += (first ? "" : ", ") + std::to_string(n) + " " + kind;
+    first = false;
   }
-  std::vector<fs::path> files;
-  for (const auto& de : fs::directory_iterator(dir, ec))
-    if (de.is_regular_file() && de.path().extension() == ".bin") files.push_back(de.path());
-  if (ec) {
-    *err = dir + ": " + ec.message();
-    return false;
-  }
-  std::sort(files.begin(), files.end());
-  for (const fs::path& p : files) {
-    std::string bytes, read_err;
-    if (!readFileBytes(p.string(), size_t(kBlobHeaderSize) + kMaxBlobCodeSize + 1, &bytes, &read_err)) {
-      refusals_.push_back({p.string(), read_err});
-      continue;
-    }
-    addBlob(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), p.string());
-  }
-  return true;
+  s += "): ";
+  for (size_t i = 0; i < refusals_.size() && i < examples; ++i)
+    s += (i ? "; " : "") + refusals_[i].source + ": " + refusals_[i].reason;
+  if (refusals_.size() > examples) s += "; ...";
+  return s;
 }
 
 int Catalog::find(PermutationKey key, KernelIsa isa) const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "permutations/blob_format.h"
+#include "permutations/catalog_crypto.h"
 
 namespace tileshade {
 
@@ -19,8 +20,16 @@ struct CatalogEntry {
 };
 
 struct CatalogRefusal {
-  std::string source;
-  std::string reason;
+  std::string source;  ///< file name or "embedded:..."
+  std::string reason;  ///< the whole explanation
+  std::string kind;    ///< a short category for the summary ("digest mismatch", "header checksum", ...)
+};
+
+/// What a catalog directory must prove before its blobs can run (docs/overlay_runtime.md, "Trust").
+struct CatalogTrust {
+  bool trust_permissions = false;  ///< --trust-catalog: accept files and directories others can write
+  bool require_signature = false;  ///< --require-signature: catalog.sig must verify with `signer`
+  PublicKey signer{};
 };
 
 class Catalog {
@@ -28,11 +37,21 @@ class Catalog {
   /// Validates one blob (parseBlob, then: ISA runnable on this CPU) and adds it; a refused blob
   /// is recorded with its reason and never retried. Returns true when accepted.
   bool addBlob(const uint8_t* data, size_t size, const std::string& source);
-  /// Adds every *.bin of a directory (a `tileshade build --out` directory). Fails only when the
-  /// directory cannot be read; refused blobs are recorded, not fatal.
-  bool addDirectory(const std::string& dir, std::string* err);
-  /// Adds the blobs linked into this executable (build_tools/embedded_blobs.h), if any.
+  /// Adds the blobs of a `tileshade build --out` directory, as its catalog.json lists them. Fails
+  /// (nothing added) when the directory or its index cannot be trusted: wrong owner or mode,
+  /// missing or invalid catalog.json, or, with trust.require_signature, a missing or wrong
+  /// signature or any blob that does not match its digest. Otherwise a blob whose file does not
+  /// match its digest, its key or ISA, or its header checks, or a *.bin the index does not list,
+  /// is refused (recorded, never retried) and the rest are added.
+  bool addDirectory(const std::string& dir, std::string* err, const CatalogTrust& trust = {});
+  /// Adds the blobs linked into this executable (build_tools/embedded_blobs.h), if any: trusted
+  /// by construction (they are part of the executable).
   void addEmbedded();
+  /// Adds the executable's own übershaders of `mode` for every ISA the catalog lacks one for;
+  /// returns the ISAs added (for a warning). Used when a directory's übershaders were refused.
+  std::vector<KernelIsa> addEmbeddedUbershaders(PermutationKey mode);
+  /// One line for many refusals: counts by kind and the first few files.
+  std::string refusalSummary(size_t examples = 3) const;
 
   const std::vector<CatalogEntry>& entries() const { return entries_; }
   const std::vector<CatalogRefusal>& refusals() const { return refusals_; }
@@ -42,6 +61,10 @@ class Catalog {
   bool chooseIsa(PermutationKey mode, KernelIsa* out) const;
 
  private:
+  bool addBlobAs(const uint8_t* data, size_t size, const std::string& source, const PermutationKey* want_key,
+                 const KernelIsa* want_isa);
+  void refuse(const std::string& source, const std::string& kind, const std::string& detail = "");
+
   std::vector<CatalogEntry> entries_;
   std::vector<CatalogRefusal> refusals_;
 };

@@ -86,11 +86,20 @@ add_executable(perm_tests
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
+  test_catalog_trust.cpp
   embedded_key_set.cpp
 )
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(perm_tests PRIVATE -Wno-psabi)
 catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
+
+# The one option parser of tileshade and tileshade-build (cli/arguments.h).
+add_executable(args_tests
+  main.cpp
+  test_arguments.cpp
+)
+target_link_libraries(args_tests PRIVATE ts_args Catch2::Catch2)
+catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
@@ -111,6 +120,7 @@ add_executable(build_tests
   test_blob_build.cpp
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
+  test_cache_trust.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")

@@ -12,13 +12,15 @@
 #include <catch2/catch.hpp>
 
 #include "build_tools/build_one.h"
+#include "build_tools/catalog_writer.h"
 #include "overlay_runtime/catalog.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "tests/support/test_paths.h"
 
 namespace tileshade::test {
 
-/// Builds `keys` plus both übershaders for `isa` into scratch dir `name`; returns the directory.
+/// Builds `keys` plus both übershaders for `isa` into scratch dir `name`, with its catalog.json
+/// index, as `tileshade build` does; returns the directory.
 inline std::string buildCatalogDir(const std::string& name, std::vector<PermutationKey> keys, KernelIsa isa) {
   keys.push_back(uberKey(PermutationKey{}));
   PermutationKey sg;
@@ -35,6 +37,7 @@ inline std::string buildCatalogDir(const std::string& name, std::vector<Permutat
   std::atomic<size_t> next{0};
   std::mutex m;
   std::vector<std::string> errors;
+  std::vector<build::BlobRecord> records;
   auto work = [&] {
     for (size_t i = next++; i < keys.size(); i = next++) {
       build::BlobCompileRequest req;
@@ -44,16 +47,17 @@ inline std::string buildCatalogDir(const std::string& name, std::vector<Permutat
       req.include_dir = TILESHADE_SOURCE_DIR;
       req.out_dir = out;
       const build::BuildOneResult r = build::buildOne(req, cache);
-      if (!r.ok()) {
-        std::lock_guard<std::mutex> lock(m);
-        errors.push_back(r.error + "\n" + r.compile.diagnostics);
-      }
+      std::lock_guard<std::mutex> lock(m);
+      if (!r.ok()) errors.push_back(r.error + "\n" + r.compile.diagnostics);
+      else records.push_back(r.record);
     }
   };
   std::thread t(work);
   work();
   t.join();
   for (const std::string& e : errors) FAIL(e);
+  std::string err;
+  if (!build::writeCatalog(out, name, records, &err)) FAIL(err);
   return out;
 }
 

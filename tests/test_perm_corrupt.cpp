@@ -5,6 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "permutations/catalog_crypto.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 #include "tests/perm_test_support.h"
@@ -24,6 +27,25 @@ std::string patchField(std::string b, size_t at, uint32_t v) {
   const uint64_t h = fnv1a64(b.data(), kBlobHeaderSize);
   std::memcpy(&b[64], &h, 8);
   return b;
+}
+
+/// Copies a catalog directory (index and blobs).
+void copyCatalog(const std::string& from, const std::string& to) {
+  for (const auto& f : std::filesystem::directory_iterator(from))
+    if (f.path().extension() == ".bin" || f.path().filename() == "catalog.json")
+      std::filesystem::copy_file(f.path(), to + "/" + f.path().filename().string());
+}
+
+/// Replaces `file` in a catalog directory and rewrites its digest in catalog.json, as an attacker
+/// who can write the whole directory could: the blob's own checks must still refuse it.
+void replaceWithDigest(const std::string& dir, const std::string& file, const std::string& bytes) {
+  std::string err, text;
+  REQUIRE(writeBytesAtomically(dir + "/" + file, bytes, &err));
+  REQUIRE(readFileBytes(dir + "/catalog.json", 1 << 26, &text, &err));
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  for (auto& b : j["blobs"])
+    if (b["files"]["bin"] == file) b["blake2b"] = toHex(blobDigest(bytes.data(), bytes.size()));
+  REQUIRE(writeBytesAtomically(dir + "/catalog.json", j.dump(2), &err));
 }
 
 }  // namespace
@@ -53,9 +75,8 @@ TEST_CASE("perm refuses each kind of corrupted blob and still renders the übers
   for (const auto& c : cases) {
     DYNAMIC_SECTION(c.name) {
       const std::string dir = scratchDir(std::string("perm_corrupt_") + std::to_string(std::hash<std::string>{}(c.name)));
-      for (const auto& f : std::filesystem::directory_iterator(good))
-        if (f.path().extension() == ".bin") std::filesystem::copy_file(f.path(), dir + "/" + f.path().filename().string());
-      REQUIRE(writeBytesAtomically(dir + "/" + victim, c.blob, &err));
+      copyCatalog(good, dir);
+      replaceWithDigest(dir, victim, c.blob);
       auto catalog = loadCatalog(dir);
       REQUIRE(catalog->refusals().size() == 1);
       CHECK(catalog->refusals()[0].source.find(victim) != std::string::npos);
@@ -71,11 +92,11 @@ TEST_CASE("perm refuses each kind of corrupted blob and still renders the übers
   }
 }
 
-TEST_CASE("perm refuses to start without a valid übershader in the catalog", "[perm]") {
+TEST_CASE("perm refuses to start without a valid übershader when none can replace it", "[perm]") {
+  // This test executable embeds no blobs, so nothing can stand in for the refused übershader.
   const std::string good = buildCatalogDir("perm_corrupt_uber_src", {}, testIsa());
   const std::string dir = scratchDir("perm_corrupt_uber");
-  for (const auto& f : std::filesystem::directory_iterator(good))
-    if (f.path().extension() == ".bin") std::filesystem::copy_file(f.path(), dir + "/" + f.path().filename().string());
+  copyCatalog(good, dir);
   const std::string uber = dir + "/" + blobStem(uberKey(PermutationKey{}), testIsa()) + ".bin";
   std::string bytes, err;
   REQUIRE(readFileBytes(uber, 1 << 24, &bytes, &err));
@@ -83,8 +104,10 @@ TEST_CASE("perm refuses to start without a valid übershader in the catalog", "[
   REQUIRE(writeBytesAtomically(uber, bytes, &err));
   RenderOptions o;
   o.mode = RenderMode::Perm;
-  o.catalog = loadCatalog(dir);
-  CHECK(o.catalog->refusals().size() == 1);
+  auto catalog = loadCatalog(dir);
+  CHECK(catalog->refusals().size() == 1);
+  CHECK(catalog->addEmbeddedUbershaders(PermutationKey{}).empty());
+  o.catalog = catalog;
   CHECK(FrameRenderer::create(o, &err) == nullptr);
   CHECK(err.find("übershader") != std::string::npos);
 }

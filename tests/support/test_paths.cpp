@@ -31,6 +31,8 @@ std::string scratchDir(const std::string& name) {
                    (name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // Catalogs and caches are built here: keep it private to this user whatever the umask.
+  std::filesystem::permissions(dir, std::filesystem::perms(0755));
   return dir.string();
 }
 
