@@ -121,10 +121,12 @@ add_executable(build_tests
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
   test_cache_trust.cpp
+  test_trust_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
-target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")
-add_dependencies(build_tests tileshade-build)
+target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
+                                               TILESHADE_CLI="$<TARGET_FILE:tileshade>")
+add_dependencies(build_tests tileshade-build tileshade)
 tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 

@@ -1,0 +1,128 @@
+// tests/test_trust_cli.cpp — the trust model end to end through the tileshade executable: forged
+// blobs never run, refused übershaders fall back to the executable's own bits, signed catalogs.
+#include <catch2/catch.hpp>
+
+#include <sys/stat.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "permutations/blob_format.h"
+#include "permutations/content_hash.h"
+#include "tests/build_test_helpers.h"
+
+namespace tileshade::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kScene = {"--scene", "default", "--width", "160", "--height", "96", "--num-lights", "64"};
+
+build::ProcessResult tileshade(std::vector<std::string> args) {
+  args.insert(args.begin(), TILESHADE_CLI);
+  return build::runProcess(args);
+}
+
+/// A catalog of the übershaders and one embedded key, built by `tileshade build` through the
+/// content cache of the executable's own embedded blobs (so it compiles nothing).
+std::string builtCatalog(const std::string& name) {
+  const std::string root = scratchDir(name);
+  writeText(root + "/keys.txt", "MatStandard|LightPoint|LightSpot|DiffuseOnlyLights|SpecularLights|SpecularAlbedo\n");
+  const build::ProcessResult r =
+      tileshade({"build", "--keys", root + "/keys.txt", "--isa", "avx2,avx512", "--out", root + "/cat", "--cache",
+                 std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache", "-j", "2"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  return root;
+}
+
+std::string uberImage(const std::string& root) {
+  std::vector<std::string> a = kScene;
+  a.insert(a.begin(), "render");
+  for (const char* s : {"--mode", "uber", "--out"}) a.push_back(s);
+  a.push_back(root + "/uber.exr");
+  REQUIRE(tileshade(a).exit_code == 0);
+  return readText(root + "/uber.exr");
+}
+
+build::ProcessResult renderPerm(const std::string& root, std::vector<std::string> extra) {
+  std::vector<std::string> a = kScene;
+  a.insert(a.begin(), "render");
+  for (const std::string& s : {std::string("--permutations"), root + "/cat", std::string("--out"), root + "/perm.exr"})
+    a.push_back(s);
+  a.insert(a.end(), extra.begin(), extra.end());
+  return tileshade(a);
+}
+
+/// exit_group(42) written over the entry point, both FNV-1a checksums recomputed.
+void forgeExit42(const std::string& path) {
+  std::string blob = readText(path);
+  uint32_t entry = 0;
+  std::memcpy(&entry, &blob[44], 4);
+  const unsigned char exit42[] = {0xb8, 0xe7, 0, 0, 0, 0xbf, 0x2a, 0, 0, 0, 0x0f, 0x05};
+  std::memcpy(&blob[kBlobHeaderSize + entry], exit42, sizeof exit42);
+  const uint64_t code_sum = fnv1a64(blob.data() + kBlobHeaderSize, blob.size() - kBlobHeaderSize);
+  std::memcpy(&blob[56], &code_sum, 8);
+  std::memset(&blob[64], 0, 8);
+  const uint64_t head_sum = fnv1a64(blob.data(), kBlobHeaderSize);
+  std::memcpy(&blob[64], &head_sum, 8);
+  writeText(path, blob);
+}
+
+size_t count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("trust cli: forged übershaders with valid checksums never run, and the executable's own render the same bits", "[trust-cli]") {
+  const std::string root = builtCatalog("trust-cli-forged");
+  for (const auto& f : fs::directory_iterator(root + "/cat"))
+    if (f.path().extension() == ".bin") forgeExit42(f.path().string());
+  const build::ProcessResult r = renderPerm(root, {});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);  // 42 would mean the forged code ran
+  CHECK(count(r.err, "refused") == 1);  // one summary line, not one line per blob
+  CHECK(r.err.find("digest mismatch") != std::string::npos);
+  CHECK(count(r.err, "using this executable's own") == 1);
+  CHECK(readText(root + "/perm.exr") == uberImage(root));
+}
+
+TEST_CASE("trust cli: keygen, build --sign and render --require-signature accept only the signer's catalog", "[trust-cli]") {
+  const std::string root = builtCatalog("trust-cli-signed");
+  REQUIRE(tileshade({"keygen", "--out", root + "/mine"}).exit_code == 0);
+  REQUIRE(tileshade({"keygen", "--out", root + "/theirs"}).exit_code == 0);
+  struct stat st;
+  REQUIRE(stat((root + "/mine.key").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0600);
+  CHECK(tileshade({"keygen", "--out", root + "/mine"}).exit_code == 1);  // never replaces a key
+  build::ProcessResult signed_build =
+      tileshade({"build", "--keys", root + "/keys.txt", "--isa", "avx2,avx512", "--out", root + "/cat", "--cache",
+                 std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache", "--sign", root + "/mine.key"});
+  INFO(signed_build.err);
+  REQUIRE(signed_build.exit_code == 0);
+  REQUIRE(fs::exists(root + "/cat/catalog.sig"));
+  const build::ProcessResult ok = renderPerm(root, {"--require-signature", root + "/mine.pub"});
+  INFO(ok.err);
+  CHECK(ok.exit_code == 0);
+  CHECK(readText(root + "/perm.exr") == uberImage(root));
+  fs::remove(root + "/perm.exr");
+  const build::ProcessResult other = renderPerm(root, {"--require-signature", root + "/theirs.pub"});
+  CHECK(other.exit_code == 1);
+  CHECK(other.err.find("signed by key") != std::string::npos);
+  CHECK_FALSE(fs::exists(root + "/perm.exr"));
+}
+
+TEST_CASE("trust cli: render refuses a catalog directory others can write unless --trust-catalog", "[trust-cli]") {
+  const std::string root = builtCatalog("trust-cli-mode");
+  REQUIRE(chmod((root + "/cat").c_str(), 0777) == 0);
+  const build::ProcessResult refused = renderPerm(root, {});
+  CHECK(refused.exit_code == 1);
+  CHECK(refused.err.find("--trust-catalog") != std::string::npos);
+  CHECK_FALSE(fs::exists(root + "/perm.exr"));
+  CHECK(renderPerm(root, {"--trust-catalog"}).exit_code == 0);
+}
+
+}  // namespace tileshade::test
