@@ -91,11 +91,20 @@ add_executable(perm_tests
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
+  test_catalog_trust.cpp
   embedded_key_set.cpp
 )
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(perm_tests PRIVATE -Wno-psabi)
 catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
+
+# The one option parser of tileshade and tileshade-build (cli/arguments.h).
+add_executable(args_tests
+  main.cpp
+  test_arguments.cpp
+)
+target_link_libraries(args_tests PRIVATE ts_args Catch2::Catch2)
+catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
@@ -118,10 +127,13 @@ add_executable(build_tests
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
   test_ninja_injection.cpp
+  test_cache_trust.cpp
+  test_trust_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
-target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")
-add_dependencies(build_tests tileshade-build)
+target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
+                                               TILESHADE_CLI="$<TARGET_FILE:tileshade>")
+add_dependencies(build_tests tileshade-build tileshade)
 tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
