@@ -2,13 +2,13 @@
 # Builds the libFuzzer harnesses (tests/fuzz/) into build-fuzz/ and runs each for SECONDS (default 20),
 # one at a time, niced. Seeds: tests/fuzz/corpus/NAME/ (read-only); what a run learns goes to
 # build-fuzz/corpus/NAME/; crashes go to build-fuzz/crashes/NAME/ and fail the script.
-# usage: scripts/fuzz.sh [SECONDS] [NAME...]     (NAME: gbuffer_exr float_exr lights_json blob key)
+# usage: scripts/fuzz.sh [SECONDS] [NAME...]     (NAME: gbuffer_exr float_exr lights_json blob key catalog_index)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-20}"
 shift || true
 names=("$@")
-[ ${#names[@]} -eq 0 ] && names=(gbuffer_exr float_exr lights_json blob key)
+[ ${#names[@]} -eq 0 ] && names=(gbuffer_exr float_exr lights_json blob key catalog_index)
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 BUILD_DIR="$build" CMAKE_ARGS="-DTILESHADE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo ${CMAKE_ARGS:-}" \
   "$root/scripts/build.sh" --target fuzzers
@@ -20,7 +20,7 @@ for name in "${names[@]}"; do
   mkdir -p "$corpus" "$crashes"
   case "$name" in
     gbuffer_exr|float_exr) max_len=65536 ;;
-    lights_json) max_len=16384 ;;
+    lights_json|catalog_index) max_len=16384 ;;
     blob) max_len=8192 ;;
     *) max_len=256 ;;
   esac
