@@ -5,7 +5,11 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 exec 9>/tmp/tileshade-build.lock
-flock 9
+if ! flock -n 9; then  # another build runs: wait, and say how long (CI timings include it)
+  waited_from=$(date +%s)
+  flock 9
+  echo "build.sh: waited $(( $(date +%s) - waited_from )) s for the build lock" >&2
+fi
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
 fi
