@@ -10,8 +10,10 @@ shift || true
 names=("$@")
 [ ${#names[@]} -eq 0 ] && names=(gbuffer_exr float_exr lights_json blob key catalog_index)
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
-BUILD_DIR="$build" CMAKE_ARGS="-DTILESHADE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo ${CMAKE_ARGS:-}" \
-  "$root/scripts/build.sh" --target fuzzers
+if [ -z "${FUZZ_NO_BUILD:-}" ]; then  # FUZZ_NO_BUILD=1: run the harnesses already built
+  BUILD_DIR="$build" CMAKE_ARGS="-DTILESHADE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo ${CMAKE_ARGS:-}" \
+    "$root/scripts/build.sh" --target fuzzers
+fi
 status=0
 for name in "${names[@]}"; do
   seeds="$root/tests/fuzz/corpus/$name"
