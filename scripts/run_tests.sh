@@ -12,6 +12,9 @@ step() { echo "== $1 ($(date -u +%H:%M:%S)) =="; }
 step "Release build and the whole suite"
 "$root/scripts/build.sh"
 (cd "$root/build" && ctest --output-on-failure --no-tests=error -j2)
+[ -d "$root/../shared/data/exr" ] ||
+  echo "note: $root/../shared/data/exr is absent, so the third-party EXR corpus test was skipped" \
+       "(CTest 'Skipped'); it runs when the corpus is beside the clone"
 
 # The sanitizer trees reuse the Release tree's blob content cache (the kernels are not instrumented
 # and compile to the same bytes), so they do not compile the embedded permutations again.
