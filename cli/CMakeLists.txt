@@ -4,6 +4,30 @@ find_package(ZLIB REQUIRED)
 add_library(ts_png_plot STATIC png_plot.cpp)
 target_link_libraries(ts_png_plot PUBLIC ts_scene ZLIB::ZLIB)
 
+# The HTML report's page, embedded as raw string literals (cli/report_html.cpp).
+foreach(asset html css js)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report_page.${asset} content)
+  string(TOUPPER ${asset} upper)
+  set(REPORT_${upper} "${content}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report_page.${asset})
+endforeach()
+configure_file(report_page_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_page_assets.h @ONLY)
+
+# Recorded-frame outputs of `render` (EXR layers, trace, HTML report, PNG views): a library so the
+# tests read back exactly what the command writes.
+find_package(PNG REQUIRED)
+add_library(ts_debug_outputs STATIC
+  png_image.cpp
+  debug_views.cpp
+  debug_exr.cpp
+  trace_json.cpp
+  report_data.cpp
+  report_html.cpp
+  render_debug_outputs.cpp
+)
+target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene PNG::PNG)
+
 add_executable(tileshade
   main.cpp
   arguments.cpp
@@ -19,7 +43,7 @@ add_executable(tileshade
   bench_measure.cpp
   bench_sweep.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
+target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/png_plot.h"
+#include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/stats_json.h"
@@ -36,16 +37,31 @@ int runRender(const Argv& argv) {
   spec.options.push_back({"preview", "FILE.png", "also write a tonemapped PNG (x/(1+x), sRGB: the compare tonemap)"});
   spec.options.push_back({"repeat", "N", "render N frames (for profiling); report the median frame time"});
   for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
+  for (const OptionSpec& o : debugOutputOptions()) spec.options.push_back(o);
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
 
   RenderSettings settings;
   std::string err, label;
   if (!parseRenderSettings(args, &settings, &err)) return fail("render", err);
+  const std::string out = args.get("out", "render.exr");
+  DebugOutputRequest debug;
+  if (!parseDebugOutputs(args, settings.reference, {out, args.get("stats"), args.get("preview")}, &debug, &err))
+    return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
+  std::unique_ptr<FrameRecorder> recorder;
+  if (debug.wantsRecorder()) {
+    FrameRecorder::Options ro;
+    ro.pixel_lights = debug.wantsPixelLights();
+    ro.validate_culling = debug.validate;
+    ro.validate_rate = debug.validate_rate;
+    recorder = std::make_unique<FrameRecorder>(ro);
+    settings.runtime.recorder = recorder.get();
+  }
 
   HdrImage image;
+  FrameStats fs;
   nlohmann::json stats_json;
   double seconds = 0;
   if (settings.reference) {
@@ -66,7 +82,6 @@ int runRender(const Argv& argv) {
     if (!renderer) return fail("render", err);
     long long repeat;
     if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
-    FrameStats fs;
     std::vector<double> times;
     for (long long r = 0; r < repeat; ++r) {
       if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
@@ -77,10 +92,14 @@ int runRender(const Argv& argv) {
     seconds = times[times.size() / 2];
     stats_json = frameStatsToJson(fs);
   }
+  const RecordedFrame recorded{&scene, &image, recorder.get(), &fs, &settings.runtime, label,
+                               settings.mode_name};
+  uint64_t culling_errors = 0;
+  if (recorder && debug.validate) culling_errors = reportCullingValidation(*recorder, stdout);
+  if (recorder && debug.record) stats_json["recording"] = recordingJson(recorded);
 
   // Outputs: stats and preview first, the EXR last; if any fails, the ones already written are
   // removed, so a failed render leaves no output at all (each file is itself written atomically).
-  const std::string out = args.get("out", "render.exr");
   std::vector<std::string> written;
   auto failAndClean = [&](const std::string& message) {
     for (const std::string& f : written) std::remove(f.c_str());
@@ -107,9 +126,12 @@ int runRender(const Argv& argv) {
     if (!plot::writePng(args.get("preview"), r, &err)) return failAndClean(err);
     written.push_back(args.get("preview"));
   }
-  if (!writeHdrExr(out, image, &err)) return failAndClean(err);
+  if (recorder && !writeDebugOutputs(debug, recorded, &written, &err)) return failAndClean(err);
+  if (!(recorder ? writeOutImage(debug, out, recorded, &err) : writeHdrExr(out, image, &err))) return failAndClean(err);
   std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
             << settings.mode_name << ", " << seconds << " s)\n";
+  for (const std::string& w : written) std::cout << "wrote " << w << "\n";
+  if (culling_errors) return fail("render", "--validate-culling: " + std::to_string(culling_errors) + " culling error(s)");
   return 0;
 }
 

@@ -2,6 +2,7 @@
 # kernel dispatch.
 add_library(ts_runtime STATIC
   cull_volume.cpp
+  frame_recording.cpp
   frame_renderer.cpp
   frame_setup.cpp
   frame_stats.cpp
@@ -14,6 +15,7 @@ add_library(ts_runtime STATIC
   stats_json.cpp
   subtile_classifier.cpp
   subtile_scan.cpp
+  tile_debug_passes.cpp
   tile_passes.cpp
   tile_worker.cpp
   uber_kernels.cpp

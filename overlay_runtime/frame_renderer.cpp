@@ -10,6 +10,7 @@
 
 #include <immintrin.h>
 
+#include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/tile_worker.h"
 
@@ -35,7 +36,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       } else {
         resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg));
       }
-      workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get()));
+      workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
     for (int i = 0; i < n; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
     return true;
@@ -66,6 +67,22 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
+    ctx_.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
+    FrameSetup all_lights;
+    std::vector<uint8_t> visible;
+    if (FrameRecorder* rec = options_.recorder) {
+      ctx_.recorder = rec;
+      if (rec->options().validate_culling && options_.cull != CullMode::None) {
+        // Every light of the file (but R = 0), so the camera cull's removals are checked too.
+        if (!prepareFrame(gbuffer, lights, &all_lights, err, false)) return false;
+        visible.assign(setup.lights_in_file, 0);
+        for (const auto& list : setup.lights)
+          for (const FrameLight& f : list) visible[f.file_index] = 1;
+        ctx_.all_lights = &all_lights;
+        ctx_.visible = &visible;
+      }
+      rec->beginFrame(gbuffer.width, gbuffer.height, ctx_.tiles_x, ctx_.tiles_y, int(workers_.size()));
+    }
     for (auto& w : workers_) w->beginFrame(ctx_);
     for (OverlayCache* c : caches_) c->stats() = resetFrameStats(c->stats());
     const auto t1 = std::chrono::steady_clock::now();

@@ -9,9 +9,16 @@ namespace tileshade {
 /// How a subtile's kernel was chosen.
 enum class KernelResolution : uint8_t { Uber = 0, Exact = 1, Superset = 2 };
 
+/// What the overlay cache did for one lookup (None: no cache, e.g. --mode uber).
+enum class CacheEvent : uint8_t { None = 0, Hit = 1, Miss = 2, TooLarge = 3 };
+
 struct KernelChoice {
   ts_KernelEntry entry = nullptr;
   KernelResolution resolution = KernelResolution::Uber;
+  bool resident_substitute = false;  ///< a resident superset served instead of a load
+  CacheEvent cache = CacheEvent::None;
+  uint16_t evictions = 0;            ///< evictions this lookup's load caused
+  uint32_t run_key = 0;              ///< key bits of the kernel that runs
 };
 
 /// One per worker (a resolver may keep per-worker state such as an overlay cache). resolve()
@@ -28,11 +35,14 @@ ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg);
 /// Always the übershader (--mode uber).
 class UberResolver final : public KernelResolver {
  public:
-  UberResolver(KernelIsa isa, bool specular_sg) : entry_(uberKernel(isa, specular_sg)) {}
-  KernelChoice resolve(PermutationKey) override { return {entry_, KernelResolution::Uber}; }
+  UberResolver(KernelIsa isa, bool specular_sg);
+  KernelChoice resolve(PermutationKey) override {
+    return {entry_, KernelResolution::Uber, false, CacheEvent::None, 0, uber_bits_};
+  }
 
  private:
   ts_KernelEntry entry_;
+  uint32_t uber_bits_;
 };
 
 }  // namespace tileshade

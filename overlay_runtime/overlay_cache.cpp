@@ -170,10 +170,14 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
   }
   int entry = slot >> 3;
   KernelResolution kind = KernelResolution(slot & 3);
+  const uint64_t evictions_before = stats_.evictions;
+  bool substitute = false;
+  CacheEvent event = CacheEvent::Hit;
   const bool exact_in_catalog = kind == KernelResolution::Exact;
   int r = -1;
   if (slot & 4) {  // known never to fit beside the übershader: a fallback, neither hit nor miss
     ++stats_.too_large;
+    event = CacheEvent::TooLarge;
     r = resident_of_[size_t(uber_entry_)];
   } else {
     r = resident_of_[size_t(entry)];
@@ -183,6 +187,7 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
         r = sub;
         entry = residents_[r].entry;
         kind = KernelResolution::Superset;
+        substitute = true;
         ++stats_.resident_substitutes;
       }
     }
@@ -190,9 +195,11 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
       ++stats_.hits;
     } else {
       ++stats_.misses;
+      event = CacheEvent::Miss;
       r = place(entry);
       if (r < 0) {  // can never fit beside the pinned übershader: serve with the übershader
         ++stats_.too_large;
+        event = CacheEvent::TooLarge;
         slot = int32_t(uber_entry_) << 3 | 4 | int32_t(KernelResolution::Uber);
         entry = uber_entry_;
         kind = KernelResolution::Uber;
@@ -218,7 +225,8 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
   const CatalogEntry& e = catalog_->entries()[size_t(entry)];
   return {reinterpret_cast<ts_KernelEntry>(const_cast<uint8_t*>(memory_.executable()) + residents_[r].offset +
                                            e.info.entry_offset),
-          kind};
+          kind, substitute, event, uint16_t(std::min<uint64_t>(stats_.evictions - evictions_before, 0xFFFF)),
+          e.info.key.bits};
 }
 
 void OverlayCache::flush() {

@@ -23,6 +23,8 @@ enum class CullMode : uint8_t {
 
 enum class RenderMode : uint8_t { Uber, Perm };
 
+class FrameRecorder;  // overlay_runtime/frame_recording.h
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Uber;
   bool specular_sg = false;          ///< spherical-Gaussian specular (else exact pow)
@@ -40,6 +42,9 @@ struct RenderOptions {
   bool strict = false;         ///< any non-exact resolution fails the frame
   bool group_by_key = true;    ///< run a tile's subtiles grouped by key (fewer overlay loads)
   float resident_slack = 0.25f;  ///< serve with a resident superset up to 25% costlier (<0: off)
+  /// Records every tile and subtile of each frame (render --report/--debug-exr/--trace...);
+  /// null = off, and then nothing is recorded or measured beyond FrameStats.
+  FrameRecorder* recorder = nullptr;
 };
 
 /// Statistics of one frame (SPEC section 4).

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "overlay_runtime/subtile_classifier.h"
+#include "overlay_runtime/subtile_cull.h"
 #include "overlay_runtime/tile_worker.h"
 
 namespace tileshade {
@@ -111,6 +112,10 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
   if (pass & TS_PASS_FIRST) ++stats_.subtiles;
 
   // Subtile culling: bounds, then (full culling) clip planes, stencil masks and the normal cone.
+  SubtileRecord* rec = recorder_ ? &recorder_->subtile(tile_index_, s) : nullptr;
+  uint64_t culled_before[3] = {0, 0, 0};
+  if (rec) culled_before[0] = stats_.culled_by_clip_planes, culled_before[1] = stats_.culled_by_stencil,
+           culled_before[2] = stats_.culled_by_normal_cone;
   uint16_t* list = store_.list(s);
   SubtileLightSummary sum;
   uint32_t cursor = 0;
@@ -121,30 +126,13 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     list_first[t] = cursor;
     for (; i < end && tile_list_[i]->type == t; ++i) {
       const FrameLight& f = *tile_list_[i];
-      if (opt.cull >= CullMode::Subtile &&
-          !(f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) && lightTouchesRegion(f, sc.bounds)))
-        continue;
-      bool needs_planes = f.num_planes > 0, needs_stencil = f.stencil_mask != 0;
-      if (opt.cull == CullMode::Full) {
-        if (needs_planes) {
-          const PlaneCoverage cov = clipPlaneCoverage(f, sc.bounds);
-          if (cov == PlaneCoverage::AllOutside) {
-            ++stats_.culled_by_clip_planes;
-            continue;
-          }
-          needs_planes = cov == PlaneCoverage::Partial;
-        }
-        if (needs_stencil) {
-          if (!sc.stencilAnyMatch(f.stencil_mask)) {
-            ++stats_.culled_by_stencil;
-            continue;
-          }
-          needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
-        }
-        if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, s & 1, s >> 1, &sc), sc.bounds)) {
-          ++stats_.culled_by_normal_cone;
-          continue;
-        }
+      bool needs_planes = false, needs_stencil = false;
+      switch (subtileCullStage(f, opt.cull, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil)) {
+        case kStageBounds: continue;
+        case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
+        case kStageStencil: ++stats_.culled_by_stencil; continue;
+        case kStageNormalCone: ++stats_.culled_by_normal_cone; continue;
+        default: break;
       }
       list[cursor++] = uint16_t(i - begin - type_first[t]);
       ++sum.count[t];
@@ -160,13 +148,30 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
   stats_.max_subtile_lights = std::max<uint64_t>(stats_.max_subtile_lights, cursor);
   out->subtile = s;
   out->pass = pass;
+  out->begin = begin;
+  out->end = end;
   out->key = key;
   for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
     out->type_first[t] = type_first[t];
     out->list_first[t] = list_first[t];
     out->count[t] = sum.count[t];
   }
-  stats_.cull_subtile_ns += nsSince(t0);
+  const uint64_t ns = nsSince(t0);
+  stats_.cull_subtile_ns += ns;
+  if (rec) {
+    const uint32_t planes = uint32_t(stats_.culled_by_clip_planes - culled_before[0]);
+    const uint32_t stencil = uint32_t(stats_.culled_by_stencil - culled_before[1]);
+    const uint32_t cone = uint32_t(stats_.culled_by_normal_cone - culled_before[2]);
+    if (pass & TS_PASS_FIRST) rec->lights[kStageCamera] = uint32_t(ctx_->lights_visible);
+    rec->lights[kStageTile] += uint32_t(end - begin);
+    rec->lights[kStageBounds] += cursor + planes + stencil + cone;
+    rec->lights[kStageClipPlanes] += cursor + stencil + cone;
+    rec->lights[kStageStencil] += cursor + cone;
+    rec->lights[kStageNormalCone] += cursor;
+    rec->key = key.bits;
+    rec->inside = 1;
+    rec->cull_ns += uint32_t(std::min<uint64_t>(ns, 0xFFFFFFFFu));
+  }
 }
 
 void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
@@ -195,9 +200,19 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   job.out_rgba = store_.output() + pix * 4;
   job.out_stride = TS_TILE_SIZE;
   job.counters = &counters_;
+  const ts_KernelCounters before = counters_;
   choice.entry(&job);
   ++stats_.kernel_calls;
-  stats_.shade_ns += nsSince(t0);
+  const uint64_t ns = nsSince(t0);
+  stats_.shade_ns += ns;
+  if (recorder_) {
+    recordSubtilePass(p, choice, before, ns);
+    const auto debug_start = Clock::now();
+    if (recorder_->options().pixel_lights) countPixelLights(p, choice.entry, job);
+    if (recorder_->options().validate_culling && recorder_->sampledForValidation(tile_index_, s))
+      validateCulling(p, job);
+    debug_ns_ += nsSince(debug_start);
+  }
 }
 
 }  // namespace tileshade

@@ -17,8 +17,8 @@ uint64_t nsSince(Clock::time_point t0) {
 constexpr uint32_t kSkyWord = 0xFFFFFF00u;
 }  // namespace
 
-TileWorker::TileWorker(const LocalStoreMap& map, KernelResolver* resolver)
-    : store_(map), resolver_(resolver), key_counts_(size_t(1) << 16, 0) {}
+TileWorker::TileWorker(const LocalStoreMap& map, KernelResolver* resolver, int worker_index)
+    : store_(map), resolver_(resolver), key_counts_(size_t(1) << 16, 0), worker_index_(worker_index) {}
 
 void TileWorker::beginFrame(const FrameContext& ctx) {
   ctx_ = &ctx;
@@ -33,6 +33,23 @@ void TileWorker::beginFrame(const FrameContext& ctx) {
   counters_ = ts_KernelCounters{};
   *store_.tables() = ctx.setup->tables;
   *store_.frame() = ctx.setup->constants;
+  recorder_ = ctx.recorder;
+  if (recorder_) {  // debug scratch, sized for the whole frame up front
+    debug_accum_.assign(size_t(3) * TS_SUBTILE_PIXELS, 0.0f);
+    const FrameSetup* all = ctx.all_lights ? ctx.all_lights : ctx.setup;
+    size_t all_total = 0, planes = 0;
+    for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+      all_total += all->lights[t].size();
+      debug_lights_[t].reserve(all->lights[t].size());
+      debug_file_index_[t].reserve(all->lights[t].size());
+      debug_stage_[t].reserve(all->lights[t].size());
+      for (const FrameLight& f : all->lights[t]) planes += size_t(f.num_planes);
+    }
+    debug_planes_.reserve(planes);
+    debug_iota_.resize(std::max<size_t>(all_total, 1));
+    for (size_t i = 0; i < debug_iota_.size(); ++i) debug_iota_[i] = uint16_t(std::min<size_t>(i, 0xFFFF));
+    in_tile_.assign(ctx.setup->lights_in_file, 0);
+  }
 }
 
 void TileWorker::endFrame() {
@@ -98,10 +115,20 @@ void TileWorker::renderTile(int index) {
   const int x0 = tx * int(TS_TILE_SIZE), y0 = ty * int(TS_TILE_SIZE);
   const GBuffer& g = *ctx_->gbuffer;
   ++stats_.tiles;
+  tile_index_ = index;
+  debug_ns_ = 0;
+  TileRecord* rec = recorder_ ? &recorder_->tile(index) : nullptr;
+  const uint64_t passes_before = stats_.tile_passes, cull_before = stats_.cull_subtile_ns, shade_before = stats_.shade_ns;
+  auto phase = [&](int p, Clock::time_point begin, uint64_t ns) {
+    rec->phase_begin_ns[p] = recorder_->nsSinceOrigin(begin);
+    rec->phase_ns[p] = ns;
+  };
 
   auto t0 = Clock::now();
+  const auto tile_start = t0;
   dmaIn(x0, y0);
   stats_.dma_in_ns += nsSince(t0);
+  if (rec) phase(kPhaseDmaIn, t0, nsSince(t0));
 
   t0 = Clock::now();
   const uint32_t* planes[TS_GBUFFER_PLANES];
@@ -118,6 +145,7 @@ void TileWorker::renderTile(int index) {
     stats_.unknown_material_pixels += scans_[s].unknown_material_pixels;
   }
   stats_.scan_ns += nsSince(t0);
+  if (rec) phase(kPhaseScan, t0, nsSince(t0));
 
   if (!any) {  // all sky: nothing to unpack, shade or pack
     ++stats_.tiles_all_sky;
@@ -134,12 +162,33 @@ void TileWorker::renderTile(int index) {
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
     stats_.cull_tile_ns += nsSince(t0);
+    if (rec) {
+      phase(kPhaseCullTile, t0, nsSince(t0));
+      rec->lights = uint32_t(tile_list_.size());
+      for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 1;
+    }
+    t0 = Clock::now();
     shadePasses(x0, y0);
+    if (rec) {
+      phase(kPhaseCullSubtile, t0, stats_.cull_subtile_ns - cull_before);
+      phase(kPhaseShade, t0, stats_.shade_ns - shade_before);
+      for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 0;
+    }
   }
 
   t0 = Clock::now();
   dmaOut(x0, y0);
   stats_.dma_out_ns += nsSince(t0);
+  if (rec) {
+    phase(kPhaseDmaOut, t0, nsSince(t0));
+    rec->phase_ns[kPhaseDebug] = debug_ns_;
+    rec->phase_begin_ns[kPhaseDebug] = rec->phase_begin_ns[kPhaseShade];
+    rec->worker = worker_index_;
+    rec->start_ns = recorder_->nsSinceOrigin(tile_start);
+    rec->end_ns = recorder_->nsSinceOrigin(Clock::now());
+    rec->passes = uint32_t(stats_.tile_passes - passes_before);
+    rec->all_sky = !any;
+  }
 }
 
 }  // namespace tileshade

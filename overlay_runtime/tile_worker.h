@@ -1,8 +1,10 @@
 // overlay_runtime/tile_worker.h — one worker (an "SPU"): its local store, and the per-tile job.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
+#include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
 #include "overlay_runtime/local_store.h"
@@ -19,11 +21,15 @@ struct FrameContext {
   const RenderOptions* options = nullptr;
   HdrImage* output = nullptr;
   int tiles_x = 0, tiles_y = 0;
+  size_t lights_visible = 0;
+  FrameRecorder* recorder = nullptr;          ///< options->recorder, or null
+  const FrameSetup* all_lights = nullptr;     ///< --validate-culling: setup without the camera cull
+  const std::vector<uint8_t>* visible = nullptr;  ///< --validate-culling: file index -> survived the camera cull
 };
 
 class TileWorker {
  public:
-  TileWorker(const LocalStoreMap& map, KernelResolver* resolver);
+  TileWorker(const LocalStoreMap& map, KernelResolver* resolver, int worker_index = 0);
   /// Called once per frame before any tile: sizes scratch lists (the only allocation).
   void beginFrame(const FrameContext& ctx);
   /// Shades tile `index` (row-major over the frame's tile grid).
@@ -42,6 +48,7 @@ class TileWorker {
   struct PreparedSubtile {
     int subtile = 0;
     uint32_t pass = 0;
+    size_t begin = 0, end = 0;  ///< the pass's run of tile_list_
     PermutationKey key;
     uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
     uint32_t count[TS_LIGHT_TYPES] = {0, 0, 0};
@@ -50,6 +57,16 @@ class TileWorker {
   void prepareSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out);
   void executeSubtilePass(const PreparedSubtile& prepared);
   void clearSubtileOutput(int subtile);
+  // Recording (only with a FrameRecorder; tile_debug_passes.cpp).
+  void recordSubtilePass(const PreparedSubtile& p, const KernelChoice& choice, const ts_KernelCounters& before,
+                         uint64_t shade_ns);
+  void countPixelLights(const PreparedSubtile& p, ts_KernelEntry entry, const ts_SubtileJob& job);
+  void validateCulling(const PreparedSubtile& p, const ts_SubtileJob& job);
+  /// Runs `entry` on the subtile of `job` with only `lights` (count per type, list 0..n-1 of
+  /// each) as a middle pass into debug_accum_: afterwards it holds their summed contribution.
+  void runIsolated(ts_KernelEntry entry, const ts_SubtileJob& job, const ts_Light* const lights[TS_LIGHT_TYPES],
+                   const uint16_t* const lists[TS_LIGHT_TYPES], const uint32_t count[TS_LIGHT_TYPES],
+                   const float (*planes)[4]);
 
   LocalStore store_;
   KernelResolver* resolver_;
@@ -60,6 +77,18 @@ class TileWorker {
   std::vector<uint64_t> key_counts_;           // subtiles per canonical key (indexed by bits)
   ts_KernelCounters counters_{};
   FrameStats stats_;
+  int worker_index_ = 0;
+  int tile_index_ = 0;
+  uint64_t debug_ns_ = 0;  ///< this tile's debug-pass time
+  FrameRecorder* recorder_ = nullptr;
+  // Debug passes: an accumulator, removed-light copies and their planes, index lists.
+  std::vector<float> debug_accum_;
+  std::vector<ts_Light> debug_lights_[TS_LIGHT_TYPES];
+  std::vector<std::array<float, 4>> debug_planes_;
+  std::vector<uint32_t> debug_file_index_[TS_LIGHT_TYPES];
+  std::vector<uint8_t> debug_stage_[TS_LIGHT_TYPES];
+  std::vector<uint16_t> debug_iota_;
+  std::vector<uint8_t> in_tile_;  ///< file index -> in this tile's list
 };
 
 }  // namespace tileshade

@@ -15,4 +15,10 @@ ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg) {
   return specular_sg ? ts_uber_sg_avx2 : ts_uber_exact_avx2;
 }
 
+UberResolver::UberResolver(KernelIsa isa, bool specular_sg) : entry_(uberKernel(isa, specular_sg)) {
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, specular_sg);
+  uber_bits_ = uberKey(mode).bits;
+}
+
 }  // namespace tileshade

@@ -1,0 +1,60 @@
+// cli/render_debug_outputs.h — render's recording outputs: --debug-exr, --debug-layers, --trace,
+// --report, --debug-png, --validate-culling, --record (docs/visualisation.md).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/arguments.h"
+#include "overlay_runtime/frame_recording.h"
+#include "overlay_runtime/render_options.h"
+#include "scene/default_scene.h"
+#include "scene/hdr_image.h"
+
+namespace tileshade::cli {
+
+struct DebugOutputRequest {
+  std::string debug_exr, trace, report, debug_png;
+  bool debug_layers = false;  ///< the debug layers go into --out as well
+  bool validate = false;
+  bool record = false;        ///< per-subtile records in --stats
+  double validate_rate = 1.0;
+  bool wantsRecorder() const {
+    return !debug_exr.empty() || !trace.empty() || !report.empty() || !debug_png.empty() || debug_layers || validate || record;
+  }
+  bool wantsPixelLights() const { return !debug_exr.empty() || !report.empty() || !debug_png.empty() || debug_layers; }
+};
+
+std::vector<OptionSpec> debugOutputOptions();
+/// Parses the options and refuses what cannot work: any of them with --mode reference (no tiles),
+/// and two outputs at one path (`paths` are render's other outputs: --out, --stats, --preview).
+bool parseDebugOutputs(const Arguments& args, bool reference_mode, const std::vector<std::string>& paths,
+                       DebugOutputRequest* out, std::string* err);
+
+/// Everything the outputs describe.
+struct RecordedFrame {
+  const Scene* scene = nullptr;
+  const HdrImage* image = nullptr;
+  const FrameRecorder* recorder = nullptr;
+  const FrameStats* stats = nullptr;
+  const RenderOptions* options = nullptr;
+  std::string label, mode_name;
+};
+
+/// Prints --validate-culling's result (errors with tile, subtile, light and stage) to `out`;
+/// returns the error count.
+uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out);
+
+/// The per-subtile records as the "recording" section of --stats.
+nlohmann::json recordingJson(const RecordedFrame& frame);
+
+/// Writes the requested outputs except --out itself; appends each written path to *written.
+/// --debug-layers is handled by writeOutImage().
+bool writeDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& frame, std::vector<std::string>* written,
+                       std::string* err);
+/// Writes --out: with --debug-layers the multi-layer EXR, else the beauty EXR.
+bool writeOutImage(const DebugOutputRequest& req, const std::string& path, const RecordedFrame& frame, std::string* err);
+
+}  // namespace tileshade::cli

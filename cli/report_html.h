@@ -1,0 +1,13 @@
+// cli/report_html.h — the self-contained HTML report: the page (cli/report_page.{html,css,js},
+// embedded at build time) with the frame's data inlined. No network, no external resource.
+#pragma once
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace tileshade::cli {
+
+/// The whole page for reportData(). False with *err only when the data cannot be inlined.
+bool reportHtml(const nlohmann::json& data, std::string* html, std::string* err);
+
+}  // namespace tileshade::cli

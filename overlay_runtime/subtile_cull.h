@@ -1,0 +1,36 @@
+// overlay_runtime/subtile_cull.h — the per-subtile culling stages of one light, in order: shared
+// by the frame's subtile loop and by --validate-culling, so both see the same decision.
+#pragma once
+#include "overlay_runtime/cull_volume.h"
+#include "overlay_runtime/frame_recording.h"
+#include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/render_options.h"
+#include "overlay_runtime/subtile_scan.h"
+
+namespace tileshade {
+
+/// The stage that removes `f` from subtile (sx, sy), or kCullStages when it is kept; for a kept
+/// light, *needs_planes / *needs_stencil say whether its kernel must still test them per pixel.
+inline int subtileCullStage(const FrameLight& f, CullMode cull, const uint32_t* const planes_in[TS_GBUFFER_PLANES],
+                            int sx, int sy, SubtileScan& sc, bool* needs_planes, bool* needs_stencil) {
+  if (cull >= CullMode::Subtile &&
+      !(f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) && lightTouchesRegion(f, sc.bounds)))
+    return kStageBounds;
+  *needs_planes = f.num_planes > 0;
+  *needs_stencil = f.stencil_mask != 0;
+  if (cull == CullMode::Full) {
+    if (*needs_planes) {
+      const PlaneCoverage cov = clipPlaneCoverage(f, sc.bounds);
+      if (cov == PlaneCoverage::AllOutside) return kStageClipPlanes;
+      *needs_planes = cov == PlaneCoverage::Partial;
+    }
+    if (*needs_stencil) {
+      if (!sc.stencilAnyMatch(f.stencil_mask)) return kStageStencil;
+      *needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
+    }
+    if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds)) return kStageNormalCone;
+  }
+  return kCullStages;
+}
+
+}  // namespace tileshade
