@@ -34,8 +34,8 @@ const char* cullStageName(int stage);
 const char* resolutionName(RecordedResolution r);
 
 struct SubtileRecord {
-  uint32_t key = 0;      ///< canonical permutation key bits (0 when not shaded)
-  uint32_t run_key = 0;  ///< key of the kernel that actually ran
+  uint32_t key = 0;      ///< canonical permutation key bits (0 when not shaded; first light pass)
+  uint32_t run_key = 0;  ///< key of the kernel that actually ran (first light pass)
   RecordedResolution resolution = RecordedResolution::NotShaded;
   CacheEvent cache = CacheEvent::None;  ///< the worst over its light passes
   uint8_t passes = 0;      ///< light passes (kernel calls)
@@ -120,8 +120,8 @@ class FrameRecorder {
   uint64_t cullingErrorTotal() const { return error_total_.load(); }
   uint64_t subtilesValidated() const { return validated_.load(); }
   uint64_t lightsValidated() const { return lights_validated_.load(); }
-  void countValidated(uint64_t lights) {
-    validated_.fetch_add(1, std::memory_order_relaxed);
+  void countValidated(uint64_t lights, bool first_pass) {
+    if (first_pass) validated_.fetch_add(1, std::memory_order_relaxed);
     lights_validated_.fetch_add(lights, std::memory_order_relaxed);
   }
 

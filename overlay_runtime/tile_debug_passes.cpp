@@ -27,7 +27,7 @@ void TileWorker::recordSubtilePass(const PreparedSubtile& p, const KernelChoice&
                                    const ts_KernelCounters& before, uint64_t shade_ns) {
   SubtileRecord& r = recorder_->subtile(tile_index_, p.subtile);
   ++r.passes;
-  r.run_key = choice.run_key;
+  if (p.pass & TS_PASS_FIRST) r.run_key = choice.run_key;  // the key's kernel (first pass, like key)
   r.resolution = std::max(r.resolution, recorded(choice));  // the worst over passes
   r.cache = std::max(r.cache, choice.cache);
   r.evictions = uint16_t(std::min<uint32_t>(uint32_t(r.evictions) + choice.evictions, 0xFFFF));
@@ -133,7 +133,7 @@ void TileWorker::validateCulling(const PreparedSubtile& p, const ts_SubtileJob& 
     count[t] = uint32_t(debug_lights_[t].size());
     removed += count[t];
   }
-  recorder_->countValidated(removed);
+  recorder_->countValidated(removed, (p.pass & TS_PASS_FIRST) != 0);
   if (removed == 0) return;
   const auto planes = reinterpret_cast<const float(*)[4]>(debug_planes_.data());
   // Returns the first in-frame pixel with a non-zero channel (and zeroes the accumulator).

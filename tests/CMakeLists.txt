@@ -126,3 +126,24 @@ add_executable(plot_tests
 )
 target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
 catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
+
+# The frame recorder and render's debug outputs (EXR layers, trace, culling validation).
+add_executable(viz_tests
+  main.cpp
+  test_frame_recording.cpp
+  embedded_key_set.cpp
+)
+target_link_libraries(viz_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool ts_debug_outputs)
+target_compile_options(viz_tests PRIVATE -Wno-psabi)
+catch_discover_tests(viz_tests TEST_PREFIX "viz: " PROPERTIES TIMEOUT 300)
+
+# The HTML report in real headless Chromium (skipped, with a message, when /usr/bin/chromium is absent).
+find_package(PNG REQUIRED)
+add_executable(report_browser_tests
+  main.cpp
+  test_report_browser.cpp
+)
+target_link_libraries(report_browser_tests PRIVATE ts_test_support PNG::PNG)
+target_compile_definitions(report_browser_tests PRIVATE TILESHADE_EXECUTABLE="$<TARGET_FILE:tileshade>")
+add_dependencies(report_browser_tests tileshade)
+catch_discover_tests(report_browser_tests TEST_PREFIX "viz: " PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIPPED: /usr/bin/chromium is absent")
