@@ -16,7 +16,7 @@ fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, mes
   msg="$("$@" 2>&1 >/dev/null)"; rc=$?
   [ $rc -ne 0 ] || { echo "  expected failure, got exit 0: $*"; return 1; }
   [ ! -e "$out" ] || { echo "  output $out exists after failure"; return 1; }
-  ls "$(dirname "$out")" | grep -q '\.tmp\.' && { echo "  temporary file left behind"; return 1; }
+  ls "$(dirname "$out")" 2>/dev/null | grep -q '\.tmp\.' && { echo "  temporary file left behind"; return 1; }
   printf '%s' "$msg" | grep -qF -- "$phrase" || { echo "  message lacks '$phrase': $msg"; return 1; }
   return 0
 }
@@ -59,6 +59,27 @@ check "render removes its outputs when a later one fails (bad --preview path)" \
   fails_cleanly "$work/o5.exr" "nonexistent" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --out "$work/o5.exr" --stats "$work/o5.json" --preview "$work/nonexistent/x.png"
 check "render --stats is removed too when the preview fails" test ! -e "$work/o5.json"
 check "an option never takes the next option as its value" fails_cleanly "$work/--help" "needs a value" "$ts" render --out --help
+
+# Recording outputs (docs/visualisation.md): bad combinations fail before rendering, leave nothing.
+sg="$work/s/gbuffer.exr"; sl="$work/s/lights.json"
+check "render --report to an unwritable path fails, leaves no output" \
+  fails_cleanly "$work/nodir/r.html" "nodir" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o6.exr" --report "$work/nodir/r.html"
+check "  ... and no --out either" test ! -e "$work/o6.exr"
+check "render --report and --debug-exr at the same path fails, leaves no output" \
+  fails_cleanly "$work/same.out" "same path" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o7.exr" --report "$work/same.out" --debug-exr "$work/same.out"
+check "  ... and no --out either" test ! -e "$work/o7.exr"
+check "render --report with --mode reference fails (no tiles), leaves no output" \
+  fails_cleanly "$work/r8.html" "no tiles" "$ts" render --gbuffer "$sg" --lights "$sl" --mode reference --out "$work/o8.exr" --report "$work/r8.html"
+check "  ... and no --out either" test ! -e "$work/o8.exr"
+check "render --out and --report at the same path fails" \
+  fails_cleanly "$work/o9.exr" "same path" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o9.exr" --report "$work/o9.exr"
+check "render --validate-rate outside (0, 1] fails" \
+  fails_cleanly "$work/o10.exr" "--validate-rate" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o10.exr" --validate-rate 2
+check "render writes report, trace, debug EXR and PNG views, validation reports 0 errors" bash -c "
+  '$ts' render --gbuffer '$sg' --lights '$sl' --out '$work/v.exr' --report '$work/v.html' --trace '$work/v.json' \
+    --debug-exr '$work/vd.exr' --debug-png '$work/vpng' --validate-culling > '$work/v.log' &&
+  grep -q ', 0 errors' '$work/v.log' && test -s '$work/v.html' && test -s '$work/v.json' && test -s '$work/vd.exr' &&
+  test -s '$work/vpng/key.png'"
 
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

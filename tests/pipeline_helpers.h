@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "reference/reference_shader.h"
 #include "scene/default_scene.h"
@@ -50,6 +51,27 @@ inline HdrImage renderUber(const GBuffer& g, const LightList& lights, const Rend
   HdrImage out;
   FrameStats local;
   REQUIRE(r->render(g, lights, &out, stats ? stats : &local, &err));
+  if (options.mode == RenderMode::Uber && options.cull != CullMode::None && g.pixelCount() <= 256 * 256) {
+    // Small frames (every hard case): --validate-culling must find no culled light that
+    // contributes, and recording must not change a bit.
+    FrameRecorder::Options ro;
+    ro.validate_culling = true;
+    ro.pixel_lights = true;
+    FrameRecorder recorder(ro);
+    RenderOptions vo = options;
+    vo.recorder = &recorder;
+    std::unique_ptr<FrameRenderer> vr = FrameRenderer::create(vo, &err);
+    REQUIRE(vr != nullptr);
+    HdrImage validated;
+    FrameStats vs;
+    REQUIRE(vr->render(g, lights, &validated, &vs, &err));
+    const std::vector<CullingError> errors = recorder.cullingErrors();
+    INFO("culling errors " << recorder.cullingErrorTotal() << (errors.empty() ? std::string() :
+         ", first: tile " + std::to_string(errors[0].tile) + " subtile " + std::to_string(errors[0].subtile) + " light " +
+         std::to_string(errors[0].light) + " stage " + cullStageName(errors[0].stage)));
+    CHECK(recorder.cullingErrorTotal() == 0);
+    CHECK(validated.rgba == out.rgba);
+  }
   if (options.mode == RenderMode::Uber) {
     RenderOptions po = options;
     po.mode = RenderMode::Perm;
