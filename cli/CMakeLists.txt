@@ -42,6 +42,7 @@ add_executable(tileshade
   bench_perm.cpp
   bench_measure.cpp
   bench_sweep.cpp
+  bench_recording.cpp
 )
 target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

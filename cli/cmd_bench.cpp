@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cli/bench_perm.h"
+#include "cli/bench_recording.h"
 #include "cli/commands.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -110,6 +111,7 @@ int runBench(const Argv& argv) {
       "rows, measured interleaved frame by frame: perm vs uber (errors, differing pixels), the same on\n"
       "a diffuse-dominant variant of the scene, overlay-cache hit rates and miss cost, LRU vs\n"
       "flush-all, grouping by key on/off, and an overlay-size sweep (table + PNG chart).\n"
+      "Recording-cost rows: the frame recorder off and on, interleaved (--recording-only: just those).\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
       0,
@@ -119,6 +121,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"permutations", "DIR", "catalog written by `tileshade build --out DIR`: adds the perm rows"});
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.png", "overlay-size sweep chart (default bench_overlay.png)"});
+  spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   long long frames;
@@ -135,6 +138,11 @@ int runBench(const Argv& argv) {
 
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
+  const std::shared_ptr<const Catalog> recording_catalog = have == BenchCatalog::Loaded ? catalog : nullptr;
+  if (args.has("recording-only")) {
+    if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
+    return 0;
+  }
   HdrImage reference;
   ReferenceStats rs;
   if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err))
@@ -150,6 +158,7 @@ int runBench(const Argv& argv) {
     if (!runUberRows(scene, rs, ref_f, toFloatImage(reference_sg), frames, args.has("quick"), cores, &err))
       return fail("bench", err);
   }
+  if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
   if (have != BenchCatalog::Loaded) {
     std::printf("\n%s\n", catalog_note.c_str());
     return 0;
