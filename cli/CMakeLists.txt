@@ -24,6 +24,7 @@ add_library(ts_debug_outputs STATIC
   report_data.cpp
   report_html.cpp
   render_debug_outputs.cpp
+  frame_diff.cpp
 )
 target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene PNG::PNG)
@@ -36,6 +37,8 @@ add_executable(tileshade
   render_settings.cpp
   cmd_export_scene.cpp
   cmd_compare.cpp
+  cmd_report.cpp
+  render_debug_options.cpp
   cmd_bench.cpp
   cmd_scan.cpp
   cmd_build.cpp

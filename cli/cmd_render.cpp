@@ -96,7 +96,7 @@ int runRender(const Argv& argv) {
                                settings.mode_name};
   uint64_t culling_errors = 0;
   if (recorder && debug.validate) culling_errors = reportCullingValidation(*recorder, stdout);
-  if (recorder && debug.record) stats_json["recording"] = recordingJson(recorded);
+  if (recorder) stats_json["recording"] = recordingJson(recorded);
 
   // Outputs: stats and preview first, the EXR last; if any fails, the ones already written are
   // removed, so a failed render leaves no output at all (each file is itself written atomically).

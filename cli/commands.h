@@ -13,6 +13,7 @@ using Argv = std::vector<std::string>;
 int runRender(const Argv& argv);
 int runExportScene(const Argv& argv);
 int runCompare(const Argv& argv);
+int runReport(const Argv& argv);
 int runBench(const Argv& argv);
 int runScan(const Argv& argv);
 int runBuild(const Argv& argv);

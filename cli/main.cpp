@@ -17,6 +17,7 @@ const Command kCommands[] = {
     {"render", tileshade::cli::runRender, "shade a scene to an fp16 HDR EXR"},
     {"export-scene", tileshade::cli::runExportScene, "write the built-in scene as gbuffer.exr + lights.json"},
     {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
+    {"report", tileshade::cli::runReport, "which subtiles changed key, kernel or cost between two recorded frames"},
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
     {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},

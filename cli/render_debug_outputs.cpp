@@ -2,9 +2,7 @@
 #include "cli/render_debug_outputs.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <set>
 
 #include "cli/debug_exr.h"
 #include "cli/debug_views.h"
@@ -14,69 +12,6 @@
 #include "scene/atomic_file.h"
 
 namespace tileshade::cli {
-
-std::vector<OptionSpec> debugOutputOptions() {
-  return {
-      {"debug-exr", "F.exr", "write a multi-layer EXR: beauty + debug.* + gbuffer.* layers (docs/visualisation.md)"},
-      {"debug-layers", "", "write those layers into --out as well"},
-      {"trace", "F.json", "write a Chrome trace-event file: one track per worker, one slice per tile"},
-      {"report", "F.html", "write a self-contained HTML report with switchable overlays"},
-      {"debug-png", "DIR", "write one PNG per debug view into DIR"},
-      {"validate-culling", "", "shade every culled light by brute force; report any with a non-zero contribution"},
-      {"validate-rate", "R", "validate this fraction of subtiles (default 1)"},
-      {"record", "", "record every tile and subtile; with --stats, add them to the JSON"},
-  };
-}
-
-bool parseDebugOutputs(const Arguments& args, bool reference_mode, const std::vector<std::string>& paths,
-                       DebugOutputRequest* r, std::string* err) {
-  r->debug_exr = args.get("debug-exr");
-  r->trace = args.get("trace");
-  r->report = args.get("report");
-  r->debug_png = args.get("debug-png");
-  r->debug_layers = args.has("debug-layers");
-  r->validate = args.has("validate-culling") || args.has("validate-rate");
-  r->record = args.has("record");
-  if (args.has("validate-rate")) {
-    const std::string v = args.get("validate-rate");
-    char* end = nullptr;
-    const double f = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !(f > 0.0 && f <= 1.0)) {
-      *err = "option --validate-rate: expected a fraction in (0, 1], got '" + v + "'";
-      return false;
-    }
-    r->validate_rate = f;
-  }
-  if (reference_mode && r->wantsRecorder()) {
-    for (const char* o : {"report", "debug-exr", "trace", "debug-png", "debug-layers", "validate-culling", "validate-rate", "record"})
-      if (args.has(o)) {
-        *err = std::string("--") + o + " needs the tile pipeline, and --mode reference has no tiles (use --mode perm or uber)";
-        return false;
-      }
-  }
-  // Two outputs at one path would overwrite each other: refuse before rendering.
-  std::vector<std::pair<std::string, std::string>> outs;
-  for (const std::string& p : paths)
-    if (!p.empty()) outs.push_back({p, p});
-  for (const auto& [name, value] : {std::pair<std::string, std::string>{"--debug-exr", r->debug_exr},
-                                    {"--trace", r->trace}, {"--report", r->report}, {"--debug-png", r->debug_png}})
-    if (!value.empty()) outs.push_back({name + " " + value, value});
-  std::set<std::string> seen;
-  for (size_t i = 0; i < outs.size(); ++i) {
-    std::error_code ec;
-    const std::string canon = std::filesystem::weakly_canonical(outs[i].second, ec).string();
-    const std::string key = ec ? outs[i].second : canon;
-    for (size_t j = 0; j < i; ++j) {
-      const std::string other = std::filesystem::weakly_canonical(outs[j].second, ec).string();
-      if ((ec ? outs[j].second : other) == key) {
-        *err = outs[i].second + ": two outputs at the same path (" + outs[j].first + " and " + outs[i].first + ")";
-        return false;
-      }
-    }
-    seen.insert(key);
-  }
-  return true;
-}
 
 uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out) {
   const std::vector<CullingError> errors = rec.cullingErrors();

@@ -27,6 +27,7 @@ struct DebugOutputRequest {
   bool wantsPixelLights() const { return !debug_exr.empty() || !report.empty() || !debug_png.empty() || debug_layers; }
 };
 
+/// In cli/render_debug_options.cpp (part of the executable, with the argument parser).
 std::vector<OptionSpec> debugOutputOptions();
 /// Parses the options and refuses what cannot work: any of them with --mode reference (no tiles),
 /// and two outputs at one path (`paths` are render's other outputs: --out, --stats, --preview).

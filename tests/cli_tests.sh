@@ -21,7 +21,7 @@ fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, mes
   return 0
 }
 
-for c in render export-scene compare bench; do
+for c in render export-scene compare bench report; do
   check "$c --help exits 0 and prints usage" bash -c "'$ts' $c --help | grep -q '^usage: tileshade $c'"
 done
 check "top-level --help lists commands" bash -c "'$ts' --help | grep -q 'render'"
@@ -80,6 +80,12 @@ check "render writes report, trace, debug EXR and PNG views, validation reports 
     --debug-exr '$work/vd.exr' --debug-png '$work/vpng' --validate-culling > '$work/v.log' &&
   grep -q ', 0 errors' '$work/v.log' && test -s '$work/v.html' && test -s '$work/v.json' && test -s '$work/vd.exr' &&
   test -s '$work/vpng/key.png'"
+check "report compares two recorded frames" bash -c "
+  '$ts' render --gbuffer '$sg' --lights '$sl' --out '$work/ra.exr' --record --stats '$work/ra.json' >/dev/null &&
+  '$ts' report '$work/ra.json' '$work/ra.json' | grep -q 'key changed: 0 subtiles'"
+check "report refuses stats without a recording, naming the file" bash -c "
+  msg=\"\$('$ts' report '$work/r.json' '$work/ra.json' 2>&1)\"; rc=\$?
+  [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q 'r.json: no per-subtile recording'"
 
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

@@ -13,6 +13,7 @@
 #include <OpenEXR/ImfInputFile.h>
 
 #include "cli/debug_exr.h"
+#include "cli/frame_diff.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/trace_json.h"
 #include "overlay_runtime/frame_recording.h"
@@ -304,4 +305,53 @@ TEST_CASE("validate-culling: a rate samples that fraction of subtiles, determini
   CHECK(sampled == again);
   CHECK(sampled > 1800);
   CHECK(sampled < 2200);
+}
+
+TEST_CASE("frame diff: identical recordings change nothing; another light count changes what the records say", "[recording][diff]") {
+  DefaultSceneParams pa;
+  pa.width = 256;
+  pa.height = 128;
+  DefaultSceneParams pb = pa;
+  pb.num_lights = 200;  // fewer lights: fewer light types per subtile, other keys
+  const Scene a = makeDefaultScene(pa), b = makeDefaultScene(pb);
+  auto recorded = [](const Scene& s, nlohmann::json* out, std::vector<uint32_t>* keys) {
+    FrameRecorder rec;
+    RenderOptions o = permOptions();
+    o.workers = 1;  // one worker: a deterministic tile order, so the same overlay-cache decisions
+    o.recorder = &rec;
+    Rendered r = render(s.gbuffer, s.lights, o);
+    cli::RecordedFrame f{&s, &r.image, &rec, &r.stats, &o, "test", "perm"};
+    (*out)["recording"] = cli::recordingJson(f);
+    for (const SubtileRecord& sr : rec.subtiles()) keys->push_back(sr.passes ? sr.key : 0u);
+  };
+  nlohmann::json ja, ja2, jb;
+  std::vector<uint32_t> ka, ka2, kb;
+  recorded(a, &ja, &ka);
+  recorded(a, &ja2, &ka2);
+  recorded(b, &jb, &kb);
+  cli::FrameDiff same, diff;
+  std::string err;
+  REQUIRE(cli::diffRecordedFrames(ja, "a", ja2, "a2", 0.5, 1u << 30, &same, &err));
+  CHECK(same.key_changed == 0);
+  CHECK(same.kernel_changed == 0);
+  CHECK(same.cost_changed == 0);  // min_ns of 1 s: no cost change can count
+  REQUIRE(cli::diffRecordedFrames(ja, "a", jb, "b", 0.5, 1u << 30, &diff, &err));
+  uint64_t expected = 0, shaded = 0;
+  for (size_t i = 0; i < ka.size(); ++i) {
+    expected += ka[i] != kb[i];
+    shaded += ka[i] || kb[i];
+  }
+  CHECK(expected > 0);
+  CHECK(diff.key_changed == expected);
+  CHECK(diff.subtiles == shaded);
+  uint64_t listed = 0;
+  for (const auto& [t, n] : diff.transitions) listed += n;
+  CHECK(listed == expected);
+  // Different frame sizes are refused with the file's name.
+  nlohmann::json other = ja;
+  other["recording"]["width"] = 128;
+  CHECK_FALSE(cli::diffRecordedFrames(ja, "a.json", other, "other.json", 0.5, 0, &diff, &err));
+  CHECK(err.find("other.json") != std::string::npos);
+  CHECK_FALSE(cli::diffRecordedFrames(nlohmann::json::object(), "none.json", ja, "a", 0.5, 0, &diff, &err));
+  CHECK(err.find("none.json: no per-subtile recording") != std::string::npos);
 }
