@@ -16,6 +16,7 @@ struct NinjaPlan {
   std::string out_dir;    ///< absolute; ninja runs in it
   std::string cache_dir;  ///< empty: no cache
   std::string launcher;   ///< e.g. "ccache", "distcc"
+  bool trust_cache = false;  ///< pass --trust-cache to every build-one
   std::string catalog_name;
   unsigned long long max_size = 0;  ///< 0: the default overlay area
   std::vector<PermutationKey> keys;
@@ -24,7 +25,11 @@ struct NinjaPlan {
 
 /// The text of build.ninja for a plan.
 std::string ninjaFileText(const NinjaPlan& plan);
-/// Writes <out>/build.ninja (atomically, and only when its text changed).
+/// Empty, or why the plan cannot be written: a control character (newline, ...) in any path or the
+/// launcher, which ninja could not escape.
+std::string ninjaPlanProblem(const NinjaPlan& plan);
+/// Writes <out>/build.ninja (atomically, and only when its text changed); refuses a plan with a
+/// ninjaPlanProblem().
 bool writeNinjaFile(const NinjaPlan& plan, std::string* err);
 
 /// $ and space escapes of ninja paths and values.

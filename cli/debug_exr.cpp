@@ -116,45 +116,47 @@ std::vector<std::string> debugExrChannelNames(const FrameRecorder& rec) {
   return names;
 }
 
+FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& g, const FrameRecorder& rec) {
+  return [&beauty, &g, &rec](int fd, std::string* werr) {
+    if (beauty.width != g.width || beauty.height != g.height || rec.width() != g.width || rec.height() != g.height ||
+        beauty.rgba.size() != g.pixelCount() * 4) {
+      *werr = "the recorded frame does not match the G-buffer's size";
+      return false;
+    }
+    const std::vector<Layer> layers = buildLayers(g, rec);
+    try {
+      Imf::Header header(g.width, g.height);
+      header.compression() = Imf::ZIP_COMPRESSION;
+      static const char* const rgba[4] = {"R", "G", "B", "A"};
+      for (const char* c : rgba) header.channels().insert(c, Imf::Channel(Imf::HALF));
+      for (const Layer& l : layers) header.channels().insert(l.name, Imf::Channel(l.uint_type ? Imf::UINT : Imf::FLOAT));
+      exr::CheckedOStream os(fd, "debug EXR");
+      if (!os.isOpen()) return os.finish(werr);
+      {
+        Imf::OutputFile out(os, header);
+        Imf::FrameBuffer fb;
+        const Imath::Box2i dw = header.dataWindow();
+        for (int c = 0; c < 4; ++c)
+          fb.insert(rgba[c], Imf::Slice::Make(Imf::HALF, beauty.rgba.data() + c, dw, 4 * sizeof(uint16_t),
+                                              4 * sizeof(uint16_t) * size_t(g.width)));
+        for (const Layer& l : layers) {
+          const void* base = l.uint_type ? static_cast<const void*>(l.u.data()) : static_cast<const void*>(l.f.data());
+          fb.insert(l.name, Imf::Slice::Make(l.uint_type ? Imf::UINT : Imf::FLOAT, base, dw, 4, 4 * size_t(g.width)));
+        }
+        out.setFrameBuffer(fb);
+        out.writePixels(g.height);
+      }
+      return os.finish(werr);
+    } catch (const std::exception& e) {
+      *werr = exr::oneLine(e.what());
+      return false;
+    }
+  };
+}
+
 bool writeDebugExr(const std::string& path, const HdrImage& beauty, const GBuffer& g, const FrameRecorder& rec,
                    std::string* err) {
-  if (beauty.width != g.width || beauty.height != g.height || rec.width() != g.width || rec.height() != g.height) {
-    *err = path + ": the recorded frame does not match the G-buffer's size";
-    return false;
-  }
-  const std::vector<Layer> layers = buildLayers(g, rec);
-  return writeFileAtomically(
-      path,
-      [&](const std::string& tmp, std::string* werr) {
-        try {
-          Imf::Header header(g.width, g.height);
-          header.compression() = Imf::ZIP_COMPRESSION;
-          static const char* const rgba[4] = {"R", "G", "B", "A"};
-          for (const char* c : rgba) header.channels().insert(c, Imf::Channel(Imf::HALF));
-          for (const Layer& l : layers) header.channels().insert(l.name, Imf::Channel(l.uint_type ? Imf::UINT : Imf::FLOAT));
-          exr::CheckedOStream os(tmp);
-          if (!os.isOpen()) return os.finish(werr);
-          {
-            Imf::OutputFile out(os, header);
-            Imf::FrameBuffer fb;
-            const Imath::Box2i dw = header.dataWindow();
-            for (int c = 0; c < 4; ++c)
-              fb.insert(rgba[c], Imf::Slice::Make(Imf::HALF, beauty.rgba.data() + c, dw, 4 * sizeof(uint16_t),
-                                                  4 * sizeof(uint16_t) * size_t(g.width)));
-            for (const Layer& l : layers) {
-              const void* base = l.uint_type ? static_cast<const void*>(l.u.data()) : static_cast<const void*>(l.f.data());
-              fb.insert(l.name, Imf::Slice::Make(l.uint_type ? Imf::UINT : Imf::FLOAT, base, dw, 4, 4 * size_t(g.width)));
-            }
-            out.setFrameBuffer(fb);
-            out.writePixels(g.height);
-          }
-          return os.finish(werr);
-        } catch (const std::exception& e) {
-          *werr = exr::oneLine(e.what());
-          return false;
-        }
-      },
-      err);
+  return writeFileAtomically(path, debugExrWriter(beauty, g, rec), err);
 }
 
 }  // namespace tileshade::cli

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "build_tools/main_guard.h"
 #include "cli/commands.h"
 
 namespace {
@@ -21,6 +22,7 @@ const Command kCommands[] = {
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
     {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
+    {"keygen", tileshade::cli::runKeygen, "create an Ed25519 key pair to sign catalogs (build --sign)"},
 };
 
 void printUsage(std::ostream& o) {
@@ -34,9 +36,7 @@ void printUsage(std::ostream& o) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int dispatch(int argc, char** argv) {
   if (argc < 2) {
     printUsage(std::cerr);
     return 2;
@@ -54,4 +54,10 @@ int main(int argc, char** argv) {
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tileshade::runGuardedMain("tileshade", [&] { return dispatch(argc, argv); });
 }

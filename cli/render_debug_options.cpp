@@ -1,7 +1,6 @@
 // cli/render_debug_options.cpp — render's recording options: their help, parsing, and the
 // refusals (reference mode, two outputs at one path) made before anything is rendered.
 #include <cstdlib>
-#include <filesystem>
 
 #include "cli/render_debug_outputs.h"
 
@@ -20,8 +19,14 @@ std::vector<OptionSpec> debugOutputOptions() {
   };
 }
 
-bool parseDebugOutputs(const Arguments& args, bool reference_mode, const std::vector<std::string>& paths,
-                       DebugOutputRequest* r, std::string* err) {
+std::vector<std::string> DebugOutputRequest::paths() const {
+  std::vector<std::string> p;
+  for (const std::string* s : {&debug_exr, &trace, &report, &debug_png})
+    if (!s->empty()) p.push_back(*s);
+  return p;
+}
+
+bool parseDebugOutputs(const Arguments& args, bool reference_mode, DebugOutputRequest* r, std::string* err) {
   r->debug_exr = args.get("debug-exr");
   r->trace = args.get("trace");
   r->report = args.get("report");
@@ -45,25 +50,6 @@ bool parseDebugOutputs(const Arguments& args, bool reference_mode, const std::ve
         *err = std::string("--") + o + " needs the tile pipeline, and --mode reference has no tiles (use --mode perm or uber)";
         return false;
       }
-  }
-  // Two outputs at one path would overwrite each other: refuse before rendering.
-  std::vector<std::pair<std::string, std::string>> outs;
-  for (const std::string& p : paths)
-    if (!p.empty()) outs.push_back({p, p});
-  for (const auto& [name, value] : {std::pair<std::string, std::string>{"--debug-exr", r->debug_exr},
-                                    {"--trace", r->trace}, {"--report", r->report}, {"--debug-png", r->debug_png}})
-    if (!value.empty()) outs.push_back({name + " " + value, value});
-  for (size_t i = 0; i < outs.size(); ++i) {
-    std::error_code ec;
-    const std::string canon = std::filesystem::weakly_canonical(outs[i].second, ec).string();
-    const std::string key = ec ? outs[i].second : canon;
-    for (size_t j = 0; j < i; ++j) {
-      const std::string other = std::filesystem::weakly_canonical(outs[j].second, ec).string();
-      if ((ec ? outs[j].second : other) == key) {
-        *err = outs[i].second + ": two outputs at the same path (" + outs[j].first + " and " + outs[i].first + ")";
-        return false;
-      }
-    }
   }
   return true;
 }

@@ -47,20 +47,26 @@ nlohmann::json recordingJson(const RecordedFrame& f) {
           {"subtile_resolution", res}};
 }
 
-bool writeOutImage(const DebugOutputRequest& req, const std::string& path, const RecordedFrame& f, std::string* err) {
-  if (req.debug_layers) return writeDebugExr(path, *f.image, f.scene->gbuffer, *f.recorder, err);
-  return writeHdrExr(path, *f.image, err);
+DebugOutputFiles::~DebugOutputFiles() {
+  if (created_dir_.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(created_dir_, ec);  // only removes it when empty: never a user's file
 }
 
-bool writeDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& f, std::vector<std::string>* written,
-                       std::string* err) {
+FileWriter outImageWriter(const DebugOutputRequest& req, const RecordedFrame& f) {
+  if (req.debug_layers) return debugExrWriter(*f.image, f.scene->gbuffer, *f.recorder);
+  return hdrExrWriter(*f.image);
+}
+
+bool stageDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& f, OutputTransaction* outputs,
+                       DebugOutputFiles* files, std::string* err) {
   if (!req.debug_exr.empty()) {
-    if (!writeDebugExr(req.debug_exr, *f.image, f.scene->gbuffer, *f.recorder, err)) return false;
-    written->push_back(req.debug_exr);
+    if (!outputs->stage(req.debug_exr, debugExrWriter(*f.image, f.scene->gbuffer, *f.recorder), err)) return false;
+    files->written_.push_back(req.debug_exr);
   }
   if (!req.trace.empty()) {
-    if (!writeBytesAtomically(req.trace, frameTrace(*f.recorder, f.label).dump() + "\n", err)) return false;
-    written->push_back(req.trace);
+    if (!outputs->stage(req.trace, frameTrace(*f.recorder, f.label).dump() + "\n", err)) return false;
+    files->written_.push_back(req.trace);
   }
   if (!req.report.empty()) {
     std::string html;
@@ -68,8 +74,8 @@ bool writeDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& f, st
       *err = req.report + ": " + *err;
       return false;
     }
-    if (!writeBytesAtomically(req.report, html, err)) return false;
-    written->push_back(req.report);
+    if (!outputs->stage(req.report, html, err)) return false;
+    files->written_.push_back(req.report);
   }
   if (!req.debug_png.empty()) {
     namespace fs = std::filesystem;
@@ -79,12 +85,18 @@ bool writeDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& f, st
         *err = req.debug_png + ": cannot create the directory (" + (ec ? ec.message() : "exists and is not a directory") + ")";
         return false;
       }
-      written->push_back(req.debug_png);  // removed (when empty) if a later output fails
+      files->created_dir_ = req.debug_png;
     }
     for (const ViewImage& v : renderViews(*f.image, *f.recorder)) {
       const std::string p = (fs::path(req.debug_png) / (v.name + ".png")).string();
-      if (!writePngRgba(p, v.image, err)) return false;
-      written->insert(written->end() - (written->back() == req.debug_png ? 1 : 0), p);
+      std::vector<uint8_t> png;
+      std::string what;
+      if (!encodePngRgba(v.image, &png, &what)) {
+        *err = p + ": " + what;
+        return false;
+      }
+      if (!outputs->stage(p, std::string(png.begin(), png.end()), err)) return false;
+      files->written_.push_back(p);
     }
   }
   return true;

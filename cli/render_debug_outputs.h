@@ -10,6 +10,7 @@
 #include "cli/arguments.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/render_options.h"
+#include "scene/atomic_file.h"
 #include "scene/default_scene.h"
 #include "scene/hdr_image.h"
 
@@ -25,14 +26,14 @@ struct DebugOutputRequest {
     return !debug_exr.empty() || !trace.empty() || !report.empty() || !debug_png.empty() || debug_layers || validate || record;
   }
   bool wantsPixelLights() const { return !debug_exr.empty() || !report.empty() || !debug_png.empty() || debug_layers; }
+  /// The files it names (--debug-png: the directory), for checkDistinctOutputs.
+  std::vector<std::string> paths() const;
 };
 
 /// In cli/render_debug_options.cpp (part of the executable, with the argument parser).
 std::vector<OptionSpec> debugOutputOptions();
-/// Parses the options and refuses what cannot work: any of them with --mode reference (no tiles),
-/// and two outputs at one path (`paths` are render's other outputs: --out, --stats, --preview).
-bool parseDebugOutputs(const Arguments& args, bool reference_mode, const std::vector<std::string>& paths,
-                       DebugOutputRequest* out, std::string* err);
+/// Parses the options and refuses what cannot work: any of them with --mode reference (no tiles).
+bool parseDebugOutputs(const Arguments& args, bool reference_mode, DebugOutputRequest* out, std::string* err);
 
 /// Everything the outputs describe.
 struct RecordedFrame {
@@ -51,11 +52,29 @@ uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out);
 /// The per-subtile records as the "recording" section of --stats.
 nlohmann::json recordingJson(const RecordedFrame& frame);
 
-/// Writes the requested outputs except --out itself; appends each written path to *written.
-/// --debug-layers is handled by writeOutImage().
-bool writeDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& frame, std::vector<std::string>* written,
-                       std::string* err);
-/// Writes --out: with --debug-layers the multi-layer EXR, else the beauty EXR.
-bool writeOutImage(const DebugOutputRequest& req, const std::string& path, const RecordedFrame& frame, std::string* err);
+/// What stageDebugOutputs() did: the files it staged (for the "wrote" lines) and a --debug-png
+/// directory it created, removed again on destruction unless keep() (the render then failed).
+class DebugOutputFiles {
+ public:
+  DebugOutputFiles() = default;
+  DebugOutputFiles(const DebugOutputFiles&) = delete;
+  DebugOutputFiles& operator=(const DebugOutputFiles&) = delete;
+  ~DebugOutputFiles();
+  void keep() { created_dir_.clear(); }
+  const std::vector<std::string>& written() const { return written_; }
+
+ private:
+  friend bool stageDebugOutputs(const struct DebugOutputRequest&, const struct RecordedFrame&, OutputTransaction*,
+                                DebugOutputFiles*, std::string*);
+  std::vector<std::string> written_;
+  std::string created_dir_;
+};
+
+/// Stages the requested outputs except --out itself into `outputs` (renamed into place only when
+/// every output of the render was written). --debug-layers is handled by outImageWriter().
+bool stageDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& frame, OutputTransaction* outputs,
+                       DebugOutputFiles* files, std::string* err);
+/// The writer of --out: with --debug-layers the multi-layer EXR, else the beauty EXR.
+FileWriter outImageWriter(const DebugOutputRequest& req, const RecordedFrame& frame);
 
 }  // namespace tileshade::cli

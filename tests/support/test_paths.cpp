@@ -1,16 +1,24 @@
 // tests/support/test_paths.cpp — shared data and scratch directory locations for tests.
 #include "tests/support/test_paths.h"
 
+#include <catch2/catch.hpp>
+
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace tileshade::test {
 
 std::string sharedDataDir() {
   return (std::filesystem::path(TILESHADE_SOURCE_DIR) / ".." / "shared" / "data").lexically_normal();
+}
+
+void skipTest(const std::string& reason) {
+  std::cout << "SKIPPED: " << reason << std::endl;
+  WARN("SKIPPED: " << reason);
 }
 
 std::string writableExecutableMappings() {
@@ -31,6 +39,8 @@ std::string scratchDir(const std::string& name) {
                    (name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // Catalogs and caches are built here: keep it private to this user whatever the umask.
+  std::filesystem::permissions(dir, std::filesystem::perms(0755));
   return dir.string();
 }
 
