@@ -120,7 +120,7 @@ std::vector<double> subtileValues(const FrameRecorder& rec, const std::string& v
     else if (view == "tile-cost") v[i] = double(t.end_ns - t.start_ns);
     *max = std::max(*max, v[i]);
   }
-  if (view.find("cost") != std::string::npos) {  // scale costs to their 99th percentile
+  {  // scale to the 99th percentile of the non-zero values
     std::vector<double> sorted;
     for (double x : v)
       if (x > 0) sorted.push_back(x);
@@ -190,7 +190,7 @@ std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& r
     double max = 0;
     const std::vector<double> val = subtileValues(rec, heat, &max);
     const bool cost = std::string(heat).find("cost") != std::string::npos;
-    ViewImage v{std::string(heat) + "_" + rangeName(max) + (cost ? "-ns-p99" : ""), "heat map, strip: 0 to max", canvas()};
+    ViewImage v{std::string(heat) + "_" + rangeName(max) + (cost ? "-ns" : "") + "-p99", "heat map, strip: 0 to p99", canvas()};
     for (int i = 0; i < n; ++i) {
       const SubtileRecord& s = rec.subtiles()[size_t(i)];
       if (!s.inside) continue;

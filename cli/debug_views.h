@@ -44,9 +44,10 @@ struct ViewImage {
 /// Every view as a picture (the frame blended under each overlay), for render --debug-png.
 std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& rec);
 
-/// Per-subtile values of a heat view and the top of its scale ("tile-lights", "subtile-lights":
-/// the maximum; "tile-cost", "subtile-cost": the 99th percentile of the non-zero values, so one
-/// preempted tile does not flatten the map); per-pixel counts are FrameRecorder::pixelLights().
+/// Per-subtile values of a heat view ("tile-lights", "subtile-lights", "tile-cost",
+/// "subtile-cost") and the top of its scale: the 99th percentile of the non-zero values, so one
+/// preempted tile or crowded subtile does not flatten the map. Per-pixel counts are
+/// FrameRecorder::pixelLights() (scaled to their maximum in the PNG view).
 std::vector<double> subtileValues(const FrameRecorder& rec, const std::string& view, double* max);
 
 }  // namespace tileshade::cli

@@ -51,20 +51,24 @@
   const rgb = (c) => `rgb(${c[0]},${c[1]},${c[2]})`;
   const hexRgb = (h) => [1, 3, 5].map((o) => parseInt(h.substr(o, 2), 16));
 
-  let pixelLights = null, pixelMax = 0;
+  let pixelLights = null, pixelMax = 0, pixelP99 = 0;
   if (D.pixel_lights) {
     const bin = atob(D.pixel_lights), bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
     pixelLights = new Uint16Array(bytes.buffer);
     for (const v of pixelLights) pixelMax = Math.max(pixelMax, v);
+    const hist = new Uint32Array(pixelMax + 1);
+    let lit = 0;
+    for (const v of pixelLights) if (v) { ++hist[v]; ++lit; }
+    for (let v = 1, seen = 0; v <= pixelMax; ++v) { seen += hist[v]; if (seen >= 0.99 * lit) { pixelP99 = v; break; } }
   }
   const tileCost = D.tiles.map((t) => (t.worker >= 0 ? t.end - t.start : 0));
   const subtileCost = S.cull_ns.map((c, i) => c + S.shade_ns[i]);
   const subtileLights = S.lights[5];
   const tileLights = D.tiles.map((t) => t.lights);
   const maxOf = (a) => a.reduce((m, v) => Math.max(m, v), 0);
-  // Costs are scaled to their 99th percentile (a preempted tile would flatten the map); above it
-  // the top colour.
+  // Heat maps are scaled to the 99th percentile of their non-zero values (one preempted tile or one
+  // crowded subtile would flatten the map); above it, the top colour. The numbers are exact.
   const p99 = (a) => { const s = a.filter((v) => v > 0).sort((x, y) => x - y); return s.length ? s[Math.floor(0.99 * (s.length - 1))] : 0; };
 
   // ---- views -----------------------------------------------------------------------------------
@@ -72,13 +76,13 @@
     { id: 'none', name: 'none' },
     { id: 'key', name: 'permutation key' },
     { id: 'resolution', name: 'resolution kind' },
-    { id: 'tile-lights', name: 'lights per tile', heat: () => [tileLights, maxOf(tileLights), 'lights'] },
-    { id: 'subtile-lights', name: 'lights per subtile', heat: () => [subtileLights, maxOf(subtileLights), 'lights'] },
+    { id: 'tile-lights', name: 'lights per tile', heat: () => [tileLights, p99(tileLights), 'lights'] },
+    { id: 'subtile-lights', name: 'lights per subtile', heat: () => [subtileLights, p99(subtileLights), 'lights'] },
     { id: 'tile-cost', name: 'cost per tile', heat: () => [tileCost, p99(tileCost), 'us'] },
     { id: 'subtile-cost', name: 'cost per subtile', heat: () => [subtileCost, p99(subtileCost), 'us'] },
     { id: 'overlay-misses', name: 'overlay misses' },
   ];
-  if (pixelLights) views.splice(5, 0, { id: 'pixel-lights', name: 'lights per pixel', heat: () => [null, pixelMax, 'lights'] });
+  if (pixelLights) views.splice(5, 0, { id: 'pixel-lights', name: 'lights per pixel', heat: () => [null, pixelP99, 'lights'] });
   if (M.validated) views.push({ id: 'culling-errors', name: 'culling errors' });
 
   const params = new URLSearchParams(location.hash.slice(1));
@@ -116,7 +120,7 @@
     defs.append(grad);
     s.append(defs, svg('rect', { x: 4, y: 4, width: 170, height: 14, fill: 'url(#heatgrad)' }));
     const shown = unit === 'us' ? (max / 1000).toFixed(1) : String(max);
-    s.append(svg('text', { x: 4, y: 32 }, '0'), svg('text', { x: 174, y: 32, 'text-anchor': 'end' }, (unit === 'us' ? 'p99 ' : '') + shown + ' ' + unit));
+    s.append(svg('text', { x: 4, y: 32 }, '0'), svg('text', { x: 174, y: 32, 'text-anchor': 'end' }, 'p99 ' + shown + ' ' + unit));
     box.append(s);
   }
 
@@ -357,6 +361,10 @@
   }
 
   draw();
+  if (params.has('pin')) {
+    const i = Number(params.get('pin'));
+    if (i >= 0 && i < subtileCount) { pinned = i; const r = rectOf(i); show(i, r[0], r[1]); }
+  }
   status.dataset.resources = String(performance.getEntriesByType('resource').length);
   status.dataset.keys = String(D.keys.length);
   status.dataset.ready = '1';

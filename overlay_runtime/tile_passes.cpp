@@ -169,7 +169,6 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     rec->lights[kStageStencil] += cursor + cone;
     rec->lights[kStageNormalCone] += cursor;
     if (pass & TS_PASS_FIRST) rec->key = key.bits;  // as the stats count keys: the first pass's
-    rec->inside = 1;
     rec->cull_ns += uint32_t(std::min<uint64_t>(ns, 0xFFFFFFFFu));
   }
 }

@@ -145,7 +145,10 @@ void TileWorker::renderTile(int index) {
     stats_.unknown_material_pixels += scans_[s].unknown_material_pixels;
   }
   stats_.scan_ns += nsSince(t0);
-  if (rec) phase(kPhaseScan, t0, nsSince(t0));
+  if (rec) {
+    phase(kPhaseScan, t0, nsSince(t0));
+    for (int s = 0; s < 8; ++s) recorder_->subtile(index, s).inside = scans_[s].width > 0 && scans_[s].height > 0;
+  }
 
   if (!any) {  // all sky: nothing to unpack, shade or pack
     ++stats_.tiles_all_sky;
