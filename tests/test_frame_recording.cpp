@@ -307,7 +307,7 @@ TEST_CASE("validate-culling: a rate samples that fraction of subtiles, determini
   CHECK(sampled < 2200);
 }
 
-TEST_CASE("frame diff: identical recordings change nothing; another light count changes what the records say", "[recording][diff]") {
+TEST_CASE("frame diff: identical recordings change nothing, another light count changes exactly the keys that differ", "[recording][diff]") {
   DefaultSceneParams pa;
   pa.width = 256;
   pa.height = 128;
