@@ -168,14 +168,16 @@ void TileWorker::renderTile(int index) {
     if (rec) {
       phase(kPhaseCullTile, t0, nsSince(t0));
       rec->lights = uint32_t(tile_list_.size());
-      for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 1;
+      if (recorder_->options().validate_culling)
+        for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 1;
     }
     t0 = Clock::now();
     shadePasses(x0, y0);
     if (rec) {
       phase(kPhaseCullSubtile, t0, stats_.cull_subtile_ns - cull_before);
       phase(kPhaseShade, t0, stats_.shade_ns - shade_before);
-      for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 0;
+      if (recorder_->options().validate_culling)
+        for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 0;
     }
   }
 
