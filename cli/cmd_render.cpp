@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/png_plot.h"
+#include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/stats_json.h"
@@ -35,6 +36,7 @@ int runRender(const Argv& argv) {
   spec.options.push_back({"preview", "FILE.png", "also write a tonemapped PNG (x/(1+x), sRGB: the compare tonemap)"});
   spec.options.push_back({"repeat", "N", "render N frames (for profiling); report the median frame time"});
   for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
+  for (const OptionSpec& o : debugOutputOptions()) spec.options.push_back(o);
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
 
@@ -42,14 +44,28 @@ int runRender(const Argv& argv) {
   std::string err, label;
   if (!parseRenderSettings(args, &settings, &err)) return fail("render", err);
   // Outputs that name one file twice are refused before any work (the second would replace the first).
-  std::vector<std::string> output_paths = {args.get("out", "render.exr")};
+  const std::string out = args.get("out", "render.exr");
+  DebugOutputRequest debug;
+  if (!parseDebugOutputs(args, settings.reference, &debug, &err)) return fail("render", err);
+  std::vector<std::string> output_paths = {out};
   for (const char* o : {"stats", "preview"})
     if (args.has(o)) output_paths.push_back(args.get(o));
+  for (const std::string& p : debug.paths()) output_paths.push_back(p);
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
+  std::unique_ptr<FrameRecorder> recorder;
+  if (debug.wantsRecorder()) {
+    FrameRecorder::Options ro;
+    ro.pixel_lights = debug.wantsPixelLights();
+    ro.validate_culling = debug.validate;
+    ro.validate_rate = debug.validate_rate;
+    recorder = std::make_unique<FrameRecorder>(ro);
+    settings.runtime.recorder = recorder.get();
+  }
 
   HdrImage image;
+  FrameStats fs;
   nlohmann::json stats_json;
   double seconds = 0;
   if (settings.reference) {
@@ -70,7 +86,6 @@ int runRender(const Argv& argv) {
     if (!renderer) return fail("render", err);
     long long repeat;
     if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
-    FrameStats fs;
     std::vector<double> times;
     for (long long r = 0; r < repeat; ++r) {
       if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
@@ -81,10 +96,14 @@ int runRender(const Argv& argv) {
     seconds = times[times.size() / 2];
     stats_json = frameStatsToJson(fs);
   }
+  const RecordedFrame recorded{&scene, &image, recorder.get(), &fs, &settings.runtime, label,
+                               settings.mode_name};
+  uint64_t culling_errors = 0;
+  if (recorder && debug.validate) culling_errors = reportCullingValidation(*recorder, stdout);
+  if (recorder) stats_json["recording"] = recordingJson(recorded);
 
   // Outputs: every file is written to its own exclusive temporary first and all are renamed into
   // place only when all were written, so a failed render leaves every destination untouched.
-  const std::string out = args.get("out", "render.exr");
   OutputTransaction outputs;
   if (args.has("stats")) {
     stats_json["mode"] = settings.mode_name;
@@ -107,9 +126,16 @@ int runRender(const Argv& argv) {
     if (png.empty()) return fail("render", args.get("preview") + ": PNG compression failed");
     if (!outputs.stage(args.get("preview"), std::string(png.begin(), png.end()), &err)) return fail("render", err);
   }
-  if (!outputs.stage(out, hdrExrWriter(image), &err) || !outputs.commitAll(&err)) return fail("render", err);
+  DebugOutputFiles debug_files;  // removes a --debug-png directory it created if the render fails
+  if (recorder && !stageDebugOutputs(debug, recorded, &outputs, &debug_files, &err)) return fail("render", err);
+  if (!outputs.stage(out, recorder ? outImageWriter(debug, recorded) : hdrExrWriter(image), &err) ||
+      !outputs.commitAll(&err))
+    return fail("render", err);
+  debug_files.keep();
   std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
             << settings.mode_name << ", " << seconds << " s)\n";
+  for (const std::string& w : debug_files.written()) std::cout << "wrote " << w << "\n";
+  if (culling_errors) return fail("render", "--validate-culling: " + std::to_string(culling_errors) + " culling error(s)");
   return 0;
 }
 

@@ -21,7 +21,7 @@ fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, mes
   return 0
 }
 
-for c in render export-scene compare bench; do
+for c in render export-scene compare bench report; do
   check "$c --help exits 0 and prints usage" bash -c "'$ts' $c --help | grep -q '^usage: tileshade $c'"
 done
 check "top-level --help lists commands" bash -c "'$ts' --help | grep -q 'render'"
@@ -80,6 +80,33 @@ if [ "$sanitized" != 1 ]; then
     [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q '^tileshade: out of memory' && [ ! -e '$work/oom.exr' ]"
 fi
 check "an option never takes the next option as its value" fails_cleanly "$work/--help" "needs a value" "$ts" render --out --help
+
+# Recording outputs (docs/visualisation.md): bad combinations fail before rendering, leave nothing.
+sg="$work/s/gbuffer.exr"; sl="$work/s/lights.json"
+check "render --report to an unwritable path fails, leaves no output" \
+  fails_cleanly "$work/nodir/r.html" "nodir" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o6.exr" --report "$work/nodir/r.html"
+check "  ... and no --out either" test ! -e "$work/o6.exr"
+check "render --report and --debug-exr at the same path fails, leaves no output" \
+  fails_cleanly "$work/same.out" "same file" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o7.exr" --report "$work/same.out" --debug-exr "$work/same.out"
+check "  ... and no --out either" test ! -e "$work/o7.exr"
+check "render --report with --mode reference fails (no tiles), leaves no output" \
+  fails_cleanly "$work/r8.html" "no tiles" "$ts" render --gbuffer "$sg" --lights "$sl" --mode reference --out "$work/o8.exr" --report "$work/r8.html"
+check "  ... and no --out either" test ! -e "$work/o8.exr"
+check "render --out and --report at the same path fails" \
+  fails_cleanly "$work/o9.exr" "same file" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o9.exr" --report "$work/o9.exr"
+check "render --validate-rate outside (0, 1] fails" \
+  fails_cleanly "$work/o10.exr" "--validate-rate" "$ts" render --gbuffer "$sg" --lights "$sl" --out "$work/o10.exr" --validate-rate 2
+check "render writes report, trace, debug EXR and PNG views, validation reports 0 errors" bash -c "
+  '$ts' render --gbuffer '$sg' --lights '$sl' --out '$work/v.exr' --report '$work/v.html' --trace '$work/v.json' \
+    --debug-exr '$work/vd.exr' --debug-png '$work/vpng' --validate-culling > '$work/v.log' &&
+  grep -q ', 0 errors' '$work/v.log' && test -s '$work/v.html' && test -s '$work/v.json' && test -s '$work/vd.exr' &&
+  test -s '$work/vpng/key.png'"
+check "report compares two recorded frames" bash -c "
+  '$ts' render --gbuffer '$sg' --lights '$sl' --out '$work/ra.exr' --record --stats '$work/ra.json' >/dev/null &&
+  '$ts' report '$work/ra.json' '$work/ra.json' | grep -q 'key changed: 0 subtiles'"
+check "report refuses stats without a recording, naming the file" bash -c "
+  msg=\"\$('$ts' report '$work/r.json' '$work/ra.json' 2>&1)\"; rc=\$?
+  [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q 'r.json: no per-subtile recording'"
 
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]
