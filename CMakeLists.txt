@@ -52,6 +52,7 @@ add_subdirectory(master_shader)    # the megashader, its kernel ABI, the host-li
 add_subdirectory(permutations)     # the feature table and permutation keys (shared by build and runtime)
 add_subdirectory(scene)            # formats, built-in scene, image comparison
 add_subdirectory(reference)        # double-precision reference shader (the oracle)
+add_subdirectory(scene_import)     # OBJ / glTF models to G-buffers (Embree primary visibility)
 add_subdirectory(overlay_runtime)  # workers, local stores, culling, classification, kernel dispatch
 add_subdirectory(build_tools)      # host tools of the permutation build (libclang source scanner)
 add_subdirectory(cli)              # the tileshade executable

@@ -14,6 +14,7 @@ add_executable(tileshade
   cmd_render.cpp
   render_settings.cpp
   cmd_export_scene.cpp
+  cmd_import_scene.cpp
   cmd_compare.cpp
   cmd_bench.cpp
   cmd_scan.cpp
@@ -24,7 +25,7 @@ add_executable(tileshade
   bench_measure.cpp
   bench_sweep.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_args ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
+target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -12,6 +12,7 @@ using Argv = std::vector<std::string>;
 
 int runRender(const Argv& argv);
 int runExportScene(const Argv& argv);
+int runImportScene(const Argv& argv);
 int runCompare(const Argv& argv);
 int runBench(const Argv& argv);
 int runScan(const Argv& argv);

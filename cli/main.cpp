@@ -16,6 +16,7 @@ struct Command {
 const Command kCommands[] = {
     {"render", tileshade::cli::runRender, "shade a scene to an fp16 HDR EXR"},
     {"export-scene", tileshade::cli::runExportScene, "write the built-in scene as gbuffer.exr + lights.json"},
+    {"import-scene", tileshade::cli::runImportScene, "ray-cast an OBJ or glTF model into gbuffer.exr + lights.json"},
     {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
