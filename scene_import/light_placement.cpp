@@ -83,7 +83,10 @@ LightList placeLights(const Model& model, int count, uint64_t seed) {
     l.diffuse_only = rng.uniform() < 0.2;
     if (rng.uniform() < 0.15) {
       l.num_clip_planes = 1;
-      l.clip_planes[0] = glm::dvec4(n, -glm::dot(n, p));  // lit in front of the surface only
+      // Lit in front of the surface only. The plane sits 0.2% of the diagonal behind the surface,
+      // not through it: a plane through the lit surface itself would make every pixel of it a
+      // knife-edge case whose side float and double may round differently.
+      l.clip_planes[0] = glm::dvec4(n, -glm::dot(n, p) + 0.002 * diag);
     }
     out.lights.push_back(l);
   }

@@ -138,3 +138,15 @@ add_executable(plot_tests
 )
 target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
 catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
+
+# Real scenes (scene_import/): tiny OBJ/glTF files with analytic G-buffers, bad input, and the
+# imported third-party scenes of ../shared/data through perm, uber and the reference.
+add_executable(import_tests
+  main.cpp
+  test_scene_import_models.cpp
+  test_scene_import_parity.cpp
+  embedded_key_set.cpp
+)
+target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool)
+target_compile_options(import_tests PRIVATE -Wno-psabi)
+catch_discover_tests(import_tests TEST_PREFIX "import: " PROPERTIES TIMEOUT 600)
