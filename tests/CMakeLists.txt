@@ -150,3 +150,7 @@ add_executable(import_tests
 target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(import_tests PRIVATE -Wno-psabi)
 catch_discover_tests(import_tests TEST_PREFIX "import: " PROPERTIES TIMEOUT 600)
+add_test(NAME "import: import-scene command line: exit codes, messages, no partial output, views"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_import_tests.sh $<TARGET_FILE:tileshade>)
+set_tests_properties("import: import-scene command line: exit codes, messages, no partial output, views"
+                     PROPERTIES TIMEOUT 120)
