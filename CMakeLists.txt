@@ -22,6 +22,8 @@ endif()
 
 option(TILESHADE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TILESHADE_WERROR "Treat warnings as errors" ON)
+option(TILESHADE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (ASan + UBSan + fuzzer coverage everywhere)" OFF)
+option(TILESHADE_TSAN "Build with ThreadSanitizer" OFF)
 
 # ==== Dependencies (Debian packages; see scripts/install_deps.sh) =================================
 find_package(OpenEXR 3 REQUIRED CONFIG)
@@ -42,9 +44,20 @@ target_include_directories(tileshade_flags INTERFACE ${CMAKE_SOURCE_DIR} ${GLM_I
                                                      ${NLOHMANN_JSON_INCLUDE_DIR})
 target_compile_definitions(tileshade_flags INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SILENT_WARNINGS)
 if(TILESHADE_SANITIZE)
-  target_compile_options(tileshade_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                   -fno-sanitize-recover=undefined)
+  # -fno-sanitize=function: kernels are flat code copied into an overlay mapping at run time, without
+  # the type-hash prologue that check reads before the entry (it would read before the mapping).
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=function
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(TILESHADE_FUZZ)
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(tileshade_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(TILESHADE_TSAN)
+  target_compile_options(tileshade_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(tileshade_flags INTERFACE -fsanitize=thread)
 endif()
 
 # ==== Layers, in dependency order ================================================================
@@ -59,3 +72,6 @@ add_subdirectory(cli)              # the tileshade executable
 
 enable_testing()
 add_subdirectory(tests)
+if(TILESHADE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
