@@ -2,6 +2,8 @@
 #include "scene_import/obj_loader.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -50,6 +52,28 @@ ModelMaterial fromMtl(const tinyobj::material_t& mt, const std::string& dir, Mod
   return mm;
 }
 
+/// tinyobjloader reads a coordinate it cannot parse ("nan", "inf", "1e999") as 0 without a word; find
+/// such vertex lines first so they are refused, not silently moved to the origin.
+bool findNonFiniteVertex(const std::string& path, std::string* err) {
+  std::ifstream in(path);
+  std::string line;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+    const char* p = line.c_str() + 2;
+    for (int k = 0; k < 3; ++k) {
+      char* end = nullptr;
+      const double d = std::strtod(p, &end);
+      if (end == p) break;  // fewer than three numbers: tinyobjloader's business
+      if (!std::isfinite(d)) {
+        *err = path + ": line " + std::to_string(number) + ": vertex coordinate is not finite: " + line.substr(0, 80);
+        return true;
+      }
+      p = end;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string resolveTexturePath(const std::string& dir, const std::string& name) {
@@ -75,6 +99,7 @@ bool loadObj(const std::string& path, Model* out, std::string* err) {
   config.triangulate = true;
   config.vertex_color = false;
   config.mtl_search_path = dir;
+  if (findNonFiniteVertex(path, err)) return false;
   tinyobj::ObjReader reader;
   if (!reader.ParseFromFile(path, config)) {
     std::string e = reader.Error();

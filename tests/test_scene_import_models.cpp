@@ -181,6 +181,10 @@ TEST_CASE("malformed models are refused with a message naming the problem", "[im
     test::writeCubeGltf(dir, "nan", c);
     CHECK_THAT(importError(dir + "/nan.gltf"), Catch::Contains("not finite"));
   }
+  SECTION("OBJ NaN vertex") {
+    test::writeText(dir + "/nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+    CHECK_THAT(importError(dir + "/nan.obj"), Catch::Contains("nan.obj: line 2: vertex coordinate is not finite"));
+  }
   SECTION("OBJ without faces") {
     test::writeText(dir + "/empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
     CHECK_THAT(importError(dir + "/empty.obj"), Catch::Contains("empty.obj: the model has no triangles"));
