@@ -1,4 +1,5 @@
 // cli/scene_loading.cpp — the shared --scene/--gbuffer/--lights options and their loading.
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -7,7 +8,7 @@ namespace tileshade::cli {
 
 std::vector<OptionSpec> sceneOptions() {
   return {
-      {"scene", "NAME", "built-in scene to render: 'default'"},
+      {"scene", "NAME|DIR", "'default' (built in) or a directory holding gbuffer.exr + lights.json (import-scene)"},
       {"gbuffer", "G.exr", "G-buffer file (with --lights)"},
       {"lights", "L.json", "lights file (with --gbuffer)"},
       {"width", "W", "default scene width in pixels (default 1280)"},
@@ -34,8 +35,15 @@ bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::str
     return true;
   }
   const std::string name = args.get("scene", "default");
+  if (name != "default" && std::filesystem::is_directory(name)) {  // e.g. written by import-scene
+    const std::string dir = (std::filesystem::path(name) / "").string();
+    if (!readGBufferExr(dir + "gbuffer.exr", &scene->gbuffer, err)) return false;
+    if (!readLightsJson(dir + "lights.json", &scene->lights, err)) return false;
+    *label = dir + "gbuffer.exr";
+    return true;
+  }
   if (name != "default") {
-    *err = "unknown scene '" + name + "' (built-in scenes: default)";
+    *err = "unknown scene '" + name + "' (built-in scenes: default; or a directory with gbuffer.exr + lights.json)";
     return false;
   }
   DefaultSceneParams p;

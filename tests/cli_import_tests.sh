@@ -36,6 +36,7 @@ check "import-scene writes one frame" "$ts" import-scene "$work/quad.obj" --out 
   --camera 0,0,0,0,0,-1,0,1,0,40 --lights 5 >/dev/null
 check "the frame is a G-buffer and lights file" test -s "$work/q/gbuffer.exr" -a -s "$work/q/lights.json"
 check "the imported frame renders" "$ts" render --gbuffer "$work/q/gbuffer.exr" --lights "$work/q/lights.json" --out "$work/q.exr" >/dev/null
+check "render --scene DIR reads an imported directory" "$ts" render --scene "$work/q" --out "$work/q3.exr" >/dev/null
 check "--views 3 writes view_000..view_002" bash -c "'$ts' import-scene '$work/quad.obj' --out '$work/v' --views 3 --width 8 --height 8 >/dev/null && test -s '$work/v/view_002/gbuffer.exr' && test ! -e '$work/v/view_003'"
 check "the same input gives the same bytes" bash -c "'$ts' import-scene '$work/quad.obj' --out '$work/q2' --width 16 --height 9 --camera 0,0,0,0,0,-1,0,1,0,40 --lights 5 >/dev/null && cmp -s '$work/q/gbuffer.exr' '$work/q2/gbuffer.exr' && cmp -s '$work/q/lights.json' '$work/q2/lights.json'"
 
