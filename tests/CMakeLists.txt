@@ -166,3 +166,18 @@ target_link_libraries(report_browser_tests PRIVATE ts_test_support PNG::PNG)
 target_compile_definitions(report_browser_tests PRIVATE TILESHADE_EXECUTABLE="$<TARGET_FILE:tileshade>")
 add_dependencies(report_browser_tests tileshade)
 catch_discover_tests(report_browser_tests TEST_PREFIX "viz: " PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIPPED: /usr/bin/chromium is absent")
+# Real scenes (scene_import/): tiny OBJ/glTF files with analytic G-buffers, bad input, and the
+# imported third-party scenes of ../shared/data through perm, uber and the reference.
+add_executable(import_tests
+  main.cpp
+  test_scene_import_models.cpp
+  test_scene_import_parity.cpp
+  embedded_key_set.cpp
+)
+target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool)
+target_compile_options(import_tests PRIVATE -Wno-psabi)
+catch_discover_tests(import_tests TEST_PREFIX "import: " PROPERTIES TIMEOUT 600)
+add_test(NAME "import: import-scene command line: exit codes, messages, no partial output, views"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_import_tests.sh $<TARGET_FILE:tileshade>)
+set_tests_properties("import: import-scene command line: exit codes, messages, no partial output, views"
+                     PROPERTIES TIMEOUT 120)
