@@ -23,7 +23,7 @@ extra="$extra -DTILESHADE_BLOB_CACHE=$root/build/embedded_blobs/.cache"
 step "the whole suite under ASan + UBSan"
 BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
   "$root/scripts/build.sh"
-# Every test but two: the accuracy tests that render the default scene at every size with the
+# Every test but two (also left out of the ThreadSanitizer run below): the accuracy tests that render the default scene at every size with the
 # double-precision reference (numerics, checked by the Release run) take minutes instrumented and
 # timed out (300 s) on a loaded machine.
 asan_skip='^pipeline:uber (exact specular matches the reference on the default scene at every size|spherical-Gaussian specular stays close to the reference.s SG mode)$'
@@ -34,7 +34,7 @@ step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
 BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
   "$root/scripts/build.sh" --target tileshade pipeline_tests overlay_tests perm_tests
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-(cd "$root/build-tsan" && ctest --output-on-failure --no-tests=error -j2 -R '^(pipeline|overlay|perm):')
+(cd "$root/build-tsan" && ctest --output-on-failure --no-tests=error -j2 -R '^(pipeline|overlay|perm):' -E "$asan_skip")
 tsan_out="$(mktemp -d)"
 "$root/build-tsan/cli/tileshade" render --scene default --width 320 --height 180 --num-lights 256 --workers 2 \
   --out "$tsan_out/perm.exr" --stats "$tsan_out/perm.json"
