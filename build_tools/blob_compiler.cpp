@@ -104,6 +104,81 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   return true;
 }
 
+std::vector<std::string> blobDriverCommand(const Toolchain& tc, const BlobCompileRequest& req,
+                                           const std::string& script, const std::string& elf) {
+  std::vector<std::string> cmd = req.launcher;
+  cmd.push_back(tc.clang);
+  for (const std::string& a : kernelCompileArgs(req.key, req.isa, req.include_dir)) cmd.push_back(a);
+  // The driver runs cc1 in its own process and then exactly the ld.lld-19 line of the Staged path.
+  const std::string lld = findExecutable(tc.lld);
+  cmd.push_back("--ld-path=" + (lld.empty() ? tc.lld : lld));
+  cmd.push_back("-Wl,-pie,--no-dynamic-linker,--build-id=none,-z,norelro,--threads=1,-T," + script);
+  for (const std::string& a : {req.source, std::string("-o"), elf})
+    cmd.push_back(a);
+  return cmd;
+}
+
+namespace {
+
+/// Verifies the linked image at `elf`, extracts its flat bytes and makes the blob.
+void finishImage(const BlobCompileRequest& req, const std::string& elf, uint64_t source_hash, BlobCompileResult* r) {
+  std::string err;
+  const std::string bytes = readAll(elf, &err);
+  const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
+  const VerifyReport v = verifyKernelImage(bytes, kBlobEntrySymbol, max_size);
+  if (!v.ok()) {
+    r->verify_failure = v.failure;
+    fail(r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
+    return;
+  }
+  std::string code;
+  if (!extractFlatImage(bytes, &code, &err) || code.size() != v.image_size) {
+    fail(r, req, BlobStage::Extract,
+         !err.empty() ? err
+                      : "flat image of " + std::to_string(code.size()) + " bytes, expected " +
+                            std::to_string(v.image_size));
+    return;
+  }
+  r->blob = makeBlob(req.key, req.isa, code, uint32_t(v.entry_offset), source_hash);
+  const uint8_t* parsed_code = nullptr;
+  const BlobError be = parseBlob(reinterpret_cast<const uint8_t*>(r->blob.data()), r->blob.size(),
+                                 uint32_t(max_size), &r->info, &parsed_code);
+  if (be != BlobError::None) fail(r, req, BlobStage::Extract, std::string("blob refused: ") + blobErrorText(be));
+}
+
+/// clang -c, object check, ld.lld: each stage's failure reported as that stage.
+void compileStaged(const Toolchain& tc, const BlobCompileRequest& req, const std::string& tmp,
+                   const std::string& script, uint64_t source_hash, BlobCompileResult* r) {
+  const std::string stem = req.stem();
+  const std::string obj = tmp + "/" + stem + ".obj", elf = tmp + "/" + stem + ".elf";
+  std::string err;
+  const ProcessResult cc = runProcess(blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d"));
+  if (cc.exit_code != 0) {
+    fail(r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
+    return;
+  }
+  const std::string bytes = readAll(obj, &err);
+  if (bytes.empty()) {
+    fail(r, req, BlobStage::Compile, "no object: " + err);
+    return;
+  }
+  const VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);
+  if (!v.ok()) {
+    r->verify_failure = v.failure;
+    fail(r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
+    return;
+  }
+  const ProcessResult ld = runProcess({tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
+                                       "--threads=1", "-T", script, obj, "-o", elf});
+  if (ld.exit_code != 0) {
+    fail(r, req, BlobStage::Link, "linking the flat image failed", ld.out + ld.err);
+    return;
+  }
+  finishImage(req, elf, source_hash, r);
+}
+
+}  // namespace
+
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash) {
   const auto t0 = std::chrono::steady_clock::now();
   BlobCompileResult r;
@@ -125,57 +200,29 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
     }
   } cleanup{req.keep_dir.empty() ? tmp : ""};
 
-  const std::string obj = tmp + "/" + stem + ".obj", elf = tmp + "/" + stem + ".elf",
-                    script = tmp + "/" + stem + ".ld";
+  const std::string script = tmp + "/" + stem + ".ld";
   std::string err;
-  const ProcessResult cc = runProcess(blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d"));
-  if (cc.exit_code != 0) {
-    fail(&r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
-    return r;
-  }
-  std::string bytes = readAll(obj, &err);
-  if (bytes.empty()) {
-    fail(&r, req, BlobStage::Compile, "no object: " + err);
-    return r;
-  }
-  VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);
-  if (!v.ok()) {
-    r.verify_failure = v.failure;
-    fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
-    return r;
-  }
   if (!writeBytesAtomically(script, flatImageLinkerScript(), &err)) {
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
-  const ProcessResult ld = runProcess({tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
-                                       "--threads=1",
-                                       "-T", script, obj, "-o", elf});
-  if (ld.exit_code != 0) {
-    fail(&r, req, BlobStage::Link, "linking the flat image failed", ld.out + ld.err);
-    return r;
+  bool staged = req.path == CompilePath::Staged;
+  if (!staged) {
+    const ProcessResult one = runProcess(blobDriverCommand(tc, req, script, tmp + "/" + stem + ".elf"));
+    if (one.exit_code != 0 && one.started() && one.err.find("ld.lld") == std::string::npos) {
+      // A compile error: the Staged path would stop at the same diagnostics.
+      fail(&r, req, BlobStage::Compile, "compilation failed", one.out + one.err);
+    } else if (one.exit_code != 0) {
+      staged = true;  // link failure: let the object check name the reason
+    } else {
+      finishImage(req, tmp + "/" + stem + ".elf", source_hash, &r);
+      if (r.failed_stage == BlobStage::Verify) {  // re-derive the refusal with the object check too
+        r = BlobCompileResult{};
+        staged = true;
+      }
+    }
   }
-  bytes = readAll(elf, &err);
-  const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
-  v = verifyKernelImage(bytes, kBlobEntrySymbol, max_size);
-  if (!v.ok()) {
-    r.verify_failure = v.failure;
-    fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
-    return r;
-  }
-  std::string code;
-  if (!extractFlatImage(bytes, &code, &err) || code.size() != v.image_size) {
-    fail(&r, req, BlobStage::Extract,
-         !err.empty() ? err
-                      : "flat image of " + std::to_string(code.size()) + " bytes, expected " +
-                            std::to_string(v.image_size));
-    return r;
-  }
-  r.blob = makeBlob(req.key, req.isa, code, uint32_t(v.entry_offset), source_hash);
-  const uint8_t* parsed_code = nullptr;
-  const BlobError be = parseBlob(reinterpret_cast<const uint8_t*>(r.blob.data()), r.blob.size(),
-                                 uint32_t(max_size), &r.info, &parsed_code);
-  if (be != BlobError::None) fail(&r, req, BlobStage::Extract, std::string("blob refused: ") + blobErrorText(be));
+  if (staged) compileStaged(tc, req, tmp, script, source_hash, &r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -18,6 +18,12 @@ constexpr uint32_t kBlobRecipeVersion = 1;
 /// kDefaultTileLightCapacity)): no blob image may be larger.
 uint64_t defaultOverlayBytes();
 
+/// How a blob is compiled and linked. Both give the same bytes (a test compares them).
+enum class CompilePath : uint8_t {
+  Driver,  ///< one clang-19 driver run: compile (cc1 in process) and link with --ld-path=ld.lld-19
+  Staged,  ///< clang -c, verify the object, then ld.lld-19: three steps, each failure named
+};
+
 struct BlobCompileRequest {
   PermutationKey key;
   KernelIsa isa = KernelIsa::Avx512;
@@ -28,6 +34,10 @@ struct BlobCompileRequest {
   std::string cache_dir;              ///< memo of the compiler identity (optional)
   uint64_t max_image_size = 0;        ///< 0: defaultOverlayBytes()
   std::string keep_dir;               ///< when set, the .obj, .ld and .elf are kept there
+  /// Staged by default (benchmarks/compile_path.sh: the Driver path starts the same two
+  /// processes, clang and ld.lld, and is no faster). Driver falls back to Staged when the link
+  /// or the image check fails, so every refusal names the object-level reason.
+  CompilePath path = CompilePath::Staged;
   std::string stem() const { return blobStem(key, isa); }
 };
 
@@ -57,6 +67,10 @@ std::vector<std::string> blobCompileCommand(const Toolchain& tc, const BlobCompi
 /// result->failed_stage etc. and returns false.
 bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const std::string& depfile,
                        const std::string& depfile_target, uint64_t* hash, BlobCompileResult* result);
+
+/// The one-invocation compile-and-link command of the Driver path (linker script at `script`).
+std::vector<std::string> blobDriverCommand(const Toolchain& tc, const BlobCompileRequest& req,
+                                           const std::string& script, const std::string& elf);
 
 /// Compiles, links, verifies and extracts the blob (nothing is written to out_dir).
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash);

@@ -94,7 +94,8 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
        {"out", "DIR", "output directory"},
        {"launcher", "CMD", "compiler launcher prefixed to the compile (ccache, distcc)"},
        {"cache", "DIR", "content cache directory (default: none)"},
-       {"max-size", "BYTES", "largest image accepted (default: the default overlay area)"}},
+       {"max-size", "BYTES", "largest image accepted (default: the default overlay area)"},
+       {"compile-path", "driver|staged", "clang -c + object check + ld.lld (default) or one clang driver run that links"}},
       false};
   ParsedArgs args;
   std::string err;
@@ -126,6 +127,11 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
   long long max_size = 0;
   if (!args.getInt("max-size", 1, 1LL << 32, 0, &max_size, &err)) return fail(err);
   req.max_image_size = uint64_t(max_size);
+  if (args.has("compile-path")) {
+    const std::string p = args.get("compile-path");
+    if (p != "driver" && p != "staged") return fail("--compile-path must be driver or staged, not '" + p + "'");
+    req.path = p == "driver" ? CompilePath::Driver : CompilePath::Staged;
+  }
   std::error_code ec;
   if (!fs::is_regular_file(req.source, ec)) return fail("source file " + req.source + " does not exist");
   if (!fs::is_directory(req.include_dir, ec)) return fail("include directory " + req.include_dir + " does not exist");

@@ -100,6 +100,27 @@ TEST_CASE("a blob's .h array and .o symbol hold exactly its .bin bytes") {
   CHECK(size == bin.size());
 }
 
+TEST_CASE("the one-driver compile path gives the same blob bytes as the staged compile + object check + lld path") {
+  const std::string out = scratchDir("build-paths");
+  build::Toolchain tc;
+  std::string err;
+  REQUIRE(build::findToolchain(&tc, &err));
+  for (PermutationKey key : {smallKey(), uberKey(PermutationKey{0})}) {
+    build::BlobCompileRequest req = blobRequest(TILESHADE_SOURCE_DIR, out, key, KernelIsa::Avx512);
+    build::BlobCompileResult r[2];
+    for (int i = 0; i < 2; ++i) {
+      req.path = i == 0 ? build::CompilePath::Driver : build::CompilePath::Staged;
+      uint64_t hash = 0;
+      REQUIRE(build::computeSourceHash(tc, req, out + "/x.d", "x", &hash, &r[i]));
+      r[i] = build::compileBlob(tc, req, hash);
+      INFO(r[i].error << r[i].diagnostics);
+      REQUIRE(r[i].ok());
+    }
+    CHECK(r[0].blob.size() > 1000);
+    CHECK(r[0].blob == r[1].blob);
+  }
+}
+
 TEST_CASE("verification refuses a variant with a writable global") {
   requireRefused(buildVariant("build-writable-data", "int ts_test_global = 1;"), VerifyFailure::WritableSection,
                  ".data");
