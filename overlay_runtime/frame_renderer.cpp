@@ -53,9 +53,26 @@ class ThreadedFrameRenderer final : public FrameRenderer {
 
   const RenderOptions& options() const override { return options_; }
 
+  bool setCatalog(std::shared_ptr<const Catalog> catalog, uint64_t generation, std::string* err) override {
+    if (options_.mode != RenderMode::Perm) {
+      *err = "only --mode perm renders from a catalog";
+      return false;
+    }
+    if (!catalog) {
+      *err = "no catalog";
+      return false;
+    }
+    if (!caches_.front()->accepts(*catalog, err)) return false;
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    pending_catalog_ = std::move(catalog);
+    pending_generation_ = generation;
+    return true;
+  }
+
   bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
               std::string* err) override {
     const auto t0 = std::chrono::steady_clock::now();
+    adoptPendingCatalog();
     FrameSetup setup;
     // --cull none also skips the camera-frustum cull.
     if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None)) return false;
@@ -94,6 +111,13 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     total.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
     total.frame_seconds = std::chrono::duration<double>(t2 - t0).count();
     total.workers = int(workers_.size());
+    total.catalog_generation = catalog_generation_;
+    if (caches_.empty()) {
+      total.calls_uber = total.kernel_calls;
+    } else {
+      total.calls_permutation = total.overlay.resolved_exact + total.overlay.resolved_superset;
+      total.calls_uber = total.overlay.resolved_uber;
+    }
     total.isa = options_.isa;
     total.lights_in_file = setup.lights_in_file;
     total.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
@@ -109,6 +133,23 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   }
 
  private:
+  /// Between frames (every worker idle): the published catalog, if any, replaces the current one.
+  void adoptPendingCatalog() {
+    std::shared_ptr<const Catalog> next;
+    uint64_t generation = 0;
+    {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      if (!pending_catalog_) return;
+      next = std::move(pending_catalog_);
+      pending_catalog_.reset();
+      generation = pending_generation_;
+    }
+    std::string ignored;  // accepts() was checked by setCatalog; rebind cannot fail after it
+    for (OverlayCache* c : caches_) c->rebind(next.get(), &ignored);
+    options_.catalog = std::move(next);  // the previous generation's last reference here
+    catalog_generation_ = generation;
+  }
+
   void workerLoop(int index) {
     _mm_setcsr(_mm_getcsr() | 0x8040);  // flush-to-zero and denormals-are-zero in every worker
     uint64_t seen = 0;
@@ -149,6 +190,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   uint64_t generation_ = 0;
   int running_ = 0;
   bool quit_ = false;
+  std::mutex pending_mutex_;
+  std::shared_ptr<const Catalog> pending_catalog_;
+  uint64_t pending_generation_ = 0;
+  uint64_t catalog_generation_ = 0;
 };
 
 }  // namespace

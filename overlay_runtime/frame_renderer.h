@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "overlay_runtime/catalog.h"
 #include "overlay_runtime/render_options.h"
 #include "scene/gbuffer.h"
 #include "scene/hdr_image.h"
@@ -20,6 +21,12 @@ class FrameRenderer {
   virtual bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out,
                       FrameStats* stats, std::string* err) = 0;
   virtual const RenderOptions& options() const = 0;
+  /// --mode perm: publishes a catalog generation, from any thread. The next render() switches
+  /// to it before its first tile (every worker's overlay cache flushed and rebound), so a frame
+  /// never mixes two generations; its FrameStats::catalog_generation is `generation`. The
+  /// previous catalog is released then (freed when its last holder drops it). Fails at once,
+  /// changing nothing, in uber mode or when the catalog lacks a fitting übershader.
+  virtual bool setCatalog(std::shared_ptr<const Catalog> catalog, uint64_t generation, std::string* err) = 0;
 };
 
 }  // namespace tileshade

@@ -28,21 +28,33 @@ OverlayCache::OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_
       resident_slack_(resident_slack),
       resolution_(size_t(1) << 16, -1), resident_of_(catalog->entries().size(), -1) {}
 
-bool OverlayCache::init(std::string* err) {
+bool OverlayCache::accepts(const Catalog& catalog, std::string* err) const {
   PermutationKey mode;
   mode.set(Feature::SpecSg, specular_sg_);
-  uber_entry_ = catalog_->find(uberKey(mode), isa_);
-  if (uber_entry_ < 0) {
+  const int uber = catalog.find(uberKey(mode), isa_);
+  if (uber < 0) {
     *err = std::string("the catalog has no übershader (") + keyToId(uberKey(mode)) + ") for " + isaName(isa_);
     return false;
   }
-  const uint32_t uber_size = catalog_->entries()[size_t(uber_entry_)].info.code_size;
+  const uint32_t uber_size = catalog.entries()[size_t(uber)].info.code_size;
   if (uber_size > capacity_) {
     *err = "the overlay area (" + std::to_string(capacity_) + " bytes) cannot hold the übershader (" +
            std::to_string(uber_size) + " bytes)";
     return false;
   }
+  return true;
+}
+
+bool OverlayCache::init(std::string* err) {
+  if (!accepts(*catalog_, err)) return false;
   if (!memory_.create(capacity_, err)) return false;
+  return pinUber(err);
+}
+
+bool OverlayCache::pinUber(std::string* err) {
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, specular_sg_);
+  uber_entry_ = catalog_->find(uberKey(mode), isa_);
   const int r = place(uber_entry_);
   if (r < 0) {
     *err = "could not load the übershader";
@@ -51,6 +63,20 @@ bool OverlayCache::init(std::string* err) {
   residents_[r].pinned = true;
   stats_ = OverlayStats{};
   stats_.resident_high_water = used_bytes_;
+  return true;
+}
+
+bool OverlayCache::rebind(const Catalog* catalog, std::string* err) {
+  if (!accepts(*catalog, err)) return false;
+  resident_count_ = 0;
+  used_bytes_ = 0;
+  uber_entry_ = -1;
+  catalog_ = catalog;
+  std::fill(resolution_.begin(), resolution_.end(), -1);
+  resident_of_.assign(catalog->entries().size(), -1);
+  const uint64_t high_water = stats_.resident_high_water;
+  if (!pinUber(err)) return false;
+  stats_.resident_high_water = std::max(high_water, stats_.resident_high_water);
   return true;
 }
 

@@ -3,6 +3,7 @@
 // each subtile key resolved exact -> cheapest built superset -> übershader.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "overlay_runtime/catalog.h"
@@ -40,10 +41,17 @@ class OverlayCache final : public KernelResolver {
   /// Maps the executable memory and pins the übershader. Fails when the catalog has no
   /// übershader for (isa, mode) or it does not fit the overlay area.
   bool init(std::string* err);
+  /// Whether `catalog` could serve this cache: it has the übershader of (isa, mode), and it fits.
+  bool accepts(const Catalog& catalog, std::string* err) const;
   KernelChoice resolve(PermutationKey key) override;
   OverlayStats& stats() { return stats_; }
   /// Forgets every unpinned permutation (e.g. before swapping the catalog).
   void flush();
+  /// Switches to another catalog between frames: forgets every resident kernel (the übershader
+  /// too) and every cached resolution, then pins the new catalog's übershader. Only the caller
+  /// may hold `catalog` alive; the cache keeps the raw pointer. Fails (the cache unchanged) when
+  /// the new catalog has no fitting übershader for this cache's ISA and mode.
+  bool rebind(const Catalog* catalog, std::string* err);
 
  private:
   struct Resident {
@@ -55,6 +63,7 @@ class OverlayCache final : public KernelResolver {
   static constexpr int kMaxResident = 256;
   static constexpr uint32_t kAlign = 64;
 
+  bool pinUber(std::string* err);  ///< loads and pins catalog_'s übershader (fits: accepts)
   int resolveEntry(PermutationKey key, KernelResolution* kind) const;
   bool findGap(uint32_t size, uint32_t* offset) const;
   void evict(int resident_index);

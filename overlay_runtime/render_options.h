@@ -53,6 +53,9 @@ struct FrameStats {
   KernelIsa isa = KernelIsa::Avx2;
   size_t lights_in_file = 0, lights_visible = 0;
   uint64_t max_tile_lights = 0, max_subtile_lights = 0;
+  uint64_t catalog_generation = 0;  ///< --mode perm: the catalog generation the whole frame ran
+  uint64_t calls_permutation = 0;   ///< kernel calls served by a permutation (exact or superset)
+  uint64_t calls_uber = 0;          ///< kernel calls served by the übershader
   std::map<uint32_t, uint64_t> subtiles_per_key;  ///< canonical key bits -> subtile count
   OverlayStats overlay;                            ///< --mode perm: totals over workers
   std::vector<OverlayStats> overlay_per_worker;

@@ -11,6 +11,9 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
   j["isa"] = isaName(s.isa);
   j["lights_in_file"] = s.lights_in_file;
   j["lights_visible"] = s.lights_visible;
+  j["catalog_generation"] = s.catalog_generation;
+  j["kernel_calls_permutation"] = s.calls_permutation;
+  j["kernel_calls_uber"] = s.calls_uber;
   nlohmann::json work, phases, desc;
 #define RENDER_COUNTER(Name, Desc) work[#Name] = s.Name;
 #define RENDER_TIMER(Name, Desc) phases[#Name] = s.Name;

@@ -86,6 +86,7 @@ add_executable(perm_tests
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
+  test_catalog_generations.cpp
   embedded_key_set.cpp
 )
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
