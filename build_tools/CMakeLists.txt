@@ -16,6 +16,7 @@ endif()
 add_library(ts_build_tool STATIC
   blob_cache.cpp
   blob_compiler.cpp
+  blob_probe.cpp
   blob_object.cpp
   build_args.cpp
   build_command.cpp

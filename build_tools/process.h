@@ -17,6 +17,11 @@ struct ProcessResult {
 /// directory cwd, and waits for it. stdin is /dev/null.
 ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& cwd = "");
 
+/// As runProcess, with a wall-clock limit: past `seconds` the child is killed (SIGKILL) and
+/// *timed_out set. The child gets no core file and a CPU-time limit one second above the wall
+/// limit, so neither a crash nor a spin leaves anything behind.
+ProcessResult runProcessLimited(const std::vector<std::string>& argv, double seconds, bool* timed_out);
+
 /// Runs a command with stdout and stderr merged into one pipe, calling on_line for every line
 /// as it arrives (without the newline). Returns the exit code as runProcess does; *err says why
 /// it could not be started.

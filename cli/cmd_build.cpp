@@ -8,5 +8,6 @@ namespace tileshade::cli {
 int runBuild(const Argv& argv) { return build::runBuildCommand(argv, "tileshade"); }
 int runBuildOne(const Argv& argv) { return build::runBuildOneCommand(argv, "tileshade"); }
 int runBuildCatalog(const Argv& argv) { return build::runBuildCatalogCommand(argv, "tileshade"); }
+int runProbeBlob(const Argv& argv) { return build::runProbeBlobCommand(argv, "tileshade"); }
 
 }  // namespace tileshade::cli

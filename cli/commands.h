@@ -18,6 +18,8 @@ int runScan(const Argv& argv);
 int runBuild(const Argv& argv);
 int runBuildOne(const Argv& argv);      ///< hidden: the per-edge step ninja runs
 int runBuildCatalog(const Argv& argv);  ///< hidden: the final catalog step
+int runProbeBlob(const Argv& argv);     ///< hidden: the child `watch` probes a fresh blob in
+int runWatch(const Argv& argv);
 
 /// Options every scene-consuming command shares (--scene / --gbuffer / --lights, and the
 /// default scene's --width/--height/--num-lights/--seed).

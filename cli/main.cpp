@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
     if (name == c.name) return c.run(rest);
   if (name == "build-one") return tileshade::cli::runBuildOne(rest);  // hidden steps of `build`
   if (name == "build-catalog") return tileshade::cli::runBuildCatalog(rest);
+  if (name == "probe-blob") return tileshade::cli::runProbeBlob(rest);
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;

@@ -14,6 +14,7 @@ add_library(ts_runtime STATIC
   stats_json.cpp
   subtile_classifier.cpp
   subtile_scan.cpp
+  synthetic_subtile.cpp
   tile_passes.cpp
   tile_worker.cpp
   uber_kernels.cpp

@@ -112,6 +112,7 @@ add_executable(build_tests
   test_blob_build.cpp
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
+  test_blob_probe.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")

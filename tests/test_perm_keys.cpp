@@ -6,8 +6,7 @@
 #include <vector>
 
 #include "overlay_runtime/executable_memory.h"
-#include "overlay_runtime/frame_setup.h"
-#include "scene/camera.h"
+#include "overlay_runtime/synthetic_subtile.h"
 #include "tests/perm_test_support.h"
 #include "tests/pipeline_helpers.h"
 
@@ -18,119 +17,6 @@ using tileshade::pipeline::defaultScene;
 namespace {
 
 KernelIsa testIsa() { return cpuSupports(KernelIsa::Avx512) ? KernelIsa::Avx512 : KernelIsa::Avx2; }
-
-// One subtile's worth of everything a kernel reads, laid out as in a local store.
-struct SyntheticSubtile {
-  std::vector<uint32_t> planes[TS_GBUFFER_PLANES];
-  std::vector<ts_Light> lights[TS_LIGHT_TYPES];
-  std::vector<uint16_t> lists[TS_LIGHT_TYPES];
-  std::vector<std::array<float, 4>> planes4;
-  ts_FrameConstants frame{};
-  ts_UnpackTables tables{};
-};
-
-// Builds a subtile whose classification is the key itself: its materials, specular presence,
-// sky, light types, diffuse-only and specular lights, clip planes cutting it, partial stencils.
-SyntheticSubtile makeSubtile(PermutationKey key) {
-  SyntheticSubtile st;
-  const Camera cam = makePerspectiveCamera({0, 1.5, 6}, {0, 1, 0}, {0, 1, 0}, 50.0, 1.0, 0.1, 100.0);
-  CameraRelative rel;
-  std::string err;
-  REQUIRE(makeCameraRelative(cam, &rel, &err));
-  st.frame = makeFrameConstants(rel, 64, 64, 0.5);
-  st.tables = makeUnpackTables();
-  std::vector<int> ids;
-  if (key.has(Feature::MatStandard)) ids.insert(ids.end(), {0, 9});
-  if (key.has(Feature::MatMetallic)) ids.push_back(1);
-  if (key.has(Feature::MatSkin)) ids.push_back(2);
-  if (key.has(Feature::MatTranslucent)) ids.push_back(3);
-  if (key.has(Feature::MatFoliage)) ids.push_back(4);
-  if (key.has(Feature::MatEmissive)) ids.push_back(5);
-  const bool any_material = !ids.empty();
-  if (!any_material) ids.push_back(0);
-  for (auto& p : st.planes) p.assign(TS_TILE_SIZE * TS_TILE_SIZE, 0);
-  std::vector<glm::dvec3> positions;
-  for (uint32_t y = 0; y < TS_SUBTILE_H; ++y)
-    for (uint32_t x = 0; x < TS_SUBTILE_W; ++x) {
-      const uint32_t i = y * TS_SUBTILE_W + x, at = y * TS_TILE_SIZE + x;
-      const uint32_t depth = 0xF00000u + (x * 977u + y * 131u) % 0x20000u;
-      positions.push_back(reconstructPosition(rel, int(x), int(y), 64, 64, depth));
-      const uint32_t stencil = 1u << (i % 3);
-      const bool sky = !any_material || (key.has(Feature::Sky) && i % 7 == 3);
-      st.planes[TS_GBZ][at] = sky ? 0xFFFFFF00u | stencil : depth << 8 | stencil;
-      const uint32_t id = uint32_t(ids[i % ids.size()]);
-      const uint32_t f0 = key.has(Feature::SpecularAlbedo) && id != 1 ? (i * 37u) % 200u + (i % 5 ? 20u : 0u) : 0u;
-      st.planes[TS_GB0][at] = (110u + i % 30u) | (100u + (i * 7u) % 40u) << 8 | (200u + i % 50u) << 16 | ((i * 13u) % 256u) << 24;
-      st.planes[TS_GB1][at] = (60u + i % 150u) | (90u + i % 120u) << 8 | (40u + i % 200u) << 16 | f0 << 24;
-      st.planes[TS_GB2][at] = (i % 256u) | 0u << 8 | ((i * 29u) % 256u) << 16 | id << 24;
-      st.planes[TS_GB3][at] = (i % 60u) | (i % 70u) << 8 | (i % 80u) << 16;
-    }
-  const bool diff = key.has(Feature::DiffuseOnlyLights), spec = key.has(Feature::SpecularLights);
-  const Feature types[3] = {Feature::LightPoint, Feature::LightSpot, Feature::LightLine};
-  const glm::dvec3 centre = positions[8 * TS_SUBTILE_W + 16];
-  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
-    if (!key.has(types[t])) continue;
-    for (int n = 0; n < 4; ++n) {
-      ts_Light L{};
-      const glm::dvec3 p = positions[size_t((n * 131 + 40) % TS_SUBTILE_PIXELS)] + glm::dvec3(0.3 * n - 0.4, 0.6, 0.8);
-      for (int c = 0; c < 3; ++c) {
-        L.pos[c] = float(p[c]);
-        L.color[c] = float(1.0 + 0.5 * c + n);
-      }
-      const double R = 4.0;
-      L.threshold = float(-1.0 / (0.01 + R * R));
-      L.cull_dist2 = float(R * R * 1.01);
-      const bool diffuse_only = diff && (!spec || n % 2 == 1);
-      uint32_t flags = diffuse_only ? TS_LIGHT_FLAG_DIFFUSE_ONLY : 0u;
-      if (key.has(Feature::StencilMask) && n == 1) flags |= 1u << TS_LIGHT_STENCIL_SHIFT;
-      if (key.has(Feature::ClipPlanes) && n == 2) {
-        flags |= 1u << TS_LIGHT_PLANES_SHIFT;
-        L.plane_base = uint32_t(st.planes4.size());
-        st.planes4.push_back({1.0f, 0.0f, 0.0f, float(-centre.x)});  // cuts the subtile in half
-      }
-      L.flags = flags;
-      if (t == TS_LIGHT_SPOT) {
-        const glm::dvec3 d = glm::normalize(centre - p);
-        for (int c = 0; c < 3; ++c) L.axis[c] = float(d[c]);
-        L.spot_scale = float(1.0 / (std::cos(glm::radians(10.0)) - std::cos(glm::radians(35.0))));
-        L.spot_offset = float(-std::cos(glm::radians(35.0)) * L.spot_scale);
-      } else if (t == TS_LIGHT_LINE) {
-        L.axis[0] = 2.0f;
-        L.axis[2] = -0.5f;
-        L.line_inv_len2 = 1.0f / (4.0f + 0.25f);
-      }
-      st.lists[t].push_back(uint16_t(st.lights[t].size()));
-      st.lights[t].push_back(L);
-    }
-  }
-  if (st.planes4.empty()) st.planes4.push_back({0, 0, 0, 0});
-  return st;
-}
-
-std::vector<uint16_t> runKernel(ts_KernelEntry entry, SyntheticSubtile& st) {
-  std::vector<uint16_t> out(TS_TILE_SIZE * TS_SUBTILE_H * 4, 0xFFFF);
-  std::vector<float> accum(3 * TS_SUBTILE_PIXELS, 0.0f);
-  ts_KernelCounters counters{};
-  ts_SubtileJob job{};
-  for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = st.planes[p].data();
-  job.row_stride = TS_TILE_SIZE;
-  job.options = TS_OPT_ALL;
-  for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
-    job.lights[t] = st.lights[t].data();
-    job.list[t] = st.lists[t].data();
-    job.count[t] = uint32_t(st.lights[t].size());
-  }
-  job.pass = TS_PASS_FIRST | TS_PASS_LAST;
-  job.planes = reinterpret_cast<const float(*)[4]>(st.planes4.data());
-  job.frame = &st.frame;
-  job.tables = &st.tables;
-  job.accum = accum.data();
-  job.out_rgba = out.data();
-  job.out_stride = TS_TILE_SIZE;
-  job.counters = &counters;
-  entry(&job);
-  return out;
-}
 
 }  // namespace
 
@@ -158,9 +44,9 @@ TEST_CASE("every key of a built catalog equals the übershader on a subtile of e
     mode.set(Feature::SpecSg, key.has(Feature::SpecSg));
     const int uber = catalog->find(uberKey(mode), catalog->entries()[i].info.isa);
     REQUIRE(uber >= 0);
-    SyntheticSubtile st = makeSubtile(key);
-    const std::vector<uint16_t> a = runKernel(entries[i], st);
-    const std::vector<uint16_t> b = runKernel(entries[size_t(uber)], st);
+    const SyntheticSubtile st = makeSyntheticSubtile(key);
+    const std::vector<uint16_t> a = runOnSyntheticSubtile(entries[i], st).rgba;
+    const std::vector<uint16_t> b = runOnSyntheticSubtile(entries[size_t(uber)], st).rgba;
     INFO("key " << keyToId(key) << " " << keyToNames(key));
     CHECK(a == b);
     ++compared;

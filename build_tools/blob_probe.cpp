@@ -1,0 +1,150 @@
+// build_tools/blob_probe.cpp — probe-blob (the child) and the parent's verdict on its exit.
+#include "build_tools/blob_probe.h"
+
+#include <signal.h>
+#include <string.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "build_tools/build_args.h"
+#include "build_tools/process.h"
+#include "overlay_runtime/catalog.h"
+#include "overlay_runtime/executable_memory.h"
+#include "overlay_runtime/synthetic_subtile.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::build {
+
+namespace {
+constexpr int kExitDiffers = 3, kExitWroteOutside = 4, kExitRefused = 5;
+}
+
+const char* probeOutcomeName(ProbeOutcome o) {
+  switch (o) {
+    case ProbeOutcome::Passed: return "passed";
+    case ProbeOutcome::Differs: return "differs";
+    case ProbeOutcome::WroteOutside: return "wrote-outside";
+    case ProbeOutcome::Crashed: return "crashed";
+    case ProbeOutcome::TimedOut: return "timed-out";
+    case ProbeOutcome::Refused: return "refused";
+    case ProbeOutcome::Failed: return "failed";
+  }
+  return "?";
+}
+
+ProbeVerdict probeBlob(const std::vector<std::string>& command, const std::string& blob_file,
+                       const std::string& uber_file, double time_limit_seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> argv = command;
+  for (const std::string& a : {std::string("probe-blob"), std::string("--blob"), blob_file, std::string("--uber"), uber_file})
+    argv.push_back(a);
+  bool timed_out = false;
+  const ProcessResult p = runProcessLimited(argv, time_limit_seconds, &timed_out);
+  ProbeVerdict v;
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string said = p.out + p.err;
+  while (!said.empty() && (said.back() == '\n' || said.back() == ' ')) said.pop_back();
+  if (timed_out) {
+    v.outcome = ProbeOutcome::TimedOut;
+    v.reason = "still running after " + std::to_string(time_limit_seconds).substr(0, 4) + " s on a probe subtile (killed)";
+  } else if (!p.started()) {
+    v.outcome = ProbeOutcome::Failed;
+    v.reason = p.err;
+  } else if (p.exit_code > 128) {
+    v.outcome = ProbeOutcome::Crashed;
+    const int sig = p.exit_code - 128;
+    v.reason = "the kernel died of signal " + std::to_string(sig) +
+               (sigabbrev_np(sig) ? std::string(" (SIG") + sigabbrev_np(sig) + ")" : std::string());
+  } else if (p.exit_code == 0) {
+    v.outcome = ProbeOutcome::Passed;
+    v.reason = said;
+  } else {
+    v.outcome = p.exit_code == kExitDiffers       ? ProbeOutcome::Differs
+                : p.exit_code == kExitWroteOutside ? ProbeOutcome::WroteOutside
+                : p.exit_code == kExitRefused      ? ProbeOutcome::Refused
+                                                   : ProbeOutcome::Failed;
+    v.reason = said.empty() ? "probe exited with status " + std::to_string(p.exit_code) : said;
+  }
+  return v;
+}
+
+int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string& program) {
+  const ArgCommand cmd{"probe-blob", program + " probe-blob --blob FILE --uber FILE",
+                       "Runs a permutation blob and the übershader blob of its mode on synthetic subtiles of\n"
+                       "exactly the blob's features and compares every output bit (the probe `watch` runs in\n"
+                       "a child process before a blob may render). Exit 0: identical; 3: differs; 4: wrote\n"
+                       "outside its output; 5: a blob was refused.",
+                       {{"blob", "FILE", "the permutation blob (.bin)"}, {"uber", "FILE", "the übershader blob (.bin)"}},
+                       false};
+  ParsedArgs args;
+  std::string err;
+  if (!parseArgs(cmd, argv, &args, &err)) {
+    std::cerr << program << " probe-blob: " << err << "\n";
+    return 2;
+  }
+  if (args.help) {
+    std::cout << argHelp(cmd);
+    return 0;
+  }
+  if (!args.has("blob") || !args.has("uber")) {
+    std::cerr << program << " probe-blob: --blob and --uber are required\n";
+    return 2;
+  }
+  Catalog catalog;
+  for (const char* which : {"uber", "blob"}) {
+    std::string bytes;
+    if (!readFileBytes(args.get(which), 64u << 20, &bytes, &err)) {
+      std::cout << args.get(which) << ": " << err << "\n";
+      return kExitRefused;
+    }
+    if (!catalog.addBlob(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), args.get(which))) {
+      std::cout << args.get(which) << ": " << catalog.refusals().back().reason << "\n";
+      return kExitRefused;
+    }
+  }
+  const CatalogEntry& uber = catalog.entries()[0];
+  const CatalogEntry& blob = catalog.entries()[1];
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, blob.info.key.has(Feature::SpecSg));
+  if (uber.info.key != uberKey(mode) || uber.info.isa != blob.info.isa) {
+    std::cout << args.get("uber") << ": not the übershader " << keyToId(uberKey(mode)) << " for "
+              << isaName(blob.info.isa) << "\n";
+    return kExitRefused;
+  }
+  ExecutableMemory mem;
+  const size_t uber_at = (blob.code.size() + 63) / 64 * 64;
+  if (!mem.create(uber_at + uber.code.size(), &err)) {
+    std::cout << err << "\n";
+    return 1;
+  }
+  mem.load(0, blob.code.data(), blob.code.size());
+  mem.load(uber_at, uber.code.data(), uber.code.size());
+  const auto entry = [&](size_t at, uint32_t offset) {
+    return reinterpret_cast<ts_KernelEntry>(const_cast<uint8_t*>(mem.executable()) + at + offset);
+  };
+  const ts_KernelEntry run_blob = entry(0, blob.info.entry_offset), run_uber = entry(uber_at, uber.info.entry_offset);
+  for (uint32_t variant = 0; variant < kProbeSubtiles; ++variant) {
+    const SyntheticSubtile st = makeSyntheticSubtile(blob.info.key, variant);
+    const KernelRun want = runOnSyntheticSubtile(run_uber, st);
+    const KernelRun got = runOnSyntheticSubtile(run_blob, st);
+    if (got.wrote_outside) {
+      std::cout << "probe subtile " << variant << ": the kernel wrote outside its output, accumulator or counters\n";
+      return kExitWroteOutside;
+    }
+    for (size_t i = 0; i < want.rgba.size(); ++i) {
+      if (got.rgba[i] == want.rgba[i]) continue;
+      const size_t px = i / 4;
+      char hex[64];
+      snprintf(hex, sizeof hex, "0x%04x, the übershader 0x%04x", got.rgba[i], want.rgba[i]);
+      std::cout << "probe subtile " << variant << ", pixel (" << px % TS_TILE_SIZE << "," << px / TS_TILE_SIZE
+                << ") channel " << "RGBA"[i % 4] << ": the kernel wrote " << hex << "\n";
+      return kExitDiffers;
+    }
+  }
+  std::cout << "identical to the übershader on " << kProbeSubtiles << " probe subtiles of "
+            << keyToNames(blob.info.key) << "\n";
+  return 0;
+}
+
+}  // namespace tileshade::build
