@@ -37,6 +37,10 @@ add_library(ts_build_tool STATIC
 target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene)
 target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# ---- ts_live_reload: the hot-reload loop of `tileshade watch` (docs/hot_reload.md) ----
+add_library(ts_live_reload STATIC live_reload.cpp shader_watcher.cpp)
+target_link_libraries(ts_live_reload PUBLIC ts_build_tool ts_source_scanner ts_runtime)
+
 # The standalone tool: tileshade itself embeds blobs built by it (tileshade_add_permutations).
 add_executable(tileshade-build build_main.cpp)
 target_link_libraries(tileshade-build PRIVATE ts_build_tool)

@@ -92,7 +92,10 @@ int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string&
     return 2;
   }
   Catalog catalog;
+  // --blob equal to --uber probes the übershader against itself: a crash, hang or outside write.
+  const bool self = args.get("blob") == args.get("uber");
   for (const char* which : {"uber", "blob"}) {
+    if (self && std::string(which) == "blob") break;
     std::string bytes;
     if (!readFileBytes(args.get(which), 64u << 20, &bytes, &err)) {
       std::cout << args.get(which) << ": " << err << "\n";
@@ -104,7 +107,7 @@ int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string&
     }
   }
   const CatalogEntry& uber = catalog.entries()[0];
-  const CatalogEntry& blob = catalog.entries()[1];
+  const CatalogEntry& blob = catalog.entries()[self ? 0 : 1];
   PermutationKey mode;
   mode.set(Feature::SpecSg, blob.info.key.has(Feature::SpecSg));
   if (uber.info.key != uberKey(mode) || uber.info.isa != blob.info.isa) {

@@ -15,11 +15,12 @@ add_executable(tileshade
   cmd_bench.cpp
   cmd_scan.cpp
   cmd_build.cpp
+  cmd_watch.cpp
   bench_perm.cpp
   bench_measure.cpp
   bench_sweep.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot)
+target_link_libraries(tileshade PRIVATE ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -1,5 +1,6 @@
 // cli/cmd_build.cpp — `tileshade build` and the hidden per-edge steps `build-one` and
 // `build-catalog`: thin wrappers over the ts_build_tool library (build_tools/build_command.h).
+#include "build_tools/blob_probe.h"
 #include "build_tools/build_command.h"
 #include "cli/commands.h"
 

@@ -20,6 +20,7 @@ const Command kCommands[] = {
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
     {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
+    {"watch", tileshade::cli::runWatch, "render while the master shader is edited: hot reload of kernels"},
 };
 
 void printUsage(std::ostream& o) {

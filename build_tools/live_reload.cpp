@@ -1,0 +1,369 @@
+// build_tools/live_reload.cpp — scan, übershader first, keys by screen area, probe, publish.
+#include "build_tools/live_reload.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "build_tools/blob_probe.h"
+#include "build_tools/build_one.h"
+#include "build_tools/source_scanner.h"
+#include "permutations/content_hash.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::build {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// The first lines of a compiler's output (its file:line:col: error: lines come first).
+std::string firstLines(const std::string& text, int lines) {
+  size_t at = 0;
+  for (int i = 0; i < lines && at != std::string::npos; ++i) {
+    at = text.find('\n', at);
+    if (at != std::string::npos) ++at;
+  }
+  std::string s = at == std::string::npos ? text : text.substr(0, at);
+  while (!s.empty() && s.back() == '\n') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+LiveReload::LiveReload(LiveReloadConfig config, FrameRenderer* renderer)
+    : config_(std::move(config)), renderer_(renderer) {}
+
+LiveReload::~LiveReload() { stop(); }
+
+void LiveReload::stop() {
+  stop_.store(true);
+  wake_.notify_all();
+  if (watch_thread_.joinable()) watch_thread_.join();
+  if (build_thread_.joinable()) build_thread_.join();
+}
+
+bool LiveReload::start(std::string* err) {
+  if (!watcher_.open(err)) return false;
+  std::error_code ec;
+  fs::create_directories(config_.work_dir, ec);
+  if (!reload(std::chrono::steady_clock::now(), err)) return false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.reloads = 0;  // the initial build is not a reload
+  }
+  if (!watcher_.watchFiles(graph_files_, err)) return false;
+  watch_thread_ = std::thread([this] { watchLoop(); });
+  build_thread_ = std::thread([this] { buildLoop(); });
+  return true;
+}
+
+bool LiveReload::scanSources(std::vector<std::string>* files, std::string* err) {
+  const std::string source = config_.source_dir + "/master_shader.c";
+  const std::string root = fs::path(config_.source_dir).parent_path().string();
+  ScanResult r;
+  if (!scanMasterShader(source, {root}, {}, &r, err)) return false;
+  std::string problems;
+  auto at = [&](const MacroUse& u) {
+    std::string f = u.file.rfind(root + "/", 0) == 0 ? u.file.substr(root.size() + 1) : u.file;
+    return f + ":" + std::to_string(u.line) + ":" + std::to_string(u.column);
+  };
+  for (const std::string& d : r.diagnostics) problems += d + "\n";
+  for (const MacroUse& u : r.undeclared)
+    problems += at(u) + ": error: " + u.macro + " is not in the feature table (permutations/features.def)" +
+                (u.suggestion.empty() ? "" : "; did you mean " + u.suggestion + "?") + "\n";
+  for (const MacroUse& u : r.definitions)
+    problems += at(u) + ": error: " + u.macro + " is defined or undefined in the shader\n";
+  if (!problems.empty()) {
+    problems.pop_back();
+    *err = problems;
+    return false;
+  }
+  *files = r.includes;
+  files->push_back(fs::absolute(source).lexically_normal().string());
+  std::sort(files->begin(), files->end());
+  files->erase(std::unique(files->begin(), files->end()), files->end());
+  return true;
+}
+
+bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled,
+                          std::string* err) {
+  BlobCompileRequest req;
+  req.key = key;
+  req.isa = config_.isa;
+  req.source = config_.source_dir + "/master_shader.c";
+  req.include_dir = fs::path(config_.source_dir).parent_path().string();
+  req.out_dir = dir;
+  req.cache_dir = config_.cache_dir;
+  const BuildOneResult r = buildOne(req, config_.cache_dir);
+  if (!r.ok()) {
+    *err = r.error + (r.compile.diagnostics.empty() ? "" : "\n" + firstLines(r.compile.diagnostics, 3));
+    return false;
+  }
+  *compiled = !r.record.cached;
+  const std::string bin = dir + "/" + req.stem() + ".bin";
+  if (!readFileBytes(bin, 64u << 20, blob, err)) return false;
+  const auto known = std::make_pair(r.record.source_hash, req.stem());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (probed_good_.count(known)) return true;  // this very blob passed before: a revert
+  }
+  std::string uber_file;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    uber_file = key == uberKey(key) || states_.empty() ? bin : states_.back().uber_file;
+  }
+  // The übershader is probed against itself: a crash, hang or outside write still shows.
+  const ProbeVerdict v = probeBlob(config_.probe_command, bin, uber_file, config_.probe_seconds);
+  if (!v.passed()) {
+    *err = "key " + keyToId(key) + " (" + keyToNames(key) + ") refused by the probe (" + probeOutcomeName(v.outcome) +
+           "): " + v.reason;
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  probed_good_.insert(known);
+  return true;
+}
+
+void LiveReload::publish(std::shared_ptr<Catalog> catalog) {
+  std::string err;
+  uint64_t g;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    g = ++generation_;
+  }
+  if (!renderer_->setCatalog(std::move(catalog), g, &err)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last_error = "generation " + std::to_string(g) + " not published: " + err;
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_.generation = g;
+}
+
+bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string* err) {
+  ReloadTimes t;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    t.detect = change_detect_;
+    status_.busy = true;
+    keys_reported_ = false;
+    reload_event_ = event;
+    status_.last = t;
+  }
+  auto finish = [&](const std::string& error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.busy = false;
+    status_.last_error = error;
+    if (!error.empty()) {
+      keys_reported_ = true;  // nothing more will come of this reload
+      ++status_.reloads;
+    }
+    *err = error;
+    return error.empty();
+  };
+  std::vector<std::string> files;
+  if (!scanSources(&files, err)) return finish(*err);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.scan = since(event);
+    graph_files_ = files;
+    graph_changed_ = true;
+  }
+  ContentHash h;
+  for (const std::string& f : files) {
+    std::string bytes, e;
+    if (!readFileBytes(f, 64u << 20, &bytes, &e)) return finish("cannot read " + f + ": " + e);
+    h.add(f).add(bytes);
+  }
+  const uint64_t content = h.value();
+  // A source state seen recently (an edit reverted): its catalog is live again at once.
+  std::shared_ptr<Catalog> revived;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t i = 0; i < states_.size(); ++i)
+      if (states_[i].content_hash == content) {
+        SourceState s = states_[i];
+        states_.erase(states_.begin() + long(i));
+        states_.push_back(s);
+        revived = s.catalog;
+        break;
+      }
+  }
+  if (revived) {
+    publish(revived);
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.uber = status_.last.published = since(event);
+    reload_generation_ = generation_;
+    status_.busy = false;
+    status_.last_error.clear();
+    return true;
+  }
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, config_.specular_sg);
+  const std::string dir = config_.work_dir + "/g" + std::to_string(++dir_counter_);
+  std::string blob;
+  bool compiled = false;
+  if (!buildKey(uberKey(mode), dir, &blob, &compiled, err)) return finish(*err);
+  auto catalog = std::make_shared<Catalog>();
+  if (!catalog->addBlob(reinterpret_cast<const uint8_t*>(blob.data()), blob.size(), "übershader"))
+    return finish("übershader blob refused: " + catalog->refusals().back().reason);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.uber = since(event);
+    status_.last.compiles += compiled;
+    SourceState s;
+    s.content_hash = content;
+    s.catalog = catalog;
+    s.done.insert(uberKey(mode).bits);
+    s.uber_file = dir + "/" + blobStem(uberKey(mode), config_.isa) + ".bin";
+    states_.push_back(s);
+    status_.refused = 0;
+    while (states_.size() > config_.keep_states) states_.erase(states_.begin());
+  }
+  publish(catalog);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.published = since(event);
+    reload_generation_ = generation_;
+  }
+  return finish("");
+}
+
+void LiveReload::noteFrame(const FrameStats& stats) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  usage_.clear();
+  for (const auto& [bits, count] : stats.subtiles_per_key)
+    if (PermutationKey{bits}.has(Feature::SpecSg) == config_.specular_sg) usage_[bits] = count;
+  if (status_.last.published >= 0 && status_.last.first_frame < 0 && stats.catalog_generation >= reload_generation_)
+    status_.last.first_frame = since(reload_event_);
+  if (!keys_reported_ && !states_.empty()) {
+    bool all = true;
+    for (const auto& [bits, count] : usage_) all = all && states_.back().done.count(bits);
+    if (all) {
+      status_.last.keys_done = since(reload_event_);
+      keys_reported_ = true;
+      ++status_.reloads;
+    }
+  }
+  if (!states_.empty()) {
+    size_t pending = 0;
+    for (const auto& [bits, count] : usage_) pending += !states_.back().done.count(bits);
+    for (PermutationKey k : config_.background_keys) pending += !states_.back().done.count(k.bits) && !usage_.count(k.bits);
+    status_.pending = pending;
+  }
+}
+
+bool LiveReload::nextKey(PermutationKey* key) {
+  if (states_.empty()) return false;
+  const SourceState& s = states_.back();
+  uint64_t best = 0;
+  bool found = false;
+  for (const auto& [bits, count] : usage_)
+    if (!s.done.count(bits) && (!found || count > best)) {
+      *key = PermutationKey{bits};
+      best = count;
+      found = true;
+    }
+  if (found) return true;
+  for (PermutationKey k : config_.background_keys)
+    if (!s.done.count(k.bits) && k.has(Feature::SpecSg) == config_.specular_sg) {
+      *key = k;
+      return true;
+    }
+  return false;
+}
+
+void LiveReload::watchLoop() {
+  while (!stop_.load()) {
+    {
+      std::vector<std::string> files;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (graph_changed_) files = graph_files_;
+        graph_changed_ = false;
+      }
+      std::string err;
+      if (!files.empty() && !watcher_.watchFiles(files, &err)) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        status_.last_error = err;
+      }
+    }
+    std::chrono::steady_clock::time_point first;
+    const std::vector<std::string> changed = watcher_.waitForChange(100, config_.debounce_ms, 500, &first);
+    if (changed.empty()) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      change_pending_ = true;
+      change_event_ = first;
+      change_detect_ = since(first);
+    }
+    wake_.notify_all();
+  }
+}
+
+void LiveReload::buildLoop() {
+  while (!stop_.load()) {
+    PermutationKey key;
+    std::chrono::steady_clock::time_point event;
+    bool do_reload = false, do_key = false;
+    std::string dir;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(50));
+      if (stop_.load()) break;
+      if (change_pending_) {
+        change_pending_ = false;
+        event = change_event_;
+        do_reload = true;
+      } else if (nextKey(&key)) {
+        do_key = true;
+        dir = config_.work_dir + "/g" + std::to_string(dir_counter_);
+      }
+    }
+    std::string err;
+    if (do_reload) {
+      reload(event, &err);
+      continue;
+    }
+    if (!do_key) continue;
+    std::string blob;
+    bool compiled = false;
+    const bool ok = buildKey(key, dir, &blob, &compiled, &err);
+    std::shared_ptr<Catalog> next;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (change_pending_) continue;  // a newer edit: this key's source state is stale
+      SourceState& s = states_.back();
+      s.done.insert(key.bits);
+      status_.last.compiles += compiled;
+      if (ok) {
+        next = std::make_shared<Catalog>(*s.catalog);
+        if (next->addBlob(reinterpret_cast<const uint8_t*>(blob.data()), blob.size(), keyToId(key))) {
+          s.catalog = next;
+          ++status_.rebuilt;
+        } else {
+          next.reset();
+        }
+      } else {
+        ++status_.refused;
+        status_.last_error = err;
+      }
+    }
+    if (next) publish(next);
+  }
+}
+
+LiveReloadStatus LiveReload::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  LiveReloadStatus s = status_;
+  if (!states_.empty()) {
+    s.rebuilt = states_.back().catalog->entries().size() - 1;
+  }
+  return s;
+}
+
+}  // namespace tileshade::build

@@ -1,0 +1,110 @@
+// build_tools/live_reload.h — the hot-reload loop behind `tileshade watch`: on a change of the
+// master shader's include graph it re-scans (libclang), builds the übershader as a blob first
+// and publishes it at once (keys not yet rebuilt run on it: bit-exact), then rebuilds the keys
+// the last frames used, largest screen area first, probes each in a child process and publishes
+// a catalog generation per key; then the rest in the background. A failed scan, compile or
+// probe leaves the last good generation rendering and is reported with file:line.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "build_tools/shader_watcher.h"
+#include "overlay_runtime/catalog.h"
+#include "overlay_runtime/frame_renderer.h"
+
+namespace tileshade::build {
+
+struct LiveReloadConfig {
+  std::string source_dir;    ///< the watched master_shader/ folder (absolute)
+  std::string cache_dir;     ///< the content cache (a revert is a hit: nothing compiles)
+  std::string work_dir;      ///< private scratch (blobs of each generation); removed by the caller
+  std::vector<std::string> probe_command;  ///< the executable answering probe-blob
+  KernelIsa isa = KernelIsa::Avx512;
+  bool specular_sg = false;
+  double probe_seconds = 2.0;   ///< a probe still running then is a hang
+  int debounce_ms = 40;         ///< quiet time that ends a burst of saves
+  size_t keep_states = 4;       ///< source states whose catalogs stay for an instant revert
+  std::vector<PermutationKey> background_keys;  ///< rebuilt after the used keys (e.g. embedded set)
+};
+
+/// Timings of one reload, seconds from the first file event.
+struct ReloadTimes {
+  double detect = 0;          ///< event -> debounced change handed to the builder
+  double scan = 0;            ///< libclang scan
+  double uber = 0;            ///< übershader blob built (cache hit or compile) and probed
+  double published = -1;      ///< übershader generation published (-1: not, e.g. an error)
+  double first_frame = -1;    ///< first frame rendered with it
+  double keys_done = -1;      ///< every key the frames used rebuilt (or refused)
+  size_t compiles = 0;        ///< blobs actually compiled in this reload (cache misses)
+};
+
+struct LiveReloadStatus {
+  uint64_t generation = 0;      ///< last published
+  uint64_t reloads = 0;         ///< reloads finished (used keys done, or stopped by an error)
+  size_t rebuilt = 0, pending = 0, refused = 0;  ///< keys of the current source state
+  std::string last_error;       ///< "file:line:col: error: ..." or a probe's reason; empty when fine
+  ReloadTimes last;             ///< of the last reload
+  bool busy = false;
+};
+
+class LiveReload {
+ public:
+  LiveReload(LiveReloadConfig config, FrameRenderer* renderer);
+  ~LiveReload();
+  /// Scans and builds the übershader of the source as it is now and publishes generation 1
+  /// (synchronously), then starts the watcher and the builder threads.
+  bool start(std::string* err);
+  /// Stops both threads (an in-flight compile or probe runs to its end first).
+  void stop();
+  /// After every frame: which keys it used (and how much), and its generation.
+  void noteFrame(const FrameStats& stats);
+  LiveReloadStatus status() const;
+
+ private:
+  struct SourceState {  ///< what one content of the include graph has produced so far
+    uint64_t content_hash = 0;
+    std::shared_ptr<Catalog> catalog;      ///< übershader + keys that passed
+    std::set<uint32_t> done;               ///< keys rebuilt or refused
+    std::string uber_file;                 ///< its übershader blob (the probes' reference)
+  };
+  void watchLoop();
+  void buildLoop();
+  bool reload(std::chrono::steady_clock::time_point event, std::string* err);
+  bool scanSources(std::vector<std::string>* files, std::string* err);
+  /// Builds and (unless known good) probes one key; on success *blob is its .bin bytes.
+  bool buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled, std::string* err);
+  void publish(std::shared_ptr<Catalog> catalog);
+  bool nextKey(PermutationKey* key);  ///< the pending key of most screen area (under mutex_)
+
+  LiveReloadConfig config_;
+  FrameRenderer* renderer_;
+  ShaderWatcher watcher_;
+  std::thread watch_thread_, build_thread_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool change_pending_ = false;
+  std::chrono::steady_clock::time_point change_event_;
+  double change_detect_ = 0;
+  std::vector<std::string> graph_files_;
+  std::map<uint32_t, uint64_t> usage_;     ///< key -> subtile passes in the last frame
+  std::vector<SourceState> states_;        ///< most recent last; states_.back() is current
+  std::set<std::pair<uint64_t, std::string>> probed_good_;  ///< (source_hash, stem) that passed
+  uint64_t generation_ = 0;
+  uint64_t dir_counter_ = 0;
+  LiveReloadStatus status_;
+  bool keys_reported_ = true;              ///< status_.last.keys_done set for this reload
+  std::chrono::steady_clock::time_point reload_event_;
+  uint64_t reload_generation_ = 0;         ///< the generation that published this reload's übershader
+  bool graph_changed_ = false;             ///< graph_files_ changed: the watcher re-arms
+};
+
+}  // namespace tileshade::build

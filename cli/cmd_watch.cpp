@@ -1,0 +1,204 @@
+// cli/cmd_watch.cpp — `tileshade watch`: renders continuously while the master shader is
+// edited; each change is scanned, rebuilt (übershader first), probed and published as a new
+// catalog generation (build_tools/live_reload.h). One status line per frame.
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "build_tools/live_reload.h"
+#include "build_tools/process.h"
+#include "cli/commands.h"
+#include "cli/render_settings.h"
+#include "overlay_runtime/stats_json.h"
+#include "scene/atomic_file.h"
+
+namespace tileshade::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+std::string defaultCacheDir() {
+  if (const char* x = getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/tileshade/blobs";
+  if (const char* h = getenv("HOME"); h && *h) return std::string(h) + "/.cache/tileshade/blobs";
+  return "";
+}
+
+std::string oneLine(const std::string& s) {
+  std::string l = s.substr(0, s.find('\n'));
+  return l.size() > 160 ? l.substr(0, 157) + "..." : l;
+}
+
+std::string seconds(double s) {
+  char b[32];
+  if (s < 0) return "-";
+  std::snprintf(b, sizeof b, "%.3f s", s);
+  return b;
+}
+
+nlohmann::json reloadJson(const build::LiveReloadStatus& st) {
+  return {{"generation", st.generation},    {"reloads", st.reloads},
+          {"keys_rebuilt", st.rebuilt},     {"keys_pending", st.pending},
+          {"keys_refused", st.refused},     {"last_error", st.last_error},
+          {"last_reload", {{"detect_s", st.last.detect}, {"scan_s", st.last.scan}, {"uber_s", st.last.uber},
+                           {"published_s", st.last.published}, {"first_frame_s", st.last.first_frame},
+                           {"keys_done_s", st.last.keys_done}, {"compiles", st.last.compiles}}}};
+}
+
+}  // namespace
+
+int runWatch(const Argv& argv) {
+  CommandSpec spec{
+      "watch",
+      "tileshade watch (--scene default | --gbuffer G.exr --lights L.json) [--source DIR] [options]",
+      "Renders continuously while the master shader is edited. Every file of its include graph\n"
+      "is watched (inotify on their folders: saves by rename work; bursts are debounced). On a\n"
+      "change: libclang scan (errors with file:line; the last good kernels keep rendering), the\n"
+      "übershader built as a blob, probed in a child process and published at once (keys not yet\n"
+      "rebuilt run on it: the picture is already exact), then the keys the last frame used, most\n"
+      "screen area first, each probed and published as a new catalog generation, then the rest.\n"
+      "Reverting an edit revives its kernels from the cache with no compile. One status line per\n"
+      "frame. SIGINT stops cleanly (no temporary files, no child processes).",
+      sceneOptions(),
+      0,
+      0};
+  for (const OptionSpec& o : renderSettingOptions())
+    if (o.name != "mode" && o.name != "strict") spec.options.push_back(o);
+  for (const OptionSpec& o : std::vector<OptionSpec>{
+           {"source", "DIR", "the master_shader/ folder to watch and build (default: the tree's)"},
+           {"cache", "DIR", "content cache of blobs (default: ~/.cache/tileshade/blobs)"},
+           {"frames", "N", "exit after N frames"},
+           {"reloads", "N", "exit after N reloads have finished (every used key rebuilt or refused)"},
+           {"interval", "MS", "milliseconds between frames when nothing changes (default 200; 0: back to back)"},
+           {"probe-seconds", "S", "time limit of a blob's probe (default 2)"},
+           {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
+           {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
+           {"quiet", "", "no status line per frame (reload summaries and errors only)"}})
+    spec.options.push_back(o);
+  Arguments args;
+  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  RenderSettings settings;
+  std::string err, label;
+  if (!parseRenderSettings(args, &settings, &err)) return fail("watch", err);
+  Scene scene;
+  if (!loadScene(args, &scene, &label, &err)) return fail("watch", err);
+  long long frames_limit, reloads_limit, interval_ms, probe_s;
+  if (!args.getInt("frames", 1, 1LL << 40, 0, &frames_limit, &err) ||
+      !args.getInt("reloads", 1, 1LL << 40, 0, &reloads_limit, &err) ||
+      !args.getInt("interval", 0, 60000, 200, &interval_ms, &err) ||
+      !args.getInt("probe-seconds", 1, 600, 2, &probe_s, &err))
+    return fail("watch", err);
+  const std::string source =
+      fs::absolute(args.get("source", std::string(TILESHADE_SOURCE_DIR) + "/master_shader")).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(source + "/master_shader.c", ec))
+    return fail("watch", source + ": no master_shader.c in this folder");
+  if (fs::path(source).filename() != "master_shader")
+    return fail("watch", source + ": the folder must be named master_shader (its files include \"master_shader/...\")");
+
+  char tmpl[] = "/tmp/tileshade-watch.XXXXXX";
+  if (!mkdtemp(tmpl)) return fail("watch", std::string("cannot create a scratch folder in /tmp: ") + strerror(errno));
+  const std::string work = tmpl;
+  struct RemoveWork {
+    std::string dir;
+    ~RemoveWork() {
+      std::error_code e;
+      fs::remove_all(dir, e);
+    }
+  } remove_work{work};
+
+  build::LiveReloadConfig config;
+  config.source_dir = source;
+  config.cache_dir = args.get("cache", defaultCacheDir());
+  if (config.cache_dir.empty()) config.cache_dir = work + "/cache";
+  fs::create_directories(config.cache_dir, ec);
+  if (ec) return fail("watch", "cannot create cache folder " + config.cache_dir + ": " + ec.message());
+  config.work_dir = work + "/generations";
+  config.probe_command = {build::selfExecutable()};
+  config.probe_seconds = double(probe_s);
+  config.specular_sg = settings.runtime.specular_sg;
+  auto renderer = FrameRenderer::create(settings.runtime, &err);
+  if (!renderer) return fail("watch", err);
+  config.isa = renderer->options().isa;
+  for (const CatalogEntry& e : settings.runtime.catalog->entries())
+    if (e.info.isa == config.isa && e.info.key != uberKey(e.info.key)) config.background_keys.push_back(e.info.key);
+
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  build::LiveReload live(config, renderer.get());
+  if (!live.start(&err)) return fail("watch", source + ": " + err);
+  std::cerr << "watch: " << label << ", watching " << source << " (cache " << config.cache_dir << ")\n";
+
+  HdrImage image;
+  FrameStats fs_last;
+  uint64_t frame = 0, written_generation = ~uint64_t(0), reported_reloads = 0;
+  std::string shown_error;
+  auto writeOutputs = [&](const build::LiveReloadStatus& st) {
+    if (args.has("stats")) {
+      nlohmann::json j = frameStatsToJson(fs_last);
+      j["scene"] = label;
+      j["watch"] = reloadJson(st);
+      if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
+    }
+    if (args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
+  };
+  build::LiveReloadStatus st;
+  while (!g_stop) {
+    if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs_last, &err)) {
+      live.stop();
+      return fail("watch", label + ": " + err);
+    }
+    ++frame;
+    live.noteFrame(fs_last);
+    st = live.status();
+    if (!args.has("quiet"))
+      std::cerr << "watch: frame " << frame << " | gen " << fs_last.catalog_generation << " | keys " << st.rebuilt
+                << " rebuilt, " << st.pending << " pending, " << st.refused << " refused | "
+                << fs_last.frame_seconds * 1e3 << " ms | perm " << fs_last.calls_permutation << " uber "
+                << fs_last.calls_uber << " | " << (st.last_error.empty() ? "ok" : "error: " + oneLine(st.last_error))
+                << "\n";
+    if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)
+      if (!st.last_error.empty()) std::cerr << "watch: error:\n" << st.last_error << "\n";
+      shown_error = st.last_error;
+    }
+    if (st.reloads > reported_reloads) {
+      reported_reloads = st.reloads;
+      std::cerr << "watch: reload " << st.reloads << " done: detect " << seconds(st.last.detect) << ", scan "
+                << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << ", first frame "
+                << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "
+                << st.last.compiles << " compiles\n";
+    }
+    if (fs_last.catalog_generation != written_generation) {
+      written_generation = fs_last.catalog_generation;
+      writeOutputs(st);
+    }
+    if (frames_limit && frame >= uint64_t(frames_limit)) break;
+    if (reloads_limit && st.reloads >= uint64_t(reloads_limit)) break;
+    // Wait for the interval, or less when a generation lands (the new code renders at once).
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(interval_ms);
+    while (!g_stop && std::chrono::steady_clock::now() < until && live.status().generation == st.generation)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  live.stop();
+  st = live.status();
+  writeOutputs(st);
+  std::cerr << "watch: " << (g_stop ? "interrupted" : "done") << " after " << frame << " frames, generation "
+            << st.generation << ", " << st.reloads << " reloads\n";
+  return 0;
+}
+
+}  // namespace tileshade::cli
