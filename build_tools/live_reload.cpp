@@ -128,12 +128,16 @@ bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::strin
   return true;
 }
 
-void LiveReload::publish(std::shared_ptr<Catalog> catalog) {
+void LiveReload::publish(std::shared_ptr<Catalog> catalog, bool reload_uber) {
   std::string err;
   uint64_t g;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     g = ++generation_;
+    if (reload_uber) {  // before the renderer can see it: the first frame of g is timed from here
+      reload_generation_ = g;
+      status_.last.published = since(reload_event_);
+    }
   }
   if (!renderer_->setCatalog(std::move(catalog), g, &err)) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -158,6 +162,7 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
     std::lock_guard<std::mutex> lock(mutex_);
     status_.busy = false;
     status_.last_error = error;
+    source_broken_ = !error.empty();  // no key builds from a source that does not scan or build
     if (!error.empty()) {
       keys_reported_ = true;  // nothing more will come of this reload
       ++status_.reloads;
@@ -194,10 +199,13 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
       }
   }
   if (revived) {
-    publish(revived);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      status_.last.uber = since(event);
+    }
+    publish(revived, true);
     std::lock_guard<std::mutex> lock(mutex_);
-    status_.last.uber = status_.last.published = since(event);
-    reload_generation_ = generation_;
+    source_broken_ = false;
     status_.busy = false;
     status_.last_error.clear();
     return true;
@@ -224,12 +232,7 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
     status_.refused = 0;
     while (states_.size() > config_.keep_states) states_.erase(states_.begin());
   }
-  publish(catalog);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    status_.last.published = since(event);
-    reload_generation_ = generation_;
-  }
+  publish(catalog, true);
   return finish("");
 }
 
@@ -240,9 +243,11 @@ void LiveReload::noteFrame(const FrameStats& stats) {
     if (PermutationKey{bits}.has(Feature::SpecSg) == config_.specular_sg) usage_[bits] = count;
   if (status_.last.published >= 0 && status_.last.first_frame < 0 && stats.catalog_generation >= reload_generation_)
     status_.last.first_frame = since(reload_event_);
-  if (!keys_reported_ && !states_.empty()) {
+  // Done when a frame of this reload's generation (or later) finds every key it used rebuilt.
+  const std::vector<uint32_t> used = usedKeys();
+  if (!keys_reported_ && !states_.empty() && status_.last.first_frame >= 0) {
     bool all = true;
-    for (const auto& [bits, count] : usage_) all = all && states_.back().done.count(bits);
+    for (uint32_t bits : used) all = all && states_.back().done.count(bits);
     if (all) {
       status_.last.keys_done = since(reload_event_);
       keys_reported_ = true;
@@ -251,24 +256,35 @@ void LiveReload::noteFrame(const FrameStats& stats) {
   }
   if (!states_.empty()) {
     size_t pending = 0;
-    for (const auto& [bits, count] : usage_) pending += !states_.back().done.count(bits);
-    for (PermutationKey k : config_.background_keys) pending += !states_.back().done.count(k.bits) && !usage_.count(k.bits);
+    for (uint32_t bits : used) pending += !states_.back().done.count(bits);
+    if (!config_.max_keys)
+      for (PermutationKey k : config_.background_keys)
+        pending += !states_.back().done.count(k.bits) && !usage_.count(k.bits);
     status_.pending = pending;
   }
 }
 
+std::vector<uint32_t> LiveReload::usedKeys() const {
+  std::vector<std::pair<uint64_t, uint32_t>> by_area;
+  for (const auto& [bits, count] : usage_) by_area.push_back({count, bits});
+  std::sort(by_area.begin(), by_area.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  if (config_.max_keys && by_area.size() > config_.max_keys) by_area.resize(config_.max_keys);
+  std::vector<uint32_t> keys;
+  for (const auto& [count, bits] : by_area) keys.push_back(bits);
+  return keys;
+}
+
 bool LiveReload::nextKey(PermutationKey* key) {
-  if (states_.empty()) return false;
+  if (states_.empty() || source_broken_) return false;
   const SourceState& s = states_.back();
-  uint64_t best = 0;
-  bool found = false;
-  for (const auto& [bits, count] : usage_)
-    if (!s.done.count(bits) && (!found || count > best)) {
+  for (uint32_t bits : usedKeys())
+    if (!s.done.count(bits)) {
       *key = PermutationKey{bits};
-      best = count;
-      found = true;
+      return true;
     }
-  if (found) return true;
+  if (config_.max_keys) return false;
   for (PermutationKey k : config_.background_keys)
     if (!s.done.count(k.bits) && k.has(Feature::SpecSg) == config_.specular_sg) {
       *key = k;
@@ -353,7 +369,7 @@ void LiveReload::buildLoop() {
         status_.last_error = err;
       }
     }
-    if (next) publish(next);
+    if (next) publish(next, false);
   }
 }
 

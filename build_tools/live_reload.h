@@ -33,6 +33,7 @@ struct LiveReloadConfig {
   int debounce_ms = 40;         ///< quiet time that ends a burst of saves
   size_t keep_states = 4;       ///< source states whose catalogs stay for an instant revert
   std::vector<PermutationKey> background_keys;  ///< rebuilt after the used keys (e.g. embedded set)
+  size_t max_keys = 0;          ///< >0: only the N keys of most screen area (no background keys)
 };
 
 /// Timings of one reload, seconds from the first file event.
@@ -81,8 +82,10 @@ class LiveReload {
   bool scanSources(std::vector<std::string>* files, std::string* err);
   /// Builds and (unless known good) probes one key; on success *blob is its .bin bytes.
   bool buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled, std::string* err);
-  void publish(std::shared_ptr<Catalog> catalog);
+  /// A new generation; reload_uber: the one a reload's übershader (or revived state) lands in.
+  void publish(std::shared_ptr<Catalog> catalog, bool reload_uber);
   bool nextKey(PermutationKey* key);  ///< the pending key of most screen area (under mutex_)
+  std::vector<uint32_t> usedKeys() const;  ///< the keys to rebuild, most screen area first (under mutex_)
 
   LiveReloadConfig config_;
   FrameRenderer* renderer_;
@@ -104,6 +107,7 @@ class LiveReload {
   bool keys_reported_ = true;              ///< status_.last.keys_done set for this reload
   std::chrono::steady_clock::time_point reload_event_;
   uint64_t reload_generation_ = 0;         ///< the generation that published this reload's übershader
+  bool source_broken_ = false;             ///< the last reload failed: build nothing until the next
   bool graph_changed_ = false;             ///< graph_files_ changed: the watcher re-arms
 };
 

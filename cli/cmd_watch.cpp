@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <thread>
 
@@ -81,6 +82,7 @@ int runWatch(const Argv& argv) {
            {"reloads", "N", "exit after N reloads have finished (every used key rebuilt or refused)"},
            {"interval", "MS", "milliseconds between frames when nothing changes (default 200; 0: back to back)"},
            {"probe-seconds", "S", "time limit of a blob's probe (default 2)"},
+           {"rebuild-keys", "N", "rebuild only the N used keys of most screen area (default: all, then the embedded set)"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
            {"quiet", "", "no status line per frame (reload summaries and errors only)"}})
@@ -92,11 +94,12 @@ int runWatch(const Argv& argv) {
   if (!parseRenderSettings(args, &settings, &err)) return fail("watch", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("watch", err);
-  long long frames_limit, reloads_limit, interval_ms, probe_s;
+  long long frames_limit, reloads_limit, interval_ms, probe_s, max_keys;
   if (!args.getInt("frames", 1, 1LL << 40, 0, &frames_limit, &err) ||
       !args.getInt("reloads", 1, 1LL << 40, 0, &reloads_limit, &err) ||
       !args.getInt("interval", 0, 60000, 200, &interval_ms, &err) ||
-      !args.getInt("probe-seconds", 1, 600, 2, &probe_s, &err))
+      !args.getInt("probe-seconds", 1, 600, 2, &probe_s, &err) ||
+      !args.getInt("rebuild-keys", 0, 1 << 16, 0, &max_keys, &err))
     return fail("watch", err);
   const std::string source =
       fs::absolute(args.get("source", std::string(TILESHADE_SOURCE_DIR) + "/master_shader")).lexically_normal().string();
@@ -126,6 +129,7 @@ int runWatch(const Argv& argv) {
   config.work_dir = work + "/generations";
   config.probe_command = {build::selfExecutable()};
   config.probe_seconds = double(probe_s);
+  config.max_keys = size_t(max_keys);
   config.specular_sg = settings.runtime.specular_sg;
   auto renderer = FrameRenderer::create(settings.runtime, &err);
   if (!renderer) return fail("watch", err);
@@ -141,20 +145,22 @@ int runWatch(const Argv& argv) {
 
   build::LiveReload live(config, renderer.get());
   if (!live.start(&err)) return fail("watch", source + ": " + err);
-  std::cerr << "watch: " << label << ", watching " << source << " (cache " << config.cache_dir << ")\n";
+  std::cerr << "watch: " << label << ", watching " << source << " (cache " << config.cache_dir << ", scratch "
+            << work << ")\n";
 
   HdrImage image;
   FrameStats fs_last;
   uint64_t frame = 0, written_generation = ~uint64_t(0), reported_reloads = 0;
   std::string shown_error;
-  auto writeOutputs = [&](const build::LiveReloadStatus& st) {
+  std::string written_status;
+  auto writeOutputs = [&](const build::LiveReloadStatus& st, bool frame_too) {
     if (args.has("stats")) {
       nlohmann::json j = frameStatsToJson(fs_last);
       j["scene"] = label;
       j["watch"] = reloadJson(st);
       if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
     }
-    if (args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
+    if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
   };
   build::LiveReloadStatus st;
   while (!g_stop) {
@@ -168,7 +174,7 @@ int runWatch(const Argv& argv) {
     if (!args.has("quiet"))
       std::cerr << "watch: frame " << frame << " | gen " << fs_last.catalog_generation << " | keys " << st.rebuilt
                 << " rebuilt, " << st.pending << " pending, " << st.refused << " refused | "
-                << fs_last.frame_seconds * 1e3 << " ms | perm " << fs_last.calls_permutation << " uber "
+                << std::fixed << std::setprecision(1) << fs_last.frame_seconds * 1e3 << std::defaultfloat << " ms | perm " << fs_last.calls_permutation << " uber "
                 << fs_last.calls_uber << " | " << (st.last_error.empty() ? "ok" : "error: " + oneLine(st.last_error))
                 << "\n";
     if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)
@@ -182,9 +188,15 @@ int runWatch(const Argv& argv) {
                 << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "
                 << st.last.compiles << " compiles\n";
     }
+    // The frame when a generation lands; the stats also when the reload status changes.
+    const std::string status_key = std::to_string(st.reloads) + "/" + std::to_string(st.refused) + "/" + st.last_error;
     if (fs_last.catalog_generation != written_generation) {
       written_generation = fs_last.catalog_generation;
-      writeOutputs(st);
+      written_status = status_key;
+      writeOutputs(st, true);
+    } else if (status_key != written_status) {
+      written_status = status_key;
+      writeOutputs(st, false);
     }
     if (frames_limit && frame >= uint64_t(frames_limit)) break;
     if (reloads_limit && st.reloads >= uint64_t(reloads_limit)) break;
@@ -195,7 +207,7 @@ int runWatch(const Argv& argv) {
   }
   live.stop();
   st = live.status();
-  writeOutputs(st);
+  writeOutputs(st, true);
   std::cerr << "watch: " << (g_stop ? "interrupted" : "done") << " after " << frame << " frames, generation "
             << st.generation << ", " << st.reloads << " reloads\n";
   return 0;

@@ -128,3 +128,14 @@ add_executable(plot_tests
 )
 target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
 catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
+
+# `tileshade watch` end to end (real inotify, compiles, probe children, signals).
+add_executable(watch_tests
+  main.cpp
+  test_watch.cpp
+)
+target_link_libraries(watch_tests PRIVATE ts_build_tool ts_test_support)
+target_compile_definitions(watch_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
+                                               TILESHADE_EXE="$<TARGET_FILE:tileshade>")
+add_dependencies(watch_tests tileshade tileshade-build)
+catch_discover_tests(watch_tests TEST_PREFIX "watch: " PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

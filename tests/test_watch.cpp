@@ -1,0 +1,234 @@
+// tests/test_watch.cpp — `tileshade watch` end to end: the real executable on a temporary copy of
+// master_shader/, real inotify, real compiles and probe children. An edit lands as a new
+// generation with the picture of the edited source; a broken file, a deleted file and a key that
+// hangs are reported while the last good picture stays; SIGINT leaves nothing behind.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/hdr_image.h"
+#include "tests/build_test_helpers.h"
+
+namespace tileshade::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// A running `tileshade watch` (stdout and stderr to root/log).
+struct WatchProcess {
+  pid_t pid = -1;
+  std::string root;
+  ~WatchProcess() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+  /// Waits for the exit; returns its status (-1 on timeout).
+  int wait(double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pid = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+  std::string log() const { return readText(root + "/log"); }
+};
+
+void startWatch(WatchProcess* w, const std::string& root, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {TILESHADE_EXE, "watch", "--scene", "default", "--width", "96", "--height", "64",
+                                   "--source", root + "/master_shader", "--cache", root + "/cache",
+                                   "--interval", "50", "--out", root + "/frame.exr", "--stats", root + "/stats.json",
+                                   "--quiet", "--rebuild-keys", "2", "--workers", "2"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  w->root = root;
+  const std::string log = root + "/log";
+  w->pid = fork();
+  REQUIRE(w->pid >= 0);
+  if (w->pid == 0) {
+    FILE* f = freopen(log.c_str(), "w", stderr);
+    (void)f;
+    dup2(2, 1);
+    std::vector<char*> a;
+    for (std::string& s : argv) a.push_back(s.data());
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+}
+
+nlohmann::json readStats(const std::string& root) {
+  const std::string text = readText(root + "/stats.json");
+  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text, nullptr, false);
+}
+
+/// Waits until the stats JSON satisfies `ok` (it is rewritten atomically per generation).
+nlohmann::json waitForStats(const WatchProcess& w, double seconds, const std::function<bool(const nlohmann::json&)>& ok) {
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    const nlohmann::json j = readStats(w.root);
+    if (j.is_object() && j.contains("watch") && ok(j)) return j;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  INFO(w.log());
+  FAIL("watch did not reach the expected state in time");
+  return {};
+}
+
+/// Saves like an editor that writes a temporary and renames it over the file.
+void saveByRename(const std::string& path, const std::string& text) {
+  writeText(path + ".swp~", text);
+  fs::rename(path + ".swp~", path);
+}
+
+void replaceIn(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = readText(path);
+  const size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  saveByRename(path, text.replace(at, from.size(), to));
+}
+
+FloatImage readImage(const std::string& path) {
+  FloatImage img;
+  std::string err;
+  INFO(err);
+  REQUIRE(readFloatExr(path, &img, &err));
+  return img;
+}
+
+bool cpuHasAvx512() { return cpuSupports(KernelIsa::Avx512); }
+
+/// What the edited source renders: its übershader blob built by tileshade-build and rendered by
+/// `tileshade render --mode perm` from that one-blob catalog (another path than watch's).
+FloatImage expectedPicture(const std::string& root) {
+  const build::ProcessResult b = runBuildTool({"build-one", "--key", "k7fff", "--isa", cpuHasAvx512() ? "avx512" : "avx2", "--source",
+                                               root + "/master_shader/master_shader.c", "--include", root, "--out",
+                                               root + "/expected", "--cache", root + "/cache"});
+  INFO(b.err);
+  REQUIRE(b.exit_code == 0);
+  const build::ProcessResult r = build::runProcess({TILESHADE_EXE, "render", "--scene", "default", "--width", "96",
+                                                    "--height", "64", "--mode", "perm", "--permutations",
+                                                    root + "/expected", "--out", root + "/expected.exr"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  return readImage(root + "/expected.exr");
+}
+
+}  // namespace
+
+TEST_CASE("watch: an edit saved by rename lands as a new generation with the edited source's exact picture") {
+  const std::string root = shaderCopy("watch-edit");
+  WatchProcess w;
+  startWatch(&w, root, {"--reloads", "1"});
+  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  const FloatImage original = readImage(root + "/frame.exr");
+  replaceIn(root + "/master_shader/shading_constants.h", "#define TS_TRANSLUCENT_AMBIENT 0.05",
+            "#define TS_TRANSLUCENT_AMBIENT 0.25");
+  REQUIRE(w.wait(300) == 0);
+  INFO(w.log());
+  const nlohmann::json after = readStats(root);
+  CHECK(after["watch"]["generation"] > before["watch"]["generation"]);
+  CHECK(after["catalog_generation"] == after["watch"]["generation"]);
+  CHECK(after["watch"]["last_error"] == "");
+  CHECK(after["watch"]["keys_rebuilt"] >= 1);
+  CHECK(after["kernel_calls_permutation"] > 0);
+  CHECK(after["watch"]["last_reload"]["first_frame_s"] > 0);
+  const FloatImage edited = readImage(root + "/frame.exr"), expected = expectedPicture(root);
+  CHECK(edited.rgba == expected.rgba);  // bit-exact: fp16 -> float is exact
+  CHECK(edited.rgba != original.rgba);  // and the edit shows
+  CHECK(w.log().find("reload 1 done") != std::string::npos);
+}
+
+TEST_CASE("watch: an undeclared PERM_ macro is shown with file:line and the previous picture stays") {
+  const std::string root = shaderCopy("watch-scan-error");
+  WatchProcess w;
+  startWatch(&w, root, {"--reloads", "1"});
+  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  const FloatImage original = readImage(root + "/frame.exr");
+  const std::string file = root + "/master_shader/surface.inc";
+  const std::string text = readText(file);
+  const size_t lines_before = size_t(std::count(text.begin(), text.end(), '\n'));
+  saveByRename(file, text + "#if PERM_MAT_GLASS\n#endif\n");
+  REQUIRE(w.wait(120) == 0);
+  INFO(w.log());
+  const nlohmann::json after = readStats(root);
+  const std::string err = after["watch"]["last_error"];
+  CHECK(err.find("master_shader/surface.inc:" + std::to_string(lines_before + 1) + ":") != std::string::npos);
+  CHECK(err.find("PERM_MAT_GLASS") != std::string::npos);
+  CHECK(after["watch"]["generation"] == before["watch"]["generation"]);
+  CHECK(readImage(root + "/frame.exr").rgba == original.rgba);
+}
+
+TEST_CASE("watch: a deleted include is reported, rendering goes on, and restoring it reloads") {
+  const std::string root = shaderCopy("watch-delete");
+  WatchProcess w;
+  startWatch(&w, root, {"--reloads", "2"});
+  waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  const std::string file = root + "/master_shader/shading_constants.h";
+  const std::string text = readText(file);
+  fs::remove(file);
+  const nlohmann::json broken = waitForStats(w, 60, [](const nlohmann::json& j) { return j["watch"]["reloads"] >= 1; });
+  const std::string err = broken["watch"]["last_error"];
+  INFO(err);
+  CHECK(err.find("shading_constants.h") != std::string::npos);
+  CHECK(err.find("not found") != std::string::npos);
+  saveByRename(file, text);  // re-created: the folder watch sees it
+  REQUIRE(w.wait(300) == 0);
+  INFO(w.log());
+  const nlohmann::json after = readStats(root);
+  CHECK(after["watch"]["last_error"] == "");
+  CHECK(after["watch"]["reloads"] == 2);
+}
+
+TEST_CASE("watch: a key whose kernel loops forever is refused by the probe while its subtiles stay on the übershader") {
+  const std::string root = shaderCopy("watch-hang");
+  // Every key without spot lights hangs; the übershader (all features) does not.
+  replaceIn(root + "/master_shader/master_shader.c", "  const uint32_t stride = job->row_stride;\n",
+            "  const uint32_t stride = job->row_stride;\n#if !PERM_LIGHT_SPOT\n  for (;;) __asm__ volatile(\"\");\n#endif\n");
+  WatchProcess w;
+  startWatch(&w, root, {"--probe-seconds", "1", "--rebuild-keys", "6"});
+  const nlohmann::json j = waitForStats(w, 240, [](const nlohmann::json& s) { return s["watch"]["keys_refused"] >= 1; });
+  const std::string err = j["watch"]["last_error"];
+  CHECK(err.find("timed-out") != std::string::npos);
+  CHECK(err.find("LightSpot") == std::string::npos);  // the refused key has no spot lights
+  kill(w.pid, SIGINT);
+  CHECK(w.wait(60) == 0);
+}
+
+TEST_CASE("watch: SIGINT during a build exits cleanly, leaving no scratch folder and no child process") {
+  const std::string root = shaderCopy("watch-sigint");
+  WatchProcess w;
+  startWatch(&w, root, {"--rebuild-keys", "20"});
+  waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // a key compile is running now
+  const std::string log = w.log();
+  const size_t at = log.find("scratch ");
+  REQUIRE(at != std::string::npos);
+  const std::string scratch = log.substr(at + 8, log.find(')', at) - at - 8);
+  REQUIRE(fs::exists(scratch));
+  kill(w.pid, SIGINT);
+  REQUIRE(w.wait(60) == 0);
+  CHECK_FALSE(fs::exists(scratch));
+  CHECK(w.log().find("interrupted") != std::string::npos);
+  // No process still runs on the copy (a compile, a probe).
+  for (const auto& p : fs::directory_iterator("/proc")) {
+    const std::string cmd = readText(p.path().string() + "/cmdline");
+    CHECK(cmd.find(root + "/master_shader") == std::string::npos);
+  }
+}
+
+}  // namespace tileshade::test
