@@ -18,7 +18,7 @@ add_library(ts_build_tool STATIC
   blob_compiler.cpp
   blob_probe.cpp
   blob_object.cpp
-  build_args.cpp
+  cache_authentication.cpp
   build_command.cpp
   build_one.cpp
   build_outputs.cpp
@@ -34,7 +34,7 @@ add_library(ts_build_tool STATIC
   profile_keys.cpp
   toolchain.cpp
 )
-target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene)
+target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene ts_args)
 target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # ---- ts_live_reload: the hot-reload loop of `tileshade watch` (docs/hot_reload.md) ----

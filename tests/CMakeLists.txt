@@ -14,14 +14,18 @@ target_compile_definitions(ts_test_support PUBLIC
 add_executable(format_tests
   main.cpp
   test_atomic_file.cpp
+  test_atomic_file_safety.cpp
   test_gbuffer_exr.cpp
+  test_exr_limits.cpp
+  test_fuzz_regressions.cpp
   test_lights_json.cpp
+  test_lights_json_limits.cpp
   test_hdr_image.cpp
   test_third_party_exr.cpp
   test_image_compare.cpp
 )
 target_link_libraries(format_tests PRIVATE ts_test_support)
-catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120)
+catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 
 add_executable(unit_tests
   main.cpp
@@ -75,6 +79,7 @@ add_executable(overlay_tests
   test_blob_format.cpp
   test_executable_memory.cpp
   test_overlay_cache.cpp
+  test_key_parsing.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
@@ -87,15 +92,25 @@ add_executable(perm_tests
   test_perm_corrupt.cpp
   test_perm_keys.cpp
   test_catalog_generations.cpp
+  test_catalog_trust.cpp
   embedded_key_set.cpp
 )
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(perm_tests PRIVATE -Wno-psabi)
 catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
 
+# The one option parser of tileshade and tileshade-build (cli/arguments.h).
+add_executable(args_tests
+  main.cpp
+  test_arguments.cpp
+)
+target_link_libraries(args_tests PRIVATE ts_args Catch2::Catch2)
+catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
+
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
-         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR})
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR}
+                 $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
 
 # `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).
@@ -113,10 +128,14 @@ add_executable(build_tests
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
   test_blob_probe.cpp
+  test_ninja_injection.cpp
+  test_cache_trust.cpp
+  test_trust_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
-target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>")
-add_dependencies(build_tests tileshade-build)
+target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
+                                               TILESHADE_CLI="$<TARGET_FILE:tileshade>")
+add_dependencies(build_tests tileshade-build tileshade)
 tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
