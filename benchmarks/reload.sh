@@ -18,7 +18,7 @@ trap cleanup EXIT
 cp -r "$root/master_shader" "$work/master_shader"
 consts="$work/master_shader/shading_constants.h"
 "$exe" watch --scene default --width "$width" --height "$height" --source "$work/master_shader" \
-  --cache "$work/cache" --interval 20 --quiet --rebuild-keys 100000 >"$work/log" 2>&1 &
+  --cache "$work/cache" --interval 20 --quiet --rebuild-keys 65536 >"$work/log" 2>&1 &
 pid=$!
 done_count=0
 wait_reload() {  # waits for the next "reload N done" line

@@ -154,13 +154,14 @@ int runWatch(const Argv& argv) {
   std::string shown_error;
   std::string written_status;
   auto writeOutputs = [&](const build::LiveReloadStatus& st, bool frame_too) {
+    // The frame first: a reader that sees the stats of a generation finds its picture.
+    if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
     if (args.has("stats")) {
       nlohmann::json j = frameStatsToJson(fs_last);
       j["scene"] = label;
       j["watch"] = reloadJson(st);
       if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
     }
-    if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
   };
   build::LiveReloadStatus st;
   while (!g_stop) {

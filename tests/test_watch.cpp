@@ -115,10 +115,12 @@ bool cpuHasAvx512() { return cpuSupports(KernelIsa::Avx512); }
 /// What the edited source renders: its übershader blob built by tileshade-build and rendered by
 /// `tileshade render --mode perm` from that one-blob catalog (another path than watch's).
 FloatImage expectedPicture(const std::string& root) {
-  const build::ProcessResult b = runBuildTool({"build-one", "--key", "k7fff", "--isa", cpuHasAvx512() ? "avx512" : "avx2", "--source",
+  writeText(root + "/uber.keys", "k7fff\n");
+  const build::ProcessResult b = runBuildTool({"build", "--keys", root + "/uber.keys", "--isa",
+                                               cpuHasAvx512() ? "avx512" : "avx2", "--source",
                                                root + "/master_shader/master_shader.c", "--include", root, "--out",
-                                               root + "/expected", "--cache", root + "/cache"});
-  INFO(b.err);
+                                               root + "/expected", "-j", "1"});
+  INFO(b.out << b.err);
   REQUIRE(b.exit_code == 0);
   const build::ProcessResult r = build::runProcess({TILESHADE_EXE, "render", "--scene", "default", "--width", "96",
                                                     "--height", "64", "--mode", "perm", "--permutations",
