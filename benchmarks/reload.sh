@@ -3,7 +3,7 @@
 # master_shader/: per edit kind, median and max over several edits of the time from the file
 # event to: the debounced change (detect), the libclang scan, the übershader blob built and
 # probed, the first frame rendered with it, and every key the frame uses rebuilt. Edit kinds:
-# a fragment every key includes (shading_constants.h), one material's term (translucent ambient:
+# a fragment every key includes (shading_constants.h: the point attenuation bias), one material's term (translucent ambient:
 # only keys with that material recompile), a comment only (0 compiles) and a revert (0 compiles).
 #   usage: benchmarks/reload.sh [EDITS_PER_KIND] [WIDTH HEIGHT]   (default 3, 320 180)
 set -euo pipefail
@@ -15,10 +15,11 @@ work="$(mktemp -d /tmp/tileshade-reloadbench.XXXXXX)"
 pid=""
 cleanup() { [ -n "$pid" ] && kill -INT "$pid" 2>/dev/null && wait "$pid" 2>/dev/null; rm -rf "$work"; }
 trap cleanup EXIT
+trap "exit 130" INT TERM
 cp -r "$root/master_shader" "$work/master_shader"
 consts="$work/master_shader/shading_constants.h"
 "$exe" watch --scene default --width "$width" --height "$height" --source "$work/master_shader" \
-  --cache "$work/cache" --interval 20 --quiet --rebuild-keys 65536 >"$work/log" 2>&1 &
+  --cache "$work/cache" --interval 20 --quiet --rebuild-keys 65536 --stats "$work/stats.json" >"$work/log" 2>&1 &
 pid=$!
 done_count=0
 wait_reload() {  # waits for the next "reload N done" line
@@ -30,8 +31,9 @@ wait_reload() {  # waits for the next "reload N done" line
   done
   echo "reload.sh: reload $done_count never finished" >&2; exit 1
 }
-for _ in $(seq 600); do grep -q "watching" "$work/log" && break; sleep 0.1; done
-sleep 2
+# Warm up: the start-up build of every used key (a cold cache) is not part of any edit's figures.
+for _ in $(seq 36000); do grep -q '"keys_pending": 0' "$work/stats.json" 2>/dev/null && break; sleep 0.1; done
+sleep 1
 # save FILE: write a temporary and rename it over FILE, as editors do.
 save() { cp "$2" "$1.tmp~"; mv "$1.tmp~" "$1"; }
 declare -a kinds
@@ -40,7 +42,7 @@ edit() {  # edit KIND FILE NEWCONTENT-FILE
 }
 orig="$work/orig.h"; cp "$consts" "$orig"
 for i in $(seq "$edits"); do
-  sed "s/#define TS_MAX_LIGHT_RADIANCE 1.0e8/#define TS_MAX_LIGHT_RADIANCE 1.0e$((8 + i))/" "$orig" >"$work/e.h"
+  sed "s/#define TS_ATT_BIAS 0.01/#define TS_ATT_BIAS 0.01$i/" "$orig" >"$work/e.h"
   edit "fragment every key includes" "$consts" "$work/e.h"
   edit "revert" "$consts" "$orig"
 done

@@ -53,7 +53,8 @@ bool LiveReload::start(std::string* err) {
   if (!reload(std::chrono::steady_clock::now(), err)) return false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    status_.reloads = 0;  // the initial build is not a reload
+    status_.reloads = 0;    // the initial build is not a reload:
+    keys_reported_ = true;  // its keys finishing is not reported as one
   }
   if (!watcher_.watchFiles(graph_files_, err)) return false;
   watch_thread_ = std::thread([this] { watchLoop(); });
