@@ -27,10 +27,13 @@ using Clock = std::chrono::steady_clock;
 struct WatchProcess {
   pid_t pid = -1;
   std::string root;
-  ~WatchProcess() {
+  ~WatchProcess() {  // a failed test stops it as a user would (it removes its scratch folder)
     if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
+      kill(pid, SIGINT);
+      if (wait(30) < 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
     }
   }
   /// Waits for the exit; returns its status (-1 on timeout).
