@@ -46,6 +46,7 @@ add_executable(tileshade
   cmd_bench.cpp
   cmd_scan.cpp
   cmd_build.cpp
+  cmd_watch.cpp
   cmd_keygen.cpp
   catalog_loading.cpp
   bench_perm.cpp
@@ -53,7 +54,7 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_png_plot ts_debug_outputs)
+target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

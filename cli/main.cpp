@@ -23,6 +23,7 @@ const Command kCommands[] = {
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
     {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
+    {"watch", tileshade::cli::runWatch, "render while the master shader is edited: hot reload of kernels"},
     {"keygen", tileshade::cli::runKeygen, "create an Ed25519 key pair to sign catalogs (build --sign)"},
 };
 
@@ -52,6 +53,7 @@ int dispatch(int argc, char** argv) {
     if (name == c.name) return c.run(rest);
   if (name == "build-one") return tileshade::cli::runBuildOne(rest);  // hidden steps of `build`
   if (name == "build-catalog") return tileshade::cli::runBuildCatalog(rest);
+  if (name == "probe-blob") return tileshade::cli::runProbeBlob(rest);
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;

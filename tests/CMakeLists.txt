@@ -91,6 +91,7 @@ add_executable(perm_tests
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
+  test_catalog_generations.cpp
   test_catalog_trust.cpp
   embedded_key_set.cpp
 )
@@ -126,6 +127,7 @@ add_executable(build_tests
   test_blob_build.cpp
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
+  test_blob_probe.cpp
   test_ninja_injection.cpp
   test_cache_trust.cpp
   test_trust_cli.cpp
@@ -181,3 +183,14 @@ add_test(NAME "import: import-scene command line: exit codes, messages, no parti
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_import_tests.sh $<TARGET_FILE:tileshade>)
 set_tests_properties("import: import-scene command line: exit codes, messages, no partial output, views"
                      PROPERTIES TIMEOUT 120)
+
+# `tileshade watch` end to end (real inotify, compiles, probe children, signals).
+add_executable(watch_tests
+  main.cpp
+  test_watch.cpp
+)
+target_link_libraries(watch_tests PRIVATE ts_build_tool ts_test_support)
+target_compile_definitions(watch_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
+                                               TILESHADE_EXE="$<TARGET_FILE:tileshade>")
+add_dependencies(watch_tests tileshade tileshade-build)
+catch_discover_tests(watch_tests TEST_PREFIX "watch: " PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
