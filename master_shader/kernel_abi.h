@@ -21,7 +21,7 @@
 extern "C" {
 #endif
 
-#define TS_KERNEL_ABI_VERSION 1u
+#define TS_KERNEL_ABI_VERSION 2u  /* 2: tile-relative positions (ts_TileOrigin) */
 
 #define TS_TILE_SIZE 64u     /* pixels per tile side */
 #define TS_SUBTILE_W 32u     /* subtile width in pixels */
@@ -85,6 +85,21 @@ typedef struct ts_FrameConstants {
   uint32_t reserved[3];
 } ts_FrameConstants;
 
+/* The tile's position origin. The kernel works in positions relative to a point O of the tile
+ * (camera-relative world minus O), so a light vector between two nearby points keeps the
+ * precision of their distance instead of their distance from the camera (docs/formats.md,
+ * "Depth"). With X, Y the pixel centre (x + 0.5, y + 0.5) and D the depth24 (all exact in float):
+ *   N_r   = dx[r] * (X - ref_x) + dy[r] * (Y - ref_y) + dd[r] * (D - ref_depth)   (r = X, Y, Z)
+ *   P - O = N / row_W   (row_W of ts_FrameConstants),   P = O + (P - O)
+ * N vanishes at the reference point, whose position is O. The tile's lights and clip planes are
+ * given relative to O. */
+typedef struct ts_TileOrigin {
+  float origin[3];                 /* O, camera-relative */
+  float ref_x, ref_y, ref_depth;   /* the reference point (pixel coordinates, depth24) */
+  float dx[3], dy[3], dd[3];
+  uint32_t reserved[3];
+} ts_TileOrigin;
+
 /* Work counters the kernel adds to (per worker; the host sums them). */
 typedef struct ts_KernelCounters {
   uint64_t quads_shaded;
@@ -104,12 +119,13 @@ typedef struct ts_SubtileJob {
   uint32_t row_stride;                        /* words between G-buffer rows */
   uint32_t pixel_x, pixel_y;                  /* frame coordinates of the subtile's top-left */
   uint32_t options;                           /* TS_OPT_* */
-  const ts_Light* lights[TS_LIGHT_TYPES];     /* the tile's lights, per type */
+  const ts_Light* lights[TS_LIGHT_TYPES];     /* the tile's lights, per type (positions relative to origin) */
   const uint16_t* list[TS_LIGHT_TYPES];       /* this subtile's (or pass's) indices into them */
   uint32_t count[TS_LIGHT_TYPES];
   uint32_t pass;                              /* TS_PASS_* */
-  const float (*planes)[4];                   /* clip planes (a, b, c, d), camera-relative */
+  const float (*planes)[4];                   /* clip planes (a, b, c, d), relative to the tile origin */
   const ts_FrameConstants* frame;
+  const ts_TileOrigin* origin;                /* positions, lights and planes are relative to it */
   const ts_UnpackTables* tables;
   float* accum;                               /* 3 * TS_SUBTILE_PIXELS floats (multi-pass) */
   uint16_t* out_rgba;                         /* fp16 RGBA of the subtile's first pixel */

@@ -1,7 +1,7 @@
 /* master_shader/surface.inc — unpack one 4x4 quad of the G-buffer into SoA lanes (may use PERM_*). */
 
 typedef struct Surface {
-  vf px, py, pz;          /* camera-relative position */
+  vf px, py, pz;          /* position relative to the tile origin (ts_TileOrigin) */
   vf vx, vy, vz;          /* unit view vector (towards the eye) */
   vf nx, ny, nz;          /* unit normal */
   vf vn;                  /* V . N */
@@ -49,18 +49,23 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   const vf fy = vsplat((float)(job->pixel_y + qy * 4u) + 0.5f) + row;
   const vf xn = fx * vsplat(fc->ndc_scale[0]) - vsplat(1.0f);
   const vf yn = vsplat(1.0f) - fy * vsplat(fc->ndc_scale[1]);
-  const vf t = (vu2f(z >> 8) - vsplat(fc->depth_origin_hi)) - vsplat(fc->depth_origin_lo);
-  vf rows[4];
-  for (int r = 0; r < 4; ++r)
-    rows[r] = vfma(vsplat(fc->cx[r]), xn, vfma(vsplat(fc->cy[r]), yn, vfma(vsplat(fc->cd[r]), t, vsplat(fc->c0[r]))));
-  const vf inv_w = vsplat(1.0f) / rows[3];
-  s->px = rows[0] * inv_w;
-  s->py = rows[1] * inv_w;
-  s->pz = rows[2] * inv_w;
-  const vf inv_p = ts_rsqrt(vdot3(s->px, s->py, s->pz, s->px, s->py, s->pz));
-  s->vx = -s->px * inv_p;
-  s->vy = -s->py * inv_p;
-  s->vz = -s->pz * inv_p;
+  const vf depth = vu2f(z >> 8);
+  const vf t = (depth - vsplat(fc->depth_origin_hi)) - vsplat(fc->depth_origin_lo);
+  const vf row_w = vfma(vsplat(fc->cx[3]), xn, vfma(vsplat(fc->cy[3]), yn, vfma(vsplat(fc->cd[3]), t, vsplat(fc->c0[3]))));
+  const vf inv_w = vsplat(1.0f) / row_w;
+  /* Relative to the tile origin: every difference below is exact, so P - O keeps the precision of
+   * its own (small) size (kernel_abi.h, ts_TileOrigin). */
+  const ts_TileOrigin* o = job->origin;
+  const vf ex = fx - vsplat(o->ref_x), ey = fy - vsplat(o->ref_y), ed = depth - vsplat(o->ref_depth);
+  s->px = vfma(vsplat(o->dx[0]), ex, vfma(vsplat(o->dy[0]), ey, vsplat(o->dd[0]) * ed)) * inv_w;
+  s->py = vfma(vsplat(o->dx[1]), ex, vfma(vsplat(o->dy[1]), ey, vsplat(o->dd[1]) * ed)) * inv_w;
+  s->pz = vfma(vsplat(o->dx[2]), ex, vfma(vsplat(o->dy[2]), ey, vsplat(o->dd[2]) * ed)) * inv_w;
+  /* The view vector needs the camera-relative position, P = O + (P - O). */
+  const vf cpx = s->px + vsplat(o->origin[0]), cpy = s->py + vsplat(o->origin[1]), cpz = s->pz + vsplat(o->origin[2]);
+  const vf inv_p = ts_rsqrt(vdot3(cpx, cpy, cpz, cpx, cpy, cpz));
+  s->vx = -cpx * inv_p;
+  s->vy = -cpy * inv_p;
+  s->vz = -cpz * inv_p;
 
   /* Normal: unorm8 -> [-1, 1], renormalised; an 8-bit normal is never shorter than 0.0068, so
    * the fallback V only guards non-G-buffer data. */

@@ -35,6 +35,28 @@ ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, in
   return c;
 }
 
+void makeTileOrigin(const CameraRelative& camera, int width, int height, double ref_x, double ref_y,
+                    uint32_t ref_depth, ts_TileOrigin* out, glm::dvec3* origin_d) {
+  const glm::dmat4& m = camera.ndc_to_relative;  // m[col][row]
+  const double s0 = 2.0 / width, s1 = 2.0 / height;
+  const glm::dvec4 ndc(ref_x * s0 - 1.0, 1.0 - ref_y * s1, double(ref_depth) / kDepth24Scale, 1.0);
+  const glm::dvec4 h = m * ndc;
+  const glm::dvec3 o = glm::dvec3(h) / h.w;
+  *origin_d = o;
+  ts_TileOrigin t{};
+  for (int r = 0; r < 3; ++r) {
+    t.origin[r] = float(o[r]);
+    // N_r = row_r - O_r row_W: linear in (x_ndc, y_ndc, z_ndc) and zero at the reference point.
+    t.dx[r] = float((m[0][r] - o[r] * m[0][3]) * s0);
+    t.dy[r] = float(-(m[1][r] - o[r] * m[1][3]) * s1);
+    t.dd[r] = float((m[2][r] - o[r] * m[2][3]) / kDepth24Scale);
+  }
+  t.ref_x = float(ref_x);
+  t.ref_y = float(ref_y);
+  t.ref_depth = float(ref_depth);
+  *out = t;
+}
+
 ts_UnpackTables makeUnpackTables() {
   ts_UnpackTables t{};
   for (int b = 0; b < 256; ++b) {
@@ -116,6 +138,7 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
   if (in.type == LightType::Line && !clipSegment(&p, &line_end, view, R * 1.001 + 1e-3 * (1.0 + glm::length(view.hi - view.lo))))
     return Conversion::OutsideView;
   for (int c = 0; c < 3; ++c) k.pos[c] = float(p[c]);
+  f.position_d = p;
   f.diffuse_only = in.diffuse_only;
   f.stencil_mask = in.stencil_mask;
   f.num_planes = in.num_clip_planes;
@@ -130,6 +153,7 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
     double d = (pl.w / m + glm::dot(n, cam)) / len;
     d = std::clamp(d, -1e30, 1e30);  // a plane that far away keeps every point on one side
     f.planes[size_t(i)] = glm::vec4(glm::vec3(n / len), float(d));
+    f.plane_offset_d[size_t(i)] = d;
   }
   k.flags = (in.diffuse_only ? TS_LIGHT_FLAG_DIFFUSE_ONLY : 0u) |
             (uint32_t(in.stencil_mask) << TS_LIGHT_STENCIL_SHIFT) |

@@ -22,6 +22,8 @@ struct FrameLight {
   uint8_t type = TS_LIGHT_POINT;  ///< TS_LIGHT_*
   uint32_t file_index = 0;        ///< index in the lights file
   ts_Light kernel{};              ///< plane_base is assigned per tile when copied to a local store
+  glm::dvec3 position_d{0.0};     ///< kernel.pos in double: rebased on each tile's origin when copied
+  std::array<double, 4> plane_offset_d{};  ///< planes[i].w in double (rebased likewise)
   int num_planes = 0;
   std::array<glm::vec4, 4> planes{};  ///< camera-relative clip planes (a, b, c, d)
   bool diffuse_only = false;
@@ -62,6 +64,11 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
 /// The conditioned NDC -> camera-relative reconstruction constants (kernel_abi.h).
 ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, int height,
                                      double irradiance_scale);
+/// The origin of a tile's positions (kernel_abi.h, ts_TileOrigin): the camera-relative point O
+/// at pixel coordinates (ref_x, ref_y) and depth24 ref_depth, in double (*origin_d) and as the
+/// kernel's constants. Lights and clip planes copied for the tile are rebased on *origin_d.
+void makeTileOrigin(const CameraRelative& camera, int width, int height, double ref_x, double ref_y,
+                    uint32_t ref_depth, ts_TileOrigin* out, glm::dvec3* origin_d);
 /// The 8-bit unpack tables, computed in double and rounded once to float.
 ts_UnpackTables makeUnpackTables();
 

@@ -54,8 +54,15 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
       ts_Light& k = lights[i - b];
       k = f.kernel;
       k.plane_base = used;
-      for (int p = 0; p < f.num_planes; ++p, ++used)
-        std::memcpy(planes[used], &f.planes[size_t(p)], sizeof(float) * 4);
+      // Rebased on the tile's origin in double: the kernel's positions are relative to it.
+      const glm::dvec3 pos = f.position_d - origin_d_;
+      for (int j = 0; j < 3; ++j) k.pos[j] = float(pos[j]);
+      for (int p = 0; p < f.num_planes; ++p, ++used) {
+        const glm::vec4& pl = f.planes[size_t(p)];
+        const double d = f.plane_offset_d[size_t(p)] + glm::dot(glm::dvec3(glm::vec3(pl)), origin_d_);
+        const float rebased[4] = {pl.x, pl.y, pl.z, float(std::clamp(d, -1e30, 1e30))};
+        std::memcpy(planes[used], rebased, sizeof rebased);
+      }
     }
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
@@ -190,6 +197,7 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   job.pass = p.pass;
   job.planes = store_.planes();
   job.frame = store_.frame();
+  job.origin = &origin_;
   job.tables = store_.tables();
   job.accum = store_.accum();
   job.out_rgba = store_.output() + pix * 4;

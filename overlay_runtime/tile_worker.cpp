@@ -119,6 +119,11 @@ void TileWorker::renderTile(int index) {
   }
   stats_.scan_ns += nsSince(t0);
 
+  if (any) {
+    // The origin of the tile's positions: its centre at the nearest depth it holds.
+    makeTileOrigin(ctx_->setup->camera, g.width, g.height, double(x0) + 0.5 * TS_TILE_SIZE,
+                   double(y0) + 0.5 * TS_TILE_SIZE, zmin, &origin_, &origin_d_);
+  }
   if (!any) {  // all sky: nothing to unpack, shade or pack
     ++stats_.tiles_all_sky;
     std::memset(store_.output(), 0, size_t(TS_TILE_SIZE) * TS_TILE_SIZE * 8);

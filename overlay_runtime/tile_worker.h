@@ -59,6 +59,8 @@ class TileWorker {
   std::vector<size_t> chunk_ends_;             // end of each light pass in tile_list_
   std::vector<uint64_t> key_counts_;           // subtiles per canonical key (indexed by bits)
   ts_KernelCounters counters_{};
+  ts_TileOrigin origin_{};       // the current tile's position origin (kernel_abi.h)
+  glm::dvec3 origin_d_{0.0};     // ... in double, to rebase its lights and planes
   FrameStats stats_;
 };
 

@@ -26,6 +26,7 @@ struct SyntheticSubtile {
   std::vector<uint16_t> lists[TS_LIGHT_TYPES];
   std::vector<std::array<float, 4>> planes4;
   ts_FrameConstants frame{};
+  ts_TileOrigin origin{};
   ts_UnpackTables tables{};
 };
 
@@ -38,6 +39,8 @@ SyntheticSubtile makeSubtile(PermutationKey key) {
   std::string err;
   REQUIRE(makeCameraRelative(cam, &rel, &err));
   st.frame = makeFrameConstants(rel, 64, 64, 0.5);
+  glm::dvec3 origin(0.0);
+  makeTileOrigin(rel, 64, 64, 16.0, 8.0, 0xF00000u, &st.origin, &origin);  // lights and planes relative to it
   st.tables = makeUnpackTables();
   std::vector<int> ids;
   if (key.has(Feature::MatStandard)) ids.insert(ids.end(), {0, 9});
@@ -74,7 +77,7 @@ SyntheticSubtile makeSubtile(PermutationKey key) {
       ts_Light L{};
       const glm::dvec3 p = positions[size_t((n * 131 + 40) % TS_SUBTILE_PIXELS)] + glm::dvec3(0.3 * n - 0.4, 0.6, 0.8);
       for (int c = 0; c < 3; ++c) {
-        L.pos[c] = float(p[c]);
+        L.pos[c] = float(p[c] - origin[c]);
         L.color[c] = float(1.0 + 0.5 * c + n);
       }
       const double R = 4.0;
@@ -86,7 +89,7 @@ SyntheticSubtile makeSubtile(PermutationKey key) {
       if (key.has(Feature::ClipPlanes) && n == 2) {
         flags |= 1u << TS_LIGHT_PLANES_SHIFT;
         L.plane_base = uint32_t(st.planes4.size());
-        st.planes4.push_back({1.0f, 0.0f, 0.0f, float(-centre.x)});  // cuts the subtile in half
+        st.planes4.push_back({1.0f, 0.0f, 0.0f, float(origin.x - centre.x)});  // cuts the subtile in half
       }
       L.flags = flags;
       if (t == TS_LIGHT_SPOT) {
@@ -123,6 +126,7 @@ std::vector<uint16_t> runKernel(ts_KernelEntry entry, SyntheticSubtile& st) {
   job.pass = TS_PASS_FIRST | TS_PASS_LAST;
   job.planes = reinterpret_cast<const float(*)[4]>(st.planes4.data());
   job.frame = &st.frame;
+  job.origin = &st.origin;
   job.tables = &st.tables;
   job.accum = accum.data();
   job.out_rgba = out.data();
