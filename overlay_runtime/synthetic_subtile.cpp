@@ -17,6 +17,8 @@ SyntheticSubtile makeSyntheticSubtile(PermutationKey key, uint32_t variant) {
   std::string err;
   makeCameraRelative(cam, &rel, &err);  // a fixed, valid camera
   st.frame = makeFrameConstants(rel, 64, 64, 0.5);
+  glm::dvec3 origin(0.0);
+  makeTileOrigin(rel, 64, 64, 16.0, 8.0, 0xF00000u, &st.origin, &origin);  // lights and planes relative to it
   st.tables = makeUnpackTables();
   std::vector<int> ids;
   if (key.has(Feature::MatStandard)) ids.insert(ids.end(), {0, 9});
@@ -55,7 +57,7 @@ SyntheticSubtile makeSyntheticSubtile(PermutationKey key, uint32_t variant) {
       const glm::dvec3 p = positions[size_t((n * 131 + 40 + int(v) * 57) % TS_SUBTILE_PIXELS)] +
                            glm::dvec3(0.3 * n - 0.4, 0.6, 0.8);
       for (int c = 0; c < 3; ++c) {
-        L.pos[c] = float(p[c]);
+        L.pos[c] = float(p[c] - origin[c]);
         L.color[c] = float(1.0 + 0.5 * c + n);
       }
       const double R = 4.0;
@@ -67,7 +69,7 @@ SyntheticSubtile makeSyntheticSubtile(PermutationKey key, uint32_t variant) {
       if (key.has(Feature::ClipPlanes) && n == 2) {
         flags |= 1u << TS_LIGHT_PLANES_SHIFT;
         L.plane_base = uint32_t(st.planes4.size());
-        st.planes4.push_back({1.0f, 0.0f, 0.0f, float(-centre.x)});  // cuts the subtile in half
+        st.planes4.push_back({1.0f, 0.0f, 0.0f, float(origin.x - centre.x)});  // cuts the subtile in half
       }
       L.flags = flags;
       if (t == TS_LIGHT_SPOT) {
@@ -126,6 +128,7 @@ KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& st
   job.pass = TS_PASS_FIRST | TS_PASS_LAST;
   job.planes = reinterpret_cast<const float(*)[4]>(st.planes4.data());
   job.frame = &st.frame;
+  job.origin = &st.origin;
   job.tables = &st.tables;
   job.accum = reinterpret_cast<float*>(accum.data());
   job.out_rgba = reinterpret_cast<uint16_t*>(out.data());

@@ -18,6 +18,7 @@ struct SyntheticSubtile {
   std::vector<uint16_t> lists[TS_LIGHT_TYPES];
   std::vector<std::array<float, 4>> planes4;
   ts_FrameConstants frame{};
+  ts_TileOrigin origin{};  ///< lights and planes are relative to it, as in a tile
   ts_UnpackTables tables{};
 };
 

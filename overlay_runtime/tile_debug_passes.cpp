@@ -98,10 +98,12 @@ void TileWorker::validateCulling(const PreparedSubtile& p, const ts_SubtileJob& 
   for (int pl = 0; pl < TS_GBUFFER_PLANES; ++pl) planes_in[pl] = store_.gbufferPlane(pl);
   debug_planes_.clear();
   auto take = [&](const FrameLight& f, uint8_t stage) {
-    ts_Light k = f.kernel;
+    ts_Light k;
+    float rebased[4][4];
+    lightForTile(f, origin_d_, &k, rebased);  // relative to the tile origin, as the kernel reads
     k.plane_base = uint32_t(debug_planes_.size());
     for (int i = 0; i < f.num_planes; ++i)
-      debug_planes_.push_back({f.planes[size_t(i)].x, f.planes[size_t(i)].y, f.planes[size_t(i)].z, f.planes[size_t(i)].w});
+      debug_planes_.push_back({rebased[i][0], rebased[i][1], rebased[i][2], rebased[i][3]});
     debug_lights_[f.type].push_back(k);
     debug_file_index_[f.type].push_back(f.file_index);
     debug_stage_[f.type].push_back(stage);

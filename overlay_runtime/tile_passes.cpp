@@ -53,10 +53,10 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
     for (size_t i = b; i < e; ++i) {
       const FrameLight& f = *tile_list_[i];
       ts_Light& k = lights[i - b];
-      k = f.kernel;
+      // Rebased on the tile's origin in double: the kernel's positions are relative to it.
+      lightForTile(f, origin_d_, &k, planes + used);
       k.plane_base = used;
-      for (int p = 0; p < f.num_planes; ++p, ++used)
-        std::memcpy(planes[used], &f.planes[size_t(p)], sizeof(float) * 4);
+      used += uint32_t(f.num_planes);
     }
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
@@ -194,6 +194,7 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   job.pass = p.pass;
   job.planes = store_.planes();
   job.frame = store_.frame();
+  job.origin = &origin_;
   job.tables = store_.tables();
   job.accum = store_.accum();
   job.out_rgba = store_.output() + pix * 4;

@@ -150,6 +150,11 @@ void TileWorker::renderTile(int index) {
     for (int s = 0; s < 8; ++s) recorder_->subtile(index, s).inside = scans_[s].width > 0 && scans_[s].height > 0;
   }
 
+  if (any) {
+    // The origin of the tile's positions: its centre at the nearest depth it holds.
+    makeTileOrigin(ctx_->setup->camera, g.width, g.height, double(x0) + 0.5 * TS_TILE_SIZE,
+                   double(y0) + 0.5 * TS_TILE_SIZE, zmin, &origin_, &origin_d_);
+  }
   if (!any) {  // all sky: nothing to unpack, shade or pack
     ++stats_.tiles_all_sky;
     std::memset(store_.output(), 0, size_t(TS_TILE_SIZE) * TS_TILE_SIZE * 8);
