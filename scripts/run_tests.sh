@@ -27,8 +27,11 @@ BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_
 # double-precision reference (numerics, checked by the Release run) take minutes instrumented and
 # timed out (300 s) on a loaded machine.
 asan_skip='^pipeline:uber (exact specular matches the reference on the default scene at every size|spherical-Gaussian specular stays close to the reference.s SG mode)$'
+# The watch tests (real compiles, probe children and inotify timing, run serially) are left to the
+# Release run too: instrumented, they spend their time in timeouts, not in tileshade's code.
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2 -E "$asan_skip")
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2 \
+  -E "$asan_skip|^watch:")
 
 step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
 BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
