@@ -11,6 +11,7 @@
 #include "build_tools/build_record.h"
 #include "permutations/content_hash.h"
 #include "tests/build_test_helpers.h"
+#include "tests/support/forged_blob.h"
 
 namespace tileshade::test {
 namespace {
@@ -30,13 +31,8 @@ TEST_CASE("cache trust: a poisoned cache entry is not a hit, and the rebuilt blo
   REQUIRE(first.ok());
   const std::string genuine = readText(root + "/out/" + req.stem() + ".bin");
   // The attack: the cached blob's code changed and both of its FNV-1a checksums recomputed.
-  std::string forged = genuine;
-  forged[kBlobHeaderSize + 3] ^= 0x55;
-  const uint64_t code_sum = fnv1a64(forged.data() + kBlobHeaderSize, forged.size() - kBlobHeaderSize);
-  std::memcpy(&forged[56], &code_sum, 8);
-  std::memset(&forged[64], 0, 8);
-  const uint64_t head_sum = fnv1a64(forged.data(), kBlobHeaderSize);
-  std::memcpy(&forged[64], &head_sum, 8);
+  const unsigned char flipped = static_cast<unsigned char>(genuine[kBlobHeaderSize + 3] ^ 0x55);
+  const std::string forged = forgeBlobCode(genuine, &flipped, 1, 3);
   writeText(cachedBin(cache, first.record.source_hash, req.stem()), forged);
   fs::remove(root + "/out/" + req.stem() + ".bin");
   const build::BuildOneResult second = build::buildOne(req, cache);

@@ -14,6 +14,7 @@
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 #include "tests/perm_test_support.h"
+#include "tests/support/forged_blob.h"
 
 using namespace tileshade;
 using namespace tileshade::test;
@@ -50,21 +51,6 @@ std::string readBytes(const std::string& path) {
 void writeBytes(const std::string& path, const std::string& bytes) {
   std::string err;
   REQUIRE(writeBytesAtomically(path, bytes, &err));
-}
-
-/// The attack of the review: the code replaced by exit_group(42), both FNV-1a checksums fixed, so
-/// that every integrity check of the blob format passes.
-std::string forgeExit42(std::string blob) {
-  uint32_t entry = 0;
-  std::memcpy(&entry, &blob[44], 4);
-  const unsigned char exit42[] = {0xb8, 0xe7, 0, 0, 0, 0xbf, 0x2a, 0, 0, 0, 0x0f, 0x05};  // mov eax,231; mov edi,42; syscall
-  std::memcpy(&blob[kBlobHeaderSize + entry], exit42, sizeof exit42);
-  const uint64_t code_sum = fnv1a64(blob.data() + kBlobHeaderSize, blob.size() - kBlobHeaderSize);
-  std::memcpy(&blob[56], &code_sum, 8);
-  std::memset(&blob[64], 0, 8);
-  const uint64_t head_sum = fnv1a64(blob.data(), kBlobHeaderSize);
-  std::memcpy(&blob[64], &head_sum, 8);
-  return blob;
 }
 
 std::string victimFile() { return blobStem(smallKey(), testIsa()) + ".bin"; }

@@ -10,6 +10,7 @@
 #include "permutations/blob_format.h"
 #include "permutations/content_hash.h"
 #include "tests/build_test_helpers.h"
+#include "tests/support/forged_blob.h"
 
 namespace tileshade::test {
 namespace {
@@ -54,20 +55,7 @@ build::ProcessResult renderPerm(const std::string& root, std::vector<std::string
   return tileshade(a);
 }
 
-/// exit_group(42) written over the entry point, both FNV-1a checksums recomputed.
-void forgeExit42(const std::string& path) {
-  std::string blob = readText(path);
-  uint32_t entry = 0;
-  std::memcpy(&entry, &blob[44], 4);
-  const unsigned char exit42[] = {0xb8, 0xe7, 0, 0, 0, 0xbf, 0x2a, 0, 0, 0, 0x0f, 0x05};
-  std::memcpy(&blob[kBlobHeaderSize + entry], exit42, sizeof exit42);
-  const uint64_t code_sum = fnv1a64(blob.data() + kBlobHeaderSize, blob.size() - kBlobHeaderSize);
-  std::memcpy(&blob[56], &code_sum, 8);
-  std::memset(&blob[64], 0, 8);
-  const uint64_t head_sum = fnv1a64(blob.data(), kBlobHeaderSize);
-  std::memcpy(&blob[64], &head_sum, 8);
-  writeText(path, blob);
-}
+void forgeExit42InPlace(const std::string& path) { writeText(path, forgeExit42(readText(path))); }
 
 size_t count(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -80,7 +68,7 @@ size_t count(const std::string& text, const std::string& what) {
 TEST_CASE("trust cli: forged übershaders with valid checksums never run, and the executable's own render the same bits", "[trust-cli]") {
   const std::string root = builtCatalog("trust-cli-forged");
   for (const auto& f : fs::directory_iterator(root + "/cat"))
-    if (f.path().extension() == ".bin") forgeExit42(f.path().string());
+    if (f.path().extension() == ".bin") forgeExit42InPlace(f.path().string());
   const build::ProcessResult r = renderPerm(root, {});
   INFO(r.err);
   CHECK(r.exit_code == 0);  // 42 would mean the forged code ran
