@@ -3,6 +3,7 @@
 
 #include <signal.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <iostream>
@@ -18,6 +19,35 @@ namespace tileshade::build {
 
 namespace {
 constexpr int kExitDiffers = 3, kExitWroteOutside = 4, kExitRefused = 5;
+
+volatile sig_atomic_t g_probe_subtile = -1;  // the subtile being shaded (-1: not in a kernel)
+
+/// The child's fault handler: one line naming the signal, the faulting address and the probe
+/// subtile, then the signal again with its default action, so the parent sees the real signal
+/// even when a runtime (a sanitizer, a crash reporter) had installed its own handler.
+void onKernelFault(int sig, siginfo_t* info, void*) {
+  char line[160];
+  const char* abbrev = sigabbrev_np(sig);
+  const int n = snprintf(line, sizeof line, "probe subtile %d: the kernel raised SIG%s at address %p\n",
+                         int(g_probe_subtile), abbrev ? abbrev : "?", info ? info->si_addr : nullptr);
+  if (n > 0) (void)!write(STDOUT_FILENO, line, size_t(n) < sizeof line ? size_t(n) : sizeof line - 1);
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+/// Installs onKernelFault for the synchronous faults a kernel can cause, on its own stack.
+void catchKernelFaults() {
+  static char alt_stack[64 * 1024];
+  stack_t ss{};
+  ss.ss_sp = alt_stack;
+  ss.ss_size = sizeof alt_stack;
+  sigaltstack(&ss, nullptr);
+  struct sigaction sa{};
+  sa.sa_sigaction = onKernelFault;
+  sa.sa_flags = SA_SIGINFO | SA_ONSTACK | SA_RESETHAND;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGTRAP}) sigaction(sig, &sa, nullptr);
+}
 }
 
 const char* probeOutcomeName(ProbeOutcome o) {
@@ -56,6 +86,7 @@ ProbeVerdict probeBlob(const std::vector<std::string>& command, const std::strin
     const int sig = p.exit_code - 128;
     v.reason = "the kernel died of signal " + std::to_string(sig) +
                (sigabbrev_np(sig) ? std::string(" (SIG") + sigabbrev_np(sig) + ")" : std::string());
+    if (!said.empty()) v.reason += ": " + said;  // the child's own line: subtile and address
   } else if (p.exit_code == 0) {
     v.outcome = ProbeOutcome::Passed;
     v.reason = said;
@@ -127,10 +158,13 @@ int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string&
     return reinterpret_cast<ts_KernelEntry>(const_cast<uint8_t*>(mem.executable()) + at + offset);
   };
   const ts_KernelEntry run_blob = entry(0, blob.info.entry_offset), run_uber = entry(uber_at, uber.info.entry_offset);
+  catchKernelFaults();
   for (uint32_t variant = 0; variant < kProbeSubtiles; ++variant) {
     const SyntheticSubtile st = makeSyntheticSubtile(blob.info.key, variant);
+    g_probe_subtile = int(variant);
     const KernelRun want = runOnSyntheticSubtile(run_uber, st);
     const KernelRun got = runOnSyntheticSubtile(run_blob, st);
+    g_probe_subtile = -1;
     if (got.wrote_outside) {
       std::cout << "probe subtile " << variant << ": the kernel wrote outside its output, accumulator or counters\n";
       return kExitWroteOutside;

@@ -80,6 +80,7 @@ TEST_CASE("probe: a kernel writing through a null pointer is refused as SIGSEGV"
   INFO(v.reason);
   CHECK(v.outcome == ProbeOutcome::Crashed);
   CHECK(v.reason.find("SIGSEGV") != std::string::npos);
+  CHECK(v.reason.find("probe subtile 0") != std::string::npos);  // the child's own line names the subtile
 }
 
 TEST_CASE("probe: a kernel executing an illegal instruction is refused as SIGILL") {
