@@ -32,6 +32,30 @@ find_package(Threads REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
 
+# ==== The tables: permutations/features.def and kernel_isas.def, expanded by the C preprocessor ====
+# (no list kept in sync by hand and no regex over the tables: the same rows the C++ code expands).
+set(TILESHADE_FEATURE_MACROS "")
+set(TILESHADE_KERNEL_ISAS "")
+macro(tileshade_feature_row macro kind)
+  list(APPEND TILESHADE_FEATURE_MACROS ${macro})
+  set(TILESHADE_FEATURE_KIND_${macro} ${kind})
+endmacro()
+macro(tileshade_isa_row name march)
+  list(APPEND TILESHADE_KERNEL_ISAS ${name})
+  set(TILESHADE_ISA_MARCH_${name} ${march})
+endmacro()
+set(tileshade_tables_cmake ${CMAKE_BINARY_DIR}/generated/permutations/tables.cmake)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/generated/permutations)
+execute_process(COMMAND ${CMAKE_C_COMPILER} -E -P -x c -I${CMAKE_SOURCE_DIR}
+                        ${CMAKE_SOURCE_DIR}/permutations/tables_for_cmake.h -o ${tileshade_tables_cmake}
+                RESULT_VARIABLE tables_rc ERROR_VARIABLE tables_err)
+if(NOT tables_rc EQUAL 0)
+  message(FATAL_ERROR "expanding permutations/tables_for_cmake.h failed: ${tables_err}")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/features.def
+             ${CMAKE_SOURCE_DIR}/permutations/kernel_isas.def ${CMAKE_SOURCE_DIR}/permutations/tables_for_cmake.h)
+include(${tileshade_tables_cmake})
+
 # ==== Common flags ===============================================================================
 add_library(tileshade_flags INTERFACE)
 target_compile_options(tileshade_flags INTERFACE -Wall -Wextra -Wshadow -Wno-missing-field-initializers)

@@ -40,7 +40,7 @@ cli::CommandSpec buildSpec(const std::string& program) {
            {"all", "", "every canonical key (refused above " + std::to_string(kDefaultMaxAllKeys) + " keys)"},
            {"max", "N", "raise the --all limit to N keys"},
            {"spec", "MODE", "specular modes to profile/enumerate/include: exact, sg or both (default)"},
-           {"isa", "LIST", "comma-separated ISAs: avx2,avx512 (default both)"},
+           {"isa", "LIST", "comma-separated ISAs: " + isaNameList() + " (default: all)"},
            {"out", "DIR", "output directory (default build/permutations, or ./permutations-out)"},
            {"jobs", "N", "parallel compiles (default: all cores)", 'j'},
            {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS)"},
@@ -65,6 +65,13 @@ std::string absolute(const std::string& p) {
   return ec ? p : a.lexically_normal().string();
 }
 
+/// "avx2,avx512": every ISA of kernel_isas.def, the default --isa list.
+std::string allIsaNames() {
+  std::string s;
+  for (KernelIsa isa : kernelIsasByPreference()) s = std::string(isaName(isa)) + (s.empty() ? "" : ",") + s;
+  return s;
+}
+
 bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string* err) {
   size_t start = 0;
   while (start <= list.size()) {
@@ -73,7 +80,7 @@ bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string
     const std::string name = list.substr(start, end - start);
     KernelIsa isa;
     if (!parseIsa(name, &isa)) {
-      *err = "unknown ISA '" + name + "' in --isa (avx2, avx512)";
+      *err = "unknown ISA '" + name + "' in --isa (" + isaNameList() + ")";
       return false;
     }
     if (std::find(out->begin(), out->end(), isa) == out->end()) out->push_back(isa);
@@ -101,7 +108,7 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   }
   std::vector<PermutationKey> modes;
   std::vector<KernelIsa> isas;
-  if (!parseSpecModes(args.get("spec", "both"), &modes, &err) || !parseIsas(args.get("isa", "avx2,avx512"), &isas, &err))
+  if (!parseSpecModes(args.get("spec", "both"), &modes, &err) || !parseIsas(args.get("isa", allIsaNames()), &isas, &err))
     return fail(err);
   long long jobs = 0, max_all = 0, max_size = 0;
   const long long cores = std::max(1u, std::thread::hardware_concurrency());

@@ -90,12 +90,12 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
 int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& program) {
   const cli::CommandSpec cmd{
       "build-one",
-      program + " build-one --key K --isa avx2|avx512 --source S --include DIR --out DIR [options]",
+      program + " build-one --key K --isa ISA --source S --include DIR --out DIR [options]",
       "Builds ONE permutation blob (the step `build` runs per key and ISA through ninja): hashes\n"
       "the preprocessed source, takes the blob from the content cache or compiles, links and\n"
       "verifies it, and writes <stem>.bin/.h/.o/.json/.d into --out.",
       {{"key", "K", "canonical key: feature names (A|B), a number or an id (k0241)"},
-       {"isa", "ISA", "avx2 or avx512"},
+       {"isa", "ISA", "one of " + isaNameList()},
        {"source", "S", "the master shader source (master_shader/master_shader.c)"},
        {"include", "DIR", "include directory (the project root)"},
        {"out", "DIR", "output directory"},
@@ -124,7 +124,7 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
     return fail("key " + keyToNames(*key) + " is not canonical (its canonical form is " +
                 keyToNames(canonicalize(*key)) + ")");
   req.key = *key;
-  if (!parseIsa(args.get("isa"), &req.isa)) return fail("unknown ISA '" + args.get("isa") + "' (avx2, avx512)");
+  if (!parseIsa(args.get("isa"), &req.isa)) return fail("unknown ISA '" + args.get("isa") + "' (" + isaNameList() + ")");
   req.source = args.get("source");
   req.include_dir = args.get("include");
   req.out_dir = args.get("out");

@@ -61,4 +61,4 @@ target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURC
 # default `--mode perm` has specialised kernels without a --permutations directory.
 file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)
-tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ${default_keys} ISA avx2 avx512)
+tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ${default_keys} ISA ${TILESHADE_KERNEL_ISAS})

@@ -21,7 +21,7 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
       {"disable", "LIST", "optimisations to switch off: sky-skip, att-skip, lut, diffuse-fast (comma list)"},
-      {"isa", "ISA", "kernel ISA: avx512 or avx2 (default: the best this CPU runs)"},
+      {"isa", "ISA", "kernel ISA: " + isaNameList() + " (default: the best this CPU runs)"},
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
       {"tile-lights", "N", "lights one tile pass holds in the local store (default 512)"},
@@ -102,7 +102,7 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
   }
   if (args.has("isa")) {
     if (!parseIsa(args.get("isa"), &s->runtime.isa)) {
-      *err = "unknown --isa '" + args.get("isa") + "' (avx2|avx512)";
+      *err = "unknown --isa '" + args.get("isa") + "' (" + isaNameList() + ")";
       return false;
     }
     s->runtime.isa_forced = true;

@@ -2,25 +2,14 @@
 # are compiled here per ISA and specular mode and linked into the host, with exactly the flags the
 # permutation build uses (master_shader/kernel_flags.h is generated from the same list).
 
-# The feature macros, read from the one table (no list kept in sync by hand).
-file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/features.def feature_rows REGEX "^PERM_FEATURE\\(")
-set(TILESHADE_FEATURE_MACROS "")
-foreach(row IN LISTS feature_rows)
-  string(REGEX REPLACE "^PERM_FEATURE\\( *([A-Za-z0-9_]+), *([0-9]+), *([A-Z0-9_]+), *([A-Z]+),.*" "\\3;\\4" parts "${row}")
-  list(GET parts 0 macro)
-  list(GET parts 1 kind)
-  list(APPEND TILESHADE_FEATURE_MACROS ${macro})
-  set(TILESHADE_FEATURE_KIND_${macro} ${kind})
-endforeach()
+# TILESHADE_FEATURE_MACROS / _KIND_<macro>, TILESHADE_KERNEL_ISAS / _ISA_MARCH_<isa>: from the tables
+# (features.def, kernel_isas.def), expanded in the top-level CMakeLists.txt.
 
 # Flags of every kernel compile (host-linked übershader and blobs alike).
 set(TILESHADE_KERNEL_FLAGS
   -std=c11 -O3 -fPIC -ffreestanding -nostdlib -fno-builtin -fno-asynchronous-unwind-tables
   -fno-stack-protector -fno-exceptions -ffp-contract=off -fno-math-errno -fvisibility=hidden
   -mprefer-vector-width=512 -Wall -Wextra -Wundef -Wno-psabi -Werror)
-set(TILESHADE_KERNEL_ISAS avx2 avx512)
-set(TILESHADE_ISA_MARCH_avx2 x86-64-v3)
-set(TILESHADE_ISA_MARCH_avx512 x86-64-v4)
 set(TILESHADE_KERNEL_FLAGS ${TILESHADE_KERNEL_FLAGS} PARENT_SCOPE)
 
 string(REPLACE ";" "\", \"" kernel_flags_c "${TILESHADE_KERNEL_FLAGS}")

@@ -32,8 +32,15 @@ extern "C" {
 
 /* G-buffer planes of a tile in the local store, in this order. */
 enum { TS_GB0 = 0, TS_GB1 = 1, TS_GB2 = 2, TS_GB3 = 3, TS_GBZ = 4, TS_GBUFFER_PLANES = 5 };
-/* Light types: the subtile loop shades all points, then all spots, then all lines. */
-enum { TS_LIGHT_POINT = 0, TS_LIGHT_SPOT = 1, TS_LIGHT_LINE = 2, TS_LIGHT_TYPES = 3 };
+/* Light types (master_shader/light_types.def): the subtile loop shades all lights of type 0, then
+ * of type 1, ... TS_LIGHT_TYPES is the number of rows. */
+enum {
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) TS_LIGHT_##UPPER = Id,
+#include "master_shader/light_types.def"
+  TS_LIGHT_TYPES = 0
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) +1
+#include "master_shader/light_types.def"
+};
 
 /* ts_Light.flags */
 #define TS_LIGHT_FLAG_DIFFUSE_ONLY 0x1u

@@ -9,18 +9,10 @@
 namespace tileshade {
 
 uint32_t estimatedKernelCost(PermutationKey key) {
-  // Weights: relative per-pixel work of the code a feature adds (measured order of magnitude:
-  // specular > translucent/skin > other materials and light types > masks > sky).
-  static const struct { Feature f; uint32_t w; } kWeights[] = {
-      {Feature::SpecularAlbedo, 8}, {Feature::SpecularLights, 8}, {Feature::MatTranslucent, 4},
-      {Feature::MatSkin, 4},        {Feature::MatFoliage, 2},     {Feature::MatMetallic, 2},
-      {Feature::MatEmissive, 1},    {Feature::MatStandard, 1},    {Feature::LightSpot, 3},
-      {Feature::LightLine, 3},      {Feature::LightPoint, 2},     {Feature::ClipPlanes, 2},
-      {Feature::StencilMask, 1},    {Feature::DiffuseOnlyLights, 1}, {Feature::Sky, 1},
-  };
+  // features.def's Weight column: relative per-pixel work of the code each feature adds.
   uint32_t c = 0;
-  for (const auto& w : kWeights)
-    if (key.has(w.f)) c += w.w;
+  for (const FeatureInfo& f : featureTable())
+    if (key.has(f.feature)) c += f.weight;
   return c;
 }
 
@@ -88,7 +80,7 @@ int Catalog::find(PermutationKey key, KernelIsa isa) const {
 }
 
 bool Catalog::chooseIsa(PermutationKey mode, KernelIsa* out) const {
-  for (KernelIsa isa : {KernelIsa::Avx512, KernelIsa::Avx2})
+  for (KernelIsa isa : kernelIsasByPreference())
     if (cpuSupports(isa) && find(uberKey(mode), isa) >= 0) {
       *out = isa;
       return true;

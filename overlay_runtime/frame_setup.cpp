@@ -136,9 +136,7 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
   if (!(in.radius > 0.0)) return Conversion::ZeroRadius;
   FrameLight f;
   f.file_index = index;
-  f.type = in.type == LightType::Point ? TS_LIGHT_POINT
-           : in.type == LightType::Spot ? TS_LIGHT_SPOT
-                                        : TS_LIGHT_LINE;
+  f.type = uint8_t(in.type);  // LightType and TS_LIGHT_* are the same rows of light_types.def
   ts_Light& k = f.kernel;
   const double R = in.radius;
   k.threshold = float(-1.0 / (TS_ATT_BIAS + R * R));

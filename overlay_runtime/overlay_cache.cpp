@@ -26,7 +26,7 @@ OverlayCache::OverlayCache(const Catalog* catalog, KernelIsa isa, bool specular_
                            EvictionPolicy policy, float resident_slack)
     : catalog_(catalog), isa_(isa), specular_sg_(specular_sg), capacity_(overlay_bytes), policy_(policy),
       resident_slack_(resident_slack),
-      resolution_(size_t(1) << 16, -1), resident_of_(catalog->entries().size(), -1) {}
+      resolution_(kKeySpace, -1), resident_of_(catalog->entries().size(), -1) {}
 
 bool OverlayCache::accepts(const Catalog& catalog, std::string* err) const {
   PermutationKey mode;
@@ -188,7 +188,7 @@ int OverlayCache::residentSubstitute(PermutationKey key, int wanted) const {
 
 KernelChoice OverlayCache::resolve(PermutationKey key) {
   // Slot encoding: entry << 3 | too_large << 2 | kind.
-  int32_t& slot = resolution_[key.bits & 0xFFFFu];
+  int32_t& slot = resolution_[keyIndex(key)];
   if (slot < 0) {
     KernelResolution kind;
     const int e = resolveEntry(key, &kind);

@@ -6,9 +6,8 @@ namespace tileshade {
 PermutationKey classifySubtile(const SubtileScan& scan, const SubtileLightSummary& lights,
                                bool specular_sg) {
   PermutationKey k{scan.material_bits};
-  k.set(Feature::LightPoint, lights.count[TS_LIGHT_POINT] > 0);
-  k.set(Feature::LightSpot, lights.count[TS_LIGHT_SPOT] > 0);
-  k.set(Feature::LightLine, lights.count[TS_LIGHT_LINE] > 0);
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature_, json, Desc) k.set(Feature::Feature_, lights.count[Id] > 0);
+#include "master_shader/light_types.def"
   k.set(Feature::DiffuseOnlyLights, lights.diffuse_only);
   k.set(Feature::SpecularLights, lights.specular);
   k.set(Feature::ClipPlanes, lights.clip_planes);

@@ -9,6 +9,19 @@
 
 namespace tileshade {
 
+namespace {
+constexpr uint32_t kMaterialIds = materialIdCount();
+static_assert(kMaterialIds == TS_MATERIAL_COUNT, "features.def's material ids and TS_MATERIAL_COUNT disagree");
+struct MaterialBitTable {
+  uint32_t bit[256];
+  constexpr MaterialBitTable() : bit{} {
+    for (uint32_t id = 0; id < 256; ++id) bit[id] = materialFeatureBit(id);
+  }
+};
+constexpr MaterialBitTable kMaterialBitTable;
+constexpr const uint32_t* kMaterialBitOfId = kMaterialBitTable.bit;
+}  // namespace
+
 // Some pixel has stencil & mask != 0 iff the OR of all stencils does.
 bool SubtileScan::stencilAnyMatch(uint8_t mask) const { return (stencil_or & mask) != 0; }
 
@@ -47,14 +60,8 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   const uint32_t* gb2 = planes[TS_GB2] + base;
   const uint32_t* gb0 = planes[TS_GB0] + base;
   // Branch-free per row (the compiler vectorises the reductions): sky pixels contribute the
-  // identity of every reduction. Material ids 0-5 are the feature bits 0-5; others are standard.
-  static_assert(unsigned(Feature::MatStandard) == TS_MATERIAL_STANDARD &&
-                    unsigned(Feature::MatMetallic) == TS_MATERIAL_METALLIC &&
-                    unsigned(Feature::MatSkin) == TS_MATERIAL_SKIN &&
-                    unsigned(Feature::MatTranslucent) == TS_MATERIAL_TRANSLUCENT &&
-                    unsigned(Feature::MatFoliage) == TS_MATERIAL_FOLIAGE &&
-                    unsigned(Feature::MatEmissive) == TS_MATERIAL_EMISSIVE,
-                "material feature bits equal material ids");
+  // identity of every reduction. While features.def gives every material the id equal to its bit
+  // (true today), the bit is a shift of the id; otherwise a 256-entry id -> bit table.
   uint32_t zmin = 0xFFFFFFFFu, zmax = 0, mats = 0, spec = 0, unknown = 0, sky = 0, st_or = 0;
   uint32_t n_lo[3] = {255, 255, 255}, n_hi[3] = {0, 0, 0};
   for (int y = 0; y < s.height; ++y) {
@@ -68,8 +75,12 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
       zmin = std::min(zmin, d | ~live);
       zmax = std::max(zmax, d & live);
       const uint32_t id = gb2[i] >> 24;
-      const uint32_t known = id < TS_MATERIAL_COUNT ? 1u : 0u;
-      mats |= (1u << (known ? id : 0u)) & live;
+      const uint32_t known = id < kMaterialIds ? 1u : 0u;
+      if constexpr (materialIdsAreBits()) {
+        mats |= (1u << (known ? id : 0u)) & live;
+      } else {
+        mats |= kMaterialBitOfId[id] & live;
+      }
       unknown += (1u - known) & live;
       spec |= (((gb1[i] >> 24) != 0u) | (id == TS_MATERIAL_METALLIC)) & live;
       st_or |= zw & 0xFFu & live;
@@ -94,7 +105,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   s.any_geometry = zmax >= zmin && zmin != 0xFFFFFFFFu;
   const uint32_t back_lit_bits = (1u << unsigned(Feature::MatSkin)) |
                                  (1u << unsigned(Feature::MatTranslucent)) |
-                                 (1u << unsigned(Feature::MatFoliage));
+                                 (1u << unsigned(Feature::MatFoliage));  // lit from behind: no normal cone
   s.back_lit = (s.material_bits & back_lit_bits) != 0;
   if (s.any_geometry) {
     s.zmin = zmin;

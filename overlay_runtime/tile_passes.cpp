@@ -143,7 +143,7 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     }
   }
   const PermutationKey key = canonicalize(classifySubtile(sc, sum, opt.specular_sg));
-  if (pass & TS_PASS_FIRST) ++key_counts_[key.bits & 0xFFFFu];  // per subtile, not per light pass
+  if (pass & TS_PASS_FIRST) ++key_counts_[keyIndex(key)];  // per subtile, not per light pass
   stats_.subtile_light_refs += cursor;
   stats_.max_subtile_lights = std::max<uint64_t>(stats_.max_subtile_lights, cursor);
   out->subtile = s;

@@ -18,7 +18,7 @@ constexpr uint32_t kSkyWord = 0xFFFFFF00u;
 }  // namespace
 
 TileWorker::TileWorker(const LocalStoreMap& map, KernelResolver* resolver, int worker_index)
-    : store_(map), resolver_(resolver), key_counts_(size_t(1) << 16, 0), worker_index_(worker_index) {}
+    : store_(map), resolver_(resolver), key_counts_(kKeySpace, 0), worker_index_(worker_index) {}
 
 void TileWorker::beginFrame(const FrameContext& ctx) {
   ctx_ = &ctx;

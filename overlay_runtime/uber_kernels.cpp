@@ -1,18 +1,23 @@
-// overlay_runtime/uber_kernels.cpp — the host-linked übershaders (master_shader/CMakeLists.txt).
+// overlay_runtime/uber_kernels.cpp — the host-linked übershaders, one pair (exact, sg) per row of
+// permutations/kernel_isas.def (compiled by master_shader/CMakeLists.txt from the same table).
 #include "overlay_runtime/kernel_resolver.h"
 
 extern "C" {
-void ts_uber_exact_avx2(const ts_SubtileJob*);
-void ts_uber_sg_avx2(const ts_SubtileJob*);
-void ts_uber_exact_avx512(const ts_SubtileJob*);
-void ts_uber_sg_avx512(const ts_SubtileJob*);
+#define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc) \
+  void ts_uber_exact_##name(const ts_SubtileJob*);                  \
+  void ts_uber_sg_##name(const ts_SubtileJob*);
+#include "permutations/kernel_isas.def"
 }
 
 namespace tileshade {
 
 ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg) {
-  if (isa == KernelIsa::Avx512) return specular_sg ? ts_uber_sg_avx512 : ts_uber_exact_avx512;
-  return specular_sg ? ts_uber_sg_avx2 : ts_uber_exact_avx2;
+  switch (isa) {
+#define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc) \
+  case KernelIsa::Enum: return specular_sg ? ts_uber_sg_##name : ts_uber_exact_##name;
+#include "permutations/kernel_isas.def"
+  }
+  return nullptr;  // not a row of the table: the caller's isa came from a validated source
 }
 
 UberResolver::UberResolver(KernelIsa isa, bool specular_sg) : entry_(uberKernel(isa, specular_sg)) {

@@ -83,7 +83,7 @@ BlobError parseBlob(const uint8_t* data, size_t size, uint32_t max_code_size, Bl
   const PermutationKey key{get<uint32_t>(data, 32)};
   if ((key.bits & ~allFeatureBits()) || !isCanonical(key)) return BlobError::UnknownKey;
   const uint32_t isa = get<uint32_t>(data, 36);
-  if (isa != uint32_t(KernelIsa::Avx2) && isa != uint32_t(KernelIsa::Avx512)) return BlobError::UnknownIsa;
+  if (!isKnownIsaId(isa)) return BlobError::UnknownIsa;
   const uint32_t code_size = get<uint32_t>(data, 40), entry = get<uint32_t>(data, 44);
   if (code_size == 0) return BlobError::EmptyCode;
   if (code_size > kMaxBlobCodeSize || code_size > max_code_size) return BlobError::CodeTooLarge;

@@ -7,40 +7,64 @@
 namespace tileshade {
 
 namespace {
-constexpr FeatureKind PRESENCE = FeatureKind::Presence;
-constexpr FeatureKind MODE = FeatureKind::Mode;
-[[maybe_unused]] constexpr FeatureKind RETIRED = FeatureKind::Retired;
+using namespace feature_table_detail;
 
 constexpr uint32_t bit(Feature f) { return 1u << unsigned(f); }
 
-// Compile-time checks of the table: bits unique and below 32.
+// Compile-time checks of the table.
 constexpr bool bitsAreUnique() {
   uint32_t seen = 0;
-  const int bits[] = {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Desc) Bit,
-#include "permutations/features.def"
-  };
-  for (int b : bits) {
-    if (b < 0 || b >= 32 || (seen >> b) & 1u) return false;
-    seen |= 1u << b;
+  for (const Row& r : kRows) {
+    if (r.bit < 0 || r.bit >= 32 || (seen >> r.bit) & 1u) return false;
+    seen |= 1u << r.bit;
   }
   return true;
 }
 static_assert(bitsAreUnique(), "features.def: bits must be unique and below 32");
+constexpr bool materialColumnsAgree() {
+  uint32_t ids = 0;
+  for (const Row& r : kRows) {
+    const bool material = r.group == FeatureGroup::Material;
+    if (material != (r.material_id >= 0) || r.material_id > 255) return false;
+    if (material && r.kind != FeatureKind::Presence) return false;
+    if (material && r.material_id < 32 && ((ids >> r.material_id) & 1u)) return false;
+    if (material && r.material_id < 32) ids |= 1u << r.material_id;
+  }
+  return true;
+}
+static_assert(materialColumnsAgree(),
+              "features.def: Material rows (and only they) name a unique id 0..255 and are PRESENCE");
+constexpr bool modesAreModes() {
+  for (const Row& r : kRows)
+    if ((r.kind == FeatureKind::Mode) != (r.group == FeatureGroup::Mode)) return false;
+  return true;
+}
+static_assert(modesAreModes(), "features.def: Kind MODE and Group MODE go together");
 
-constexpr uint32_t kMaterialBits = bit(Feature::MatStandard) | bit(Feature::MatMetallic) |
-                                   bit(Feature::MatSkin) | bit(Feature::MatTranslucent) |
-                                   bit(Feature::MatFoliage) | bit(Feature::MatEmissive);
-constexpr uint32_t kLightTypeBits =
-    bit(Feature::LightPoint) | bit(Feature::LightSpot) | bit(Feature::LightLine);
-constexpr uint32_t kLightStyleBits = bit(Feature::DiffuseOnlyLights) |
-                                     bit(Feature::SpecularLights) | bit(Feature::ClipPlanes) |
-                                     bit(Feature::StencilMask);
+// master_shader/light_types.def: ids dense from 0, each row naming a distinct LIGHT_TYPE feature,
+// and every LIGHT_TYPE feature named by a row.
+constexpr bool lightTypesMatchFeatures() {
+  uint32_t named = 0;
+  unsigned next_id = 0;
+  bool ok = true;
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature_, json, Desc) \
+  ok = ok && (Id) == next_id++ && !((named >> unsigned(Feature::Feature_)) & 1u); \
+  named |= 1u << unsigned(Feature::Feature_);
+#include "master_shader/light_types.def"
+  return ok && named == featureGroupBits(FeatureGroup::LightType);
+}
+static_assert(lightTypesMatchFeatures(),
+              "light_types.def and features.def's LIGHT_TYPE rows disagree (ids dense from 0, one feature each)");
+
+constexpr uint32_t kMaterialBits = featureGroupBits(FeatureGroup::Material);
+constexpr uint32_t kLightTypeBits = featureGroupBits(FeatureGroup::LightType);
+constexpr uint32_t kLightStyleBits = featureGroupBits(FeatureGroup::LightStyle);
 }  // namespace
 
 const std::vector<FeatureInfo>& featureTable() {
   static const std::vector<FeatureInfo> table = {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Desc) {Feature::Name, Bit, #Name, #Macro, Kind, Desc},
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) \
+  {Feature::Name, Bit, #Name, #Macro, Kind, GroupOrMode(Group).g, MaterialId, Weight, Desc},
 #include "permutations/features.def"
   };
   return table;
@@ -181,6 +205,8 @@ uint64_t featureTableHash() {
     mix(f.name);
     mix(f.macro);
     mix(std::to_string(int(f.kind)));
+    mix(std::to_string(int(f.group)));
+    mix(std::to_string(f.material_id));
   }
   return h;
 }

@@ -9,10 +9,12 @@
 namespace tileshade {
 
 enum class FeatureKind : uint8_t { Presence, Mode, Retired };
+/// What a feature is about (features.def's Group column); the canonical form works on groups.
+enum class FeatureGroup : uint8_t { Material, LightType, LightStyle, Surface, Mode };
 
 /// One bit per row of permutations/features.def, numbered by its Bit column.
 enum class Feature : uint8_t {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Desc) Name = Bit,
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) Name = Bit,
 #include "permutations/features.def"
 };
 
@@ -22,8 +24,75 @@ struct FeatureInfo {
   const char* name;   ///< e.g. "MatSkin"
   const char* macro;  ///< e.g. "PERM_MAT_SKIN"
   FeatureKind kind;
+  FeatureGroup group;
+  int material_id;    ///< the G-buffer material id a Material row detects; -1 otherwise
+  uint32_t weight;    ///< relative per-pixel cost of the feature's code (superset choice)
   const char* description;
 };
+
+namespace feature_table_detail {
+constexpr FeatureKind PRESENCE = FeatureKind::Presence, MODE = FeatureKind::Mode, RETIRED = FeatureKind::Retired;
+constexpr FeatureGroup MATERIAL = FeatureGroup::Material, LIGHT_TYPE = FeatureGroup::LightType,
+                       LIGHT_STYLE = FeatureGroup::LightStyle, SURFACE = FeatureGroup::Surface;
+// MODE is both a kind and a group: the Group column's MODE maps here.
+struct GroupOrMode {
+  FeatureGroup g;
+  constexpr GroupOrMode(FeatureGroup x) : g(x) {}
+  constexpr GroupOrMode(FeatureKind) : g(FeatureGroup::Mode) {}
+};
+struct Row {
+  int bit;
+  FeatureKind kind;
+  FeatureGroup group;
+  int material_id;
+  uint32_t weight;
+};
+inline constexpr Row kRows[] = {
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) \
+  {Bit, Kind, GroupOrMode(Group).g, MaterialId, Weight},
+#include "permutations/features.def"
+};
+constexpr int maxBit() {
+  int m = -1;
+  for (const Row& r : kRows) m = r.bit > m ? r.bit : m;
+  return m;
+}
+constexpr uint32_t groupBits(FeatureGroup g) {
+  uint32_t m = 0;
+  for (const Row& r : kRows)
+    if (r.kind != RETIRED && r.group == g) m |= 1u << r.bit;
+  return m;
+}
+}  // namespace feature_table_detail
+
+/// Bits in use (the highest Bit + 1): the runtime's per-key tables have kKeySpace entries.
+inline constexpr int kFeatureBits = feature_table_detail::maxBit() + 1;
+inline constexpr uint32_t kKeySpace = 1u << kFeatureBits;
+static_assert(kFeatureBits <= 20, "per-key tables (kKeySpace entries) would be too large: revisit them");
+
+/// The bits of one group of features.def (retired rows excluded).
+constexpr uint32_t featureGroupBits(FeatureGroup g) { return feature_table_detail::groupBits(g); }
+
+/// Material id (GB2 byte 3) -> its feature bit; ids no row names are MatStandard.
+constexpr uint32_t materialFeatureBit(uint32_t material_id) {
+  for (const feature_table_detail::Row& r : feature_table_detail::kRows)
+    if (r.group == FeatureGroup::Material && r.kind != FeatureKind::Retired && r.material_id == int(material_id))
+      return 1u << r.bit;
+  return 1u << unsigned(Feature::MatStandard);
+}
+/// True when every material row's id equals its bit (the scan then shifts instead of looking up).
+constexpr bool materialIdsAreBits() {
+  for (const feature_table_detail::Row& r : feature_table_detail::kRows)
+    if (r.group == FeatureGroup::Material && r.material_id != r.bit) return false;
+  return true;
+}
+/// The largest material id a row names, + 1.
+constexpr uint32_t materialIdCount() {
+  int m = -1;
+  for (const feature_table_detail::Row& r : feature_table_detail::kRows)
+    if (r.group == FeatureGroup::Material) m = r.material_id > m ? r.material_id : m;
+  return uint32_t(m + 1);
+}
 
 /// Every row of the table, in table order.
 const std::vector<FeatureInfo>& featureTable();
@@ -73,7 +142,11 @@ std::optional<PermutationKey> parseKey(std::string_view text, std::string* err);
 /// -DPERM_X=0|1 for every feature of the table, in table order.
 std::vector<std::string> keyToDefines(PermutationKey key);
 
-/// FNV-1a hash of the table's rows (bit, name, macro, kind): changes whenever the table does.
+/// Keys are at most kKeySpace: the index of a per-key table (a key with bits outside it is a bug).
+constexpr uint32_t keyIndex(PermutationKey key) { return key.bits & (kKeySpace - 1u); }
+
+/// FNV-1a hash of the table's rows (bit, name, macro, kind, group, material id): changes whenever
+/// the table's meaning does (the weights only steer superset choice and are left out).
 uint64_t featureTableHash();
 
 }  // namespace tileshade

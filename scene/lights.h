@@ -9,7 +9,14 @@
 
 namespace tileshade {
 
-enum class LightType : uint8_t { Point = 0, Spot = 1, Line = 2 };
+/// One enumerator per row of master_shader/light_types.def (the kernel's TS_LIGHT_* ids).
+enum class LightType : uint8_t {
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) Name = Id,
+#include "master_shader/light_types.def"
+};
+/// The lights JSON "type" name of a light type ("point"), and the type of a name.
+const char* lightTypeName(LightType type);
+bool parseLightTypeName(std::string_view name, LightType* out);
 
 /// Limits enforced by the reader (documented in docs/formats.md).
 constexpr int kMaxClipPlanes = 4;

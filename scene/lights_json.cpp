@@ -17,6 +17,41 @@
 namespace tileshade {
 
 namespace {
+struct LightTypeRow {
+  LightType type;
+  const char* json;
+};
+constexpr LightTypeRow kLightTypes[] = {
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) {LightType::Name, #json},
+#include "master_shader/light_types.def"
+};
+
+/// "\"point\", \"spot\" or \"line\"" (table order), for error messages.
+std::string lightTypeChoices() {
+  std::string s;
+  const size_t n = std::size(kLightTypes);
+  for (size_t i = 0; i < n; ++i)
+    s += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string("\"") + kLightTypes[i].json + "\"";
+  return s;
+}
+}  // namespace
+
+const char* lightTypeName(LightType type) {
+  for (const LightTypeRow& r : kLightTypes)
+    if (r.type == type) return r.json;
+  return "unknown";
+}
+
+bool parseLightTypeName(std::string_view name, LightType* out) {
+  for (const LightTypeRow& r : kLightTypes)
+    if (name == r.json) {
+      *out = r.type;
+      return true;
+    }
+  return false;
+}
+
+namespace {
 
 using nlohmann::json;
 
@@ -115,13 +150,11 @@ class LightReader {
     Light L;
     const json* t = get("type", false);
     type_name_ = "";
-    if (!t) fail("type", "missing (expected \"point\", \"spot\" or \"line\")");
+    if (!t) fail("type", "missing (expected " + lightTypeChoices() + ")");
     if (!t->is_string()) fail("type", "must be a string (got " + shown(*t) + ")");
     const std::string type = t->get<std::string>();
-    if (type == "point") L.type = LightType::Point;
-    else if (type == "spot") L.type = LightType::Spot;
-    else if (type == "line") L.type = LightType::Line;
-    else fail("type", "unknown light type " + shown(*t) + " (expected \"point\", \"spot\" or \"line\")");
+    if (!parseLightTypeName(type, &L.type))
+      fail("type", "unknown light type " + shown(*t) + " (expected " + lightTypeChoices() + ")");
     type_name_ = type;
 
     static const char* const common[] = {"type", "color", "intensity", "radius", "diffuse_only", "clip_planes",
@@ -351,15 +384,15 @@ std::string lightsToJson(const LightList& list) {
   for (const Light& L : list.lights) {
     ojson o = ojson::object();
     switch (L.type) {
-      case LightType::Point: o["type"] = "point"; o["position"] = v3(L.position); break;
+      case LightType::Point: o["type"] = lightTypeName(L.type); o["position"] = v3(L.position); break;
       case LightType::Spot:
-        o["type"] = "spot";
+        o["type"] = lightTypeName(L.type);
         o["position"] = v3(L.position);
         o["direction"] = v3(L.direction);
         o["inner_angle_deg"] = L.inner_angle_deg;
         o["outer_angle_deg"] = L.outer_angle_deg;
         break;
-      case LightType::Line: o["type"] = "line"; o["start"] = v3(L.position); o["end"] = v3(L.end); break;
+      case LightType::Line: o["type"] = lightTypeName(L.type); o["start"] = v3(L.position); o["end"] = v3(L.end); break;
     }
     o["color"] = v3(L.color);
     o["intensity"] = L.intensity;

@@ -136,7 +136,7 @@ target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
                                                TILESHADE_CLI="$<TARGET_FILE:tileshade>")
 add_dependencies(build_tests tileshade-build tileshade)
-tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
+tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA ${TILESHADE_KERNEL_ISAS})
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
 # The PNG encoder and line chart of `tileshade bench --plot` (cli/png_plot.h).
