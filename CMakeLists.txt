@@ -19,6 +19,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Build type Check: the sanitizer trees of scripts/run_tests.sh. -O1 with line tables compiles in
+# about two thirds of RelWithDebInfo's time and keeps sanitizer reports readable. Kernels keep
+# their own -O3 (TILESHADE_KERNEL_FLAGS), so their bits do not change.
+set(CMAKE_C_FLAGS_CHECK "-O1 -g1 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_CHECK "-O1 -g1 -DNDEBUG")
+set(CMAKE_EXE_LINKER_FLAGS_CHECK "")
+set(CMAKE_SHARED_LINKER_FLAGS_CHECK "")
 
 option(TILESHADE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TILESHADE_WERROR "Treat warnings as errors" ON)

@@ -3,6 +3,7 @@
 # one at a time, niced. Seeds: tests/fuzz/corpus/NAME/ (read-only); what a run learns goes to
 # build-fuzz/corpus/NAME/; crashes go to build-fuzz/crashes/NAME/ and fail the script.
 # usage: scripts/fuzz.sh [SECONDS] [NAME...]     (NAME: gbuffer_exr float_exr lights_json blob key catalog_index)
+# FUZZ_BUILD_TYPE: CMake build type of a new build-fuzz/ (default RelWithDebInfo; CI uses Check, -O1).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-20}"
@@ -11,7 +12,7 @@ names=("$@")
 [ ${#names[@]} -eq 0 ] && names=(gbuffer_exr float_exr lights_json blob key catalog_index)
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 if [ -z "${FUZZ_NO_BUILD:-}" ]; then  # FUZZ_NO_BUILD=1: run the harnesses already built
-  BUILD_DIR="$build" CMAKE_ARGS="-DTILESHADE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo ${CMAKE_ARGS:-}" \
+  BUILD_DIR="$build" CMAKE_ARGS="-DTILESHADE_FUZZ=ON -DCMAKE_BUILD_TYPE=${FUZZ_BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-}" \
     "$root/scripts/build.sh" --target fuzzers
 fi
 status=0

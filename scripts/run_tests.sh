@@ -21,7 +21,7 @@ step "Release build and the whole suite"
 extra="$extra -DTILESHADE_BLOB_CACHE=$root/build/embedded_blobs/.cache"
 
 step "the whole suite under ASan + UBSan"
-BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=Check" \
   "$root/scripts/build.sh"
 # Every test but two (also left out of the ThreadSanitizer run below): the accuracy tests that render the default scene at every size with the
 # double-precision reference (numerics, checked by the Release run) take minutes instrumented and
@@ -34,7 +34,7 @@ asan_skip='^pipeline:uber (exact specular matches the reference on the default s
   -E "$asan_skip|^watch:")
 
 step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
-BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=Check" \
   "$root/scripts/build.sh" --target tileshade pipeline_tests overlay_tests perm_tests
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 (cd "$root/build-tsan" && ctest --output-on-failure --no-tests=error -j2 -R '^(pipeline|overlay|perm):' -E "$asan_skip")
@@ -48,5 +48,5 @@ rm -rf "$tsan_out"
 unset TSAN_OPTIONS
 
 step "fuzzers, ${FUZZ_SECONDS:-20} s each"
-CMAKE_ARGS="$extra" "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-20}"
+FUZZ_BUILD_TYPE=Check CMAKE_ARGS="$extra" "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-20}"
 step "done"
