@@ -12,6 +12,7 @@
 #include "build_tools/process.h"
 #include "master_shader/kernel_abi.h"
 #include "overlay_runtime/local_store.h"
+#include "permutations/blob_format.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 
@@ -98,7 +99,7 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   h.add(identity);
   for (const std::string& f : kernelFlags()) h.add(f);
   h.add(std::string("-march=") + isaMarch(req.isa)).add(kBlobEntrySymbol);
-  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(TS_KERNEL_ABI_LAYOUT)).add(featureTableHash());
+  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(kernelAbiLayout())).add(featureTableHash());
   h.add(flatImageLinkerScript());
   *hash = h.value();
   return true;

@@ -27,7 +27,7 @@ std::string catalogJson(const std::string& name, std::vector<BlobRecord> records
   j["name"] = name;
   j["feature_table_hash"] = hex16(featureTableHash());
   j["abi_version"] = TS_KERNEL_ABI_VERSION;
-  j["abi_layout"] = TS_KERNEL_ABI_LAYOUT;
+  j["abi_layout"] = kernelAbiLayout();
   j["blob_format_version"] = kBlobFormatVersion;
   nlohmann::ordered_json blobs = nlohmann::ordered_json::array();
   for (const BlobRecord& r : records) blobs.push_back(recordJson(r));

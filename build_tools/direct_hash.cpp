@@ -6,6 +6,7 @@
 
 #include "build_tools/build_record.h"
 #include "master_shader/kernel_abi.h"
+#include "permutations/blob_format.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 
@@ -22,7 +23,7 @@ bool manifestPath(const Toolchain& tc, const BlobCompileRequest& req, const std:
   ContentHash h;
   h.add(kMagic).add(uint64_t(kBlobRecipeVersion)).add(req.source).add(identity);
   for (const std::string& a : kernelCompileArgs(req.key, req.isa, req.include_dir)) h.add(a);
-  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(TS_KERNEL_ABI_LAYOUT)).add(featureTableHash());
+  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(kernelAbiLayout())).add(featureTableHash());
   h.add(flatImageLinkerScript());
   *path = cache_dir + "/direct/" + h.hex();
   return true;

@@ -8,7 +8,7 @@
  * Rules:
  *  - Freestanding C11, <stdint.h> only; compiled into position-independent blobs and the host.
  *  - No PERM_* macro may appear here: the layout is identical for every permutation.
- *  - Any change to a struct below changes TS_KERNEL_ABI_LAYOUT and must bump
+ *  - Any change to a struct below changes its recorded size (TS_KERNEL_ABI_STRUCTS) and must bump
  *    TS_KERNEL_ABI_VERSION; blobs record both and the loader refuses a mismatch.
  *  - The kernel reads only what the job points at and writes only out_rgba, accum and counters.
  */
@@ -143,11 +143,11 @@ typedef struct ts_SubtileJob {
 
 typedef void (*ts_KernelEntry)(const ts_SubtileJob* job);
 
-/* A layout fingerprint of the structs above; recorded in blobs and checked by the loader. */
-#define TS_KERNEL_ABI_LAYOUT                                                              \
-  ((uint32_t)(sizeof(ts_Light) | (sizeof(ts_UnpackTables) << 8) ^                         \
-              (sizeof(ts_FrameConstants) << 20) ^ (sizeof(ts_SubtileJob) << 12) ^         \
-              (sizeof(ts_KernelCounters) << 24)))
+/* Every struct of the ABI. A blob header records each one's size separately (blob_format.h), and
+ * the loader names the struct whose size differs; kernelAbiLayout() (blob_format.h) is an FNV-1a
+ * fingerprint of the same sizes for catalog indexes. Add a struct here when the job points at it. */
+#define TS_KERNEL_ABI_STRUCTS(X) \
+  X(ts_Light) X(ts_UnpackTables) X(ts_FrameConstants) X(ts_TileOrigin) X(ts_SubtileJob) X(ts_KernelCounters)
 
 #ifdef __cplusplus
 }

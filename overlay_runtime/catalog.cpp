@@ -30,7 +30,8 @@ bool Catalog::addBlobAs(const uint8_t* data, size_t size, const std::string& sou
   const uint8_t* code = nullptr;
   const BlobError e = parseBlob(data, size, kMaxBlobCodeSize, &info, &code);
   if (e != BlobError::None) {
-    refuse(source, blobErrorText(e));
+    // A layout mismatch names the struct (the header's checksum held, so its size slots are readable).
+    refuse(source, blobErrorText(e), e == BlobError::AbiLayoutMismatch ? abiSizeDifference(data) : std::string());
     return false;
   }
   if ((want_key && info.key != *want_key) || (want_isa && info.isa != *want_isa)) {

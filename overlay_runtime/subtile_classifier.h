@@ -7,7 +7,7 @@ namespace tileshade {
 
 /// What the subtile's light lists contain (filled while the lists are built).
 struct SubtileLightSummary {
-  uint32_t count[TS_LIGHT_TYPES] = {0, 0, 0};
+  uint32_t count[TS_LIGHT_TYPES] = {};  // per light type (light_types.def)
   bool diffuse_only = false;   ///< some diffuse-only light
   bool specular = false;       ///< some diffuse + specular light
   bool clip_planes = false;    ///< some light whose clip planes cut the subtile (per-pixel test)

@@ -1,6 +1,7 @@
 // permutations/blob_format.cpp — writing and validating permutation blobs.
 #include "permutations/blob_format.h"
 
+#include <array>
 #include <cstring>
 
 #include "master_shader/kernel_abi.h"
@@ -21,7 +22,35 @@ T get(const uint8_t* p, size_t at) {
   return v;
 }
 
+struct AbiStruct {
+  const char* name;
+  uint32_t size;
+};
+constexpr std::array kAbiStructs = {
+#define TS_ABI_STRUCT_ROW(T) AbiStruct{#T, uint32_t(sizeof(T))},
+    TS_KERNEL_ABI_STRUCTS(TS_ABI_STRUCT_ROW)
+#undef TS_ABI_STRUCT_ROW
+};
+static_assert(kAbiStructs.size() <= kAbiSizeSlots, "more ABI structs than the blob header has size slots");
+
 }  // namespace
+
+uint32_t kernelAbiLayout() {
+  uint32_t h = 2166136261u;
+  for (const AbiStruct& s : kAbiStructs)
+    for (int b = 0; b < 4; ++b) h = (h ^ ((s.size >> (8 * b)) & 0xFFu)) * 16777619u;
+  return h;
+}
+
+std::string abiSizeDifference(const uint8_t* header) {
+  for (size_t i = 0; i < kAbiStructs.size(); ++i) {
+    const uint32_t recorded = get<uint32_t>(header, 72 + 4 * i);
+    if (recorded != kAbiStructs[i].size)
+      return std::string(kAbiStructs[i].name) + " is " + std::to_string(recorded) + " bytes in the blob, " +
+             std::to_string(kAbiStructs[i].size) + " here";
+  }
+  return "";
+}
 
 const char* blobErrorText(BlobError e) {
   switch (e) {
@@ -53,7 +82,8 @@ std::string makeBlob(PermutationKey key, KernelIsa isa, const std::string& code,
   put<uint32_t>(s, 8, kBlobFormatVersion);
   put<uint32_t>(s, 12, kBlobHeaderSize);
   put<uint32_t>(s, 16, TS_KERNEL_ABI_VERSION);
-  put<uint32_t>(s, 20, TS_KERNEL_ABI_LAYOUT);
+  put<uint32_t>(s, 20, kernelAbiLayout());
+  for (size_t i = 0; i < kAbiStructs.size(); ++i) put<uint32_t>(s, 72 + 4 * i, kAbiStructs[i].size);
   put<uint64_t>(s, 24, featureTableHash());
   put<uint32_t>(s, 32, key.bits);
   put<uint32_t>(s, 36, uint32_t(isa));
@@ -75,10 +105,10 @@ BlobError parseBlob(const uint8_t* data, size_t size, uint32_t max_code_size, Bl
   std::memcpy(header, data, kBlobHeaderSize);
   std::memset(header + 64, 0, 8);
   if (fnv1a64(header, kBlobHeaderSize) != get<uint64_t>(data, 64)) return BlobError::BadHeaderChecksum;
-  for (size_t i = 72; i < kBlobHeaderSize; ++i)
+  for (size_t i = 72 + 4 * kAbiStructs.size(); i < kBlobHeaderSize; ++i)
     if (data[i] != 0) return BlobError::ReservedNotZero;
   if (get<uint32_t>(data, 16) != TS_KERNEL_ABI_VERSION) return BlobError::AbiVersionMismatch;
-  if (get<uint32_t>(data, 20) != TS_KERNEL_ABI_LAYOUT) return BlobError::AbiLayoutMismatch;
+  if (get<uint32_t>(data, 20) != kernelAbiLayout() || !abiSizeDifference(data).empty()) return BlobError::AbiLayoutMismatch;
   if (get<uint64_t>(data, 24) != featureTableHash()) return BlobError::FeatureTableMismatch;
   const PermutationKey key{get<uint32_t>(data, 32)};
   if ((key.bits & ~allFeatureBits()) || !isCanonical(key)) return BlobError::UnknownKey;

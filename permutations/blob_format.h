@@ -6,7 +6,7 @@
 //   8  u32 format_version     kBlobFormatVersion
 //  12  u32 header_size        128
 //  16  u32 abi_version        TS_KERNEL_ABI_VERSION of the kernel_abi.h it was compiled against
-//  20  u32 abi_layout         TS_KERNEL_ABI_LAYOUT (struct sizes fingerprint)
+//  20  u32 abi_layout         kernelAbiLayout() (FNV-1a of the struct sizes at 72..)
 //  24  u64 feature_table_hash featureTableHash() of the features.def it was built with
 //  32  u32 key                canonical permutation key bits
 //  36  u32 isa                KernelIsa
@@ -16,7 +16,8 @@
 //                             compiler identity, flags, ABI)
 //  56  u64 code_checksum      fnv1a64 of the code bytes
 //  64  u64 header_checksum    fnv1a64 of bytes 0..127 with this field zeroed
-//  72  56 bytes reserved (zero)
+//  72  u32 x 14 abi sizes     sizeof each struct of TS_KERNEL_ABI_STRUCTS, in its order; the
+//                             slots after the last struct are zero
 // The reader trusts nothing: every field is checked before a byte of code is used.
 #pragma once
 #include <cstdint>
@@ -28,10 +29,18 @@
 namespace tileshade {
 
 constexpr uint64_t kBlobMagic = 0x3130424F4C425354ull;  // "TSBLOB01" read as little-endian u64
-constexpr uint32_t kBlobFormatVersion = 1;
+constexpr uint32_t kBlobFormatVersion = 2;  // 2: per-struct ABI sizes at 72
 constexpr uint32_t kBlobHeaderSize = 128;
 /// No blob larger than this is ever accepted (the overlay area bounds it further).
 constexpr uint32_t kMaxBlobCodeSize = 4u << 20;
+
+/// Structs of the kernel ABI whose sizes a header records (at most 14 slots of 4 bytes).
+constexpr size_t kAbiSizeSlots = 14;
+/// FNV-1a (32-bit) of the sizes of TS_KERNEL_ABI_STRUCTS, as this executable compiled them.
+uint32_t kernelAbiLayout();
+/// When the sizes recorded in a blob header (`header` of at least kBlobHeaderSize bytes) differ from
+/// this executable's: "ts_SubtileJob is 200 bytes in the blob, 208 here"; "" when they agree.
+std::string abiSizeDifference(const uint8_t* header);
 
 struct BlobInfo {
   PermutationKey key;

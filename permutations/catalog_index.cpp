@@ -70,7 +70,7 @@ bool parseCatalogIndex(const std::string& text, const std::string& path, Catalog
     return *err = path + ": built with another features.def (feature table hash " + str("feature_table_hash") +
                   ", this executable's is " + hex64(featureTableHash()) + ")",
            false;
-  if (num("abi_version") != TS_KERNEL_ABI_VERSION || num("abi_layout") != (long long)TS_KERNEL_ABI_LAYOUT ||
+  if (num("abi_version") != TS_KERNEL_ABI_VERSION || num("abi_layout") != (long long)kernelAbiLayout() ||
       num("blob_format_version") != kBlobFormatVersion)
     return *err = path + ": built for another kernel ABI or blob format (rebuild the catalog)", false;
   out->name = str("name");

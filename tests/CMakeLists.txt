@@ -81,6 +81,7 @@ add_executable(overlay_tests
   test_executable_memory.cpp
   test_overlay_cache.cpp
   test_key_parsing.cpp
+  test_key_rules.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)

@@ -78,7 +78,23 @@ TEST_CASE("parseBlob rejects a flipped byte in the code", "[blob]") {
 
 TEST_CASE("parseBlob rejects a blob built against another kernel ABI", "[blob]") {
   CHECK(parse(patched(sampleBlob(), 16, TS_KERNEL_ABI_VERSION + 1)) == BlobError::AbiVersionMismatch);
-  CHECK(parse(patched(sampleBlob(), 20, TS_KERNEL_ABI_LAYOUT ^ 0x40)) == BlobError::AbiLayoutMismatch);
+  CHECK(parse(patched(sampleBlob(), 20, kernelAbiLayout() ^ 0x40)) == BlobError::AbiLayoutMismatch);
+}
+
+TEST_CASE("parseBlob rejects a blob recording another size of one ABI struct, and the difference names it", "[blob]") {
+  // Slot 4 is ts_SubtileJob (TS_KERNEL_ABI_STRUCTS order); a blob of another layout records its own size.
+  const std::string b = sampleBlob();
+  uint32_t recorded = 0;
+  std::memcpy(&recorded, &b[72 + 4 * 4], 4);
+  CHECK(recorded == sizeof(ts_SubtileJob));
+  const std::string other = patched(b, 72 + 4 * 4, uint32_t(sizeof(ts_SubtileJob) + 8));
+  CHECK(parse(other) == BlobError::AbiLayoutMismatch);
+  const std::string why = abiSizeDifference(reinterpret_cast<const uint8_t*>(other.data()));
+  CHECK(why == "ts_SubtileJob is " + std::to_string(sizeof(ts_SubtileJob) + 8) + " bytes in the blob, " +
+                   std::to_string(sizeof(ts_SubtileJob)) + " here");
+  CHECK(abiSizeDifference(reinterpret_cast<const uint8_t*>(b.data())).empty());
+  // A byte in the slots after the last struct is refused as reserved.
+  CHECK(parse(patched(b, 72 + 4 * 13, 1)) == BlobError::ReservedNotZero);
 }
 
 TEST_CASE("parseBlob rejects a blob built with another feature table", "[blob]") {

@@ -1,0 +1,142 @@
+// tests/test_key_rules.cpp — unit tests of the permutation bridge over the whole key space: the
+// canonical form, the superset rule, key spellings, and the classifier's mapping to feature bits.
+#include <functional>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/subtile_classifier.h"
+#include "permutations/permutation_key.h"
+
+using namespace tileshade;
+
+namespace {
+
+constexpr uint32_t bitOf(Feature f) { return 1u << unsigned(f); }
+
+/// Every key the table can spell (all subsets of its bits): 2^16 today.
+std::vector<PermutationKey> everyKey() {
+  const uint32_t all = allFeatureBits();
+  std::vector<PermutationKey> keys;
+  for (uint32_t b = 0; b < kKeySpace; ++b)
+    if ((b & ~all) == 0) keys.push_back(PermutationKey{b});
+  return keys;
+}
+
+}  // namespace
+
+TEST_CASE("key rules: the key space holds every table bit and keyIndex is the identity on it") {
+  CHECK(kKeySpace == (1u << kFeatureBits));
+  CHECK((allFeatureBits() & ~(kKeySpace - 1u)) == 0u);
+  for (const FeatureInfo& f : featureTable()) CHECK(f.bit < kFeatureBits);
+  CHECK(keyIndex(uberKey(PermutationKey{})) == uberKey(PermutationKey{}).bits);
+}
+
+TEST_CASE("key rules: canonicalize is idempotent over the whole key space") {
+  for (PermutationKey k : everyKey()) {
+    const PermutationKey c = canonicalize(k);
+    INFO(keyToNames(k) << " -> " << keyToNames(c));
+    REQUIRE(canonicalize(c) == c);
+    REQUIRE(isCanonical(c));
+  }
+}
+
+TEST_CASE("key rules: canonicalize only removes bits, except diffuse-only standing in for dropped specular lights") {
+  const uint32_t materials = featureGroupBits(FeatureGroup::Material);
+  const uint32_t types = featureGroupBits(FeatureGroup::LightType);
+  const uint32_t styles = featureGroupBits(FeatureGroup::LightStyle);
+  for (PermutationKey k : everyKey()) {
+    const uint32_t c = canonicalize(k).bits;
+    INFO(keyToNames(k) << " -> " << keyToNames(PermutationKey{c}));
+    const uint32_t added = c & ~k.bits;
+    REQUIRE((added == 0u || (added == bitOf(Feature::DiffuseOnlyLights) && (k.bits & bitOf(Feature::SpecularLights)))));
+    if (!(k.bits & materials)) REQUIRE(c == (k.bits & bitOf(Feature::Sky)));  // all sky: nothing else runs
+    if (!(k.bits & types)) REQUIRE((c & styles) == 0u);                        // no lights: no light styles
+    const bool specular_code = (k.bits & bitOf(Feature::SpecularLights)) && (k.bits & bitOf(Feature::SpecularAlbedo));
+    if (!specular_code)
+      REQUIRE((c & (bitOf(Feature::SpecularLights) | bitOf(Feature::SpecularAlbedo) | bitOf(Feature::SpecSg))) == 0u);
+    if ((k.bits & materials) && (k.bits & types)) REQUIRE((c & (materials | types)) == (k.bits & (materials | types)));
+  }
+}
+
+TEST_CASE("key rules: the superset rule: presences must be a superset, modes equal where specular code runs") {
+  PermutationKey sg;
+  sg.set(Feature::SpecSg);
+  const PermutationKey uber_exact = uberKey(PermutationKey{}), uber_sg = uberKey(sg);
+  const uint32_t presence = presenceBits();
+  for (PermutationKey k : everyKey()) {
+    const PermutationKey c = canonicalize(k);
+    if (c != k) continue;  // canonical keys only: what the runtime asks for
+    INFO(keyToNames(c));
+    REQUIRE(canServe(c, c));
+    const bool specular_code = c.has(Feature::SpecularLights) && c.has(Feature::SpecularAlbedo);
+    // The übershader of the key's own mode serves it; the other mode only when no specular code runs.
+    REQUIRE(canServe(c.has(Feature::SpecSg) ? uber_sg : uber_exact, c));
+    REQUIRE(canServe(c.has(Feature::SpecSg) ? uber_exact : uber_sg, c) == !specular_code);
+    // Dropping any presence bit the key needs makes a kernel that cannot serve it.
+    for (uint32_t bits = c.bits & presence; bits; bits &= bits - 1) {
+      const PermutationKey fewer{uber_exact.bits & ~(bits & (0u - bits))};
+      REQUIRE_FALSE(canServe(PermutationKey{fewer.bits | (c.bits & modeBits())}, c));
+    }
+  }
+}
+
+TEST_CASE("key rules: every canonical key reads back from its names, its id and its number") {
+  for (PermutationKey k : everyKey()) {
+    if (!isCanonical(k)) continue;
+    std::string err;
+    INFO(keyToNames(k));
+    const auto by_names = parseKey(keyToNames(k), &err);
+    const auto by_id = parseKey(keyToId(k), &err);
+    const auto by_number = parseKey(std::to_string(k.bits), &err);
+    REQUIRE(by_names);
+    REQUIRE(by_id);
+    REQUIRE(by_number);
+    REQUIRE(*by_names == k);
+    REQUIRE(*by_id == k);
+    REQUIRE(*by_number == k);
+  }
+}
+
+TEST_CASE("key rules: keyToDefines sets exactly the key's macros to 1, in table order") {
+  PermutationKey k;
+  k.set(Feature::MatSkin);
+  k.set(Feature::LightSpot);
+  k.set(Feature::Sky);
+  const std::vector<std::string> d = keyToDefines(k);
+  REQUIRE(d.size() == featureTable().size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    const FeatureInfo& f = featureTable()[i];
+    CHECK(d[i] == std::string("-D") + f.macro + (k.has(f.feature) ? "=1" : "=0"));
+  }
+}
+
+TEST_CASE("key rules: the classifier maps each scan and light fact to its own feature bit") {
+  SubtileScan scan;
+  SubtileLightSummary lights;
+  CHECK(classifySubtile(scan, lights, false).bits == 0u);
+  scan.material_bits = bitOf(Feature::MatMetallic) | bitOf(Feature::MatEmissive);
+  CHECK(classifySubtile(scan, lights, false).bits == scan.material_bits);
+  struct Fact {
+    std::function<void(SubtileScan&, SubtileLightSummary&)> set;
+    Feature feature;
+  };
+  const std::vector<Fact> facts = {
+      {[](SubtileScan&, SubtileLightSummary& l) { l.count[TS_LIGHT_POINT] = 3; }, Feature::LightPoint},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.count[TS_LIGHT_SPOT] = 1; }, Feature::LightSpot},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.count[TS_LIGHT_LINE] = 2; }, Feature::LightLine},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.diffuse_only = true; }, Feature::DiffuseOnlyLights},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.specular = true; }, Feature::SpecularLights},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.clip_planes = true; }, Feature::ClipPlanes},
+      {[](SubtileScan&, SubtileLightSummary& l) { l.stencil = true; }, Feature::StencilMask},
+      {[](SubtileScan& s, SubtileLightSummary&) { s.any_specular = true; }, Feature::SpecularAlbedo},
+      {[](SubtileScan& s, SubtileLightSummary&) { s.any_sky = true; }, Feature::Sky},
+  };
+  for (const Fact& f : facts) {
+    SubtileScan s = scan;
+    SubtileLightSummary l;
+    f.set(s, l);
+    INFO(keyToNames(PermutationKey{bitOf(f.feature)}));
+    CHECK(classifySubtile(s, l, false).bits == (scan.material_bits | bitOf(f.feature)));
+  }
+  CHECK(classifySubtile(scan, lights, true).bits == (scan.material_bits | bitOf(Feature::SpecSg)));
+}
