@@ -74,6 +74,8 @@ target_compile_options(tileshade_flags INTERFACE -march=x86-64-v3)
 target_include_directories(tileshade_flags INTERFACE ${CMAKE_SOURCE_DIR} ${GLM_INCLUDE_DIR}
                                                      ${NLOHMANN_JSON_INCLUDE_DIR})
 target_compile_definitions(tileshade_flags INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SILENT_WARNINGS)
+# TS_DASSERT (permutations/contracts.h) is checked in the Debug and Check (sanitizer) builds.
+target_compile_definitions(tileshade_flags INTERFACE $<$<CONFIG:Debug,Check>:TILESHADE_CHECK_CONTRACTS=1>)
 if(TILESHADE_SANITIZE)
   # -fno-sanitize=function: kernels are flat code copied into an overlay mapping at run time, without
   # the type-hash prologue that check reads before the entry (it would read before the mapping).

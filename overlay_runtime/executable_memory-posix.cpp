@@ -8,6 +8,8 @@
 
 #include "overlay_runtime/executable_memory.h"
 
+#include "permutations/contracts.h"
+
 namespace tileshade {
 
 ExecutableMemory::~ExecutableMemory() {
@@ -47,6 +49,7 @@ bool ExecutableMemory::create(size_t bytes, std::string* err) {
 }
 
 void ExecutableMemory::load(size_t offset, const uint8_t* code, size_t size) {
+  TS_ASSERT(write_view_ != nullptr && offset <= size_ && size <= size_ - offset);  // once per load: free
   std::memcpy(write_view_ + offset, code, size);
   // The code is written through another linear address than it runs from: order the stores
   // before any instruction fetch from the executable view with a serialising instruction.

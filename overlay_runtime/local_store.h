@@ -6,6 +6,7 @@
 #include <string>
 
 #include "master_shader/kernel_abi.h"
+#include "permutations/contracts.h"
 
 namespace tileshade {
 
@@ -53,6 +54,7 @@ class LocalStore {
   ts_Light* lights() { return reinterpret_cast<ts_Light*>(base() + map_.lights); }
   float (*planes())[4] { return reinterpret_cast<float (*)[4]>(base() + map_.planes); }
   uint16_t* list(int subtile) {
+    TS_DASSERT(subtile >= 0 && subtile < int((TS_TILE_SIZE / TS_SUBTILE_W) * (TS_TILE_SIZE / TS_SUBTILE_H)));
     return reinterpret_cast<uint16_t*>(base() + map_.lists) + size_t(subtile) * map_.light_capacity;
   }
   uint8_t* overlay() { return base() + map_.overlay; }

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "permutations/contracts.h"
+
 namespace tileshade {
 
 enum class FeatureKind : uint8_t { Presence, Mode, Retired };
@@ -143,7 +145,10 @@ std::optional<PermutationKey> parseKey(std::string_view text, std::string* err);
 std::vector<std::string> keyToDefines(PermutationKey key);
 
 /// Keys are at most kKeySpace: the index of a per-key table (a key with bits outside it is a bug).
-constexpr uint32_t keyIndex(PermutationKey key) { return key.bits & (kKeySpace - 1u); }
+inline uint32_t keyIndex(PermutationKey key) {
+  TS_DASSERT((key.bits & ~(kKeySpace - 1u)) == 0u);
+  return key.bits & (kKeySpace - 1u);
+}
 
 /// FNV-1a hash of the table's rows (bit, name, macro, kind, group, material id): changes whenever
 /// the table's meaning does (the weights only steer superset choice and are left out).

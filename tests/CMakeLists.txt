@@ -82,6 +82,7 @@ add_executable(overlay_tests
   test_overlay_cache.cpp
   test_key_parsing.cpp
   test_key_rules.cpp
+  test_contracts.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
