@@ -194,13 +194,15 @@ std::vector<std::string> keyToDefines(PermutationKey key) {
   return d;
 }
 
-uint64_t featureTableHash() {
+uint64_t featureTableHash() { return featureTableHash(featureTable()); }
+
+uint64_t featureTableHash(const std::vector<FeatureInfo>& rows) {
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](std::string_view s) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
     h = (h ^ 0xFFu) * 1099511628211ull;  // delimiter
   };
-  for (const FeatureInfo& f : featureTable()) {
+  for (const FeatureInfo& f : rows) {
     mix(std::to_string(f.bit));
     mix(f.name);
     mix(f.macro);

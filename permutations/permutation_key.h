@@ -153,5 +153,7 @@ inline uint32_t keyIndex(PermutationKey key) {
 /// FNV-1a hash of the table's rows (bit, name, macro, kind, group, material id): changes whenever
 /// the table's meaning does (the weights only steer superset choice and are left out).
 uint64_t featureTableHash();
+/// The same hash over any rows (featureTableHash() is this over featureTable()).
+uint64_t featureTableHash(const std::vector<FeatureInfo>& rows);
 
 }  // namespace tileshade

@@ -140,3 +140,27 @@ TEST_CASE("key rules: the classifier maps each scan and light fact to its own fe
   }
   CHECK(classifySubtile(scan, lights, true).bits == (scan.material_bits | bitOf(Feature::SpecSg)));
 }
+
+TEST_CASE("key rules: the feature table hash changes with every column that changes kernels, not with weights or text") {
+  const std::vector<FeatureInfo> table = featureTable();
+  const uint64_t base = featureTableHash(table);
+  CHECK(base == featureTableHash());
+  auto changed = [&](auto edit) {
+    std::vector<FeatureInfo> rows = table;
+    edit(rows[2]);
+    return featureTableHash(rows) != base;
+  };
+  CHECK(changed([](FeatureInfo& f) { f.bit = 30; }));
+  CHECK(changed([](FeatureInfo& f) { f.name = "Renamed"; }));
+  CHECK(changed([](FeatureInfo& f) { f.macro = "PERM_RENAMED"; }));
+  CHECK(changed([](FeatureInfo& f) { f.kind = FeatureKind::Retired; }));
+  CHECK(changed([](FeatureInfo& f) { f.group = FeatureGroup::Surface; }));
+  CHECK(changed([](FeatureInfo& f) { f.material_id = 77; }));
+  CHECK_FALSE(changed([](FeatureInfo& f) { f.weight += 5; }));         // steers superset choice only
+  CHECK_FALSE(changed([](FeatureInfo& f) { f.description = "other"; }));
+  std::vector<FeatureInfo> swapped = table;
+  std::swap(swapped[0], swapped[1]);
+  CHECK(featureTableHash(swapped) != base);  // row order is part of the table
+  std::vector<FeatureInfo> fewer(table.begin(), table.end() - 1);
+  CHECK(featureTableHash(fewer) != base);
+}
