@@ -84,7 +84,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
-    ctx_.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
+    ctx_.lights_visible = setup.visibleLights();
     FrameSetup all_lights;
     std::vector<uint8_t> visible;
     if (FrameRecorder* rec = options_.recorder) {

@@ -54,6 +54,12 @@ struct FrameSetup {
   size_t lights_in_file = 0;
   size_t lights_dropped_zero_radius = 0;
   size_t lights_outside_camera = 0;
+  /// Visible lights of every type.
+  size_t visibleLights() const {
+    size_t n = 0;
+    for (const auto& list : lights) n += list.size();
+    return n;
+  }
 };
 
 /// Builds everything the tile pipeline needs for one frame. Fails only on an invalid camera.
