@@ -163,7 +163,7 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
         continue;
       }
       const Triangle& tri = I.model->triangles[rh.hit.primID];
-      const MappedMaterial& m = (*I.materials)[size_t(tri.material)];
+      const MappedMaterial& material = (*I.materials)[size_t(tri.material)];
       const double u = rh.hit.u, v = rh.hit.v, w = 1.0 - u - v;
       const double t = rh.ray.tfar;
       const glm::dvec3 p = view.eye + t * d;
@@ -177,12 +177,22 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
       // Mip level from the pixel's footprint on the surface (isotropic: the foreshortening's square root).
       const double cos_view = std::max(std::fabs(glm::dot(ng, d)), 0.05);
       const double footprint = t * pixel_angle / std::sqrt(cos_view);
-      glm::dvec3 albedo = m.albedo;
-      if (const Texture* tex = I.texture(m.albedo_texture)) {
-        const double lod = std::log2(std::max(footprint * I.texel_density[rh.hit.primID] *
-                                              std::sqrt(double(tex->width()) * tex->height()), 1e-30));
-        albedo *= glm::dvec3(tex->sample(uv, lod));
+      // The texture's mip level: footprint x texel density x the texture's size.
+      auto lodOf = [&](const Texture& tex) {
+        return std::log2(std::max(footprint * I.texel_density[rh.hit.primID] *
+                                  std::sqrt(double(tex.width()) * tex.height()), 1e-30));
+      };
+      // glTF metallic-roughness and emissive textures map the material again at this pixel.
+      MappedMaterial textured;
+      if (material.perPixel()) {
+        SurfaceSamples samples;
+        if (const Texture* mr = I.texture(material.metal_rough_texture)) samples.metal_rough = mr->sample(uv, lodOf(*mr));
+        if (const Texture* em = I.texture(material.emissive_texture)) samples.emissive = glm::dvec3(em->sample(uv, lodOf(*em)));
+        textured = surfaceAt(material, samples);
       }
+      const MappedMaterial& m = material.perPixel() ? textured : material;
+      glm::dvec3 albedo = m.albedo;
+      if (const Texture* tex = I.texture(m.albedo_texture)) albedo *= glm::dvec3(tex->sample(uv, lodOf(*tex)));
       if (const Texture* nt = I.texture(m.normal_texture)) {
         const glm::dvec2 d1(tri.uv[1] - tri.uv[0]), d2(tri.uv[2] - tri.uv[0]);
         const double det = d1.x * d2.y - d1.y * d2.x;
@@ -192,9 +202,7 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
           if (glm::dot(tg, tg) > 1e-20) {
             tg = glm::normalize(tg);
             glm::dvec3 bt = glm::cross(ns, tg) * (det < 0 ? -1.0 : 1.0);
-            const double lod = std::log2(std::max(footprint * I.texel_density[rh.hit.primID] *
-                                                  std::sqrt(double(nt->width()) * nt->height()), 1e-30));
-            glm::dvec3 tn = glm::dvec3(nt->sample(uv, lod)) * 2.0 - 1.0;
+            glm::dvec3 tn = glm::dvec3(nt->sample(uv, lodOf(*nt))) * 2.0 - 1.0;
             tn.x *= m.normal_scale;
             tn.y *= m.normal_scale;
             const glm::dvec3 mapped = tg * tn.x + bt * tn.y + ns * tn.z;
@@ -221,6 +229,7 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
       occ.mask = ~0u;
       rtcOccluded1(I.scene, &ctx, &occ);
       if (occ.tfar < 0) vis *= 0.3;  // Embree sets tfar = -inf on an occluded ray
+      if (const Texture* ao = I.texture(m.occlusion_texture)) vis *= occlusionAt(ao->sample(uv, lodOf(*ao)).r, m.occlusion_strength);
       const glm::dvec3 E = kSky * (0.15 + 0.85 * vis) / kImportIrradianceScale;
       const glm::dvec3 nb = ns * 0.5 + 0.5;
       gb.gb0[i] = unorm8(nb.x) | unorm8(nb.y) << 8 | unorm8(nb.z) << 16 | unorm8(m.smoothness) << 24;

@@ -256,6 +256,10 @@ ModelMaterial material(Ctx& c, const tinygltf::Material& m) {
   mm.base_texture = imageTexture(c, pbr.baseColorTexture.index, true);
   mm.normal_texture = imageTexture(c, m.normalTexture.index, false);
   mm.normal_scale = m.normalTexture.scale;
+  mm.metal_rough_texture = imageTexture(c, pbr.metallicRoughnessTexture.index, false);
+  mm.occlusion_texture = imageTexture(c, m.occlusionTexture.index, false);
+  mm.occlusion_strength = m.occlusionTexture.strength;
+  mm.emissive_texture = imageTexture(c, m.emissiveTexture.index, true);
   double strength = 1.0;
   if (auto it = m.extensions.find("KHR_materials_emissive_strength"); it != m.extensions.end() &&
       it->second.Has("emissiveStrength") && it->second.Get("emissiveStrength").IsNumber())

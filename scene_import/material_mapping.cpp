@@ -35,6 +35,12 @@ MappedMaterial mapMaterial(const ModelMaterial& m, const MaterialOverride* o) {
   r.albedo_texture = m.base_texture;
   r.normal_texture = m.normal_texture;
   r.normal_scale = m.normal_scale;
+  r.metal_rough_texture = m.metal_rough_texture;
+  r.emissive_texture = m.emissive_texture;
+  r.occlusion_texture = m.occlusion_texture;
+  r.occlusion_strength = m.occlusion_strength;
+  r.source = &m;
+  r.override_ = o;
   switch (m.source) {
     case ModelMaterial::Source::Gltf: {
       const double metal = sat(m.metallic);
@@ -79,6 +85,22 @@ MappedMaterial mapMaterial(const ModelMaterial& m, const MaterialOverride* o) {
     if (o->albedo) r.albedo = *o->albedo;
   }
   return r;
+}
+
+MappedMaterial surfaceAt(const MappedMaterial& m, const SurfaceSamples& s) {
+  if (!m.perPixel() || !m.source) return m;
+  ModelMaterial at = *m.source;
+  if (m.metal_rough_texture >= 0) {
+    at.roughness *= s.metal_rough.g;
+    at.metallic *= s.metal_rough.b;
+  }
+  if (m.emissive_texture >= 0) at.emissive *= s.emissive;
+  at.metal_rough_texture = at.emissive_texture = -1;
+  return mapMaterial(at, m.override_);
+}
+
+double occlusionAt(double r, double strength) {
+  return sat(1.0 + sat(strength) * (sat(r) - 1.0));
 }
 
 }  // namespace tileshade::import

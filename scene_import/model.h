@@ -25,6 +25,10 @@ struct ModelMaterial {
   int base_texture = -1;        ///< index into Model::textures, or -1
   int normal_texture = -1;      ///< tangent-space normal map (glTF normalTexture), or -1
   double normal_scale = 1.0;
+  int metal_rough_texture = -1;   ///< glTF metallicRoughnessTexture (linear; G roughness, B metallic), or -1
+  int occlusion_texture = -1;     ///< glTF occlusionTexture (linear; R), or -1
+  double occlusion_strength = 1.0;
+  int emissive_texture = -1;      ///< glTF emissiveTexture (sRGB), or -1
   // glTF metallic-roughness
   double metallic = 0.0;
   double roughness = 1.0;

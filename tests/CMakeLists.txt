@@ -174,9 +174,11 @@ add_executable(import_tests
   main.cpp
   test_scene_import_models.cpp
   test_scene_import_parity.cpp
+  test_scene_import_gltf.cpp
   embedded_key_set.cpp
 )
-target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool)
+find_package(TinyGLTF REQUIRED CONFIG)
+target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool TinyGLTF::TinyGLTF)
 target_compile_options(import_tests PRIVATE -Wno-psabi)
 catch_discover_tests(import_tests TEST_PREFIX "import: " PROPERTIES TIMEOUT 600)
 add_test(NAME "import: import-scene command line: exit codes, messages, no partial output, views"
