@@ -3,10 +3,9 @@
 # live in build_tools/ and link it; CMake resolves this target when build_tools/ names it first).
 add_library(ts_args STATIC arguments.cpp)
 target_link_libraries(ts_args PUBLIC tileshade_flags)
-# The PNG line chart of `tileshade bench` (its own library so tests/test_png_plot.cpp links it).
-find_package(ZLIB REQUIRED)
-add_library(ts_png_plot STATIC png_plot.cpp)
-target_link_libraries(ts_png_plot PUBLIC ts_scene ZLIB::ZLIB)
+# SVG charts (the HTML report's charts, `tileshade bench --plot`): a library so tests/test_svg_chart.cpp links it.
+add_library(ts_svg_chart STATIC svg_chart.cpp)
+target_link_libraries(ts_svg_chart PUBLIC tileshade_flags)
 
 # The HTML report's page, embedded as raw string literals (cli/report_html.cpp).
 foreach(asset html css js)
@@ -27,11 +26,12 @@ add_library(ts_debug_outputs STATIC
   trace_json.cpp
   report_data.cpp
   report_html.cpp
+  report_charts.cpp
   render_debug_outputs.cpp
   frame_diff.cpp
 )
 target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene PNG::PNG)
+target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene ts_svg_chart PNG::PNG)
 
 add_executable(tileshade
   main.cpp
@@ -54,7 +54,7 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot ts_debug_outputs)
+target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -3,7 +3,8 @@
 
 #include <algorithm>
 
-#include "cli/png_plot.h"
+#include "cli/svg_chart.h"
+#include "scene/atomic_file.h"
 
 namespace tileshade::cli {
 
@@ -51,16 +52,17 @@ bool writeSweepPlot(const std::string& path, const std::string& title, const std
                     double uber_ms, std::string* err) {
   std::vector<SweepPoint> p = points;
   std::sort(p.begin(), p.end(), [](const SweepPoint& a, const SweepPoint& b) { return a.overlay_kib < b.overlay_kib; });
-  plot::LineChart chart;
+  svg::LineChart chart;
+  chart.id = "overlay-sweep";
   chart.title = title;
   chart.x_label = "overlay area per worker (KiB)";
   chart.left_label = "frame time (ms, median)";
   chart.right_label = "percent of lookups";
   chart.right_fixed = true;
-  plot::Series ms{"perm frame ms", {31, 119, 180}, {}, {}, false};
-  plot::Series uber{"uber frame ms (reference)", {150, 150, 150}, {}, {}, false};
-  plot::Series hit{"hit rate %", {230, 120, 20}, {}, {}, true};
-  plot::Series exact{"served by exact permutation %", {44, 160, 44}, {}, {}, true};
+  svg::Series ms{"perm frame ms", "#1f77b4", {}, {}, false};
+  svg::Series uber{"uber frame ms (reference)", "#969696", {}, {}, false};
+  svg::Series hit{"hit rate %", "#e67814", {}, {}, true};
+  svg::Series exact{"served by exact permutation %", "#2ca02c", {}, {}, true};
   for (const SweepPoint& s : p) {
     ms.x.push_back(s.overlay_kib);
     ms.y.push_back(s.frame_ms);
@@ -74,7 +76,7 @@ bool writeSweepPlot(const std::string& path, const std::string& title, const std
     uber.y = {uber_ms, uber_ms};
   }
   chart.series = {ms, uber, hit, exact};
-  return plot::writePng(path, plot::renderLineChart(chart), err);
+  return writeBytesAtomically(path, svg::lineChart(chart), err);
 }
 
 }  // namespace tileshade::cli

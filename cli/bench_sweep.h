@@ -30,7 +30,7 @@ std::vector<SweepStep> sweepSteps(const SweepBudget& b, size_t default_bytes, bo
 struct SweepPoint {
   double overlay_kib = 0, frame_ms = 0, hit_percent = 0, exact_percent = 0;
 };
-/// Writes the sweep chart: perm frame ms (with the uber frame ms as a flat reference line) on the
+/// Writes the sweep chart as SVG: perm frame ms (with the uber frame ms as a flat reference line) on the
 /// left axis, hit rate and exact-permutation share in percent on the right.
 bool writeSweepPlot(const std::string& path, const std::string& title, const std::vector<SweepPoint>& points,
                     double uber_ms, std::string* err);

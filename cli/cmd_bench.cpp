@@ -103,7 +103,7 @@ int runBench(const Argv& argv) {
   CommandSpec spec{
       "bench",
       "tileshade bench [--scene default | --gbuffer G --lights L] [--frames N] [--quick]\n"
-      "                [--permutations DIR] [--perm-only] [--plot FILE.png]",
+      "                [--permutations DIR] [--perm-only] [--plot FILE.svg]",
       "Renders the scene with the reference and with each uber configuration (each optimisation\n"
       "off in turn, 1 and 2 workers, sg specular, each culling level, each ISA), --frames times\n"
       "per configuration, and prints median frame time, speed-up, culling share, lit light-pixels,\n"
@@ -111,7 +111,7 @@ int runBench(const Argv& argv) {
       "With a catalog (--permutations DIR, or blobs embedded beyond the übershaders) it adds perm\n"
       "rows, measured interleaved frame by frame: perm vs uber (errors, differing pixels), the same on\n"
       "a diffuse-dominant variant of the scene, overlay-cache hit rates and miss cost, LRU vs\n"
-      "flush-all, grouping by key on/off, and an overlay-size sweep (table + PNG chart).\n"
+      "flush-all, grouping by key on/off, and an overlay-size sweep (table + SVG chart).\n"
       "Recording-cost rows: the frame recorder off and on, interleaved (--recording-only: just those).\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
@@ -124,7 +124,7 @@ int runBench(const Argv& argv) {
     spec.options.push_back(o);
   }
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
-  spec.options.push_back({"plot", "FILE.png", "overlay-size sweep chart (default bench_overlay.png)"});
+  spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
@@ -174,7 +174,7 @@ int runBench(const Argv& argv) {
   pin.catalog_label = catalog_label;
   pin.frames = frames;
   pin.quick = args.has("quick");
-  pin.plot_path = args.get("plot", "bench_overlay.png");
+  pin.plot_path = args.get("plot", "bench_overlay.svg");
   return runPermBench(pin);
 }
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "cli/png_plot.h"
+#include "cli/png_image.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -115,15 +115,18 @@ int runRender(const Argv& argv) {
     if (!outputs.stage(args.get("stats"), stats_json.dump(2) + "\n", &err)) return fail("render", err);
   }
   if (args.has("preview")) {
-    plot::Raster r(image.width, image.height, plot::Rgb{0, 0, 0});
+    Rgba8Image r;
+    r.resize(image.width, image.height);
     for (int y = 0; y < image.height; ++y)
       for (int x = 0; x < image.width; ++x) {
         const uint16_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
         auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
-        r.set(x, y, plot::Rgb{c(0), c(1), c(2)});
+        uint8_t* q = r.at(x, y);
+        q[0] = c(0), q[1] = c(1), q[2] = c(2), q[3] = 255;
       }
-    const std::vector<uint8_t> png = plot::encodePng(r);
-    if (png.empty()) return fail("render", args.get("preview") + ": PNG compression failed");
+    std::vector<uint8_t> png;
+    std::string perr;
+    if (!encodePngRgba(r, &png, &perr)) return fail("render", args.get("preview") + ": " + perr);
     if (!outputs.stage(args.get("preview"), std::string(png.begin(), png.end()), &err)) return fail("render", err);
   }
   DebugOutputFiles debug_files;  // removes a --debug-png directory it created if the render fails

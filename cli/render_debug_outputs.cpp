@@ -6,6 +6,7 @@
 
 #include "cli/debug_exr.h"
 #include "cli/debug_views.h"
+#include "cli/report_charts.h"
 #include "cli/report_data.h"
 #include "cli/report_html.h"
 #include "cli/trace_json.h"
@@ -70,7 +71,8 @@ bool stageDebugOutputs(const DebugOutputRequest& req, const RecordedFrame& f, Ou
   }
   if (!req.report.empty()) {
     std::string html;
-    if (!reportHtml(reportData(f), &html, err)) {
+    const nlohmann::json data = reportData(f);
+    if (!reportHtml(data, reportCharts(data, f.recorder->pixelLights()), &html, err)) {
       *err = req.report + ": " + *err;
       return false;
     }

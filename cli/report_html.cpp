@@ -12,7 +12,8 @@ void replaceOnce(std::string* s, const std::string& marker, const std::string& w
 }
 }  // namespace
 
-bool reportHtml(const nlohmann::json& data, std::string* html, std::string* err) {
+bool reportHtml(const nlohmann::json& data, const std::vector<std::pair<std::string, std::string>>& charts,
+                std::string* html, std::string* err) {
   std::string json;
   try {
     json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
@@ -30,6 +31,9 @@ bool reportHtml(const nlohmann::json& data, std::string* html, std::string* err)
   *html = kReportPageHtml;
   replaceOnce(html, "/*@CSS@*/", kReportPageCss);
   replaceOnce(html, "/*@JS@*/", kReportPageJs);
+  // Charts first: their SVG is escaped text (svg_chart.h), and the data goes in last so nothing in
+  // it can be taken for a marker.
+  for (const auto& [name, svg] : charts) replaceOnce(html, "<!--@CHART:" + name + "@-->", svg);
   replaceOnce(html, "\"@DATA@\"", safe);
   return true;
 }

@@ -1,5 +1,6 @@
 // cli/report_page.js — the report's behaviour: overlays on a canvas, subtile details, the sortable
-// key table, the culling funnel and the worker timeline as SVG. Reads only the inline JSON.
+// key table, the per-worker funnel table, the colour bar. Reads only the inline JSON; the charts
+// are SVG written by the program (cli/report_charts.cpp).
 'use strict';
 (function () {
   const status = document.getElementById('status');
@@ -66,7 +67,6 @@
   const subtileCost = S.cull_ns.map((c, i) => c + S.shade_ns[i]);
   const subtileLights = S.lights[5];
   const tileLights = D.tiles.map((t) => t.lights);
-  const maxOf = (a) => a.reduce((m, v) => Math.max(m, v), 0);
   // Heat maps are scaled to the 99th percentile of their non-zero values (one preempted tile or one
   // crowded subtile would flatten the map); above it, the top colour. The numbers are exact.
   const p99 = (a) => { const s = a.filter((v) => v > 0).sort((x, y) => x - y); return s.length ? s[Math.floor(0.99 * (s.length - 1))] : 0; };
@@ -287,22 +287,7 @@
     { name: 'kernel run', value: (k) => k.ran.map((r) => r.id).join(' '), left: true },
   ], D.keys);
 
-  // ---- funnel ----------------------------------------------------------------------------------
-  const total = D.funnel[D.funnel.length - 1];
-  const steps = [['lights in file', total.lights_in_file], ['visible', total.visible], ['tile refs', total.tile_refs],
-    ['after bounds', total.after_bounds], ['after clip planes', total.after_clip_planes], ['after stencil', total.after_stencil],
-    ['subtile refs', total.subtile_refs], ['lit pairs (light-pixels)', total.lit_pairs]];
-  {
-    const f = svg('svg', { width: 560, height: steps.length * 22 + 6 });
-    const lmax = Math.log10(Math.max(10, ...steps.map((s) => s[1])));
-    steps.forEach(([name, v], i) => {
-      const w = v > 0 ? Math.max(2, (Math.log10(v) / lmax) * 300) : 0;
-      f.append(svg('text', { x: 150, y: i * 22 + 16, 'text-anchor': 'end' }, name),
-        svg('rect', { x: 158, y: i * 22 + 4, width: w, height: 16, fill: rgb(heat(0.25 + 0.6 * (i / steps.length))) }),
-        svg('text', { x: 164 + w, y: i * 22 + 16 }, fmt(v)));
-    });
-    document.getElementById('funnel').append(f, el('p', { class: 'hint' }, 'bar length: log scale'));
-  }
+  // ---- funnel (the chart is SVG written by the program; the table per worker is built here) --
   table(document.getElementById('funnel-table'), [
     { name: 'worker', value: (r) => r.worker, left: true }, { name: 'tile refs', value: (r) => r.tile_refs },
     { name: 'after bounds', value: (r) => r.after_bounds }, { name: 'after clip planes', value: (r) => r.after_clip_planes },
@@ -320,31 +305,6 @@
       { name: 'resident subst.', value: (r) => r.resident_substitutes }, { name: 'uber', value: (r) => r.fallback_uber }], rows);
   } else {
     document.getElementById('overlay-table').append(el('caption', { class: 'hint' }, 'no overlay cache in mode ' + M.mode));
-  }
-
-  // ---- timeline --------------------------------------------------------------------------------
-  {
-    const rowH = 26, left = 70, width = 1100;
-    const end = Math.max(1, ...D.tiles.map((t) => t.end));
-    const t = svg('svg', { width: left + width + 20, height: M.workers * rowH + 34, id: 'timeline-svg' });
-    const maxCost = maxOf(tileCost);
-    for (let w = 0; w < M.workers; ++w) {
-      t.append(svg('text', { x: 4, y: w * rowH + 17 }, 'worker ' + w));
-      let busy = 0;
-      D.tiles.forEach((tile, i) => {
-        if (tile.worker !== w) return;
-        busy += tile.end - tile.start;
-        const r = svg('rect', { x: left + (tile.start / end) * width, y: w * rowH + 3, width: Math.max(0.5, ((tile.end - tile.start) / end) * width),
-          height: rowH - 6, fill: rgb(heat(0.2 + 0.8 * (maxCost ? tileCost[i] / maxCost : 0))), class: 'tile-slice' });
-        r.append(svg('title', {}, `tile ${i} (${i % TX}, ${Math.floor(i / TX)}): ${us(tile.start)} .. ${us(tile.end)}, ${tile.lights} lights`));
-        t.append(r);
-      });
-      t.append(svg('text', { x: left + width + 4, y: w * rowH + 17 }, pct(busy / end)));
-    }
-    for (let k = 0; k <= 4; ++k)
-      t.append(svg('text', { x: left + (k / 4) * width, y: M.workers * rowH + 20, 'text-anchor': 'middle' }, us((k / 4) * end)));
-    document.getElementById('timeline').append(t,
-      el('p', { class: 'hint' }, 'one rectangle per tile, coloured by its cost; right: share of the span each worker was busy (gaps are stalls)'));
   }
 
   // ---- culling validation ----------------------------------------------------------------------
@@ -367,5 +327,8 @@
   }
   status.dataset.resources = String(performance.getEntriesByType('resource').length);
   status.dataset.keys = String(D.keys.length);
+  // The SVG charts as laid out: "id:width:height" each, for the browser test.
+  status.dataset.charts = Array.from(document.querySelectorAll('svg.chart'))
+    .map((c) => { const r = c.getBoundingClientRect(); return `${c.id}:${Math.round(r.width)}:${Math.round(r.height)}`; }).join(' ');
   status.dataset.ready = '1';
 })();

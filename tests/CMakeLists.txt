@@ -139,13 +139,12 @@ add_dependencies(build_tests tileshade-build tileshade)
 tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
-# The PNG encoder and line chart of `tileshade bench --plot` (cli/png_plot.h).
-find_package(ZLIB REQUIRED)
+# The SVG charts of the HTML report and `tileshade bench --plot` (cli/svg_chart.h).
 add_executable(plot_tests
   main.cpp
-  test_png_plot.cpp
+  test_svg_chart.cpp
 )
-target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
+target_link_libraries(plot_tests PRIVATE ts_test_support ts_svg_chart)
 catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
 
 # The frame recorder and render's debug outputs (EXR layers, trace, culling validation).

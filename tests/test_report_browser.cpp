@@ -1,5 +1,6 @@
 // tests/test_report_browser.cpp — the HTML report opened in real headless Chromium: no console
 // error, no network request, one legend row per key, and the overlay colours on screen.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -155,4 +156,64 @@ TEST_CASE("report: a screenshot of the key view shows every frequent key's overl
   uint64_t top_plain = 0;
   for (size_t i = 0; i + 3 < im2.px.size(); i += 4) top_plain += (uint32_t(im2.px[i]) << 16 | uint32_t(im2.px[i + 1]) << 8 | im2.px[i + 2]) == top;
   CHECK(top_plain < seen[top] / 10);
+}
+
+TEST_CASE("report: its charts are inline SVG written by the program and laid out at their declared size", "[report][browser]") {
+  const Report& rep = report();
+  const std::string html = slurp(rep.html);
+  // In the file itself (before any script runs): one SVG per chart, none drawn as a raster.
+  const std::string open_tag = "<script type=\"application/json\" id=\"data\">";
+  const size_t a = html.find(open_tag) + open_tag.size();
+  const nlohmann::json data = nlohmann::json::parse(html.substr(a, html.find("</script>", a) - a));
+  const std::vector<std::string> ids = {"chart-keys", "chart-funnel", "chart-tile-lights", "chart-subtile-lights",
+                                        "chart-pixel-lights", "chart-tile-cost", "timeline-svg"};
+  std::map<std::string, std::pair<int, int>> declared;
+  for (const std::string& id : ids) {
+    const std::regex svg_open("<svg [^>]*id=\"" + id + "\" width=\"([0-9.]+)\" height=\"([0-9.]+)\"");
+    std::smatch m;
+    INFO("chart " << id);
+    REQUIRE(std::regex_search(html, m, svg_open));
+    declared[id] = {int(std::lround(std::stod(m[1]))), int(std::lround(std::stod(m[2])))};
+  }
+  CHECK(html.find("<!--@CHART") == std::string::npos);  // every marker was filled
+  // The timeline: one slice per shaded tile; the key chart: one bar per key (up to 24, then "N more").
+  size_t shaded_tiles = 0;
+  for (const auto& t : data["tiles"]) shaded_tiles += t["worker"].get<int>() >= 0;
+  const size_t tl = html.find("id=\"timeline-svg\"");
+  const std::string timeline = html.substr(tl, html.find("</svg>", tl) - tl);
+  size_t slices = 0;
+  for (size_t at = timeline.find("class=\"tile-slice\""); at != std::string::npos; at = timeline.find("class=\"tile-slice\"", at + 1)) ++slices;
+  CHECK(slices == shaded_tiles);
+  const size_t kc = html.find("id=\"chart-keys\"");
+  const std::string keys = html.substr(kc, html.find("</svg>", kc) - kc);
+  size_t bars = 0;
+  for (size_t at = keys.find("class=\"bar\""); at != std::string::npos; at = keys.find("class=\"bar\"", at + 1)) ++bars;
+  const size_t nkeys = data["keys"].size();
+  CHECK(bars == (nkeys <= 24 ? nkeys : 25));
+  CHECK(keys.find(data["keys"][0]["colour"].get<std::string>()) != std::string::npos);
+
+  if (!haveChromium()) {
+    WARN("SKIPPED: /usr/bin/chromium is absent (scripts/install_deps.sh installs it)");
+    return;
+  }
+  // In the browser: each chart is in the DOM with the size it declares (the page reports
+  // "id:width:height" for every svg.chart after layout).
+  const std::string dom_path = rep.dir + "/charts_dom.html";
+  REQUIRE(run(chromium("--dump-dom file://" + rep.html, rep.dir + "/charts.log") + " > " + dom_path) == 0);
+  const std::string dom = slurp(dom_path);
+  std::smatch m;
+  REQUIRE(std::regex_search(dom, m, std::regex("data-charts=\"([^\"]*)\"")));
+  std::map<std::string, std::pair<int, int>> laid_out;
+  std::istringstream in(m[1].str());
+  for (std::string item; in >> item;) {
+    const size_t c1 = item.find(':'), c2 = item.rfind(':');
+    laid_out[item.substr(0, c1)] = {std::stoi(item.substr(c1 + 1, c2 - c1 - 1)), std::stoi(item.substr(c2 + 1))};
+  }
+  for (const std::string& id : ids) {
+    INFO("chart " << id);
+    REQUIRE(laid_out.count(id) == 1);
+    CHECK(laid_out[id].first > 100);
+    CHECK(laid_out[id].second > 50);
+    CHECK(laid_out[id] == declared[id]);
+  }
 }
