@@ -53,6 +53,7 @@ add_executable(tileshade
   bench_measure.cpp
   bench_sweep.cpp
   bench_recording.cpp
+  bench_scenes.cpp
 )
 target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
+#include "cli/bench_scenes.h"
 #include "cli/catalog_loading.h"
 #include "cli/commands.h"
 #include "cli/render_settings.h"
@@ -126,6 +127,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
+  spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   long long frames;
@@ -143,6 +145,10 @@ int runBench(const Argv& argv) {
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
   const std::shared_ptr<const Catalog> recording_catalog = have == BenchCatalog::Loaded ? catalog : nullptr;
+  if (args.has("compare-scenes")) {
+    if (!runSceneComparison(args.get("compare-scenes"), recording_catalog, frames, &err)) return fail("bench", err);
+    return 0;
+  }
   if (args.has("recording-only")) {
     if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
     return 0;
