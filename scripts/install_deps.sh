@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(clang-19 lld-19 llvm-19 libclang-19-dev libclang-rt-19-dev libglm-dev libopenexr-dev
           catch2 nlohmann-json3-dev zlib1g-dev libpng-dev ninja-build cmake distcc libsodium-dev chromium
-          libtinyobjloader-dev libtinygltf-dev libembree-dev libstb-dev unzip)
+          libtinyobjloader-dev libtinygltf-dev libembree-dev libstb-dev unzip valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
