@@ -1,4 +1,4 @@
-// tests/test_scene_import_gltf.cpp — glTF written by tinygltf itself: .glb equals .gltf, KHR_lights_punctual, and the metallic-roughness, occlusion and emissive textures.
+// tests/test_scene_import_gltf.cpp — glTF written by tinygltf itself: .glb equals .gltf, KHR_lights_punctual, the metallic-roughness, occlusion, emissive and alpha-mask textures, placed lights.
 #include <cmath>
 #include <numbers>
 
@@ -277,4 +277,103 @@ TEST_CASE("glTF metallic-roughness, occlusion and emissive textures change mater
   CHECK(std::abs(int(byteOf(g.gb1[rt], 1)) - srgbCode(0.5 * srgbDecode(128.0 / 255.0))) <= 1);
   CHECK(int(byteOf(g.gb1[rt], 2)) == 0);
   CHECK(int(byteOf(g.gb2[rt], 2)) == unorm(1.0 / TS_EMISSIVE_SCALE));  // max component 1, over the scale
+}
+
+namespace {
+
+/// A MASK quad at z = 0 whose base texture has alpha `alpha` everywhere, in front of an opaque
+/// quad at z = -1; the glTF camera at (0, 0, 3) as above; no lights.
+tinygltf::Model maskedScene(uint8_t alpha) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.resize(1);
+  tinygltf::Material leaf;
+  leaf.name = "leaf";
+  leaf.alphaMode = "MASK";
+  leaf.alphaCutoff = 0.5;
+  leaf.pbrMetallicRoughness.baseColorFactor = {0.2, 0.6, 0.1, 1.0};
+  leaf.pbrMetallicRoughness.metallicFactor = 0.0;
+  leaf.pbrMetallicRoughness.baseColorTexture.index = addUniformTexture(m, "leaf", 255, 255, 255);
+  m.images.back().image.assign(4 * 4 * 4, 255);
+  for (size_t i = 3; i < m.images.back().image.size(); i += 4) m.images.back().image[i] = alpha;
+  tinygltf::Material wall;
+  wall.name = "wall";
+  wall.pbrMetallicRoughness.metallicFactor = 0.0;
+  m.materials = {leaf, wall};
+  tinygltf::Scene scene;
+  scene.nodes.push_back(addQuad(m, -1, 1, 0));
+  scene.nodes.push_back(addQuad(m, -1, 1, 1));
+  m.nodes.back().translation = {0, 0, -1};
+  tinygltf::Camera cam;
+  cam.type = "perspective";
+  cam.perspective.yfov = 0.5;
+  cam.perspective.aspectRatio = 1.0;
+  cam.perspective.znear = 0.1;
+  m.cameras.push_back(cam);
+  tinygltf::Node cn;
+  cn.camera = 0;
+  cn.translation = {0, 0, 3};
+  m.nodes.push_back(cn);
+  scene.nodes.push_back(int(m.nodes.size() - 1));
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("an alpha-masked glTF material is foliage where its texture is opaque and lets rays through where it is not", "[import]") {
+  const std::string dir = test::scratchDir("import_gltf_mask");
+  const ImportResult opaque = importFile(writeScene(maskedScene(255), dir, "opaque.glb", true));
+  const ImportResult clear = importFile(writeScene(maskedScene(0), dir, "clear.glb", true));
+  const GBuffer& o = opaque.frames[0].gbuffer;
+  const GBuffer& c = clear.frames[0].gbuffer;
+  const size_t i = o.index(8, 8);
+  REQUIRE(o.z[i] < kSkyThreshold);
+  REQUIRE(c.z[i] < kSkyThreshold);
+  CHECK(byteOf(o.gb2[i], 3) == TS_MATERIAL_FOLIAGE);
+  CHECK(int(byteOf(o.gb2[i], 2)) == unorm(0.5));  // transmission parameter
+  CHECK(int(byteOf(o.gb1[i], 1)) == srgbCode(0.6));
+  // Alpha 0 < cutoff 0.5: the ray passes the leaf and hits the wall 1 unit further (deeper depth).
+  CHECK(byteOf(c.gb2[i], 3) == TS_MATERIAL_STANDARD);
+  CHECK((c.z[i] >> 8) > (o.z[i] >> 8));
+}
+
+TEST_CASE("a model without lights gets --lights N placed lights, radii 5-15% of its diagonal, near its surfaces", "[import]") {
+  const std::string dir = test::scratchDir("import_placed_lights");
+  const std::string path = writeScene(maskedScene(255), dir, "placed.gltf", false);
+  ImportOptions o;
+  o.width = 16;
+  o.height = 16;
+  o.num_lights = 40;
+  o.seed = 7;
+  ImportResult r;
+  std::string err;
+  REQUIRE(importScene(path, o, &r, &err));
+  CHECK(r.lights_source == "placed (seed 7)");
+  const std::vector<Light>& L = r.frames[0].lights.lights;
+  REQUIRE(L.size() == 40);
+  // Bounds: x, y in [-1, 1], z in [-1, 0]; diagonal sqrt(4 + 4 + 1) = 3.
+  const double diag = 3.0;
+  int points = 0, spots = 0, lines = 0;
+  for (const Light& l : L) {
+    CHECK(l.radius >= 0.05 * diag - 1e-9);
+    CHECK(l.radius <= 0.15 * diag + 1e-9);
+    // Within 8% of the diagonal of the quads (the largest offset along a surface normal).
+    CHECK(std::abs(l.position.x) <= 1.0 + 0.08 * diag);
+    CHECK(std::abs(l.position.y) <= 1.0 + 0.08 * diag);
+    CHECK(l.position.z >= -1.0 - 0.08 * diag);
+    CHECK(l.position.z <= 0.08 * diag);
+    points += l.type == LightType::Point;
+    spots += l.type == LightType::Spot;
+    lines += l.type == LightType::Line;
+  }
+  CHECK(points > 0);
+  CHECK(spots > 0);
+  CHECK(lines > 0);
+  // Another seed places them elsewhere.
+  o.seed = 8;
+  ImportResult r2;
+  REQUIRE(importScene(path, o, &r2, &err));
+  CHECK(lightsToJson(r2.frames[0].lights) != lightsToJson(r.frames[0].lights));
 }
