@@ -7,6 +7,7 @@
 
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
+#include "cli/bench_scenes.h"
 #include "cli/catalog_loading.h"
 #include "cli/commands.h"
 #include "cli/render_settings.h"
@@ -103,7 +104,7 @@ int runBench(const Argv& argv) {
   CommandSpec spec{
       "bench",
       "tileshade bench [--scene default | --gbuffer G --lights L] [--frames N] [--quick]\n"
-      "                [--permutations DIR] [--perm-only] [--plot FILE.png]",
+      "                [--permutations DIR] [--perm-only] [--plot FILE.svg]",
       "Renders the scene with the reference and with each uber configuration (each optimisation\n"
       "off in turn, 1 and 2 workers, sg specular, each culling level, each ISA), --frames times\n"
       "per configuration, and prints median frame time, speed-up, culling share, lit light-pixels,\n"
@@ -111,7 +112,7 @@ int runBench(const Argv& argv) {
       "With a catalog (--permutations DIR, or blobs embedded beyond the übershaders) it adds perm\n"
       "rows, measured interleaved frame by frame: perm vs uber (errors, differing pixels), the same on\n"
       "a diffuse-dominant variant of the scene, overlay-cache hit rates and miss cost, LRU vs\n"
-      "flush-all, grouping by key on/off, and an overlay-size sweep (table + PNG chart).\n"
+      "flush-all, grouping by key on/off, and an overlay-size sweep (table + SVG chart).\n"
       "Recording-cost rows: the frame recorder off and on, interleaved (--recording-only: just those).\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
@@ -124,8 +125,9 @@ int runBench(const Argv& argv) {
     spec.options.push_back(o);
   }
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
-  spec.options.push_back({"plot", "FILE.png", "overlay-size sweep chart (default bench_overlay.png)"});
+  spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
+  spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   long long frames;
@@ -143,6 +145,10 @@ int runBench(const Argv& argv) {
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
   const std::shared_ptr<const Catalog> recording_catalog = have == BenchCatalog::Loaded ? catalog : nullptr;
+  if (args.has("compare-scenes")) {
+    if (!runSceneComparison(args.get("compare-scenes"), recording_catalog, frames, &err)) return fail("bench", err);
+    return 0;
+  }
   if (args.has("recording-only")) {
     if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
     return 0;
@@ -174,7 +180,7 @@ int runBench(const Argv& argv) {
   pin.catalog_label = catalog_label;
   pin.frames = frames;
   pin.quick = args.has("quick");
-  pin.plot_path = args.get("plot", "bench_overlay.png");
+  pin.plot_path = args.get("plot", "bench_overlay.svg");
   return runPermBench(pin);
 }
 

@@ -142,13 +142,12 @@ add_dependencies(build_tests tileshade-build tileshade)
 tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA ${TILESHADE_KERNEL_ISAS})
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
-# The PNG encoder and line chart of `tileshade bench --plot` (cli/png_plot.h).
-find_package(ZLIB REQUIRED)
+# The SVG charts of the HTML report and `tileshade bench --plot` (cli/svg_chart.h).
 add_executable(plot_tests
   main.cpp
-  test_png_plot.cpp
+  test_svg_chart.cpp
 )
-target_link_libraries(plot_tests PRIVATE ts_test_support ts_png_plot ZLIB::ZLIB)
+target_link_libraries(plot_tests PRIVATE ts_test_support ts_svg_chart)
 catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
 
 # The frame recorder and render's debug outputs (EXR layers, trace, culling validation).
@@ -177,9 +176,11 @@ add_executable(import_tests
   main.cpp
   test_scene_import_models.cpp
   test_scene_import_parity.cpp
+  test_scene_import_gltf.cpp
   embedded_key_set.cpp
 )
-target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool)
+find_package(TinyGLTF REQUIRED CONFIG)
+target_link_libraries(import_tests PRIVATE ts_scene_import ts_test_support ts_runtime ts_reference ts_build_tool TinyGLTF::TinyGLTF)
 target_compile_options(import_tests PRIVATE -Wno-psabi)
 catch_discover_tests(import_tests TEST_PREFIX "import: " PROPERTIES TIMEOUT 600)
 add_test(NAME "import: import-scene command line: exit codes, messages, no partial output, views"
