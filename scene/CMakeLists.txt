@@ -15,5 +15,7 @@ add_library(ts_scene STATIC
   default_scene_props.cpp
   default_scene_surface.cpp
   image_compare.cpp
+  flip.cpp
+  flip_color.cpp
 )
 target_link_libraries(ts_scene PUBLIC tileshade_flags OpenEXR::OpenEXR Threads::Threads)

@@ -23,6 +23,7 @@ add_executable(format_tests
   test_hdr_image.cpp
   test_third_party_exr.cpp
   test_image_compare.cpp
+  test_flip.cpp
 )
 target_link_libraries(format_tests PRIVATE ts_test_support)
 catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
