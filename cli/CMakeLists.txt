@@ -22,6 +22,7 @@ configure_file(report_page_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rep
 find_package(PNG REQUIRED)
 add_library(ts_debug_outputs STATIC
   png_image.cpp
+  flip_png.cpp
   debug_views.cpp
   debug_exr.cpp
   trace_json.cpp
@@ -32,6 +33,11 @@ add_library(ts_debug_outputs STATIC
 )
 target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene PNG::PNG)
+
+# `tileshade error-report`: settings, interleaved measurement, Pareto front, report files (a
+# library so tests/test_error_report.cpp checks its figures against its own computation).
+add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp)
+target_link_libraries(ts_error_report PUBLIC ts_debug_outputs ts_runtime ts_reference ts_scene)
 
 add_executable(tileshade
   main.cpp
@@ -53,8 +59,10 @@ add_executable(tileshade
   bench_measure.cpp
   bench_sweep.cpp
   bench_recording.cpp
+  cmd_error_report.cpp
+  cmd_math_accuracy.cpp
 )
-target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot ts_debug_outputs)
+target_link_libraries(tileshade PRIVATE ts_args ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the
@@ -62,3 +70,5 @@ target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURC
 file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)
 tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ${default_keys} ISA avx2 avx512)
+# The kernel's 16-lane math compiled into the host (x86-64-v3) for `tileshade math-accuracy`.
+set_source_files_properties(cmd_math_accuracy.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

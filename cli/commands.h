@@ -16,6 +16,8 @@ int runImportScene(const Argv& argv);
 int runCompare(const Argv& argv);
 int runReport(const Argv& argv);
 int runBench(const Argv& argv);
+int runErrorReport(const Argv& argv);
+int runMathAccuracy(const Argv& argv);
 int runScan(const Argv& argv);
 int runBuild(const Argv& argv);
 int runKeygen(const Argv& argv);

@@ -21,6 +21,8 @@ const Command kCommands[] = {
     {"compare", tileshade::cli::runCompare, "error metrics between two EXR images"},
     {"report", tileshade::cli::runReport, "which subtiles changed key, kernel or cost between two recorded frames"},
     {"bench", tileshade::cli::runBench, "speed against error of every optimisation, side by side"},
+    {"error-report", tileshade::cli::runErrorReport, "every approximation's time and error per scene: Pareto charts, FLIP, JSON/CSV/HTML"},
+    {"math-accuracy", tileshade::cli::runMathAccuracy, "ULP error and ns per call of the kernel's exp2, log2, pow, rsqrt against double"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
     {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
     {"watch", tileshade::cli::runWatch, "render while the master shader is edited: hot reload of kernels"},

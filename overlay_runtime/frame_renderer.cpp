@@ -76,7 +76,8 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     adoptPendingCatalog();
     FrameSetup setup;
     // --cull none also skips the camera-frustum cull.
-    if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None)) return false;
+    if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None, options_.attenuation_cutoff))
+      return false;
     // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
     if (out->width != gbuffer.width || out->height != gbuffer.height ||
         out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
@@ -91,7 +92,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       ctx_.recorder = rec;
       if (rec->options().validate_culling && options_.cull != CullMode::None) {
         // Every light of the file (but R = 0), so the camera cull's removals are checked too.
-        if (!prepareFrame(gbuffer, lights, &all_lights, err, false)) return false;
+        if (!prepareFrame(gbuffer, lights, &all_lights, err, false, options_.attenuation_cutoff)) return false;
         visible.assign(setup.lights_in_file, 0);
         for (const auto& list : setup.lights)
           for (const FrameLight& f : list) visible[f.file_index] = 1;

@@ -132,7 +132,7 @@ enum class Conversion { Ok, ZeroRadius, OutsideView };
 // Converts one file light; fails when it can never contribute (R = 0, or a line light that cannot
 // reach the view volume).
 static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, const ViewBox& view,
-                               FrameLight* out) {
+                               double attenuation_cutoff, FrameLight* out) {
   if (!(in.radius > 0.0)) return Conversion::ZeroRadius;
   FrameLight f;
   f.file_index = index;
@@ -140,7 +140,7 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
            : in.type == LightType::Spot ? TS_LIGHT_SPOT
                                         : TS_LIGHT_LINE;
   ts_Light& k = f.kernel;
-  const double R = in.radius;
+  const double R = attenuationCutoffRadius(in.radius, attenuation_cutoff);
   k.threshold = float(-1.0 / (TS_ATT_BIAS + R * R));
   // Beyond d2 = R^2 + 1e-5 (0.01 + R^2), 1 / (0.01 + d2) is below -threshold by 1e-5 relative,
   // far more than float rounding of the kernel's attenuation: att is exactly 0 there.
@@ -247,8 +247,15 @@ static void screenRect(const FrameLight& f, const Camera& camera, const glm::dve
   out->rect_y1 = int(std::clamp(std::ceil(y_hi) + 2.0, 0.0, double(height)));
 }
 
+double attenuationCutoffRadius(double radius, double cutoff) {
+  if (!(cutoff > 0.0)) return radius;
+  const double far = 1.0 / (TS_ATT_BIAS + radius * radius);
+  const double peak = 1.0 / TS_ATT_BIAS - far;
+  return std::sqrt(std::max(0.0, 1.0 / (std::min(cutoff, 1.0) * peak + far) - TS_ATT_BIAS));
+}
+
 bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
-                  bool camera_cull) {
+                  bool camera_cull, double attenuation_cutoff) {
   FrameSetup s;
   if (!makeCameraRelative(gbuffer.camera, &s.camera, err)) return false;
   s.constants = makeFrameConstants(s.camera, gbuffer.width, gbuffer.height, gbuffer.irradiance_scale);
@@ -259,7 +266,7 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
   const ViewBox view = viewBox(s.camera, gbuffer.width, gbuffer.height);
   for (size_t i = 0; i < lights.lights.size(); ++i) {
     FrameLight f;
-    const Conversion c = convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, &f);
+    const Conversion c = convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, attenuation_cutoff, &f);
     if (c == Conversion::ZeroRadius) {
       ++s.lights_dropped_zero_radius;
       continue;

@@ -58,8 +58,16 @@ struct FrameSetup {
 
 /// Builds everything the tile pipeline needs for one frame. Fails only on an invalid camera.
 /// camera_cull = false keeps lights outside the camera frustum too (for --cull none).
+/// attenuation_cutoff > 0 (an approximation, off by default) shades each light as if its radius
+/// were attenuationCutoffRadius(R, cutoff).
 bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
-                  bool camera_cull = true);
+                  bool camera_cull = true, double attenuation_cutoff = 0.0);
+
+/// The attenuation cut-off approximation: the radius R' < R at which the shipping attenuation
+/// 1/(0.01 + d^2) - 1/(0.01 + R^2) falls to `cutoff` times its peak (d = 0). A light shaded with
+/// R' reaches exactly 0 there (a continuous window, lower by that much everywhere) and is culled
+/// from the smaller volume. cutoff <= 0 returns R (the shipping, exact setting).
+double attenuationCutoffRadius(double radius, double cutoff);
 
 /// The conditioned NDC -> camera-relative reconstruction constants (kernel_abi.h).
 ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, int height,

@@ -31,6 +31,8 @@ struct RenderOptions {
   int workers = 0;                   ///< 0 = all hardware threads
   CullMode cull = CullMode::Full;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
+  /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
+  double attenuation_cutoff = 0.0;
   KernelIsa isa = KernelIsa::Avx512;
   bool isa_forced = false;           ///< false: the best the CPU runs
   size_t local_store_bytes = kDefaultLocalStoreBytes;

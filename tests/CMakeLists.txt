@@ -100,6 +100,16 @@ target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference
 target_compile_options(perm_tests PRIVATE -Wno-psabi)
 catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
 
+# Speed against error (cli/error_report.h): its figures against separate computations, the Pareto
+# front, the files; and the accuracy sweep of uber against the reference (seeds, sizes, lines).
+add_executable(pareto_tests
+  main.cpp
+  test_error_report.cpp
+  test_accuracy_sweep.cpp
+)
+target_link_libraries(pareto_tests PRIVATE ts_test_support ts_error_report)
+catch_discover_tests(pareto_tests TEST_PREFIX "pareto: " PROPERTIES TIMEOUT 300)
+
 # The one option parser of tileshade and tileshade-build (cli/arguments.h).
 add_executable(args_tests
   main.cpp

@@ -1,0 +1,194 @@
+// cli/cmd_math_accuracy.cpp — `tileshade math-accuracy`: the kernel's exp2, log2, pow and rsqrt against double (max ULP, max rel, ns per call), in the style of SLEEF's tables.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "cli/commands.h"
+// The kernel is compiled with -ffp-contract=off (master_shader/CMakeLists.txt): so is its math here.
+#pragma clang fp contract(off)
+#include "master_shader/kernel_math.h"
+
+namespace tileshade::cli {
+
+namespace {
+
+// The kernel's rsqrt estimate (ts_rsqrt_nonneg) with `steps` Newton steps; steps = 3 is
+// bit-identical to the kernel's function (checked below before it is reported).
+vf rsqrtSteps(vf x, int steps) {
+  const vf half_x = vsplat(0.5f) * x;
+  vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
+  for (int i = 0; i < steps; ++i) y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  return y;
+}
+
+float floatOf(uint32_t bits) {
+  float f;
+  std::memcpy(&f, &bits, 4);
+  return f;
+}
+uint32_t bitsOf(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+
+// ULP of the float nearest to `want` (the spacing of floats in its binade).
+double ulpAt(double want) {
+  const double a = std::fabs(want);
+  if (a < 1.1754943508222875e-38) return std::ldexp(1.0, -149);
+  int e;
+  std::frexp(a, &e);
+  return std::ldexp(1.0, e - 24);
+}
+
+struct Accuracy {
+  double max_ulp = 0, max_rel = 0, worst_x = 0;
+  uint64_t count = 0;
+};
+
+// Every float whose bits lie in [lo_bits, hi_bits] (a contiguous range of one sign), 16 lanes at a
+// time, split over the cores.
+Accuracy exhaustive(uint32_t lo_bits, uint32_t hi_bits, const std::function<vf(vf)>& f, double (*want)(double),
+                    double rel_floor) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<Accuracy> part(cores);
+  std::vector<std::thread> threads;
+  const uint64_t total = uint64_t(hi_bits) - lo_bits + 1;
+  for (unsigned t = 0; t < cores; ++t)
+    threads.emplace_back([&, t] {
+      Accuracy& a = part[t];
+      const uint64_t begin = lo_bits + total * t / cores, end = lo_bits + total * (t + 1) / cores;
+      for (uint64_t b = begin; b < end; b += 16) {
+        vf x;
+        for (int k = 0; k < 16; ++k) x[k] = floatOf(uint32_t(std::min<uint64_t>(b + uint64_t(k), end - 1)));
+        const vf y = f(x);
+        for (int k = 0; k < 16 && b + uint64_t(k) < end; ++k) {
+          const double w = want(double(x[k]));
+          const double d = std::fabs(double(y[k]) - w);
+          const double ulp = d / ulpAt(w);
+          if (ulp > a.max_ulp) {
+            a.max_ulp = ulp;
+            a.worst_x = x[k];
+          }
+          if (std::fabs(w) >= rel_floor) a.max_rel = std::max(a.max_rel, d / std::fabs(w));
+          ++a.count;
+        }
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  Accuracy r;
+  for (const Accuracy& a : part) {
+    if (a.max_ulp > r.max_ulp) {
+      r.max_ulp = a.max_ulp;
+      r.worst_x = a.worst_x;
+    }
+    r.max_rel = std::max(r.max_rel, a.max_rel);
+    r.count += a.count;
+  }
+  return r;
+}
+
+double nsPerCall(const std::function<vf(vf)>& f, float lo, float hi) {
+  std::vector<vf> in(4096);
+  for (size_t i = 0; i < in.size(); ++i)
+    for (int k = 0; k < 16; ++k) in[i][k] = lo + (hi - lo) * float((i * 16 + size_t(k)) % 9973) / 9973.0f;
+  vf sink = vsplat(0.0f);
+  double best = 1e300;
+  for (int rep = 0; rep < 7; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int pass = 0; pass < 20; ++pass)
+      for (const vf& v : in) sink = sink + f(v);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, s * 1e9 / (20.0 * double(in.size()) * 16.0));
+  }
+  volatile float keep = sink[0];
+  (void)keep;
+  return best;
+}
+
+double exp2d(double x) { return std::exp2(x); }
+double log2d(double x) { return std::log2(x); }
+double rsqrtd(double x) { return 1.0 / std::sqrt(x); }
+
+}  // namespace
+
+int runMathAccuracy(const Argv& argv) {
+  const CommandSpec spec{
+      "math-accuracy",
+      "tileshade math-accuracy",
+      "Measures the kernel's own math (master_shader/kernel_math.h) against double-precision libm:\n"
+      "max error in ULPs of the float result, max relative error, and ns per call (16 lanes at a\n"
+      "time on one core, best of 7). Exhaustive over every float of the stated range, which covers\n"
+      "the inputs the kernel uses; pow is sampled (two arguments). The rsqrt rows show the\n"
+      "kernel's estimate with 1, 2 and 3 (shipping) Newton steps.",
+      {},
+      0,
+      0};
+  Arguments args;
+  if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  struct Row {
+    const char* name;
+    const char* range;
+    uint32_t lo, hi;
+    std::function<vf(vf)> f;
+    double (*want)(double);
+    double rel_floor;
+    float time_lo, time_hi;
+  };
+  const std::vector<Row> rows = {
+      {"ts_exp2", "[-126, -2^-20] every float", bitsOf(-std::ldexp(1.0f, -20)), bitsOf(-126.0f), ts_exp2, exp2d, 0, -30, 0},
+      {"ts_exp2", "[2^-20, 127] every float", bitsOf(std::ldexp(1.0f, -20)), bitsOf(127.0f), ts_exp2, exp2d, 0, 0, 30},
+      {"ts_log2", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2, log2d, 1e-30, 0.01f, 1},
+      {"ts_log2", "(1, 2^24] every float", bitsOf(1.0f) + 1, bitsOf(16777216.0f), ts_log2, log2d, 1e-30, 1, 1000},
+      {"ts_rsqrt_nonneg", "[1, 4) every float (= all normals)", bitsOf(1.0f), bitsOf(4.0f) - 1, ts_rsqrt_nonneg, rsqrtd, 0, 0.01f, 100},
+      {"rsqrt 2 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return rsqrtSteps(x, 2); }, rsqrtd, 0, 0.01f, 100},
+      {"rsqrt 1 Newton step", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return rsqrtSteps(x, 1); }, rsqrtd, 0, 0.01f, 100},
+  };
+  // The 3-step local copy must be the kernel's function before its rows stand for it.
+  for (float x : {1.0f, 1.5f, 2.0f, 3.999f, 1e-10f, 7e12f}) {
+    const vf a = rsqrtSteps(vsplat(x), 3), b = ts_rsqrt_nonneg(vsplat(x));
+    if (bitsOf(a[0]) != bitsOf(b[0])) return fail("math-accuracy", "rsqrt copy differs from ts_rsqrt_nonneg");
+  }
+  std::printf("%-22s %-36s %14s %10s %12s %14s %8s\n", "function", "input range", "floats", "max ULP", "max rel",
+              "worst x", "ns/call");
+  for (const Row& r : rows) {
+    const uint32_t lo = std::min(r.lo, r.hi), hi = std::max(r.lo, r.hi);
+    const Accuracy a = exhaustive(lo, hi, r.f, r.want, r.rel_floor);
+    std::printf("%-22s %-36s %14llu %10.2f %12.3e %14.7g %8.3f\n", r.name, r.range, (unsigned long long)a.count,
+                a.max_ulp, a.max_rel, a.worst_x, nsPerCall(r.f, r.time_lo, r.time_hi));
+    std::fflush(stdout);
+  }
+  // pow on the specular domain: x in (0, 1], n in [2, 2048]; sampled, results >= 2^-24 only.
+  for (float n : {2.0f, 16.0f, 128.0f, 1024.0f, 2048.0f}) {
+    Accuracy a;
+    for (uint32_t b = bitsOf(std::ldexp(1.0f, -24)); b <= bitsOf(1.0f); b += 7) {
+      const float x = floatOf(b);
+      const double w = std::pow(double(x), double(n));
+      if (w < std::ldexp(1.0, -24)) continue;
+      const double got = ts_pow_unit(vsplat(x), vsplat(n))[0];
+      const double d = std::fabs(got - w);
+      if (d / ulpAt(w) > a.max_ulp) {
+        a.max_ulp = d / ulpAt(w);
+        a.worst_x = x;
+      }
+      a.max_rel = std::max(a.max_rel, d / w);
+      ++a.count;
+    }
+    char name[64], range[64];
+    std::snprintf(name, sizeof name, "ts_pow_unit n=%g", double(n));
+    std::snprintf(range, sizeof range, "(0, 1], every 7th float, x^n >= 2^-24");
+    std::printf("%-22s %-36s %14llu %10.2f %12.3e %14.7g %8.3f\n", name, range, (unsigned long long)a.count, a.max_ulp,
+                a.max_rel, a.worst_x, nsPerCall([n](vf x) { return ts_pow_unit(x, vsplat(n)); }, 0.5f, 1.0f));
+    std::fflush(stdout);
+  }
+  std::printf("\nULP: |kernel - double| in units of the last place of the float nearest the double result.\n"
+              "max rel: over results >= the row's floor. ns/call: per lane, 16 lanes per call, one core.\n");
+  return 0;
+}
+
+}  // namespace tileshade::cli

@@ -1,0 +1,83 @@
+// cli/error_report.h — `tileshade error-report`: every approximation's speed and error per scene, the Pareto front, and the report files.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "overlay_runtime/catalog.h"
+#include "overlay_runtime/render_options.h"
+#include "scene/default_scene.h"
+#include "scene/flip.h"
+#include "scene/image_compare.h"
+
+namespace tileshade::cli {
+
+/// One setting of the approximations: a name, what it changes, and the render options.
+struct ReportSetting {
+  std::string name;
+  std::string what;
+  RenderOptions options;
+  bool shipping = false;  ///< the default `render` setting
+};
+
+/// Every approximation alone (on and off against the shipping setting) and the shipping
+/// combinations (exact and SG specular), in report order; the first is the shipping one.
+std::vector<ReportSetting> errorReportSettings();
+
+/// A pixel with one of the largest relative errors of a setting.
+struct WorstPixel {
+  int x = 0, y = 0;
+  double rel = 0;            ///< max over R, G, B of |t - r| / max(|r|, floor)
+  float reference[3] = {0, 0, 0}, test[3] = {0, 0, 0};
+  int material = 0;          ///< G-buffer material id (gb2 >> 24)
+  std::string key;           ///< the subtile's canonical permutation key (names)
+};
+
+struct ReportPoint {
+  ReportSetting setting;
+  // Speed: frames interleaved with every other setting's.
+  std::vector<double> frame_ms;
+  double median_ms = 0, q1_ms = 0, q3_ms = 0, min_ms = 0, max_ms = 0;
+  uint64_t lit_light_pixels = 0;
+  int workers = 0;
+  double ns_per_lit_px_core = 0;  ///< median frame x workers / lit light-pixels (of this setting)
+  // Error against the double-precision reference (exact specular) of the scene.
+  CompareResult compare;
+  double ldr_flip_mean = 0, hdr_flip_mean = 0, hdr_flip_p99 = 0, hdr_flip_max = 0;
+  std::vector<WorstPixel> worst;
+  int64_t perm_pixels_differing = -1;  ///< perm (embedded catalog) vs uber, -1 when not checked
+  bool on_front = false;
+};
+
+struct SceneReport {
+  std::string name;   ///< short id, used in file names
+  std::string label;  ///< what the scene is
+  int width = 0, height = 0;
+  size_t lights = 0;
+  double reference_seconds = 0;
+  FlipExposures exposures;
+  std::vector<ReportPoint> points;
+  FlipMap shipping_map, worst_map;  ///< HDR-FLIP maps of the shipping and the worst setting
+  std::string worst_name;
+};
+
+/// Renders the scene's reference once, then every setting `frames` times interleaved (after one
+/// warm-up frame each), and computes each setting's errors, worst pixels and, with catalogs
+/// (perm_catalogs[0] exact, [1] sg specular; null = not checked), perm against uber.
+bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings, int frames,
+                  const std::shared_ptr<const Catalog> perm_catalogs[2], SceneReport* out, std::string* err);
+
+/// Marks the points on the Pareto front of (median_ms, hdr_flip_mean): no other point is at least
+/// as fast and at least as accurate, and strictly better in one.
+void markParetoFront(std::vector<ReportPoint>* points);
+
+/// The inline SVG chart of one scene (time on x, HDR-FLIP mean on y, front highlighted, labels).
+std::string paretoSvg(const SceneReport& scene);
+
+/// Writes DIR/report.json, DIR/points.csv, DIR/index.html, DIR/<scene>_pareto.svg and the FLIP
+/// map PNGs, all or nothing.
+bool writeErrorReport(const std::string& dir, const std::vector<SceneReport>& scenes,
+                      const std::vector<std::string>& notes, std::string* err);
+
+}  // namespace tileshade::cli

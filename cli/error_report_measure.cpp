@@ -1,0 +1,207 @@
+// cli/error_report_measure.cpp — the settings of `tileshade error-report` and their interleaved measurement against the reference.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cli/bench_perm.h"
+#include "cli/error_report.h"
+#include "overlay_runtime/frame_recording.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "reference/reference_shader.h"
+
+namespace tileshade::cli {
+
+std::vector<ReportSetting> errorReportSettings() {
+  std::vector<ReportSetting> s;
+  auto add = [&](const std::string& name, const std::string& what, auto tweak) {
+    ReportSetting r{name, what, RenderOptions{}, false};
+    tweak(r.options);
+    s.push_back(r);
+  };
+  add("shipping", "exact specular, LUT unpacking, att-skip, diffuse-fast, sky-skip, full culling, no cut-off",
+      [](RenderOptions&) {});
+  s.back().shipping = true;
+  add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",
+      [](RenderOptions& o) { o.specular_sg = true; });
+  add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
+      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
+  add("no att-skip", "no per-quad skip of lights whose 16 attenuations are 0",
+      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
+  add("no diffuse-fast", "no per-quad diffuse-only path",
+      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
+  add("no sky-skip", "all-sky quads shaded", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS; });
+  add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
+      [](RenderOptions& o) { o.cull = CullMode::Subtile; });
+  add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });
+  for (double c : {1e-3, 1e-2, 3e-2, 1e-1}) {
+    char name[64], what[96];
+    std::snprintf(name, sizeof name, "cutoff %g", c);
+    std::snprintf(what, sizeof what, "attenuation cut where it falls to %g of its peak (smaller radius)", c);
+    add(name, what,
+        [c](RenderOptions& o) { o.attenuation_cutoff = c; });
+  }
+  add("sg + cutoff 0.01", "sg specular and the 1e-2 attenuation cut-off", [](RenderOptions& o) {
+    o.specular_sg = true;
+    o.attenuation_cutoff = 1e-2;
+  });
+  return s;
+}
+
+namespace {
+
+double quantileOf(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t lo = size_t(pos);
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (pos - double(lo)) * (v[hi] - v[lo]);
+}
+
+std::vector<WorstPixel> worstPixels(const FloatImage& ref, const FloatImage& test, const GBuffer& g, size_t count) {
+  std::vector<WorstPixel> all;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x) {
+      const size_t i = size_t(y) * size_t(ref.width) + size_t(x);
+      const float* r = &ref.rgba[4 * i];
+      const float* t = &test.rgba[4 * i];
+      if (std::max({r[0], r[1], r[2]}) < kCompareFloor) continue;
+      double rel = 0;
+      for (int c = 0; c < 3; ++c) rel = std::max(rel, std::fabs(double(t[c]) - r[c]) / std::max(std::fabs(double(r[c])), kCompareFloor));
+      if (!(rel > 0)) continue;
+      WorstPixel w;
+      w.x = x;
+      w.y = y;
+      w.rel = rel;
+      for (int c = 0; c < 3; ++c) {
+        w.reference[c] = r[c];
+        w.test[c] = t[c];
+      }
+      w.material = int(g.gb2[g.index(x, y)] >> 24);
+      all.push_back(w);
+    }
+  const size_t n = std::min(count, all.size());
+  std::partial_sort(all.begin(), all.begin() + std::ptrdiff_t(n), all.end(),
+                    [](const WorstPixel& a, const WorstPixel& b) { return a.rel > b.rel; });
+  all.resize(n);
+  return all;
+}
+
+int64_t differingPixels(const HdrImage& a, const HdrImage& b) {
+  int64_t n = 0;
+  for (size_t i = 0; i < a.rgba.size(); i += 4)
+    n += (a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1] || a.rgba[i + 2] != b.rgba[i + 2] ||
+          a.rgba[i + 3] != b.rgba[i + 3]);
+  return n;
+}
+
+}  // namespace
+
+bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings, int frames,
+                  const std::shared_ptr<const Catalog> perm_catalogs[2], SceneReport* out, std::string* err) {
+  out->width = scene.gbuffer.width;
+  out->height = scene.gbuffer.height;
+  out->lights = scene.lights.lights.size();
+  HdrImage reference;
+  ReferenceStats rs;
+  if (!renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, err)) return false;
+  out->reference_seconds = rs.seconds;
+  const FloatImage ref_f = toFloatImage(reference);
+
+  std::vector<std::unique_ptr<FrameRenderer>> renderers;
+  std::vector<HdrImage> images(settings.size());
+  out->points.clear();
+  for (const ReportSetting& s : settings) {
+    auto r = FrameRenderer::create(s.options, err);
+    if (!r) {
+      *err = s.name + ": " + *err;
+      return false;
+    }
+    renderers.push_back(std::move(r));
+    out->points.push_back(ReportPoint{});
+    out->points.back().setting = s;
+  }
+  // Interleaved: one warm-up round, then `frames` rounds of every setting in turn.
+  for (int round = -1; round < frames; ++round)
+    for (size_t i = 0; i < settings.size(); ++i) {
+      FrameStats fs;
+      if (!renderers[i]->render(scene.gbuffer, scene.lights, &images[i], &fs, err)) return false;
+      if (round < 0) continue;
+      ReportPoint& p = out->points[i];
+      p.frame_ms.push_back(fs.frame_seconds * 1e3);
+      p.lit_light_pixels = fs.lit_light_pixels;
+      p.workers = fs.workers;
+    }
+  renderers.clear();
+
+  const double ppd = flipDefaultPixelsPerDegree();
+  const HdrFlipReference hdr_ref(ref_f, ppd);
+  const LdrFlipReference ldr_ref(ref_f, ppd);
+  out->exposures = hdr_ref.exposures();
+  double worst_flip = -1;
+  for (size_t i = 0; i < settings.size(); ++i) {
+    ReportPoint& p = out->points[i];
+    p.median_ms = quantileOf(p.frame_ms, 0.5);
+    p.q1_ms = quantileOf(p.frame_ms, 0.25);
+    p.q3_ms = quantileOf(p.frame_ms, 0.75);
+    p.min_ms = quantileOf(p.frame_ms, 0.0);
+    p.max_ms = quantileOf(p.frame_ms, 1.0);
+    p.ns_per_lit_px_core = p.median_ms * 1e6 * p.workers / double(std::max<uint64_t>(1, p.lit_light_pixels));
+    const FloatImage test = toFloatImage(images[i]);
+    if (!compareImages(ref_f, test, &p.compare, err)) return false;
+    FlipMap hdr, ldr;
+    if (!hdr_ref.evaluate(test, &hdr, err) || !ldr_ref.evaluate(test, &ldr, err)) return false;
+    p.hdr_flip_mean = hdr.mean();
+    p.hdr_flip_p99 = hdr.quantile(0.99);
+    p.hdr_flip_max = hdr.quantile(1.0);
+    p.ldr_flip_mean = ldr.mean();
+    p.worst = worstPixels(ref_f, test, scene.gbuffer, 5);
+    // The keys of the worst pixels' subtiles, from one recorded frame of the setting.
+    FrameRecorder rec;
+    RenderOptions ro = settings[i].options;
+    ro.recorder = &rec;
+    auto rr = FrameRenderer::create(ro, err);
+    HdrImage recorded;
+    FrameStats fs;
+    if (!rr || !rr->render(scene.gbuffer, scene.lights, &recorded, &fs, err)) return false;
+    for (WorstPixel& w : p.worst) {
+      int tile = 0, slot = 0;
+      FrameRecorder::locate(w.x, w.y, rec.tilesX(), &tile, &slot);
+      w.key = keyToNames(PermutationKey{rec.subtile(tile, slot).key});
+    }
+    if (const auto& catalog = perm_catalogs[settings[i].options.specular_sg ? 1 : 0]) {
+      RenderOptions po = settings[i].options;
+      po.mode = RenderMode::Perm;
+      po.catalog = catalog;
+      auto pr = FrameRenderer::create(po, err);
+      HdrImage perm;
+      if (!pr || !pr->render(scene.gbuffer, scene.lights, &perm, &fs, err)) return false;
+      p.perm_pixels_differing = differingPixels(perm, images[i]);
+    }
+    if (p.setting.shipping) out->shipping_map = hdr;
+    if (p.hdr_flip_mean > worst_flip) {
+      worst_flip = p.hdr_flip_mean;
+      out->worst_map = std::move(hdr);
+      out->worst_name = p.setting.name;
+    }
+  }
+  markParetoFront(&out->points);
+  return true;
+}
+
+void markParetoFront(std::vector<ReportPoint>* points) {
+  for (ReportPoint& p : *points) {
+    p.on_front = true;
+    for (const ReportPoint& q : *points) {
+      if (&q == &p) continue;
+      const bool no_worse = q.median_ms <= p.median_ms && q.hdr_flip_mean <= p.hdr_flip_mean;
+      const bool better = q.median_ms < p.median_ms || q.hdr_flip_mean < p.hdr_flip_mean;
+      if (no_worse && better) {
+        p.on_front = false;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace tileshade::cli

@@ -1,0 +1,172 @@
+// tests/test_error_report.cpp — `tileshade error-report` figures against separately computed ones on a small scene, the Pareto front, the files.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/error_report.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/frame_setup.h"
+#include "reference/reference_shader.h"
+#include "tests/support/test_paths.h"
+
+using namespace tileshade;
+using namespace tileshade::cli;
+
+namespace {
+
+Scene smallScene() {
+  DefaultSceneParams p;
+  p.width = 96;
+  p.height = 64;
+  p.num_lights = 96;
+  p.seed = 3;
+  return makeDefaultScene(p);
+}
+
+std::vector<ReportSetting> someSettings() {
+  std::vector<ReportSetting> all = errorReportSettings(), some;
+  for (const ReportSetting& s : all)
+    if (s.name == "shipping" || s.name == "sg specular" || s.name == "cutoff 0.1") some.push_back(s);
+  return some;
+}
+
+FloatImage renderWith(const Scene& s, const RenderOptions& o) {
+  std::string err;
+  auto r = FrameRenderer::create(o, &err);
+  REQUIRE(r);
+  HdrImage img;
+  FrameStats fs;
+  REQUIRE(r->render(s.gbuffer, s.lights, &img, &fs, &err));
+  return toFloatImage(img);
+}
+
+}  // namespace
+
+TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures computed separately", "[error-report]") {
+  const Scene scene = smallScene();
+  const std::vector<ReportSetting> settings = someSettings();
+  REQUIRE(settings.size() == 3);
+  const std::shared_ptr<const Catalog> no_catalogs[2];
+  SceneReport rep;
+  std::string err;
+  REQUIRE(measureScene(scene, settings, 2, no_catalogs, &rep, &err));
+  REQUIRE(rep.points.size() == 3);
+  HdrImage reference;
+  ReferenceStats rs;
+  REQUIRE(renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err));
+  const FloatImage ref = toFloatImage(reference);
+  for (const ReportPoint& p : rep.points) {
+    INFO(p.setting.name);
+    const FloatImage test = renderWith(scene, p.setting.options);
+    CompareResult c;
+    REQUIRE(compareImages(ref, test, &c, &err));
+    CHECK(p.compare.max_rel == c.max_rel);
+    CHECK(p.compare.p99_rel == c.p99_rel);
+    FlipMap hdr;
+    REQUIRE(hdrFlip(ref, test, flipDefaultPixelsPerDegree(), &hdr, nullptr, &err));
+    CHECK(p.hdr_flip_mean == Approx(hdr.mean()).epsilon(1e-12));
+    // The worst pixel: the largest per-channel relative error over pixels above the floor.
+    double worst = 0;
+    int wx = -1, wy = -1;
+    for (int y = 0; y < ref.height; ++y)
+      for (int x = 0; x < ref.width; ++x) {
+        const float* r = &ref.rgba[4 * (size_t(y) * size_t(ref.width) + size_t(x))];
+        const float* t = &test.rgba[4 * (size_t(y) * size_t(ref.width) + size_t(x))];
+        if (std::max({r[0], r[1], r[2]}) < kCompareFloor) continue;
+        for (int ch = 0; ch < 3; ++ch) {
+          const double e = std::fabs(double(t[ch]) - r[ch]) / std::max(std::fabs(double(r[ch])), kCompareFloor);
+          if (e > worst) {
+            worst = e;
+            wx = x;
+            wy = y;
+          }
+        }
+      }
+    if (worst == 0) {
+      CHECK(p.worst.empty());
+      continue;
+    }
+    REQUIRE(!p.worst.empty());
+    CHECK(p.worst[0].rel == worst);
+    CHECK(p.worst[0].rel == Approx(c.max_rel).epsilon(1e-12));
+    CHECK(p.worst[0].x == wx);
+    CHECK(p.worst[0].y == wy);
+    CHECK(p.worst[0].material == int(scene.gbuffer.gb2[scene.gbuffer.index(wx, wy)] >> 24));
+    CHECK(!p.worst[0].key.empty());
+    CHECK(p.frame_ms.size() == 2);
+    CHECK(p.median_ms > 0);
+  }
+  // The shipping setting has the error of uber against the reference; the 10% cut-off is darker.
+  CHECK(rep.points[2].hdr_flip_mean > rep.points[0].hdr_flip_mean);
+}
+
+TEST_CASE("attenuation cut-off radius: att(R') is the cut-off fraction of the peak, 0 gives R", "[error-report]") {
+  for (double R : {0.5, 2.0, 10.0})
+    for (double c : {1e-3, 1e-2, 0.1}) {
+      const double Rc = attenuationCutoffRadius(R, c);
+      const double att_at = 1.0 / (0.01 + Rc * Rc) - 1.0 / (0.01 + R * R);
+      const double peak = 1.0 / 0.01 - 1.0 / (0.01 + R * R);
+      CHECK(att_at == Approx(c * peak).epsilon(1e-9));
+      CHECK(Rc < R);
+    }
+  CHECK(attenuationCutoffRadius(3.0, 0.0) == 3.0);
+}
+
+TEST_CASE("Pareto front: a point is on it exactly when no other is as fast and as accurate and better in one", "[error-report]") {
+  auto pt = [](double ms, double e) {
+    ReportPoint p;
+    p.median_ms = ms;
+    p.hdr_flip_mean = e;
+    return p;
+  };
+  // (10, 0) exact and slow; (8, 0.01); (9, 0.02) dominated by (8, 0.01); (5, 0.1); (5, 0.2) dominated.
+  std::vector<ReportPoint> v = {pt(10, 0), pt(8, 0.01), pt(9, 0.02), pt(5, 0.1), pt(5, 0.2), pt(10, 0)};
+  markParetoFront(&v);
+  CHECK(v[0].on_front);
+  CHECK(v[1].on_front);
+  CHECK_FALSE(v[2].on_front);
+  CHECK(v[3].on_front);
+  CHECK_FALSE(v[4].on_front);
+  CHECK(v[5].on_front);  // equal to v[0]: neither is strictly better
+}
+
+TEST_CASE("error-report files: JSON and CSV hold every point as measured, the SVG a circle per point", "[error-report]") {
+  const Scene scene = smallScene();
+  const std::shared_ptr<const Catalog> no_catalogs[2];
+  SceneReport rep;
+  std::string err;
+  rep.name = "small";
+  rep.label = "small scene";
+  REQUIRE(measureScene(scene, someSettings(), 1, no_catalogs, &rep, &err));
+  const std::filesystem::path dir = std::filesystem::path(test::scratchDir("error_report"));
+  REQUIRE(writeErrorReport(dir.string(), {rep}, {"a note"}, &err));
+  std::ifstream jf(dir / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  REQUIRE(j["scenes"].size() == 1);
+  REQUIRE(j["scenes"][0]["points"].size() == rep.points.size());
+  for (size_t i = 0; i < rep.points.size(); ++i) {
+    CHECK(j["scenes"][0]["points"][i]["setting"] == rep.points[i].setting.name);
+    CHECK(j["scenes"][0]["points"][i]["hdr_flip_mean"].get<double>() == rep.points[i].hdr_flip_mean);
+    CHECK(j["scenes"][0]["points"][i]["max_rel"].get<double>() == rep.points[i].compare.max_rel);
+    CHECK(j["scenes"][0]["points"][i]["on_pareto_front"].get<bool>() == rep.points[i].on_front);
+  }
+  std::ifstream cf(dir / "points.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(cf, line)) ++lines;
+  CHECK(lines == 1 + int(rep.points.size()));
+  std::ifstream sf(dir / "small_pareto.svg");
+  std::stringstream svg;
+  svg << sf.rdbuf();
+  size_t circles = 0;
+  for (size_t at = svg.str().find("<circle"); at != std::string::npos; at = svg.str().find("<circle", at + 1)) ++circles;
+  CHECK(circles == rep.points.size());
+  CHECK(std::filesystem::file_size(dir / "small_flip_shipping.png") > 0);
+  CHECK(std::filesystem::file_size(dir / "index.html") > 0);
+  std::filesystem::remove_all(dir);
+}
