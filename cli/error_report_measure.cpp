@@ -36,7 +36,7 @@ std::vector<ReportSetting> errorReportSettings() {
   for (double c : {1e-3, 1e-2, 3e-2, 1e-1}) {
     char name[64], what[96];
     std::snprintf(name, sizeof name, "cutoff %g", c);
-    std::snprintf(what, sizeof what, "attenuation cut where it falls to %g of its peak (smaller radius)", c);
+    std::snprintf(what, sizeof what, "attenuation cut where it falls to %g of its value at R/2 (smaller radius)", c);
     add(name, what,
         [c](RenderOptions& o) { o.attenuation_cutoff = c; });
   }

@@ -250,8 +250,8 @@ static void screenRect(const FrameLight& f, const Camera& camera, const glm::dve
 double attenuationCutoffRadius(double radius, double cutoff) {
   if (!(cutoff > 0.0)) return radius;
   const double far = 1.0 / (TS_ATT_BIAS + radius * radius);
-  const double peak = 1.0 / TS_ATT_BIAS - far;
-  return std::sqrt(std::max(0.0, 1.0 / (std::min(cutoff, 1.0) * peak + far) - TS_ATT_BIAS));
+  const double half = 1.0 / (TS_ATT_BIAS + 0.25 * radius * radius) - far;  // att at R / 2
+  return std::sqrt(std::max(0.0, 1.0 / (std::min(cutoff, 1.0) * half + far) - TS_ATT_BIAS));
 }
 
 bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,

@@ -64,7 +64,8 @@ bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* o
                   bool camera_cull = true, double attenuation_cutoff = 0.0);
 
 /// The attenuation cut-off approximation: the radius R' < R at which the shipping attenuation
-/// 1/(0.01 + d^2) - 1/(0.01 + R^2) falls to `cutoff` times its peak (d = 0). A light shaded with
+/// 1/(0.01 + d^2) - 1/(0.01 + R^2) falls to `cutoff` times its value at d = R / 2 (the peak at
+/// d = 0 is 1/0.01, far above what lit pixels see, so it is no useful scale). A light shaded with
 /// R' reaches exactly 0 there (a continuous window, lower by that much everywhere) and is culled
 /// from the smaller volume. cutoff <= 0 returns R (the shipping, exact setting).
 double attenuationCutoffRadius(double radius, double cutoff);

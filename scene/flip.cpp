@@ -3,6 +3,9 @@
 #include "scene/flip.h"
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
+#include <thread>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -243,6 +246,19 @@ double acesInverse(double t) {  // the root x >= 0 of (k0 - k3 t) x^2 + (k1 - k4
 }
 }  // namespace
 
+// Runs body(0 .. count-1) on up to hardware_concurrency threads (exposures are independent).
+static void forEachExposure(int count, const std::function<void(int)>& body) {
+  const int threads = std::max(1, std::min(count, int(std::thread::hardware_concurrency())));
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (int k = next++; k < count; k = next++) body(k);
+    });
+  for (int k = next++; k < count; k = next++) body(k);
+  for (std::thread& th : pool) th.join();
+}
+
 FlipExposures hdrFlipExposures(const FloatImage& reference) {
   const size_t n = size_t(reference.width) * size_t(reference.height);
   std::vector<double> lum(n);
@@ -285,7 +301,8 @@ static RgbPlanes toneMapped(const FloatImage& img, double exposure) {
 HdrFlipReference::HdrFlipReference(const FloatImage& reference, double ppd) : ppd_(ppd), exposures_(hdrFlipExposures(reference)) {
   width_ = reference.width;
   height_ = reference.height;
-  for (int k = 0; k < exposures_.count; ++k) prepared_.push_back(flip::prepareFlipImage(toneMapped(reference, exposureAt(k)), ppd_));
+  prepared_.resize(size_t(exposures_.count));
+  forEachExposure(exposures_.count, [&](int k) { prepared_[size_t(k)] = flip::prepareFlipImage(toneMapped(reference, exposureAt(k)), ppd_); });
 }
 
 double HdrFlipReference::exposureAt(int k) const {
@@ -297,11 +314,12 @@ bool HdrFlipReference::evaluate(const FloatImage& test, FlipMap* out, std::strin
   out->width = width_;
   out->height = height_;
   out->error.assign(size_t(width_) * size_t(height_), 0.0f);
-  FlipMap one;
-  for (int k = 0; k < exposures_.count; ++k) {
-    flip::combineFlip(prepared_[size_t(k)], flip::prepareFlipImage(toneMapped(test, exposureAt(k)), ppd_), &one);
+  std::vector<FlipMap> maps(size_t(exposures_.count));
+  forEachExposure(exposures_.count, [&](int k) {
+    flip::combineFlip(prepared_[size_t(k)], flip::prepareFlipImage(toneMapped(test, exposureAt(k)), ppd_), &maps[size_t(k)]);
+  });
+  for (const FlipMap& one : maps)
     for (size_t i = 0; i < one.error.size(); ++i) out->error[i] = std::max(out->error[i], one.error[i]);
-  }
   return true;
 }
 

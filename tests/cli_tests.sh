@@ -21,7 +21,7 @@ fails_cleanly() {  # fails_cleanly OUTFILE PHRASE command...: non-zero exit, mes
   return 0
 }
 
-for c in render export-scene compare bench report; do
+for c in render export-scene compare bench report error-report math-accuracy; do
   check "$c --help exits 0 and prints usage" bash -c "'$ts' $c --help | grep -q '^usage: tileshade $c'"
 done
 check "top-level --help lists commands" bash -c "'$ts' --help | grep -q 'render'"
@@ -44,6 +44,9 @@ check "render --preview writes a PNG" bash -c "'$ts' render --gbuffer '$work/s/g
 check "render defaults to perm mode" bash -c "'$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --out '$work/m.exr' --stats '$work/m.json' >/dev/null && grep -q '\"mode\": \"perm\"' '$work/m.json'"
 check "compare of an image with itself reports 0 differing pixels" \
   bash -c "'$ts' compare '$work/r.exr' '$work/r.exr' --json | grep -q '\"differing_pixels\": 0'"
+check "compare --flip of an image with itself reports FLIP 0 and writes the map" bash -c "'$ts' compare '$work/r.exr' '$work/r.exr' --flip --json --flip-map '$work/flip.png' | grep -q '\"hdr_flip_mean\": 0,' && [ -s '$work/flip.png' ]"
+check "compare --flip-map and --flip-hdr-map naming one file fail with no output" fails_cleanly "$work/same.png" "same file" "$ts" compare "$work/r.exr" "$work/r.exr" --flip-map "$work/same.png" --flip-hdr-map "$work/same.png"
+check "error-report without --out fails" fails_cleanly "$work/nothing" "--out DIR is required" "$ts" error-report
 check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work/t' --width 8 --height 8 --lights 3 >/dev/null && '$ts' render --gbuffer '$work/t/gbuffer.exr' --lights '$work/t/lights.json' --out '$work/t.exr' >/dev/null && ! '$ts' compare '$work/r.exr' '$work/t.exr' 2>/dev/null"
 
 # tileshade scan: the master shader's PERM_* macros against the feature table.

@@ -105,13 +105,13 @@ TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures 
   CHECK(rep.points[2].hdr_flip_mean > rep.points[0].hdr_flip_mean);
 }
 
-TEST_CASE("attenuation cut-off radius: att(R') is the cut-off fraction of the peak, 0 gives R", "[error-report]") {
+TEST_CASE("attenuation cut-off radius: att(R') is the cut-off fraction of att(R/2), 0 gives R", "[error-report]") {
   for (double R : {0.5, 2.0, 10.0})
     for (double c : {1e-3, 1e-2, 0.1}) {
       const double Rc = attenuationCutoffRadius(R, c);
       const double att_at = 1.0 / (0.01 + Rc * Rc) - 1.0 / (0.01 + R * R);
-      const double peak = 1.0 / 0.01 - 1.0 / (0.01 + R * R);
-      CHECK(att_at == Approx(c * peak).epsilon(1e-9));
+      const double at_half = 1.0 / (0.01 + R * R / 4.0) - 1.0 / (0.01 + R * R);
+      CHECK(att_at == Approx(c * at_half).epsilon(1e-9));
       CHECK(Rc < R);
     }
   CHECK(attenuationCutoffRadius(3.0, 0.0) == 3.0);
