@@ -67,6 +67,7 @@ add_executable(pipeline_tests
   test_hard_cases.cpp
   test_hard_cases_lights.cpp
   test_clip_plane_scale.cpp
+  test_extension_tables.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).
@@ -147,7 +148,7 @@ target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
                                                TILESHADE_CLI="$<TARGET_FILE:tileshade>")
 add_dependencies(build_tests tileshade-build tileshade)
-tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA avx2 avx512)
+tileshade_add_permutations(TARGET build_tests NAME build_tests_embedded KEYS uber ISA ${TILESHADE_KERNEL_ISAS})
 catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
 # The PNG encoder and line chart of `tileshade bench --plot` (cli/png_plot.h).
