@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "cli/catalog_loading.h"
@@ -45,7 +47,7 @@ int runErrorReport(const Argv& argv) {
       "precision reference: median frame time with its spread, ns per lit light-pixel per core,\n"
       "max/p99 relative error, PSNR, LDR-FLIP, HDR-FLIP, the worst pixels (coordinates, material,\n"
       "key), and perm against uber (embedded catalog). Scenes: the built-in default scene, its hard\n"
-      "cases (seed 11 at 640x360 with the issue-11 line light; the default scene 20 km from the\n"
+      "cases (seed 11 at 640x360 through its exported files, issue 11; the default scene 20 km from the\n"
       "world origin), and every --scene DIR (e.g. an imported Sponza; an absent one is skipped with\n"
       "a note). Writes DIR/index.html (inline SVG Pareto chart per scene, FLIP maps of the shipping\n"
       "and worst setting, tables), DIR/report.json, DIR/points.csv, DIR/<scene>_pareto.svg and the\n"
@@ -81,7 +83,21 @@ int runErrorReport(const Argv& argv) {
     s11.width = 640;
     s11.height = 360;
     s11.seed = 11;
-    scenes.push_back({"seed11", "hard case: seed 11 640x360 (issue 11 line light)", makeDefaultScene(s11)});
+    // Through its files, as `export-scene` writes them (the EXR stores the camera in float, which
+    // moves the picture): the scene of issue 11 exactly.
+    NamedScene exported{"seed11", "hard case: export-scene --width 640 --height 360 --seed 11 (issue 11)", {}};
+    const std::filesystem::path tmp =
+        std::filesystem::temp_directory_path() / ("tileshade-error-report-" + std::to_string(::getpid()));
+    std::error_code ec;
+    std::filesystem::create_directories(tmp, ec);
+    const Scene s11_scene = makeDefaultScene(s11);
+    const bool ok = !ec && writeGBufferExr((tmp / "gbuffer.exr").string(), s11_scene.gbuffer, &err) &&
+                    writeLightsJson((tmp / "lights.json").string(), s11_scene.lights, &err) &&
+                    readGBufferExr((tmp / "gbuffer.exr").string(), &exported.scene.gbuffer, &err) &&
+                    readLightsJson((tmp / "lights.json").string(), &exported.scene.lights, &err);
+    std::filesystem::remove_all(tmp, ec);
+    if (!ok) return fail("error-report", "seed 11 scene through " + tmp.string() + ": " + err);
+    scenes.push_back(std::move(exported));
     DefaultSceneParams far = p;
     far.width = int(std::min<long long>(w, 640));
     far.height = int(std::min<long long>(h, 360));
