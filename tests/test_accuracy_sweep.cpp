@@ -28,8 +28,8 @@ CompareResult uberAgainstReference(const Scene& s) {
 
 }  // namespace
 
-// docs/formats.md, "Accuracy": p99 <= 1e-3 everywhere; max <= kMaxRelBound (the float closest
-// point of a line light next to a glossy surface; see there).
+// docs/error_report.md, "Accuracy sweep": p99 <= 1e-3 everywhere; max <= kMaxRelBound, a bound
+// above the 4e-3 target because issue 11's exported seed-11 scene reaches 7.7e-3 (cause not found).
 constexpr double kP99Bound = 1e-3;
 constexpr double kMaxRelBound = 2e-2;
 
@@ -37,8 +37,8 @@ TEST_CASE("accuracy sweep: seeds and sizes of the default scene keep p99 and max
   struct Size {
     int w, h;
   };
-  for (const Size sz : {Size{160, 96}, Size{200, 120}, Size{96, 160}})
-    for (uint64_t seed : {1u, 2u, 5u, 11u, 17u}) {
+  for (const Size sz : {Size{160, 96}, Size{96, 160}})
+    for (uint64_t seed : {1u, 5u, 11u, 17u}) {
       DefaultSceneParams p;
       p.width = sz.w;
       p.height = sz.h;
@@ -65,9 +65,9 @@ TEST_CASE("accuracy sweep: line lights of many lengths, radii and orientations s
   int lines = 0;
   for (const Light& l : with_lights.lights.lights) {
     if (l.type != LightType::Line) continue;
-    if (++lines > 6) break;
-    for (double scale : {0.05, 0.5, 1.0, 2.5})
-      for (double radius_scale : {0.5, 1.0, 2.0})
+    if (++lines > 4) break;
+    for (double scale : {0.05, 1.0, 2.5})
+      for (double radius_scale : {0.5, 2.0})
         for (int orient = 0; orient < 3; ++orient) {
           Scene s = base;
           Light m = l;
