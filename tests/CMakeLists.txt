@@ -23,6 +23,7 @@ add_executable(format_tests
   test_hdr_image.cpp
   test_third_party_exr.cpp
   test_image_compare.cpp
+  test_flip.cpp
 )
 target_link_libraries(format_tests PRIVATE ts_test_support)
 catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
@@ -101,6 +102,16 @@ add_executable(perm_tests
 target_link_libraries(perm_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool)
 target_compile_options(perm_tests PRIVATE -Wno-psabi)
 catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
+
+# Speed against error (cli/error_report.h): its figures against separate computations, the Pareto
+# front, the files; and the accuracy sweep of uber against the reference (seeds, sizes, lines).
+add_executable(pareto_tests
+  main.cpp
+  test_error_report.cpp
+  test_accuracy_sweep.cpp
+)
+target_link_libraries(pareto_tests PRIVATE ts_test_support ts_error_report)
+catch_discover_tests(pareto_tests TEST_PREFIX "pareto: " PROPERTIES TIMEOUT 300)
 
 # The one option parser of tileshade and tileshade-build (cli/arguments.h).
 add_executable(args_tests
