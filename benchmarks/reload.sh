@@ -57,18 +57,18 @@ for i in $(seq "$edits"); do
 done
 kill -INT "$pid"; wait "$pid" || true; pid=""
 echo "reload benchmark: tileshade watch --scene default --width $width --height $height, $edits edits per kind, $(nproc) cores"
-grep "reload [0-9]* done" "$work/log" | sed 's/.*reload \([0-9]*\) done: detect \([0-9.]*\) s, scan \([0-9.]*\) s, uber \([0-9.]*\) s, first frame \([0-9.-]*\)[ s]*, used keys \([0-9.-]*\)[ s]*, \([0-9]*\) compiles/\1 \2 \3 \4 \5 \6 \7/' >"$work/rows"
+grep "reload [0-9]* done" "$work/log" | sed 's/.*reload \([0-9]*\) done: detect \([0-9.]*\) s, scan \([0-9.]*\) s, uber \([0-9.]*\) s (build \([0-9.]*\) s, probe \([0-9.]*\) s), first frame \([0-9.-]*\)[ s]*, used keys \([0-9.-]*\)[ s]*, \([0-9]*\) compiles/\1 \2 \3 \4 \5 \6 \7 \8 \9/' >"$work/rows"
 i=0
 : >"$work/table"
-while read -r n detect scan uber first keys compiles; do
-  echo "${kinds[$i]}|$detect|$scan|$uber|$first|$keys|$compiles" >>"$work/table"; i=$((i + 1))
+while read -r n detect scan uber ubuild uprobe first keys compiles; do
+  echo "${kinds[$i]}|$detect|$scan|$uber|$ubuild|$uprobe|$first|$keys|$compiles" >>"$work/table"; i=$((i + 1))
 done <"$work/rows"
-printf '%-28s %17s %17s %17s %17s %17s %9s\n' "edit kind (median / max s)" detect scan uber "first frame" "used keys" compiles
+printf '%-28s %17s %17s %17s %17s %17s %17s %17s %9s\n' "edit kind (median / max s)" detect scan uber "uber build" "uber probe" "first frame" "used keys" compiles
 for kind in "fragment every key includes" "one material's term" "comment only" "revert"; do
   awk -F'|' -v k="$kind" '
     function stat(col,   n, i, j, t, a) { n = 0; for (i = 1; i <= rows; ++i) a[++n] = v[i, col];
       for (i = 1; i <= n; ++i) for (j = i + 1; j <= n; ++j) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
       return sprintf("%7.3f / %7.3f", (n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2), a[n]) }
-    $1 == k { ++rows; for (c = 2; c <= 7; ++c) v[rows, c] = $c }
-    END { if (rows) printf "%-28s %17s %17s %17s %17s %17s %9s\n", k " (" rows ")", stat(2), stat(3), stat(4), stat(5), stat(6), stat(7) }' "$work/table"
+    $1 == k { ++rows; for (c = 2; c <= 9; ++c) v[rows, c] = $c }
+    END { if (rows) printf "%-28s %17s %17s %17s %17s %17s %17s %17s %9s\n", k " (" rows ")", stat(2), stat(3), stat(4), stat(5), stat(6), stat(7), stat(8), stat(9) }' "$work/table"
 done

@@ -6,6 +6,7 @@
 
 #include "build_tools/blob_probe.h"
 #include "build_tools/build_one.h"
+#include "build_tools/source_fingerprint.h"
 #include "build_tools/source_scanner.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
@@ -32,6 +33,21 @@ std::string firstLines(const std::string& text, int lines) {
   return s;
 }
 
+/// The content hash of these files as they are now; false when one cannot be read.
+bool contentHash(const std::vector<std::string>& files, uint64_t* out, std::string* err) {
+  ContentHash h;
+  for (const std::string& f : files) {
+    std::string bytes;
+    if (!readFileBytes(f, 64u << 20, &bytes, err)) {
+      *err = "cannot read " + f + ": " + *err;
+      return false;
+    }
+    h.add(f).add(bytes);
+  }
+  *out = h.value();
+  return true;
+}
+
 }  // namespace
 
 LiveReload::LiveReload(LiveReloadConfig config, FrameRenderer* renderer)
@@ -43,7 +59,9 @@ void LiveReload::stop() {
   stop_.store(true);
   wake_.notify_all();
   if (watch_thread_.joinable()) watch_thread_.join();
-  if (build_thread_.joinable()) build_thread_.join();
+  for (std::thread& t : build_threads_)
+    if (t.joinable()) t.join();
+  build_threads_.clear();
 }
 
 bool LiveReload::start(std::string* err) {
@@ -58,7 +76,8 @@ bool LiveReload::start(std::string* err) {
   }
   if (!watcher_.watchFiles(graph_files_, err)) return false;
   watch_thread_ = std::thread([this] { watchLoop(); });
-  build_thread_ = std::thread([this] { buildLoop(); });
+  for (size_t i = 0; i < std::max<size_t>(1, config_.builders); ++i)
+    build_threads_.emplace_back([this, i] { buildLoop(i == 0); });
   return true;
 }
 
@@ -91,7 +110,7 @@ bool LiveReload::scanSources(std::vector<std::string>* files, std::string* err) 
 }
 
 bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled,
-                          std::string* err) {
+                          std::string* err, BuildTimes* times) {
   BlobCompileRequest req;
   req.key = key;
   req.isa = config_.isa;
@@ -105,6 +124,7 @@ bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::strin
     return false;
   }
   *compiled = !r.record.cached;
+  if (times) times->compile = r.record.seconds;
   const std::string bin = dir + "/" + req.stem() + ".bin";
   if (!readFileBytes(bin, 64u << 20, blob, err)) return false;
   const auto known = std::make_pair(r.record.source_hash, req.stem());
@@ -119,6 +139,7 @@ bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::strin
   }
   // The übershader is probed against itself: a crash, hang or outside write still shows.
   const ProbeVerdict v = probeBlob(config_.probe_command, bin, uber_file, config_.probe_seconds);
+  if (times) times->probe = v.seconds;
   if (!v.passed()) {
     *err = "key " + keyToId(key) + " (" + keyToNames(key) + ") refused by the probe (" + probeOutcomeName(v.outcome) +
            "): " + v.reason;
@@ -171,61 +192,51 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
     *err = error;
     return error.empty();
   };
-  std::vector<std::string> files;
-  if (!scanSources(&files, err)) return finish(*err);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    status_.last.scan = since(event);
-    graph_files_ = files;
-    graph_changed_ = true;
-  }
-  ContentHash h;
-  for (const std::string& f : files) {
-    std::string bytes, e;
-    if (!readFileBytes(f, 64u << 20, &bytes, &e)) return finish("cannot read " + f + ": " + e);
-    h.add(f).add(bytes);
-  }
-  const uint64_t content = h.value();
-  // A source state seen recently (an edit reverted): its catalog is live again at once.
-  std::shared_ptr<Catalog> revived;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (size_t i = 0; i < states_.size(); ++i)
-      if (states_[i].content_hash == content) {
-        SourceState s = states_[i];
-        states_.erase(states_.begin() + long(i));
-        states_.push_back(s);
-        revived = s.catalog;
-        break;
-      }
-  }
-  if (revived) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      status_.last.uber = since(event);
-    }
-    publish(revived, true);
-    std::lock_guard<std::mutex> lock(mutex_);
-    source_broken_ = false;
-    status_.busy = false;
-    status_.last_error.clear();
-    return true;
-  }
+  if (reviveKnownState(event)) return finish("");
+  // The übershader builds while libclang scans (two cores): its blob is used only if the scan
+  // passes, so a scan error still leaves the last good generation rendering.
   PermutationKey mode;
   mode.set(Feature::SpecSg, config_.specular_sg);
   const std::string dir = config_.work_dir + "/g" + std::to_string(++dir_counter_);
-  std::string blob;
-  bool compiled = false;
-  if (!buildKey(uberKey(mode), dir, &blob, &compiled, err)) return finish(*err);
+  std::string blob, build_err;
+  bool compiled = false, built = false;
+  BuildTimes uber_times;
+  std::thread uber_build([&] { built = buildKey(uberKey(mode), dir, &blob, &compiled, &build_err, &uber_times); });
+  std::vector<std::string> files;
+  std::string scan_err;
+  const bool scanned = scanSources(&files, &scan_err);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (scanned) {
+      status_.last.scan = since(event);
+      graph_files_ = files;
+      graph_changed_ = true;
+    } else {
+      status_.last_error = scan_err;  // shown while the übershader compile runs out
+    }
+  }
+  uber_build.join();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.uber_compile = uber_times.compile;
+    status_.last.uber_probe = uber_times.probe;
+  }
+  if (!scanned) return finish(scan_err);
+  if (!built) return finish(build_err);
+  uint64_t content = 0;
+  if (std::string e; !contentHash(files, &content, &e)) return finish(e);
   auto catalog = std::make_shared<Catalog>();
   if (!catalog->addBlob(reinterpret_cast<const uint8_t*>(blob.data()), blob.size(), "übershader"))
     return finish("übershader blob refused: " + catalog->refusals().back().reason);
+  std::lock_guard<std::mutex> publishing(publish_mutex_);  // no stale key publishes after this
   {
     std::lock_guard<std::mutex> lock(mutex_);
     status_.last.uber = since(event);
     status_.last.compiles += compiled;
     SourceState s;
     s.content_hash = content;
+    s.files = files;
+    s.has_fingerprint = sourceFingerprint(files, &s.fingerprint);
     s.catalog = catalog;
     s.done.insert(uberKey(mode).bits);
     s.uber_file = dir + "/" + blobStem(uberKey(mode), config_.isa) + ".bin";
@@ -235,6 +246,47 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
   }
   publish(catalog, true);
   return finish("");
+}
+
+bool LiveReload::reviveKnownState(std::chrono::steady_clock::time_point event) {
+  std::vector<SourceState> known;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    known = states_;
+  }
+  // Most recent first: a revert to an earlier state, else a comment-only edit of any of them.
+  std::shared_ptr<Catalog> revived;
+  std::lock_guard<std::mutex> publishing(publish_mutex_);  // no stale key publishes after this
+  for (size_t pass = 0; pass < 2 && !revived; ++pass)
+    for (size_t i = known.size(); i-- > 0 && !revived;) {
+      SourceState& s = known[i];
+      uint64_t content = 0, fingerprint = 0;
+      std::string e;
+      if (!contentHash(s.files, &content, &e)) return false;  // a file is gone: the scan reports it
+      if (pass == 0 && content != s.content_hash) continue;
+      if (pass == 1 && (!s.has_fingerprint || !sourceFingerprint(s.files, &fingerprint) || fingerprint != s.fingerprint))
+        continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = std::find_if(states_.begin(), states_.end(), [&](const SourceState& x) { return x.content_hash == s.content_hash; });
+      if (it == states_.end()) return false;
+      SourceState state = *it;
+      if (pass == 0) {
+        states_.erase(it);
+      } else {  // same tokens, new bytes: one more state sharing these kernels
+        state.content_hash = content;
+        while (states_.size() + 1 > config_.keep_states) states_.erase(states_.begin());
+      }
+      states_.push_back(state);
+      revived = state.catalog;
+      graph_files_ = state.files;
+      graph_changed_ = true;
+      status_.last.uber = since(event);
+    }
+  if (!revived) return false;
+  publish(revived, true);
+  std::lock_guard<std::mutex> lock(mutex_);
+  source_broken_ = false;
+  return true;
 }
 
 void LiveReload::noteFrame(const FrameStats& stats) {
@@ -281,13 +333,13 @@ bool LiveReload::nextKey(PermutationKey* key) {
   if (states_.empty() || source_broken_) return false;
   const SourceState& s = states_.back();
   for (uint32_t bits : usedKeys())
-    if (!s.done.count(bits)) {
+    if (!s.done.count(bits) && !in_flight_.count(bits)) {
       *key = PermutationKey{bits};
       return true;
     }
   if (config_.max_keys) return false;
   for (PermutationKey k : config_.background_keys)
-    if (!s.done.count(k.bits) && k.has(Feature::SpecSg) == config_.specular_sg) {
+    if (!s.done.count(k.bits) && !in_flight_.count(k.bits) && k.has(Feature::SpecSg) == config_.specular_sg) {
       *key = k;
       return true;
     }
@@ -322,38 +374,59 @@ void LiveReload::watchLoop() {
   }
 }
 
-void LiveReload::buildLoop() {
+void LiveReload::buildLoop(bool handles_reloads) {
   while (!stop_.load()) {
     PermutationKey key;
     std::chrono::steady_clock::time_point event;
     bool do_reload = false, do_key = false;
     std::string dir;
+    uint64_t state_hash = 0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(50));
+      auto pick = [&] {
+        if (stop_.load()) return true;
+        if (change_pending_ || reloading_) {
+          if (!handles_reloads || reloading_) return false;  // in-flight keys turn stale
+          change_pending_ = false;
+          reloading_ = true;
+          event = change_event_;
+          do_reload = true;
+          return true;
+        }
+        if (nextKey(&key)) {
+          do_key = true;
+          dir = config_.work_dir + "/g" + std::to_string(dir_counter_);
+          state_hash = states_.back().content_hash;
+          in_flight_.insert(key.bits);
+          return true;
+        }
+        return false;
+      };
+      wake_.wait_for(lock, std::chrono::milliseconds(100), pick);
       if (stop_.load()) break;
-      if (change_pending_) {
-        change_pending_ = false;
-        event = change_event_;
-        do_reload = true;
-      } else if (nextKey(&key)) {
-        do_key = true;
-        dir = config_.work_dir + "/g" + std::to_string(dir_counter_);
-      }
     }
     std::string err;
     if (do_reload) {
       reload(event, &err);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        reloading_ = false;
+      }
+      wake_.notify_all();
       continue;
     }
     if (!do_key) continue;
     std::string blob;
     bool compiled = false;
     const bool ok = buildKey(key, dir, &blob, &compiled, &err);
+    // Catalog and generation in one order: two builders never publish out of turn.
+    std::lock_guard<std::mutex> publishing(publish_mutex_);
     std::shared_ptr<Catalog> next;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (change_pending_) continue;  // a newer edit: this key's source state is stale
+      in_flight_.erase(key.bits);
+      // A newer edit: this key's source state is stale (its blob may still serve a revert).
+      if (states_.empty() || states_.back().content_hash != state_hash) continue;
       SourceState& s = states_.back();
       s.done.insert(key.bits);
       status_.last.compiles += compiled;
@@ -370,6 +443,7 @@ void LiveReload::buildLoop() {
         status_.last_error = err;
       }
     }
+    wake_.notify_all();
     if (next) publish(next, false);
   }
 }

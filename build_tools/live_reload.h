@@ -34,6 +34,7 @@ struct LiveReloadConfig {
   size_t keep_states = 4;       ///< source states whose catalogs stay for an instant revert
   std::vector<PermutationKey> background_keys;  ///< rebuilt after the used keys (e.g. embedded set)
   size_t max_keys = 0;          ///< >0: only the N keys of most screen area (no background keys)
+  size_t builders = 2;          ///< keys built (and probed) at once
 };
 
 /// Timings of one reload, seconds from the first file event.
@@ -41,6 +42,8 @@ struct ReloadTimes {
   double detect = 0;          ///< event -> debounced change handed to the builder
   double scan = 0;            ///< libclang scan
   double uber = 0;            ///< übershader blob built (cache hit or compile) and probed
+  double uber_compile = 0;    ///< of which: its build (hash, cache or compile, link, verify), seconds
+  double uber_probe = 0;      ///< of which: its probe in a child process, seconds
   double published = -1;      ///< übershader generation published (-1: not, e.g. an error)
   double first_frame = -1;    ///< first frame rendered with it
   double keys_done = -1;      ///< every key the frames used rebuilt (or refused)
@@ -72,16 +75,26 @@ class LiveReload {
  private:
   struct SourceState {  ///< what one content of the include graph has produced so far
     uint64_t content_hash = 0;
+    std::vector<std::string> files;        ///< its include graph (sorted, absolute)
+    uint64_t fingerprint = 0;              ///< sourceFingerprint of files (comments ignored)
+    bool has_fingerprint = false;          ///< false: some file could not be judged
     std::shared_ptr<Catalog> catalog;      ///< übershader + keys that passed
     std::set<uint32_t> done;               ///< keys rebuilt or refused
     std::string uber_file;                 ///< its übershader blob (the probes' reference)
   };
   void watchLoop();
-  void buildLoop();
+  void buildLoop(bool handles_reloads);  ///< one builder; the first also runs the reloads
   bool reload(std::chrono::steady_clock::time_point event, std::string* err);
   bool scanSources(std::vector<std::string>* files, std::string* err);
+  /// Before any scan: a state whose files hash as they are now (a revert), or whose
+  /// comment-free fingerprint they match (a comment-only edit): it is live again, nothing built.
+  bool reviveKnownState(std::chrono::steady_clock::time_point event);
   /// Builds and (unless known good) probes one key; on success *blob is its .bin bytes.
-  bool buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled, std::string* err);
+  struct BuildTimes {
+    double compile = 0, probe = 0;  ///< seconds
+  };
+  bool buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled, std::string* err,
+                BuildTimes* times = nullptr);
   /// A new generation; reload_uber: the one a reload's übershader (or revived state) lands in.
   void publish(std::shared_ptr<Catalog> catalog, bool reload_uber);
   bool nextKey(PermutationKey* key);  ///< the pending key of most screen area (under mutex_)
@@ -90,11 +103,15 @@ class LiveReload {
   LiveReloadConfig config_;
   FrameRenderer* renderer_;
   ShaderWatcher watcher_;
-  std::thread watch_thread_, build_thread_;
+  std::thread watch_thread_;
+  std::vector<std::thread> build_threads_;
+  std::mutex publish_mutex_;               ///< a key's catalog and its generation, in one order
   std::atomic<bool> stop_{false};
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool change_pending_ = false;
+  bool reloading_ = false;                 ///< a reload runs: no key starts
+  std::set<uint32_t> in_flight_;           ///< keys a builder is building now
   std::chrono::steady_clock::time_point change_event_;
   double change_detect_ = 0;
   std::vector<std::string> graph_files_;

@@ -47,6 +47,7 @@ add_executable(tileshade
   cmd_scan.cpp
   cmd_build.cpp
   cmd_watch.cpp
+  watch_server.cpp
   cmd_keygen.cpp
   catalog_loading.cpp
   bench_perm.cpp
@@ -54,6 +55,9 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
 )
+# cpp-httplib (libcpp-httplib-dev): the live page of `watch --serve` (cli/watch_server.cpp).
+find_library(CPP_HTTPLIB NAMES cpp-httplib REQUIRED)
+target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
 target_link_libraries(tileshade PRIVATE ts_args ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_png_plot ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (build_tools/embedded_blobs.h): the übershaders of both specular modes plus the

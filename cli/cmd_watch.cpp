@@ -17,7 +17,12 @@
 #include "build_tools/live_reload.h"
 #include "build_tools/process.h"
 #include "cli/commands.h"
+#include "cli/debug_views.h"
+#include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
+#include "cli/report_data.h"
+#include "cli/report_html.h"
+#include "cli/watch_server.h"
 #include "overlay_runtime/stats_json.h"
 #include "scene/atomic_file.h"
 
@@ -52,6 +57,7 @@ nlohmann::json reloadJson(const build::LiveReloadStatus& st) {
           {"keys_rebuilt", st.rebuilt},     {"keys_pending", st.pending},
           {"keys_refused", st.refused},     {"last_error", st.last_error},
           {"last_reload", {{"detect_s", st.last.detect}, {"scan_s", st.last.scan}, {"uber_s", st.last.uber},
+                           {"uber_build_s", st.last.uber_compile}, {"uber_probe_s", st.last.uber_probe},
                            {"published_s", st.last.published}, {"first_frame_s", st.last.first_frame},
                            {"keys_done_s", st.last.keys_done}, {"compiles", st.last.compiles}}}};
 }
@@ -85,6 +91,9 @@ int runWatch(const Argv& argv) {
            {"rebuild-keys", "N", "rebuild only the N used keys of most screen area (default: all, then the embedded set)"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
+           {"report", "F.html", "the HTML report of the visualisation (docs/visualisation.md), rewritten per generation"},
+           {"serve", "HOST:PORT", "serve a live page (frame, views, generation, progress, last error) on HOST:PORT; port 0: any free port"},
+           {"serve-remote", "", "allow --serve on an address other than loopback (the page is then reachable from other machines)"},
            {"quiet", "", "no status line per frame (reload summaries and errors only)"}})
     spec.options.push_back(o);
   Arguments args;
@@ -131,8 +140,24 @@ int runWatch(const Argv& argv) {
   config.probe_seconds = double(probe_s);
   config.max_keys = size_t(max_keys);
   config.specular_sg = settings.runtime.specular_sg;
+  std::string serve_host;
+  int serve_port = 0;
+  if (args.has("serve") && !parseServeAddress(args.get("serve"), args.has("serve-remote"), &serve_host, &serve_port, &err))
+    return fail("watch", err);
+  // --report and --serve record every frame (their views need it); off otherwise.
+  std::unique_ptr<FrameRecorder> recorder;
+  if (args.has("report") || args.has("serve")) {
+    recorder = std::make_unique<FrameRecorder>(FrameRecorder::Options{});
+    settings.runtime.recorder = recorder.get();
+  }
   auto renderer = FrameRenderer::create(settings.runtime, &err);
   if (!renderer) return fail("watch", err);
+  WatchServer server;
+  if (args.has("serve")) {
+    if (!server.start(serve_host, serve_port, &err)) return fail("watch", err);
+    std::cerr << "watch: serving http://" << (serve_host.find(':') != std::string::npos ? "[" + serve_host + "]" : serve_host)
+              << ":" << server.port() << "/\n";
+  }
   config.isa = renderer->options().isa;
   for (const CatalogEntry& e : settings.runtime.catalog->entries())
     if (e.info.isa == config.isa && e.info.key != uberKey(e.info.key)) config.background_keys.push_back(e.info.key);
@@ -163,6 +188,39 @@ int runWatch(const Argv& argv) {
       if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
     }
   };
+  // A new generation's picture: the report file and the page's frame, views and report.
+  auto publishPicture = [&] {
+    if (!recorder) return;
+    const RecordedFrame recorded{&scene, &image, recorder.get(), &fs_last, &settings.runtime, label, "perm"};
+    std::string html;
+    if (!reportHtml(reportData(recorded), &html, &err)) {
+      std::cerr << "watch: report: " << err << "\n";
+      html.clear();
+    }
+    if (args.has("report") && !html.empty() && !writeBytesAtomically(args.get("report"), html, &err))
+      std::cerr << "watch: " << err << "\n";
+    if (!args.has("serve")) return;
+    std::vector<uint8_t> frame_png;
+    if (!encodePngRgba(tonemapped(image), &frame_png, &err)) std::cerr << "watch: " << err << "\n";
+    std::vector<WatchServer::View> views;
+    for (ViewImage& v : renderViews(image, *recorder)) {
+      WatchServer::View view{v.name, v.legend, {}};
+      if (encodePngRgba(v.image, &view.png, &err)) views.push_back(std::move(view));
+    }
+    server.setPicture(fs_last.catalog_generation, std::move(frame_png), std::move(views), std::move(html));
+  };
+  auto serveStatus = [&](const build::LiveReloadStatus& s) {
+    if (!args.has("serve")) return;
+    nlohmann::json j = reloadJson(s);
+    j["published_generation"] = s.generation;
+    j["generation"] = fs_last.catalog_generation;
+    j["frame"] = frame;
+    j["frame_ms"] = fs_last.frame_seconds * 1e3;
+    j["busy"] = s.busy;
+    j["kernel_calls_permutation"] = fs_last.calls_permutation;
+    j["kernel_calls_uber"] = fs_last.calls_uber;
+    server.setStatus(std::move(j));
+  };
   build::LiveReloadStatus st;
   while (!g_stop) {
     if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs_last, &err)) {
@@ -185,7 +243,8 @@ int runWatch(const Argv& argv) {
     if (st.reloads > reported_reloads) {
       reported_reloads = st.reloads;
       std::cerr << "watch: reload " << st.reloads << " done: detect " << seconds(st.last.detect) << ", scan "
-                << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << ", first frame "
+                << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << " (build "
+                << seconds(st.last.uber_compile) << ", probe " << seconds(st.last.uber_probe) << "), first frame "
                 << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "
                 << st.last.compiles << " compiles\n";
     }
@@ -195,10 +254,12 @@ int runWatch(const Argv& argv) {
       written_generation = fs_last.catalog_generation;
       written_status = status_key;
       writeOutputs(st, true);
+      publishPicture();
     } else if (status_key != written_status) {
       written_status = status_key;
       writeOutputs(st, false);
     }
+    serveStatus(st);
     if (frames_limit && frame >= uint64_t(frames_limit)) break;
     if (reloads_limit && st.reloads >= uint64_t(reloads_limit)) break;
     // Wait for the interval, or less when a generation lands (the new code renders at once).
@@ -207,6 +268,7 @@ int runWatch(const Argv& argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   live.stop();
+  server.stop();
   st = live.status();
   writeOutputs(st, true);
   std::cerr << "watch: " << (g_stop ? "interrupted" : "done") << " after " << frame << " frames, generation "

@@ -2,7 +2,7 @@
 # Installs tileshade's build and test dependencies from Debian's package archive (idempotent).
 set -euo pipefail
 packages=(clang-19 lld-19 llvm-19 libclang-19-dev libclang-rt-19-dev libglm-dev libopenexr-dev
-          catch2 nlohmann-json3-dev zlib1g-dev libpng-dev ninja-build cmake distcc libsodium-dev chromium
+          catch2 nlohmann-json3-dev zlib1g-dev libpng-dev ninja-build cmake distcc libsodium-dev libcpp-httplib-dev chromium
           libtinyobjloader-dev libtinygltf-dev libembree-dev libstb-dev unzip)
 missing=()
 for p in "${packages[@]}"; do
