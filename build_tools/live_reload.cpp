@@ -33,19 +33,28 @@ std::string firstLines(const std::string& text, int lines) {
   return s;
 }
 
-/// The content hash of these files as they are now; false when one cannot be read.
-bool contentHash(const std::vector<std::string>& files, uint64_t* out, std::string* err) {
+/// The content hash of these files as they are now (names: the paths hashed instead, e.g. the
+/// originals of a snapshot); false when one cannot be read.
+bool contentHash(const std::vector<std::string>& files, uint64_t* out, std::string* err,
+                 const std::vector<std::string>* names = nullptr) {
   ContentHash h;
-  for (const std::string& f : files) {
+  for (size_t i = 0; i < files.size(); ++i) {
     std::string bytes;
-    if (!readFileBytes(f, 64u << 20, &bytes, err)) {
-      *err = "cannot read " + f + ": " + *err;
+    if (!readFileBytes(files[i], 64u << 20, &bytes, err)) {
+      *err = "cannot read " + files[i] + ": " + *err;
       return false;
     }
-    h.add(f).add(bytes);
+    h.add(names ? (*names)[i] : files[i]).add(bytes);
   }
   *out = h.value();
   return true;
+}
+
+/// Every occurrence of `from` in text replaced by `to`.
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
 }
 
 }  // namespace
@@ -81,9 +90,9 @@ bool LiveReload::start(std::string* err) {
   return true;
 }
 
-bool LiveReload::scanSources(std::vector<std::string>* files, std::string* err) {
-  const std::string source = config_.source_dir + "/master_shader.c";
-  const std::string root = fs::path(config_.source_dir).parent_path().string();
+bool LiveReload::scanSources(const std::string& source_dir, std::vector<std::string>* files, std::string* err) {
+  const std::string source = source_dir + "/master_shader.c";
+  const std::string root = fs::path(source_dir).parent_path().string();
   ScanResult r;
   if (!scanMasterShader(source, {root}, {}, &r, err)) return false;
   std::string problems;
@@ -109,18 +118,19 @@ bool LiveReload::scanSources(std::vector<std::string>* files, std::string* err) 
   return true;
 }
 
-bool LiveReload::buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled,
-                          std::string* err, BuildTimes* times) {
+bool LiveReload::buildKey(PermutationKey key, const std::string& source_dir, const std::string& dir, std::string* blob,
+                          bool* compiled, std::string* err, BuildTimes* times) {
   BlobCompileRequest req;
   req.key = key;
   req.isa = config_.isa;
-  req.source = config_.source_dir + "/master_shader.c";
-  req.include_dir = fs::path(config_.source_dir).parent_path().string();
+  req.source = source_dir + "/master_shader.c";
+  req.include_dir = fs::path(source_dir).parent_path().string();
   req.out_dir = dir;
   req.cache_dir = config_.cache_dir;
   const BuildOneResult r = buildOne(req, config_.cache_dir);
   if (!r.ok()) {
-    *err = r.error + (r.compile.diagnostics.empty() ? "" : "\n" + firstLines(r.compile.diagnostics, 3));
+    *err = replaceAll(r.error + (r.compile.diagnostics.empty() ? "" : "\n" + firstLines(r.compile.diagnostics, 3)),
+                      req.include_dir + "/", "");  // snapshot paths shown as master_shader/...
     return false;
   }
   *compiled = !r.record.cached;
@@ -198,18 +208,32 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
   PermutationKey mode;
   mode.set(Feature::SpecSg, config_.specular_sg);
   const std::string dir = config_.work_dir + "/g" + std::to_string(++dir_counter_);
+  // A private snapshot of the sources: the scan, the content hash and every blob of this state
+  // read the same bytes, however the files change meanwhile (an edit storm).
+  const std::string snapshot_root = config_.work_dir + "/s" + std::to_string(dir_counter_);
+  const std::string snapshot = snapshot_root + "/master_shader";
+  {
+    std::error_code ec;
+    fs::create_directories(snapshot_root, ec);
+    if (!ec) fs::copy(config_.source_dir, snapshot, fs::copy_options::recursive, ec);
+    if (ec) return finish("cannot copy " + config_.source_dir + " to " + snapshot + ": " + ec.message());
+  }
+  const std::string real_root = fs::path(config_.source_dir).parent_path().string();
   std::string blob, build_err;
   bool compiled = false, built = false;
   BuildTimes uber_times;
-  std::thread uber_build([&] { built = buildKey(uberKey(mode), dir, &blob, &compiled, &build_err, &uber_times); });
-  std::vector<std::string> files;
+  std::thread uber_build([&] { built = buildKey(uberKey(mode), snapshot, dir, &blob, &compiled, &build_err, &uber_times); });
+  std::vector<std::string> files, names;
   std::string scan_err;
-  const bool scanned = scanSources(&files, &scan_err);
+  const bool scanned = scanSources(snapshot, &files, &scan_err);
+  scan_err = replaceAll(scan_err, snapshot_root + "/", "");
+  for (const std::string& f : files)
+    names.push_back(f.rfind(snapshot_root + "/", 0) == 0 ? real_root + f.substr(snapshot_root.size()) : f);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (scanned) {
       status_.last.scan = since(event);
-      graph_files_ = files;
+      graph_files_ = names;
       graph_changed_ = true;
     } else {
       status_.last_error = scan_err;  // shown while the übershader compile runs out
@@ -224,7 +248,7 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
   if (!scanned) return finish(scan_err);
   if (!built) return finish(build_err);
   uint64_t content = 0;
-  if (std::string e; !contentHash(files, &content, &e)) return finish(e);
+  if (std::string e; !contentHash(files, &content, &e, &names)) return finish(e);
   auto catalog = std::make_shared<Catalog>();
   if (!catalog->addBlob(reinterpret_cast<const uint8_t*>(blob.data()), blob.size(), "übershader"))
     return finish("übershader blob refused: " + catalog->refusals().back().reason);
@@ -235,8 +259,10 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
     status_.last.compiles += compiled;
     SourceState s;
     s.content_hash = content;
-    s.files = files;
-    s.has_fingerprint = sourceFingerprint(files, &s.fingerprint);
+    s.files = names;
+    s.snapshot = snapshot;
+    s.has_fingerprint = sourceFingerprint(files, &s.fingerprint, &names);
+    s.kernels = content;
     s.catalog = catalog;
     s.done.insert(uberKey(mode).bits);
     s.uber_file = dir + "/" + blobStem(uberKey(mode), config_.isa) + ".bin";
@@ -380,7 +406,8 @@ void LiveReload::buildLoop(bool handles_reloads) {
     std::chrono::steady_clock::time_point event;
     bool do_reload = false, do_key = false;
     std::string dir;
-    uint64_t state_hash = 0;
+    uint64_t state_kernels = 0;
+    std::string source;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       auto pick = [&] {
@@ -396,7 +423,8 @@ void LiveReload::buildLoop(bool handles_reloads) {
         if (nextKey(&key)) {
           do_key = true;
           dir = config_.work_dir + "/g" + std::to_string(dir_counter_);
-          state_hash = states_.back().content_hash;
+          source = states_.back().snapshot;
+          state_kernels = states_.back().kernels;
           in_flight_.insert(key.bits);
           return true;
         }
@@ -418,7 +446,7 @@ void LiveReload::buildLoop(bool handles_reloads) {
     if (!do_key) continue;
     std::string blob;
     bool compiled = false;
-    const bool ok = buildKey(key, dir, &blob, &compiled, &err);
+    const bool ok = buildKey(key, source, dir, &blob, &compiled, &err);
     // Catalog and generation in one order: two builders never publish out of turn.
     std::lock_guard<std::mutex> publishing(publish_mutex_);
     std::shared_ptr<Catalog> next;
@@ -426,7 +454,7 @@ void LiveReload::buildLoop(bool handles_reloads) {
       std::lock_guard<std::mutex> lock(mutex_);
       in_flight_.erase(key.bits);
       // A newer edit: this key's source state is stale (its blob may still serve a revert).
-      if (states_.empty() || states_.back().content_hash != state_hash) continue;
+      if (states_.empty() || states_.back().kernels != state_kernels) continue;
       SourceState& s = states_.back();
       s.done.insert(key.bits);
       status_.last.compiles += compiled;

@@ -78,6 +78,8 @@ class LiveReload {
     std::vector<std::string> files;        ///< its include graph (sorted, absolute)
     uint64_t fingerprint = 0;              ///< sourceFingerprint of files (comments ignored)
     bool has_fingerprint = false;          ///< false: some file could not be judged
+    std::string snapshot;                  ///< the private copy of master_shader/ its blobs build from
+    uint64_t kernels = 0;                  ///< same for states of one fingerprint (their blobs are equal)
     std::shared_ptr<Catalog> catalog;      ///< übershader + keys that passed
     std::set<uint32_t> done;               ///< keys rebuilt or refused
     std::string uber_file;                 ///< its übershader blob (the probes' reference)
@@ -85,7 +87,7 @@ class LiveReload {
   void watchLoop();
   void buildLoop(bool handles_reloads);  ///< one builder; the first also runs the reloads
   bool reload(std::chrono::steady_clock::time_point event, std::string* err);
-  bool scanSources(std::vector<std::string>* files, std::string* err);
+  bool scanSources(const std::string& source_dir, std::vector<std::string>* files, std::string* err);
   /// Before any scan: a state whose files hash as they are now (a revert), or whose
   /// comment-free fingerprint they match (a comment-only edit): it is live again, nothing built.
   bool reviveKnownState(std::chrono::steady_clock::time_point event);
@@ -93,8 +95,8 @@ class LiveReload {
   struct BuildTimes {
     double compile = 0, probe = 0;  ///< seconds
   };
-  bool buildKey(PermutationKey key, const std::string& dir, std::string* blob, bool* compiled, std::string* err,
-                BuildTimes* times = nullptr);
+  bool buildKey(PermutationKey key, const std::string& source_dir, const std::string& dir, std::string* blob,
+                bool* compiled, std::string* err, BuildTimes* times = nullptr);
   /// A new generation; reload_uber: the one a reload's übershader (or revived state) lands in.
   void publish(std::shared_ptr<Catalog> catalog, bool reload_uber);
   bool nextKey(PermutationKey* key);  ///< the pending key of most screen area (under mutex_)

@@ -148,13 +148,14 @@ bool commentFreeText(const std::string& s, std::string* out) {
   return dropBlankLines(o, out);
 }
 
-bool sourceFingerprint(const std::vector<std::string>& files, uint64_t* fingerprint) {
+bool sourceFingerprint(const std::vector<std::string>& files, uint64_t* fingerprint,
+                       const std::vector<std::string>* names) {
   ContentHash h;
   h.add("tileshade source fingerprint 1");
-  for (const std::string& f : files) {
+  for (size_t i = 0; i < files.size(); ++i) {
     std::string bytes, text, err;
-    if (!readFileBytes(f, 64u << 20, &bytes, &err) || !commentFreeText(bytes, &text)) return false;
-    h.add(f).add(text);
+    if (!readFileBytes(files[i], 64u << 20, &bytes, &err) || !commentFreeText(bytes, &text)) return false;
+    h.add(names ? (*names)[i] : files[i]).add(text);
   }
   *fingerprint = h.value();
   return true;

@@ -19,8 +19,10 @@ namespace tileshade::build {
 /// inside an #include <...> name, or an unterminated comment or literal.
 bool commentFreeText(const std::string& text, std::string* out);
 
-/// The fingerprint of these files (path and comment-free text of each). False when a file
-/// cannot be read or judged (commentFreeText): the caller then takes the full path.
-bool sourceFingerprint(const std::vector<std::string>& files, uint64_t* fingerprint);
+/// The fingerprint of these files (path and comment-free text of each; names: the paths to hash
+/// instead, e.g. the originals of a snapshot). False when a file cannot be read or judged
+/// (commentFreeText): the caller then takes the full path.
+bool sourceFingerprint(const std::vector<std::string>& files, uint64_t* fingerprint,
+                       const std::vector<std::string>* names = nullptr);
 
 }  // namespace tileshade::build

@@ -131,6 +131,7 @@ add_executable(build_tests
   test_ninja_injection.cpp
   test_cache_trust.cpp
   test_trust_cli.cpp
+  test_source_fingerprint.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
@@ -188,8 +189,9 @@ set_tests_properties("import: import-scene command line: exit codes, messages, n
 add_executable(watch_tests
   main.cpp
   test_watch.cpp
+  test_watch_live.cpp
 )
-target_link_libraries(watch_tests PRIVATE ts_build_tool ts_test_support)
+target_link_libraries(watch_tests PRIVATE ts_build_tool ts_test_support ${CPP_HTTPLIB})
 target_compile_definitions(watch_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
                                                TILESHADE_EXE="$<TARGET_FILE:tileshade>")
 add_dependencies(watch_tests tileshade tileshade-build)
