@@ -8,7 +8,7 @@
  * Rules:
  *  - Freestanding C11, <stdint.h> only; compiled into position-independent blobs and the host.
  *  - No PERM_* macro may appear here: the layout is identical for every permutation.
- *  - Any change to a struct below changes TS_KERNEL_ABI_LAYOUT and must bump
+ *  - Any change to a struct below changes its recorded size (TS_KERNEL_ABI_STRUCTS) and must bump
  *    TS_KERNEL_ABI_VERSION; blobs record both and the loader refuses a mismatch.
  *  - The kernel reads only what the job points at and writes only out_rgba, accum and counters.
  */
@@ -32,8 +32,15 @@ extern "C" {
 
 /* G-buffer planes of a tile in the local store, in this order. */
 enum { TS_GB0 = 0, TS_GB1 = 1, TS_GB2 = 2, TS_GB3 = 3, TS_GBZ = 4, TS_GBUFFER_PLANES = 5 };
-/* Light types: the subtile loop shades all points, then all spots, then all lines. */
-enum { TS_LIGHT_POINT = 0, TS_LIGHT_SPOT = 1, TS_LIGHT_LINE = 2, TS_LIGHT_TYPES = 3 };
+/* Light types (master_shader/light_types.def): the subtile loop shades all lights of type 0, then
+ * of type 1, ... TS_LIGHT_TYPES is the number of rows. */
+enum {
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) TS_LIGHT_##UPPER = Id,
+#include "master_shader/light_types.def"
+  TS_LIGHT_TYPES = 0
+#define TS_LIGHT_TYPE(Name, UPPER, Id, Feature, json, Desc) +1
+#include "master_shader/light_types.def"
+};
 
 /* ts_Light.flags */
 #define TS_LIGHT_FLAG_DIFFUSE_ONLY 0x1u
@@ -136,11 +143,11 @@ typedef struct ts_SubtileJob {
 
 typedef void (*ts_KernelEntry)(const ts_SubtileJob* job);
 
-/* A layout fingerprint of the structs above; recorded in blobs and checked by the loader. */
-#define TS_KERNEL_ABI_LAYOUT                                                              \
-  ((uint32_t)(sizeof(ts_Light) | (sizeof(ts_UnpackTables) << 8) ^                         \
-              (sizeof(ts_FrameConstants) << 20) ^ (sizeof(ts_SubtileJob) << 12) ^         \
-              (sizeof(ts_KernelCounters) << 24)))
+/* Every struct of the ABI. A blob header records each one's size separately (blob_format.h), and
+ * the loader names the struct whose size differs; kernelAbiLayout() (blob_format.h) is an FNV-1a
+ * fingerprint of the same sizes for catalog indexes. Add a struct here when the job points at it. */
+#define TS_KERNEL_ABI_STRUCTS(X) \
+  X(ts_Light) X(ts_UnpackTables) X(ts_FrameConstants) X(ts_TileOrigin) X(ts_SubtileJob) X(ts_KernelCounters)
 
 #ifdef __cplusplus
 }
