@@ -33,7 +33,10 @@ TEST_CASE("watch: an undeclared PERM_ macro is shown with file:line and the prev
   const std::string root = shaderCopy("watch-scan-error");
   WatchProcess w;
   startWatch(&w, root, {"--reloads", "1"});
-  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  // The start-up keys done first (two builders may still publish them after a failed reload).
+  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) {
+    return j["watch"]["generation"] >= 1 && j["watch"]["keys_pending"] == 0 && j["catalog_generation"] == j["watch"]["generation"];
+  });
   const FloatImage original = readImage(root + "/frame.exr");
   const std::string file = root + "/master_shader/surface.inc";
   const std::string text = readText(file);

@@ -181,7 +181,7 @@ TEST_CASE("watch: an edit storm of 100 saves in a second ends on the last save's
   CHECK(waitpid(w.pid, nullptr, WNOHANG) == 0);  // still running
 }
 
-TEST_CASE("watch: a full disk in the cache folder is a warning; the blob is used and rendering goes on") {
+TEST_CASE("watch: a full disk in the cache folder is a warning, the blob is still used and rendering goes on") {
   const std::string root = shaderCopy("watch-diskfull");
   const std::string cache = root + "/cache";
   fs::create_directories(cache);
@@ -239,7 +239,11 @@ TEST_CASE("watch: the live page in Chromium shows a new generation and picture, 
   const int port = servedPort(w, 60);
   INFO(w.log());
   REQUIRE(port > 0);
-  waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
+  // The start-up keys done first: every later picture then comes from the edit.
+  waitForStats(w, 120, [](const nlohmann::json& j) {
+    return j["watch"]["generation"] >= 1 && j["watch"]["keys_pending"] == 0 && j["catalog_generation"] == j["watch"]["generation"];
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the page's status follows the frame
   const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/";
   const nlohmann::json first = nlohmann::json::parse(httpGet(port, "/status.json"));
   const std::string first_png = httpGet(port, "/frame.png");
