@@ -324,7 +324,7 @@ void LiveReload::noteFrame(const FrameStats& stats) {
     status_.last.first_frame = since(reload_event_);
   // Done when a frame of this reload's generation (or later) finds every key it used rebuilt.
   const std::vector<uint32_t> used = usedKeys();
-  if (!keys_reported_ && !states_.empty() && status_.last.first_frame >= 0) {
+  if (!keys_reported_ && !states_.empty() && status_.last.first_frame >= 0 && stats.catalog_generation >= generation_) {
     bool all = true;
     for (uint32_t bits : used) all = all && states_.back().done.count(bits);
     if (all) {
@@ -452,11 +452,12 @@ void LiveReload::buildLoop(bool handles_reloads) {
     std::shared_ptr<Catalog> next;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      in_flight_.erase(key.bits);
       // A newer edit: this key's source state is stale (its blob may still serve a revert).
-      if (states_.empty() || states_.back().kernels != state_kernels) continue;
+      if (states_.empty() || states_.back().kernels != state_kernels) {
+        in_flight_.erase(key.bits);
+        continue;
+      }
       SourceState& s = states_.back();
-      s.done.insert(key.bits);
       status_.last.compiles += compiled;
       if (ok) {
         next = std::make_shared<Catalog>(*s.catalog);
@@ -470,9 +471,19 @@ void LiveReload::buildLoop(bool handles_reloads) {
         ++status_.refused;
         status_.last_error = err;
       }
+      if (!next) {
+        s.done.insert(key.bits);
+        in_flight_.erase(key.bits);
+      }
+    }
+    if (next) {
+      publish(next, false);
+      // Done only once published: a frame that finds every key done also runs their generation.
+      std::lock_guard<std::mutex> lock(mutex_);
+      in_flight_.erase(key.bits);
+      if (!states_.empty() && states_.back().kernels == state_kernels) states_.back().done.insert(key.bits);
     }
     wake_.notify_all();
-    if (next) publish(next, false);
   }
 }
 
