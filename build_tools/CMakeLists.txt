@@ -32,6 +32,7 @@ add_library(ts_build_tool STATIC
   ninja_writer.cpp
   process.cpp
   profile_keys.cpp
+  source_fingerprint.cpp
   toolchain.cpp
 )
 target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene ts_args)
