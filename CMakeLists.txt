@@ -34,15 +34,19 @@ find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
 
 # ==== Common flags ===============================================================================
 add_library(tileshade_flags INTERFACE)
-target_compile_options(tileshade_flags INTERFACE -Wall -Wextra -Wshadow -Wno-missing-field-initializers)
+# The project's own flags apply inside this build only ($<BUILD_INTERFACE>): the installed package
+# (cmake/TileshadeInstall.cmake) hands its users nothing but the sanitizer runtime it was built with.
+target_compile_options(tileshade_flags INTERFACE $<BUILD_INTERFACE:-Wall> $<BUILD_INTERFACE:-Wextra>
+                       $<BUILD_INTERFACE:-Wshadow> $<BUILD_INTERFACE:-Wno-missing-field-initializers>)
 if(TILESHADE_WERROR)
-  target_compile_options(tileshade_flags INTERFACE -Werror)
+  target_compile_options(tileshade_flags INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 # The host runs on x86-64-v3 or better (AVX2 + F16C + FMA); AVX-512 kernels are chosen at run time.
-target_compile_options(tileshade_flags INTERFACE -march=x86-64-v3)
-target_include_directories(tileshade_flags INTERFACE ${CMAKE_SOURCE_DIR} ${GLM_INCLUDE_DIR}
-                                                     ${NLOHMANN_JSON_INCLUDE_DIR})
-target_compile_definitions(tileshade_flags INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SILENT_WARNINGS)
+target_compile_options(tileshade_flags INTERFACE $<BUILD_INTERFACE:-march=x86-64-v3>)
+target_include_directories(tileshade_flags INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<BUILD_INTERFACE:${GLM_INCLUDE_DIR}>
+                           $<BUILD_INTERFACE:${NLOHMANN_JSON_INCLUDE_DIR}>)
+target_compile_definitions(tileshade_flags INTERFACE $<BUILD_INTERFACE:GLM_FORCE_CXX17> $<BUILD_INTERFACE:GLM_FORCE_SILENT_WARNINGS>)
 if(TILESHADE_SANITIZE)
   # -fno-sanitize=function: kernels are flat code copied into an overlay mapping at run time, without
   # the type-hash prologue that check reads before the entry (it would read before the mapping).
@@ -67,8 +71,11 @@ add_subdirectory(scene)            # formats, built-in scene, image comparison
 add_subdirectory(reference)        # double-precision reference shader (the oracle)
 add_subdirectory(scene_import)     # OBJ / glTF models to G-buffers (Embree primary visibility)
 add_subdirectory(overlay_runtime)  # workers, local stores, culling, classification, kernel dispatch
+add_subdirectory(api)              # the public C++ API of include/tileshade/ (tileshade::runtime)
 add_subdirectory(build_tools)      # host tools of the permutation build (libclang source scanner)
 add_subdirectory(cli)              # the tileshade executable
+
+include(cmake/TileshadeInstall.cmake)  # install rules and the find_package(tileshade) config
 
 enable_testing()
 add_subdirectory(tests)

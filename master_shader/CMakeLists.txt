@@ -28,7 +28,8 @@ set(TILESHADE_KERNEL_FLAGS_C "\"${kernel_flags_c}\"")
 configure_file(kernel_flags.h.in ${CMAKE_BINARY_DIR}/generated/master_shader/kernel_flags.h @ONLY)
 
 add_library(ts_kernel_abi INTERFACE)
-target_include_directories(ts_kernel_abi INTERFACE ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(ts_kernel_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
 # Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>.
 add_library(ts_uber_kernels STATIC uber_kernels_archive.c)

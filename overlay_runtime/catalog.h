@@ -44,7 +44,7 @@ class Catalog {
   /// match its digest, its key or ISA, or its header checks, or a *.bin the index does not list,
   /// is refused (recorded, never retried) and the rest are added.
   bool addDirectory(const std::string& dir, std::string* err, const CatalogTrust& trust = {});
-  /// Adds the blobs linked into this executable (build_tools/embedded_blobs.h), if any: trusted
+  /// Adds the blobs linked into this executable (include/tileshade/embedded_blobs.h), if any: trusted
   /// by construction (they are part of the executable).
   void addEmbedded();
   /// Adds the executable's own übershaders of `mode` for every ISA the catalog lacks one for;

@@ -1,7 +1,7 @@
 // overlay_runtime/catalog_embedded.cpp — the blobs linked into the executable, if any.
 #include "overlay_runtime/catalog.h"
 
-#include "build_tools/embedded_blobs.h"
+#include "tileshade/embedded_blobs.h"
 
 namespace tileshade {
 

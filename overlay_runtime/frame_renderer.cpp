@@ -70,18 +70,19 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     return true;
   }
 
-  bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
-              std::string* err) override {
+  bool renderView(const GBufferView& gbuffer, const LightList& lights, const HdrImageView& out, FrameStats* stats,
+                  std::string* err) override {
     const auto t0 = std::chrono::steady_clock::now();
+    if (out.width != gbuffer.width || out.height != gbuffer.height) {
+      *err = "the output is " + std::to_string(out.width) + "x" + std::to_string(out.height) + " but the G-buffer is " +
+             std::to_string(gbuffer.width) + "x" + std::to_string(gbuffer.height);
+      return false;
+    }
     adoptPendingCatalog();
     FrameSetup setup;
     // --cull none also skips the camera-frustum cull.
     if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None)) return false;
-    // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
-    if (out->width != gbuffer.width || out->height != gbuffer.height ||
-        out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
-      out->resize(gbuffer.width, gbuffer.height);
-    ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
+    ctx_ = FrameContext{gbuffer, &setup, &options_, out,
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     ctx_.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
@@ -214,6 +215,15 @@ class ThreadedFrameRenderer final : public FrameRenderer {
 };
 
 }  // namespace
+
+bool FrameRenderer::render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
+                           std::string* err) {
+  // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
+  if (out->width != gbuffer.width || out->height != gbuffer.height ||
+      out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
+    out->resize(gbuffer.width, gbuffer.height);
+  return renderView(gbuffer.view(), lights, out->view(), stats, err);
+}
 
 std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& options, std::string* err) {
   RenderOptions o = options;

@@ -17,9 +17,13 @@ class FrameRenderer {
   /// Validates the options (local-store plan, ISA available) and starts the worker threads.
   static std::unique_ptr<FrameRenderer> create(const RenderOptions& options, std::string* err);
   virtual ~FrameRenderer() = default;
-  /// Renders one frame. Fails only on an invalid camera (with *err).
-  virtual bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out,
-                      FrameStats* stats, std::string* err) = 0;
+  /// Renders one frame into *out (resized to the G-buffer's size when it differs). Fails only on
+  /// an invalid camera (with *err).
+  bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats, std::string* err);
+  /// Renders one frame in place: reads `gbuffer`'s planes, writes every pixel of `out`, which
+  /// must have the G-buffer's width and height (else fails with *err, nothing written).
+  virtual bool renderView(const GBufferView& gbuffer, const LightList& lights, const HdrImageView& out,
+                          FrameStats* stats, std::string* err) = 0;
   virtual const RenderOptions& options() const = 0;
   /// --mode perm: publishes a catalog generation, from any thread. The next render() switches
   /// to it before its first tile (every worker's overlay cache flushed and rebound), so a frame

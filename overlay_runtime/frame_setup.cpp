@@ -247,7 +247,7 @@ static void screenRect(const FrameLight& f, const Camera& camera, const glm::dve
   out->rect_y1 = int(std::clamp(std::ceil(y_hi) + 2.0, 0.0, double(height)));
 }
 
-bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull) {
   FrameSetup s;
   if (!makeCameraRelative(gbuffer.camera, &s.camera, err)) return false;

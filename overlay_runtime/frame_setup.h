@@ -58,8 +58,12 @@ struct FrameSetup {
 
 /// Builds everything the tile pipeline needs for one frame. Fails only on an invalid camera.
 /// camera_cull = false keeps lights outside the camera frustum too (for --cull none).
-bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull = true);
+inline bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+                         bool camera_cull = true) {
+  return prepareFrame(gbuffer.view(), lights, out, err, camera_cull);
+}
 
 /// The conditioned NDC -> camera-relative reconstruction constants (kernel_abi.h).
 ts_FrameConstants makeFrameConstants(const CameraRelative& camera, int width, int height,

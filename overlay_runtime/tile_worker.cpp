@@ -62,8 +62,7 @@ void TileWorker::endFrame() {
 }
 
 void TileWorker::dmaIn(int x0, int y0) {
-  const GBuffer& g = *ctx_->gbuffer;
-  const std::vector<uint32_t>* src[TS_GBUFFER_PLANES] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
+  const GBufferView& g = ctx_->gbuffer;
   const int w = std::min(int(TS_TILE_SIZE), g.width - x0);
   const int h = std::min(int(TS_TILE_SIZE), g.height - y0);
   for (int p = 0; p < TS_GBUFFER_PLANES; ++p) {
@@ -73,7 +72,7 @@ void TileWorker::dmaIn(int x0, int y0) {
       uint32_t* row = dst + size_t(y) * TS_TILE_SIZE;
       int copied = 0;
       if (y < h) {
-        std::memcpy(row, src[p]->data() + g.index(x0, y0 + y), size_t(w) * 4);
+        std::memcpy(row, g.planes[p] + size_t(y0 + y) * g.row_stride + size_t(x0), size_t(w) * 4);
         copied = w;
       }
       std::fill(row + copied, row + TS_TILE_SIZE, pad);
@@ -82,12 +81,12 @@ void TileWorker::dmaIn(int x0, int y0) {
 }
 
 void TileWorker::dmaOut(int x0, int y0) {
-  HdrImage& out = *ctx_->output;
+  const HdrImageView& out = ctx_->output;
   const int w = std::min(int(TS_TILE_SIZE), out.width - x0);
   const int h = std::min(int(TS_TILE_SIZE), out.height - y0);
   const uint16_t* src = store_.output();
   for (int y = 0; y < h; ++y)
-    std::memcpy(&out.rgba[(size_t(y0 + y) * out.width + x0) * 4], src + size_t(y) * TS_TILE_SIZE * 4,
+    std::memcpy(out.rgba + (size_t(y0 + y) * out.row_stride + size_t(x0)) * 4, src + size_t(y) * TS_TILE_SIZE * 4,
                 size_t(w) * 8);
 }
 
@@ -113,7 +112,7 @@ void TileWorker::renderTile(int index) {
   const RenderOptions& opt = *ctx_->options;
   const int tx = index % ctx_->tiles_x, ty = index / ctx_->tiles_x;
   const int x0 = tx * int(TS_TILE_SIZE), y0 = ty * int(TS_TILE_SIZE);
-  const GBuffer& g = *ctx_->gbuffer;
+  const GBufferView& g = ctx_->gbuffer;
   ++stats_.tiles;
   tile_index_ = index;
   debug_ns_ = 0;

@@ -16,10 +16,10 @@ namespace tileshade {
 
 /// What every worker reads during a frame.
 struct FrameContext {
-  const GBuffer* gbuffer = nullptr;
+  GBufferView gbuffer;
   const FrameSetup* setup = nullptr;
   const RenderOptions* options = nullptr;
-  HdrImage* output = nullptr;
+  HdrImageView output;
   int tiles_x = 0, tiles_y = 0;
   size_t lights_visible = 0;
   FrameRecorder* recorder = nullptr;          ///< options->recorder, or null

@@ -25,6 +25,8 @@ struct Camera {
   glm::dmat4 world_to_ndc{1.0};
 };
 
+struct GBufferView;
+
 /// The five UINT channels of SPEC 3.1, row-major, row 0 at the top of the data window.
 struct GBuffer {
   int width = 0;
@@ -37,7 +39,26 @@ struct GBuffer {
   size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
   /// Allocates all channels for width x height, zero-filled.
   void resize(int w, int h);
+  /// A view of these planes (valid while this G-buffer is neither resized nor destroyed).
+  GBufferView view() const;
 };
+
+/// A G-buffer the renderer reads in place: five planes of `height` rows, `row_stride` words apart
+/// (row_stride >= width), in the order gb0, gb1, gb2, gb3, z (TS_GB0..TS_GBZ of kernel_abi.h).
+/// The renderer reads it only during render(); the planes are never written.
+struct GBufferView {
+  int width = 0;
+  int height = 0;
+  const uint32_t* planes[5] = {};
+  size_t row_stride = 0;
+  Camera camera;
+  double irradiance_scale = 1.0;
+};
+
+inline GBufferView GBuffer::view() const {
+  return GBufferView{width, height, {gb0.data(), gb1.data(), gb2.data(), gb3.data(), z.data()}, size_t(width),
+                     camera, irradiance_scale};
+}
 
 /// Reads a single-part scanline or tiled G-buffer EXR. On failure returns false and sets *err to
 /// "<path>: <what is wrong>"; *out is then unspecified.

@@ -11,13 +11,28 @@ namespace tileshade {
 /// Largest finite fp16 value; every stored channel is clamped to [0, kHalfMax].
 constexpr float kHalfMax = 65504.0f;
 
+struct HdrImageView;
+
 /// The output frame: interleaved RGBA, each channel an IEEE binary16 bit pattern.
 struct HdrImage {
   int width = 0;
   int height = 0;
   std::vector<uint16_t> rgba;  ///< 4 * width * height
   void resize(int w, int h) { width = w; height = h; rgba.assign(size_t(w) * size_t(h) * 4, 0); }
+  /// A view of these pixels (valid while this image is neither resized nor destroyed).
+  HdrImageView view();
 };
+
+/// Where the renderer writes a frame in place: `height` rows of `width` RGBA fp16 pixels,
+/// `row_stride` pixels apart (row_stride >= width). Every pixel inside is written once per frame.
+struct HdrImageView {
+  uint16_t* rgba = nullptr;
+  int width = 0;
+  int height = 0;
+  size_t row_stride = 0;
+};
+
+inline HdrImageView HdrImage::view() { return HdrImageView{rgba.data(), width, height, size_t(width)}; }
 
 /// A float RGBA image as read back for comparison (NaN and Inf preserved).
 struct FloatImage {

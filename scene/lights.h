@@ -39,6 +39,10 @@ struct LightList {
   std::vector<Light> lights;
 };
 
+/// A spot axis of any finite, non-zero length as a unit vector (a unit one is kept bit for bit);
+/// false when it is zero (or not finite).
+bool normaliseSpotDirection(const glm::dvec3& direction, glm::dvec3* out);
+
 /// Parses and validates a lights document. `name` is used in error messages (usually the path).
 /// Errors read "<name>: light <i>: field '<f>': <problem>" or "<name>: <problem>".
 bool parseLightsJson(std::string_view text, const std::string& name, LightList* out,

@@ -152,12 +152,7 @@ class LightReader {
     }
     if (L.type == LightType::Spot) {
       const glm::dvec3 d = vec<3>("direction", *get("direction", true), -HUGE_VAL, HUGE_VAL);
-      const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
-      if (!(m > 0.0)) fail("direction", "must not be zero-length (got [0, 0, 0])");
-      const glm::dvec3 s = d / m;  // scaled first so tiny or huge vectors normalise without under/overflow
-      const double len2 = glm::dot(d, d);
-      // An already-unit direction is kept bit for bit, so that writing and reading round-trips.
-      L.direction = std::isfinite(len2) && std::fabs(len2 - 1.0) <= 1e-14 ? d : s / std::sqrt(glm::dot(s, s));
+      if (!normaliseSpotDirection(d, &L.direction)) fail("direction", "must not be zero-length (got [0, 0, 0])");
       L.inner_angle_deg = scalar("inner_angle_deg", 0.0, 180.0);
       L.outer_angle_deg = scalar("outer_angle_deg", 0.0, 180.0);
     }
@@ -321,6 +316,16 @@ void parseOrThrow(std::string_view text, const std::string& name, LightList* out
 }
 
 }  // namespace
+
+bool normaliseSpotDirection(const glm::dvec3& d, glm::dvec3* out) {
+  const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  if (!(m > 0.0)) return false;
+  const glm::dvec3 s = d / m;  // scaled first so tiny or huge vectors normalise without under/overflow
+  const double len2 = glm::dot(d, d);
+  // An already-unit direction is kept bit for bit, so that writing and reading round-trips.
+  *out = std::isfinite(len2) && std::fabs(len2 - 1.0) <= 1e-14 ? d : s / std::sqrt(glm::dot(s, s));
+  return true;
+}
 
 bool parseLightsJson(std::string_view text, const std::string& name, LightList* out, std::string* err) {
   try {

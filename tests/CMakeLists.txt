@@ -113,6 +113,13 @@ add_test(NAME "cli: commands answer --help and reject bad input"
                  $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
 
+# The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
+add_test(NAME "embed: the example built against the installed package writes the bytes tileshade render writes"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/embed_install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:tileshade> ${TILESHADE_BLOB_CACHE})
+set_tests_properties("embed: the example built against the installed package writes the bytes tileshade render writes"
+                     PROPERTIES TIMEOUT 300)
+
 # `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).
 add_executable(scan_tests
   main.cpp

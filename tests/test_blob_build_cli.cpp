@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "build_tools/build_record.h"
-#include "build_tools/embedded_blobs.h"
+#include "tileshade/embedded_blobs.h"
 #include "build_tools/key_selection.h"
 #include "permutations/blob_format.h"
 #include "tests/build_test_helpers.h"

@@ -9,7 +9,17 @@
 # defaults to avx2 avx512. The blobs are rebuilt when the master shader, the feature table, the
 # key list or tileshade-build changes (through the content cache shared by every call). The
 # target gets a generated source defining tileshade::embeddedBlobs()
-# (build_tools/embedded_blobs.h) and links the archive of the blobs' .o files.
+# (include/tileshade/embedded_blobs.h) and links the archive of the blobs' .o files.
+#
+# Inside this project the tool is the tileshade-build target and the shader the source tree's; an
+# installed package's config (cmake/tileshadeConfig.cmake.in) points both at the installed ones.
+get_property(_tileshade_tool_set GLOBAL PROPERTY TILESHADE_BUILD_TOOL SET)
+if(NOT _tileshade_tool_set)
+  set_property(GLOBAL PROPERTY TILESHADE_BUILD_TOOL tileshade-build)
+  get_filename_component(_tileshade_root "${CMAKE_CURRENT_LIST_DIR}/../.." ABSOLUTE)
+  set_property(GLOBAL PROPERTY TILESHADE_SHADER_ROOT "${_tileshade_root}")
+endif()
+
 function(tileshade_add_permutations)
   cmake_parse_arguments(TSP "" "TARGET;NAME" "KEYS;ISA" ${ARGN})
   if(NOT TSP_TARGET OR NOT TARGET ${TSP_TARGET})
@@ -33,16 +43,26 @@ function(tileshade_add_permutations)
   string(REPLACE ";" "\n" keys_text "${TSP_KEYS}")
   file(CONFIGURE OUTPUT ${keys_file} CONTENT "# keys of tileshade_add_permutations(${TSP_NAME})\n${keys_text}\n" @ONLY)
   string(REPLACE ";" "," isa_list "${TSP_ISA}")
+  get_property(tool GLOBAL PROPERTY TILESHADE_BUILD_TOOL)
+  get_property(shader_root GLOBAL PROPERTY TILESHADE_SHADER_ROOT)
+  get_target_property(tool_imported ${tool} IMPORTED)
+  set(tool_dependency ${tool})
+  if(tool_imported)
+    set(tool_dependency $<TARGET_FILE:${tool}>)  # an installed tool: depend on its file
+  endif()
   file(GLOB shader_inputs CONFIGURE_DEPENDS
-       ${CMAKE_SOURCE_DIR}/master_shader/*.c ${CMAKE_SOURCE_DIR}/master_shader/*.h
-       ${CMAKE_SOURCE_DIR}/master_shader/*.inc)
+       ${shader_root}/master_shader/*.c ${shader_root}/master_shader/*.h ${shader_root}/master_shader/*.inc)
+  if(EXISTS ${shader_root}/permutations/features.def)  # the source tree (its tool is built from it)
+    list(APPEND shader_inputs ${shader_root}/permutations/features.def)
+  endif()
   set(cpp ${out}/embedded_catalog.cpp)
   set(archive ${out}/libts_blobs_${TSP_NAME}.a)
   add_custom_command(
     OUTPUT ${cpp} ${archive}
-    COMMAND tileshade-build build --keys ${keys_file} --isa ${isa_list} --out ${out}
+    COMMAND ${tool} build --keys ${keys_file} --isa ${isa_list} --out ${out}
+            --source ${shader_root}/master_shader/master_shader.c --include ${shader_root}
             --cache ${TILESHADE_BLOB_CACHE} --name ${TSP_NAME} -j 2 --embed-cpp ${cpp} --archive ${archive}
-    DEPENDS tileshade-build ${shader_inputs} ${CMAKE_SOURCE_DIR}/permutations/features.def ${keys_file}
+    DEPENDS ${tool_dependency} ${shader_inputs} ${keys_file}
     COMMENT "Building permutation blobs '${TSP_NAME}' (${isa_list})"
     VERBATIM)
   target_sources(${TSP_TARGET} PRIVATE ${cpp})

@@ -1,0 +1,146 @@
+// api/renderer.cpp — the public Renderer over the runtime's FrameRenderer: option mapping, view
+// checks, statistics.
+#include "tileshade/renderer.h"
+
+#include <atomic>
+
+#include "api/catalog_impl.h"
+#include "api/light_conversion.h"
+#include "overlay_runtime/frame_renderer.h"
+
+namespace tileshade::api {
+
+namespace {
+
+bool toRuntimeOptions(const RendererOptions& in, const Catalog::Impl& catalog, RenderOptions* out, std::string* error) {
+  RenderOptions& o = *out;
+  o.mode = in.kernels == KernelMode::Ubershader ? RenderMode::Uber : RenderMode::Perm;
+  o.specular_sg = in.specular == Specular::SphericalGaussian;
+  if (in.workers < 0 || in.workers > 256) {
+    *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
+    return false;
+  }
+  o.workers = in.workers;
+  o.isa_forced = in.isa != Isa::Best;
+  if (in.isa == Isa::Avx2) o.isa = KernelIsa::Avx2;
+  if (in.isa == Isa::Avx512) o.isa = KernelIsa::Avx512;
+  if (in.local_store_bytes) o.local_store_bytes = in.local_store_bytes;
+  o.overlay_bytes = in.overlay_bytes;
+  if (in.tile_light_capacity) o.tile_light_capacity = in.tile_light_capacity;
+  o.strict = in.strict;
+  if (o.mode == RenderMode::Perm) o.catalog = catalog.catalog;
+  return true;
+}
+
+bool checkGBuffer(const GBufferView& g, std::string* error) {
+  if (g.width < 1 || g.height < 1 || g.width > kMaxDimension || g.height > kMaxDimension ||
+      int64_t(g.width) * g.height > kMaxPixels) {
+    *error = "G-buffer view: size " + std::to_string(g.width) + "x" + std::to_string(g.height) +
+             " is not 1.." + std::to_string(kMaxDimension) + " per side and at most " + std::to_string(kMaxPixels) +
+             " pixels";
+    return false;
+  }
+  if (g.row_stride != 0 && g.row_stride < size_t(g.width)) {
+    *error = "G-buffer view: row_stride " + std::to_string(g.row_stride) + " is less than the width " +
+             std::to_string(g.width);
+    return false;
+  }
+  for (int p = 0; p < 5; ++p)
+    if (!g.planes[p]) {
+      *error = "G-buffer view: plane " + std::to_string(p) + " is null";
+      return false;
+    }
+  return true;
+}
+
+bool checkOutput(const OutputView& o, const GBufferView& g, std::string* error) {
+  if (!o.rgba || o.width != g.width || o.height != g.height || (o.row_stride != 0 && o.row_stride < size_t(o.width))) {
+    *error = "output view: " + std::string(!o.rgba ? "rgba is null" : "must be " + std::to_string(g.width) + "x" +
+                                                                          std::to_string(g.height) +
+                                                                          " (the G-buffer's size) with row_stride 0 "
+                                                                          "or >= the width");
+    return false;
+  }
+  return true;
+}
+
+tileshade::GBufferView runtimeView(const GBufferView& g) {
+  tileshade::GBufferView v;
+  v.width = g.width;
+  v.height = g.height;
+  for (int p = 0; p < 5; ++p) v.planes[p] = g.planes[p];
+  v.row_stride = g.row_stride ? g.row_stride : size_t(g.width);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) {
+      v.camera.world_to_camera[c][r] = g.camera.world_to_camera[c * 4 + r];
+      v.camera.world_to_ndc[c][r] = g.camera.world_to_ndc[c * 4 + r];
+    }
+  v.irradiance_scale = g.irradiance_scale;
+  return v;
+}
+
+RenderStatistics publicStatistics(const FrameStats& s) {
+  RenderStatistics r;
+  r.frame_seconds = s.frame_seconds;
+  r.setup_seconds = s.setup_seconds;
+  r.workers = s.workers;
+  r.isa = isaName(s.isa);
+  r.lights_in_list = s.lights_in_file;
+  r.lights_visible = s.lights_visible;
+  r.tiles = s.tiles;
+  r.subtiles = s.subtiles;
+  r.quads_shaded = s.quads_shaded;
+  r.lit_light_pixels = s.lit_light_pixels;
+  r.kernel_calls = s.kernel_calls;
+  r.kernel_calls_permutation = s.calls_permutation;
+  r.kernel_calls_ubershader = s.calls_uber;
+  r.distinct_keys = s.subtiles_per_key.size();
+  r.overlay_hits = s.overlay.hits;
+  r.overlay_misses = s.overlay.misses;
+  r.overlay_evictions = s.overlay.evictions;
+  r.overlay_bytes_loaded = s.overlay.bytes_loaded;
+  return r;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  std::unique_ptr<FrameRenderer> frames;
+  LightList lights;                       ///< reused every frame (no allocation once large enough)
+  std::atomic<uint64_t> next_generation{1};
+};
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+std::unique_ptr<Renderer> Renderer::create(const RendererOptions& options, const Catalog& catalog, std::string* error) {
+  RenderOptions o;
+  if (!toRuntimeOptions(options, *catalog.impl_, &o, error)) return nullptr;
+  if (o.mode == RenderMode::Perm && catalog.impl_->catalog->entries().empty()) {
+    *error = "the catalog holds no blobs (Catalog::embedded() of an executable without tileshade_add_permutations(), "
+             "or an empty directory): use KernelMode::Ubershader or give a catalog";
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->frames = FrameRenderer::create(o, error);
+  if (!impl->frames) return nullptr;
+  return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+}
+
+bool Renderer::render(const GBufferView& gbuffer, std::span<const Light> lights, const OutputView& output,
+                      RenderStatistics* statistics, std::string* error) {
+  if (!checkGBuffer(gbuffer, error) || !checkOutput(output, gbuffer, error)) return false;
+  if (!convertLights(lights, &impl_->lights, error)) return false;
+  const HdrImageView out{output.rgba, output.width, output.height,
+                         output.row_stride ? output.row_stride : size_t(output.width)};
+  FrameStats fs;
+  if (!impl_->frames->renderView(runtimeView(gbuffer), impl_->lights, out, &fs, error)) return false;
+  if (statistics) *statistics = publicStatistics(fs);
+  return true;
+}
+
+bool Renderer::setCatalog(const Catalog& catalog, std::string* error) {
+  return impl_->frames->setCatalog(catalog.impl_->catalog, impl_->next_generation.fetch_add(1), error);
+}
+
+}  // namespace tileshade::api

@@ -1,0 +1,50 @@
+// include/tileshade/catalog.h — the permutation kernels a Renderer may load: blobs embedded in the
+// executable (tileshade_add_permutations(KEYS ...) builds them from a key list) or a directory
+// written by `tileshade build --keys FILE`.
+//
+// Ownership and threads: a Catalog is a cheap, copyable handle to an immutable set of validated
+// blobs (shared ownership). Copies may be used from any thread at once; a Renderer keeps its own
+// reference, so a Catalog may be destroyed while renderers still use its blobs.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tileshade::api {
+
+/// What a catalog directory must prove before its blobs can run (docs/overlay_runtime.md, "Trust").
+struct DirectoryTrust {
+  bool trust_permissions = false;     ///< accept files and directories others can write (native code!)
+  std::string require_signature_key;  ///< non-empty: a public key file (tileshade keygen); catalog.sig must verify
+};
+
+class Catalog {
+ public:
+  /// An empty catalog: no blobs (a Renderer in Permutations mode refuses it).
+  Catalog();
+  ~Catalog();
+  Catalog(const Catalog&);
+  Catalog& operator=(const Catalog&);
+
+  /// The blobs tileshade_add_permutations() linked into this executable (the übershaders of both
+  /// specular modes at least), each validated like a file.
+  static Catalog embedded();
+  /// The blobs of a `tileshade build --out` directory, checked against its catalog.json (digests,
+  /// owners and modes, optionally its signature). False with *error when the directory cannot be
+  /// trusted; single bad blobs are refused (see refusals()) and the rest kept.
+  static bool fromDirectory(const std::string& dir, const DirectoryTrust& trust, Catalog* out, std::string* error);
+  /// Validated blobs (one per key and ISA).
+  size_t blobCount() const;
+  /// One line per refused blob: "<file>: <reason>".
+  std::vector<std::string> refusals() const;
+
+  struct Impl;  ///< defined inside the library
+
+ private:
+  friend class Renderer;
+  explicit Catalog(std::shared_ptr<const Impl> impl);
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace tileshade::api
