@@ -113,6 +113,14 @@ add_test(NAME "cli: commands answer --help and reject bad input"
                  $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
 
+# The public API (include/tileshade/, api/).
+add_executable(api_tests
+  main.cpp
+  test_api.cpp
+)
+target_link_libraries(api_tests PRIVATE ts_api Catch2::Catch2)
+catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
+
 # The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
 add_test(NAME "embed: the example built against the installed package writes the bytes tileshade render writes"
          COMMAND ${CMAKE_SOURCE_DIR}/tests/embed_install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}

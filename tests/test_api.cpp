@@ -1,0 +1,186 @@
+// tests/test_api.cpp — the public API of include/tileshade/ (api/): views, light checks, catalogs.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "overlay_runtime/frame_renderer.h"
+#include "scene/default_scene.h"
+#include "tileshade/tileshade.h"
+
+namespace api = tileshade::api;
+
+namespace {
+
+const tileshade::Scene& smallScene() {
+  static const tileshade::Scene scene = tileshade::makeDefaultScene({136, 72, 120, 7});
+  return scene;
+}
+
+// The scene written field by field into the public types (independently of api/'s converters).
+api::GBufferView publicView(const tileshade::GBuffer& g) {
+  api::GBufferView v;
+  v.width = g.width;
+  v.height = g.height;
+  const std::vector<uint32_t>* planes[5] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
+  for (int p = 0; p < 5; ++p) v.planes[p] = planes[p]->data();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) {
+      v.camera.world_to_camera[c * 4 + r] = g.camera.world_to_camera[c][r];
+      v.camera.world_to_ndc[c * 4 + r] = g.camera.world_to_ndc[c][r];
+    }
+  v.irradiance_scale = g.irradiance_scale;
+  return v;
+}
+
+std::vector<api::Light> publicLights(const tileshade::LightList& list) {
+  std::vector<api::Light> out;
+  for (const tileshade::Light& l : list.lights) {
+    api::Light p;
+    p.type = api::LightType(uint8_t(l.type));
+    for (int k = 0; k < 3; ++k) {
+      p.position[k] = l.position[k];
+      p.end[k] = l.end[k];
+      p.direction[k] = l.direction[k];
+      p.color[k] = l.color[k];
+    }
+    p.inner_angle_deg = l.inner_angle_deg;
+    p.outer_angle_deg = l.outer_angle_deg;
+    p.intensity = l.intensity;
+    p.radius = l.radius;
+    p.diffuse_only = l.diffuse_only;
+    p.num_clip_planes = l.num_clip_planes;
+    for (int i = 0; i < l.num_clip_planes; ++i)
+      for (int k = 0; k < 4; ++k) p.clip_planes[i][k] = l.clip_planes[i][k];
+    p.stencil_mask = l.stencil_mask;
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::unique_ptr<api::Renderer> uberRenderer() {
+  api::RendererOptions o;
+  o.kernels = api::KernelMode::Ubershader;
+  o.workers = 2;
+  std::string err;
+  auto r = api::Renderer::create(o, api::Catalog(), &err);
+  INFO(err);
+  REQUIRE(r);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the public renderer writes the runtime renderer's bits for the same scene", "[api]") {
+  const tileshade::Scene& s = smallScene();
+  tileshade::RenderOptions ro;
+  ro.workers = 2;
+  std::string err;
+  auto runtime = tileshade::FrameRenderer::create(ro, &err);
+  REQUIRE(runtime);
+  tileshade::HdrImage expected;
+  REQUIRE(runtime->render(s.gbuffer, s.lights, &expected, nullptr, &err));
+
+  auto r = uberRenderer();
+  const std::vector<api::Light> lights = publicLights(s.lights);
+  std::vector<uint16_t> pixels(expected.rgba.size(), 0xABCD);
+  api::RenderStatistics stats;
+  REQUIRE(r->render(publicView(s.gbuffer), lights, {pixels.data(), s.gbuffer.width, s.gbuffer.height, 0}, &stats, &err));
+  CHECK(pixels == expected.rgba);
+  CHECK(stats.lights_in_list == s.lights.lights.size());
+  CHECK(stats.tiles == 3 * 2);  // 136x72 in 64x64 tiles
+  CHECK(stats.kernel_calls == stats.kernel_calls_ubershader);
+}
+
+TEST_CASE("strided G-buffer and output views give the packed frame and leave the row padding alone", "[api]") {
+  const tileshade::Scene& s = smallScene();
+  const int w = s.gbuffer.width, h = s.gbuffer.height;
+  auto r = uberRenderer();
+  const std::vector<api::Light> lights = publicLights(s.lights);
+  std::string err;
+  std::vector<uint16_t> packed(size_t(w) * size_t(h) * 4);
+  REQUIRE(r->render(publicView(s.gbuffer), lights, {packed.data(), w, h, 0}, nullptr, &err));
+
+  // Each G-buffer row copied into a wider row (5 spare words of garbage); output rows 3 pixels wider.
+  const size_t gstride = size_t(w) + 5, ostride = size_t(w) + 3;
+  api::GBufferView strided = publicView(s.gbuffer);
+  std::vector<uint32_t> planes[5];
+  for (int p = 0; p < 5; ++p) {
+    planes[p].assign(gstride * size_t(h), 0x5A5A5A5Au);
+    for (int y = 0; y < h; ++y)
+      std::memcpy(&planes[p][size_t(y) * gstride], strided.planes[p] + size_t(y) * size_t(w), size_t(w) * 4);
+    strided.planes[p] = planes[p].data();
+  }
+  strided.row_stride = gstride;
+  std::vector<uint16_t> out(ostride * size_t(h) * 4, 0x7777);
+  REQUIRE(r->render(strided, lights, {out.data(), w, h, ostride}, nullptr, &err));
+  for (int y = 0; y < h; ++y) {
+    const uint16_t* row = &out[size_t(y) * ostride * 4];
+    REQUIRE(std::memcmp(row, &packed[size_t(y) * size_t(w) * 4], size_t(w) * 8) == 0);
+    for (size_t i = size_t(w) * 4; i < ostride * 4; ++i) REQUIRE(row[i] == 0x7777);
+  }
+}
+
+TEST_CASE("a light with a field out of range is refused, naming the light and the field, output untouched", "[api]") {
+  const tileshade::Scene& s = smallScene();
+  auto r = uberRenderer();
+  std::vector<api::Light> lights = publicLights(s.lights);
+  std::vector<uint16_t> out(size_t(s.gbuffer.width) * size_t(s.gbuffer.height) * 4, 0x1234);
+  const api::OutputView view{out.data(), s.gbuffer.width, s.gbuffer.height, 0};
+  std::string err;
+  SECTION("a negative radius") {
+    lights[5].radius = -1.0;
+    REQUIRE_FALSE(r->render(publicView(s.gbuffer), lights, view, nullptr, &err));
+    CHECK(err.find("light 5: field 'radius'") != std::string::npos);
+  }
+  SECTION("a NaN colour") {
+    lights[7].color[1] = std::nan("");
+    REQUIRE_FALSE(r->render(publicView(s.gbuffer), lights, view, nullptr, &err));
+    CHECK(err.find("light 7: field 'color'") != std::string::npos);
+  }
+  SECTION("a zero spot axis") {
+    lights[2].type = api::LightType::Spot;
+    lights[2].outer_angle_deg = 30;
+    for (double& d : lights[2].direction) d = 0;
+    REQUIRE_FALSE(r->render(publicView(s.gbuffer), lights, view, nullptr, &err));
+    CHECK(err.find("light 2: field 'direction'") != std::string::npos);
+  }
+  SECTION("five clip planes") {
+    lights[0].num_clip_planes = 5;
+    REQUIRE_FALSE(r->render(publicView(s.gbuffer), lights, view, nullptr, &err));
+    CHECK(err.find("light 0: field 'num_clip_planes'") != std::string::npos);
+  }
+  CHECK(std::all_of(out.begin(), out.end(), [](uint16_t v) { return v == 0x1234; }));
+}
+
+TEST_CASE("an output view of another size or a null plane is refused before any pixel is written", "[api]") {
+  const tileshade::Scene& s = smallScene();
+  auto r = uberRenderer();
+  const std::vector<api::Light> lights = publicLights(s.lights);
+  std::vector<uint16_t> out(size_t(s.gbuffer.width) * size_t(s.gbuffer.height) * 4, 0x1234);
+  std::string err;
+  REQUIRE_FALSE(r->render(publicView(s.gbuffer), lights, {out.data(), s.gbuffer.width - 1, s.gbuffer.height, 0},
+                          nullptr, &err));
+  CHECK(err.find("output view") != std::string::npos);
+  api::GBufferView missing = publicView(s.gbuffer);
+  missing.planes[3] = nullptr;
+  REQUIRE_FALSE(r->render(missing, lights, {out.data(), s.gbuffer.width, s.gbuffer.height, 0}, nullptr, &err));
+  CHECK(err.find("plane 3 is null") != std::string::npos);
+  CHECK(std::all_of(out.begin(), out.end(), [](uint16_t v) { return v == 0x1234; }));
+}
+
+TEST_CASE("permutations need a catalog with blobs, an ubershader renderer takes no catalog", "[api]") {
+  std::string err;
+  CHECK_FALSE(api::Renderer::create(api::RendererOptions{}, api::Catalog(), &err));
+  CHECK(err.find("no blobs") != std::string::npos);
+  auto r = uberRenderer();
+  err.clear();
+  CHECK_FALSE(r->setCatalog(api::Catalog(), &err));
+  CHECK_FALSE(err.empty());
+  // A directory that does not exist is refused with its name.
+  api::Catalog c;
+  CHECK_FALSE(api::Catalog::fromDirectory("/nonexistent/tileshade-catalog", {}, &c, &err));
+  CHECK(err.find("/nonexistent/tileshade-catalog") != std::string::npos);
+  CHECK(c.blobCount() == 0);
+}
