@@ -316,8 +316,8 @@
       { name: 'worker', value: (r) => r.worker, left: true }, { name: 'hits', value: (r) => r.hits },
       { name: 'misses', value: (r) => r.misses }, { name: 'hit rate', value: (r) => r.hit_rate, render: (r) => pct(r.hit_rate) },
       { name: 'evictions', value: (r) => r.evictions }, { name: 'KiB loaded', value: (r) => r.bytes_loaded, render: (r) => (r.bytes_loaded / 1024).toFixed(1) },
-      { name: 'exact', value: (r) => r.resolved_exact }, { name: 'superset', value: (r) => r.fallback_superset },
-      { name: 'resident subst.', value: (r) => r.resident_substitutes }, { name: 'uber', value: (r) => r.fallback_uber }], rows);
+      { name: 'exact', value: (r) => r.resolved_exact }, { name: 'superset', value: (r) => r.resolved_superset },
+      { name: 'resident subst.', value: (r) => r.resident_substitutes }, { name: 'uber', value: (r) => r.resolved_uber }], rows);
   } else {
     document.getElementById('overlay-table').append(el('caption', { class: 'hint' }, 'no overlay cache in mode ' + M.mode));
   }

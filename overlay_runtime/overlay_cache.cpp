@@ -7,18 +7,9 @@
 namespace tileshade {
 
 void OverlayStats::add(const OverlayStats& o) {
-  hits += o.hits;
-  misses += o.misses;
-  evictions += o.evictions;
-  bytes_loaded += o.bytes_loaded;
-  load_ns += o.load_ns;
-  resolved_exact += o.resolved_exact;
-  resolved_superset += o.resolved_superset;
-  resolved_uber += o.resolved_uber;
-  too_large += o.too_large;
-  resident_substitutes += o.resident_substitutes;
-  strict_violations += o.strict_violations;
-  resident_high_water = std::max(resident_high_water, o.resident_high_water);
+#define OVERLAY_COUNTER(Name, Desc) Name += o.Name;
+#define OVERLAY_MAXIMUM(Name, Desc) Name = std::max(Name, o.Name);
+#include "overlay_runtime/overlay_stats.def"
   if (o.strict_violations) last_strict_key = o.last_strict_key;
 }
 

@@ -17,15 +17,12 @@ enum class EvictionPolicy : uint8_t {
   FlushAll,  ///< when full, evict every unpinned permutation at once (LuaJIT's policy)
 };
 
-/// Per-worker overlay statistics (SPEC section 4); summed per frame by the renderer.
+/// Per-worker overlay statistics (SPEC section 4; one field per row of overlay_stats.def); summed
+/// per frame by the renderer.
 struct OverlayStats {
-  uint64_t hits = 0, misses = 0, evictions = 0, bytes_loaded = 0, load_ns = 0;
-  uint64_t resident_substitutes = 0;  ///< misses avoided by a resident superset (counted as hits)
-  uint64_t resolved_exact = 0, resolved_superset = 0, resolved_uber = 0;
-  uint64_t too_large = 0;          ///< blobs that can never fit beside the übershader
-  uint64_t strict_violations = 0;  ///< non-exact resolutions (an error under --strict)
-  uint64_t resident_high_water = 0;  ///< most overlay bytes in use at once
-  uint32_t last_strict_key = 0;
+#define OVERLAY_COUNTER(Name, Desc) uint64_t Name = 0;
+#include "overlay_runtime/overlay_stats.def"
+  uint32_t last_strict_key = 0;  ///< a key of the last strict violation (for the --strict message)
   void add(const OverlayStats& o);
 };
 

@@ -33,19 +33,12 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
                     {"subtile_passes", count}});
   j["permutations"] = keys;
   auto overlayJson = [](const OverlayStats& o) {
+    nlohmann::json oj;
+#define OVERLAY_COUNTER(Name, Desc) oj[#Name] = o.Name;
+#include "overlay_runtime/overlay_stats.def"
     const uint64_t lookups = o.hits + o.misses;
-    return nlohmann::json{{"hits", o.hits},
-                          {"misses", o.misses},
-                          {"hit_rate", lookups ? double(o.hits) / double(lookups) : 0.0},
-                          {"evictions", o.evictions},
-                          {"bytes_loaded", o.bytes_loaded},
-                          {"load_ns", o.load_ns},
-                          {"resolved_exact", o.resolved_exact},
-                          {"fallback_superset", o.resolved_superset},
-                          {"fallback_uber", o.resolved_uber},
-                          {"too_large_for_overlay", o.too_large},
-                          {"resident_substitutes", o.resident_substitutes},
-                          {"resident_high_water_bytes", o.resident_high_water}};
+    oj["hit_rate"] = lookups ? double(o.hits) / double(lookups) : 0.0;
+    return oj;
   };
   if (!s.overlay_per_worker.empty()) {
     nlohmann::json per = nlohmann::json::array();

@@ -79,6 +79,7 @@ add_executable(overlay_tests
   test_blob_format.cpp
   test_executable_memory.cpp
   test_overlay_cache.cpp
+  test_overlay_stats.cpp
   test_key_parsing.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
