@@ -11,20 +11,13 @@
 #include "build_tools/build_record.h"
 #include "build_tools/process.h"
 #include "master_shader/kernel_abi.h"
-#include "overlay_runtime/local_store.h"
+#include "permutations/local_store_plan.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 
 namespace tileshade::build {
 
 namespace fs = std::filesystem;
-
-uint64_t defaultOverlayBytes() {
-  LocalStoreMap map;
-  std::string err;
-  if (!planLocalStore(kDefaultLocalStoreBytes, 0, kDefaultTileLightCapacity, &map, &err)) return 0;
-  return map.overlay_bytes;
-}
 
 const char* blobStageName(BlobStage s) {
   switch (s) {

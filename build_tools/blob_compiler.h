@@ -8,15 +8,12 @@
 #include "build_tools/elf_verifier.h"
 #include "build_tools/toolchain.h"
 #include "permutations/blob_format.h"
+#include "permutations/local_store_plan.h"
 
 namespace tileshade::build {
 
 /// Bumped whenever the compile/link/verify recipe changes: part of every source hash.
 constexpr uint32_t kBlobRecipeVersion = 2;  // 2: launcher and linker identity in the key, producer check
-
-/// The overlay area of the default local store (planLocalStore(kDefaultLocalStoreBytes, 0,
-/// kDefaultTileLightCapacity)): no blob image may be larger.
-uint64_t defaultOverlayBytes();
 
 struct BlobCompileRequest {
   PermutationKey key;

@@ -137,6 +137,9 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       total.calls_uber = total.overlay.resolved_uber;
     }
     total.isa = options_.isa;
+    total.local_store_budget = map_.total;
+    total.local_store_data = map_.data_bytes;
+    total.local_store_overlay = caches_.empty() ? 0 : map_.overlay_bytes;
     total.lights_in_file = setup.lights_in_file;
     total.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
     if (stats) *stats = total;
@@ -235,8 +238,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   LocalStoreMap map;
   if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
   const uint64_t workers = uint64_t(o.workers > 0 ? o.workers : std::max(1, int(std::thread::hardware_concurrency())));
-  constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;  // every store is committed up front
-  if (workers * (o.local_store_bytes + o.overlay_bytes) > kMaxTotalLocalStore) {
+  // Committed up front per worker: the data block, and in perm mode the overlay's code memory.
+  const uint64_t per_worker = map.data_bytes + (o.mode == RenderMode::Perm ? map.overlay_bytes : 0);
+  constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;
+  if (workers * per_worker > kMaxTotalLocalStore) {
     *err = "local stores of " + std::to_string(o.local_store_bytes) + " bytes for " + std::to_string(workers) +
            " workers exceed the 4 GiB total this renderer commits up front";
     return nullptr;

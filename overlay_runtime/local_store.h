@@ -1,4 +1,5 @@
-// overlay_runtime/local_store.h — a worker's fixed-size local store and its map (docs/local_store.md).
+// overlay_runtime/local_store.h — a worker's local-store data block, laid out by its map
+// (permutations/local_store_plan.h, docs/local_store.md).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -6,38 +7,12 @@
 #include <string>
 
 #include "master_shader/kernel_abi.h"
+#include "permutations/local_store_plan.h"
 
 namespace tileshade {
 
-constexpr size_t kDefaultLocalStoreBytes = 256 * 1024;
-/// Lights one tile pass can hold; a tile touching more is shaded in several passes (no light is
-/// ever dropped, and the summation order is unchanged, so the result is identical).
-constexpr uint32_t kDefaultTileLightCapacity = 512;
-
-/// Byte offsets of each region, all 64-byte aligned, in address order.
-struct LocalStoreMap {
-  size_t total = 0;
-  size_t gbuffer = 0;        ///< 5 planes of 64x64 words: the tile's G-buffer ("DMA in")
-  size_t output = 0;         ///< 64x64 fp16 RGBA: the shaded tile ("DMA out")
-  size_t accum = 0;          ///< 3 x 512 floats: a subtile's running sum between light passes
-  size_t tables = 0;         ///< ts_UnpackTables
-  size_t frame = 0;          ///< ts_FrameConstants
-  size_t lights = 0;         ///< ts_Light[light_capacity], the tile pass's lights grouped by type
-  size_t planes = 0;         ///< float[4][plane_capacity], their clip planes
-  size_t lists = 0;          ///< uint16[8][light_capacity], each subtile's indices
-  size_t overlay = 0;        ///< the rest: code (the overlay area)
-  size_t overlay_bytes = 0;
-  uint32_t light_capacity = 0;
-  uint32_t plane_capacity = 0;
-};
-
-/// Lays out a store of `total_bytes`. When overlay_bytes is 0 the overlay area takes the rest;
-/// otherwise exactly overlay_bytes (the remainder is unused). Fails when the fixed regions plus
-/// a minimum light capacity of 16 do not fit.
-bool planLocalStore(size_t total_bytes, size_t overlay_bytes, uint32_t light_capacity,
-                    LocalStoreMap* out, std::string* err);
-
-/// The memory of one worker's local store: allocated once, 64-byte aligned, never resized.
+/// The data block of one worker's local store (map.data_bytes): allocated once, 64-byte aligned,
+/// never resized. Its overlay area is the overlay cache's executable memory, not part of this block.
 class LocalStore {
  public:
   explicit LocalStore(const LocalStoreMap& map);
@@ -55,7 +30,6 @@ class LocalStore {
   uint16_t* list(int subtile) {
     return reinterpret_cast<uint16_t*>(base() + map_.lists) + size_t(subtile) * map_.light_capacity;
   }
-  uint8_t* overlay() { return base() + map_.overlay; }
 
  private:
   struct Free {

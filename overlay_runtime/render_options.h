@@ -61,6 +61,9 @@ struct FrameStats {
   uint64_t catalog_generation = 0;  ///< --mode perm: the catalog generation the whole frame ran
   uint64_t calls_permutation = 0;   ///< kernel calls served by a permutation (exact or superset)
   uint64_t calls_uber = 0;          ///< kernel calls served by the übershader
+  /// Each worker's local store as allocated (docs/local_store.md): the budget, the data block, and
+  /// the overlay's code memory (0 in uber mode, which loads no code).
+  uint64_t local_store_budget = 0, local_store_data = 0, local_store_overlay = 0;
   std::map<uint32_t, uint64_t> subtiles_per_key;  ///< canonical key bits -> subtile count
   OverlayStats overlay;                            ///< --mode perm: totals over workers
   std::vector<OverlayStats> overlay_per_worker;

@@ -14,6 +14,10 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
   j["catalog_generation"] = s.catalog_generation;
   j["kernel_calls_permutation"] = s.calls_permutation;
   j["kernel_calls_uber"] = s.calls_uber;
+  j["local_store_per_worker"] = {{"budget_bytes", s.local_store_budget},
+                                 {"data_bytes", s.local_store_data},
+                                 {"overlay_code_bytes", s.local_store_overlay},
+                                 {"allocated_bytes", s.local_store_data + s.local_store_overlay}};
   nlohmann::json work, phases, desc;
 #define RENDER_COUNTER(Name, Desc) work[#Name] = s.Name;
 #define RENDER_TIMER(Name, Desc) phases[#Name] = s.Name;

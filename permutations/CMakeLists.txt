@@ -5,6 +5,7 @@ add_library(ts_permutations STATIC
   catalog_index.cpp
   content_hash.cpp
   kernel_isa.cpp
+  local_store_plan.cpp
   permutation_key.cpp
   trusted_files.cpp
 )

@@ -114,6 +114,14 @@ add_test(NAME "cli: commands answer --help and reject bad input"
                  $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
 
+# The layer order of README "Layout": no include of a layer above (tests/test_layering.cpp).
+add_executable(layering_tests
+  main.cpp
+  test_layering.cpp
+)
+target_link_libraries(layering_tests PRIVATE ts_test_support)
+catch_discover_tests(layering_tests TEST_PREFIX "layers: " PROPERTIES TIMEOUT 60)
+
 # The public API (include/tileshade/, api/).
 add_executable(api_tests
   main.cpp

@@ -51,14 +51,14 @@ TEST_CASE("the übershader key builds on both ISAs into a parseable, relocation-
     const std::string bin = readText(out + "/" + req.stem() + ".bin");
     BlobInfo info;
     const uint8_t* code = nullptr;
-    REQUIRE(parseBlob(reinterpret_cast<const uint8_t*>(bin.data()), bin.size(), uint32_t(build::defaultOverlayBytes()),
+    REQUIRE(parseBlob(reinterpret_cast<const uint8_t*>(bin.data()), bin.size(), uint32_t(defaultOverlayBytes()),
                       &info, &code) == BlobError::None);
     CHECK(info.key == uberKey(PermutationKey{0}));
     CHECK(info.isa == isa);
-    CHECK(info.code_size <= build::defaultOverlayBytes());
+    CHECK(info.code_size <= defaultOverlayBytes());
     // The linked image has no relocation entries (re-verified from the kept ELF) ...
     const std::string elf = readText(req.keep_dir + "/" + req.stem() + ".elf");
-    const build::VerifyReport v = build::verifyKernelImage(elf, build::kBlobEntrySymbol, build::defaultOverlayBytes());
+    const build::VerifyReport v = build::verifyKernelImage(elf, build::kBlobEntrySymbol, defaultOverlayBytes());
     CHECK(v.ok());
     CHECK(v.relocation_entries == 0);
     CHECK(v.entry_offset == info.entry_offset);

@@ -135,7 +135,7 @@ TEST_CASE("the übershader blobs embedded by tileshade_add_permutations() parse 
     BlobInfo info;
     const uint8_t* code = nullptr;
     INFO(b.name);
-    REQUIRE(parseBlob(b.data, b.size, uint32_t(build::defaultOverlayBytes()), &info, &code) == BlobError::None);
+    REQUIRE(parseBlob(b.data, b.size, uint32_t(defaultOverlayBytes()), &info, &code) == BlobError::None);
     CHECK(blobStem(info.key, info.isa) == b.name);
     exact_count += info.key == uberKey(PermutationKey{0});
     sg_count += info.key == uberKey(sg);
