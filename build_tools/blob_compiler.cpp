@@ -11,8 +11,9 @@
 #include "build_tools/build_record.h"
 #include "build_tools/process.h"
 #include "master_shader/kernel_abi.h"
-#include "permutations/local_store_plan.h"
+#include "permutations/blob_format.h"
 #include "permutations/content_hash.h"
+#include "permutations/local_store_plan.h"
 #include "scene/atomic_file.h"
 
 namespace tileshade::build {
@@ -91,7 +92,7 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   h.add(identity);
   for (const std::string& f : kernelFlags()) h.add(f);
   h.add(std::string("-march=") + isaMarch(req.isa)).add(kBlobEntrySymbol);
-  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(TS_KERNEL_ABI_LAYOUT)).add(featureTableHash());
+  h.add(uint64_t(TS_KERNEL_ABI_VERSION)).add(uint64_t(kernelAbiLayout())).add(featureTableHash());
   h.add(flatImageLinkerScript());
   *hash = h.value();
   return true;
