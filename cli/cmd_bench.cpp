@@ -13,6 +13,7 @@
 #include "overlay_runtime/frame_renderer.h"
 #include "reference/reference_shader.h"
 #include "scene/image_compare.h"
+#include "scene/worker_count.h"
 
 namespace tileshade::cli {
 
@@ -133,7 +134,7 @@ int runBench(const Argv& argv) {
   if (!args.getInt("frames", 1, 1000, 7, &frames, &err)) return fail("bench", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("bench", err);
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = workerCount(0);
   std::shared_ptr<const Catalog> catalog;
   std::string catalog_label, catalog_note;
   const BenchCatalog have = loadBenchCatalog(args, &catalog, &catalog_label, &catalog_note);

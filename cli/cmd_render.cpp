@@ -15,6 +15,7 @@
 #include "reference/reference_shader.h"
 #include "scene/atomic_file.h"
 #include "scene/image_compare.h"
+#include "scene/worker_count.h"
 
 namespace tileshade::cli {
 
@@ -77,7 +78,7 @@ int runRender(const Argv& argv) {
       return fail("render", label + ": " + err);
     seconds = rs.seconds;
     stats_json["frame_seconds"] = rs.seconds;
-    stats_json["workers"] = ro.workers ? ro.workers : int(std::thread::hardware_concurrency());
+    stats_json["workers"] = workerCount(ro.workers);
     stats_json["work"] = {{"lit_light_pixels", rs.lit_light_pixels},
                           {"sky_pixels", rs.sky_pixels},
                           {"unknown_material_pixels", rs.unknown_material_pixels}};

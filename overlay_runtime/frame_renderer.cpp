@@ -13,6 +13,7 @@
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/tile_worker.h"
+#include "scene/worker_count.h"
 
 namespace tileshade {
 
@@ -24,7 +25,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
 
   /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.
   bool start(std::string* err) {
-    const int n = options_.workers > 0 ? options_.workers : std::max(1, int(std::thread::hardware_concurrency()));
+    const int n = workerCount(options_.workers);
     for (int i = 0; i < n; ++i) {
       if (options_.mode == RenderMode::Perm) {
         auto cache = std::make_unique<OverlayCache>(options_.catalog.get(), options_.isa, options_.specular_sg,
@@ -237,7 +238,7 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   LocalStoreMap map;
   if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
-  const uint64_t workers = uint64_t(o.workers > 0 ? o.workers : std::max(1, int(std::thread::hardware_concurrency())));
+  const uint64_t workers = uint64_t(workerCount(o.workers));
   // Committed up front per worker: the data block, and in perm mode the overlay's code memory.
   const uint64_t per_worker = map.data_bytes + (o.mode == RenderMode::Perm ? map.overlay_bytes : 0);
   constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;

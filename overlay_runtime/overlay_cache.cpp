@@ -2,7 +2,8 @@
 #include "overlay_runtime/overlay_cache.h"
 
 #include <algorithm>
-#include <chrono>
+
+#include "overlay_runtime/elapsed_ns.h"
 
 namespace tileshade {
 
@@ -145,10 +146,9 @@ int OverlayCache::place(int entry) {
     if (victim < 0) return -1;
     evict(victim);
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   memory_.load(offset, e.code.data(), size);
-  stats_.load_ns += uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 std::chrono::steady_clock::now() - t0).count());
+  stats_.load_ns += nsSince(t0);
   stats_.bytes_loaded += size;
   int at = resident_count_;
   while (at > 0 && residents_[at - 1].offset > offset) {
@@ -244,11 +244,6 @@ KernelChoice OverlayCache::resolve(PermutationKey key) {
                                            e.info.entry_offset),
           kind, substitute, event, uint16_t(std::min<uint64_t>(stats_.evictions - evictions_before, 0xFFFF)),
           e.info.key.bits};
-}
-
-void OverlayCache::flush() {
-  for (int i = resident_count_ - 1; i >= 0; --i)
-    if (!residents_[i].pinned) evict(i);
 }
 
 }  // namespace tileshade

@@ -42,8 +42,6 @@ class OverlayCache final : public KernelResolver {
   bool accepts(const Catalog& catalog, std::string* err) const;
   KernelChoice resolve(PermutationKey key) override;
   OverlayStats& stats() { return stats_; }
-  /// Forgets every unpinned permutation (e.g. before swapping the catalog).
-  void flush();
   /// Switches to another catalog between frames: forgets every resident kernel (the übershader
   /// too) and every cached resolution, then pins the new catalog's übershader. Only the caller
   /// may hold `catalog` alive; the cache keeps the raw pointer. Fails (the cache unchanged) when

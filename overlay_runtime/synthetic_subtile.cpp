@@ -39,7 +39,7 @@ SyntheticSubtile makeSyntheticSubtile(PermutationKey key, uint32_t variant) {
       positions.push_back(reconstructPosition(rel, int(x), int(y), 64, 64, depth));
       const uint32_t stencil = 1u << (i % 3);
       const bool sky = !any_material || (key.has(Feature::Sky) && i % 7 == 3);
-      st.planes[TS_GBZ][at] = sky ? 0xFFFFFF00u | stencil : depth << 8 | stencil;
+      st.planes[TS_GBZ][at] = sky ? kSkyThreshold | stencil : depth << 8 | stencil;
       const uint32_t id = uint32_t(ids[i % ids.size()]);
       const uint32_t f0 = key.has(Feature::SpecularAlbedo) && id != 1 ? (iv * 37u) % 200u + (i % 5 ? 20u : 0u) : 0u;
       st.planes[TS_GB0][at] = (110u + iv % 30u) | (100u + (iv * 7u) % 40u) << 8 | (200u + iv % 50u) << 16 | ((iv * 13u) % 256u) << 24;

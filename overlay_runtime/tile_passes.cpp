@@ -1,22 +1,15 @@
 // overlay_runtime/tile_passes.cpp — a tile's light passes: copy lights into the local store, cull
 // them per subtile, classify, and run the chosen kernel on each subtile.
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 
+#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/subtile_classifier.h"
 #include "overlay_runtime/subtile_cull.h"
 #include "overlay_runtime/tile_worker.h"
 
 namespace tileshade {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-uint64_t nsSince(Clock::time_point t0) {
-  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
-}
-}  // namespace
 
 // The tile list is in frame order (points, then spots, then lines). A pass takes the next
 // contiguous run that fits the local store, so passes in sequence add every light in exactly

@@ -2,20 +2,12 @@
 #include "overlay_runtime/tile_worker.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
 
+#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/subtile_classifier.h"
 
 namespace tileshade {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-uint64_t nsSince(Clock::time_point t0) {
-  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
-}
-constexpr uint32_t kSkyWord = 0xFFFFFF00u;
-}  // namespace
 
 TileWorker::TileWorker(const LocalStoreMap& map, KernelResolver* resolver, int worker_index)
     : store_(map), resolver_(resolver), key_counts_(kKeySpace, 0), worker_index_(worker_index) {}
@@ -67,7 +59,7 @@ void TileWorker::dmaIn(int x0, int y0) {
   const int h = std::min(int(TS_TILE_SIZE), g.height - y0);
   for (int p = 0; p < TS_GBUFFER_PLANES; ++p) {
     uint32_t* dst = store_.gbufferPlane(p);
-    const uint32_t pad = p == TS_GBZ ? kSkyWord : 0u;  // outside the frame is sky
+    const uint32_t pad = p == TS_GBZ ? kSkyThreshold : 0u;  // outside the frame is sky
     for (int y = 0; y < int(TS_TILE_SIZE); ++y) {
       uint32_t* row = dst + size_t(y) * TS_TILE_SIZE;
       int copied = 0;

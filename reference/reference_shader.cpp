@@ -13,6 +13,7 @@
 #include "reference/reference_brdf.h"
 #include "reference/reference_lights.h"
 #include "scene/camera.h"
+#include "scene/worker_count.h"
 
 namespace tileshade {
 namespace {
@@ -178,8 +179,7 @@ bool renderReference(const GBuffer& gbuffer, const LightList& lights, const Refe
   job.blocks_x = (gbuffer.width + kBlock - 1) / kBlock;
   job.blocks_total = job.blocks_x * ((gbuffer.height + kBlock - 1) / kBlock);
 
-  int workers = options.workers > 0 ? options.workers : int(std::thread::hardware_concurrency());
-  workers = std::clamp(workers, 1, std::max(1, job.blocks_total));
+  const int workers = std::min(workerCount(options.workers), std::max(1, job.blocks_total));
   std::vector<WorkerStats> ws(static_cast<size_t>(workers));
   if (workers == 1) {
     renderBlocks(&job, &ws[0]);

@@ -38,11 +38,7 @@ void shadeRow(const RowContext& c, int y) {
     const size_t i = gb.index(x, y);
     dscene::Hit hit;
     if (!c.bvh->intersect(ray, 0.0, kFar, &hit)) {
-      gb.gb0[i] = 0;
-      gb.gb1[i] = 0;
-      gb.gb2[i] = 255u;  // full sky visibility, envmap 0, standard
-      gb.gb3[i] = 0;
-      gb.z[i] = kSkyThreshold;
+      gb.setSkyPixel(i);
       continue;
     }
     const dscene::PixelWords w = dscene::shadeHit(*c.shade, ray, hit);

@@ -39,6 +39,15 @@ struct GBuffer {
   size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
   /// Allocates all channels for width x height, zero-filled.
   void resize(int w, int h);
+  /// Pixel i sees the sky: no surface (GB0, GB1, GB3 zero), full sky visibility with envmap 0 and
+  /// the standard material (GB2 = 255), depth kSkyThreshold with stencil 0.
+  void setSkyPixel(size_t i) {
+    gb0[i] = 0;
+    gb1[i] = 0;
+    gb2[i] = 255u;
+    gb3[i] = 0;
+    z[i] = kSkyThreshold;
+  }
   /// A view of these planes (valid while this G-buffer is neither resized nor destroyed).
   GBufferView view() const;
 };

@@ -155,11 +155,7 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
       rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
       rtcIntersect1(I.scene, &ctx, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-        gb.gb0[i] = 0;
-        gb.gb1[i] = 0;
-        gb.gb2[i] = 255u;  // full sky visibility, envmap 0, standard
-        gb.gb3[i] = 0;
-        gb.z[i] = kSkyThreshold;
+        gb.setSkyPixel(i);
         continue;
       }
       const Triangle& tri = I.model->triangles[rh.hit.primID];
