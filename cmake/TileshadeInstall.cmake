@@ -17,7 +17,7 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/tileshade DESTINATION ${CMAKE_INST
 # tileshade-build compiles the master shader of the installed tree (--source/--include), so that
 # the blobs a user embeds match the übershaders linked into the installed library.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/master_shader DESTINATION ${CMAKE_INSTALL_DATADIR}/tileshade
-        FILES_MATCHING PATTERN "*.c" PATTERN "*.h" PATTERN "*.inc")
+        FILES_MATCHING PATTERN "*.c" PATTERN "*.h" PATTERN "*.inc" PATTERN "*.def")
 install(FILES ${CMAKE_SOURCE_DIR}/build_tools/cmake/TileshadePermutations.cmake DESTINATION ${TILESHADE_CMAKE_DIR})
 
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/tileshadeConfig.cmake.in

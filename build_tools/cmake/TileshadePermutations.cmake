@@ -51,7 +51,8 @@ function(tileshade_add_permutations)
     set(tool_dependency $<TARGET_FILE:${tool}>)  # an installed tool: depend on its file
   endif()
   file(GLOB shader_inputs CONFIGURE_DEPENDS
-       ${shader_root}/master_shader/*.c ${shader_root}/master_shader/*.h ${shader_root}/master_shader/*.inc)
+       ${shader_root}/master_shader/*.c ${shader_root}/master_shader/*.h ${shader_root}/master_shader/*.inc
+       ${shader_root}/master_shader/*.def)
   if(EXISTS ${shader_root}/permutations/features.def)  # the source tree (its tool is built from it)
     list(APPEND shader_inputs ${shader_root}/permutations/features.def)
   endif()
