@@ -13,6 +13,7 @@
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/tile_worker.h"
+#include "scene/worker_count.h"
 
 namespace tileshade {
 
@@ -24,7 +25,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
 
   /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.
   bool start(std::string* err) {
-    const int n = options_.workers > 0 ? options_.workers : std::max(1, int(std::thread::hardware_concurrency()));
+    const int n = workerCount(options_.workers);
     for (int i = 0; i < n; ++i) {
       if (options_.mode == RenderMode::Perm) {
         auto cache = std::make_unique<OverlayCache>(options_.catalog.get(), options_.isa, options_.specular_sg,
@@ -70,19 +71,20 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     return true;
   }
 
-  bool render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
-              std::string* err) override {
+  bool renderView(const GBufferView& gbuffer, const LightList& lights, const HdrImageView& out, FrameStats* stats,
+                  std::string* err) override {
     const auto t0 = std::chrono::steady_clock::now();
+    if (out.width != gbuffer.width || out.height != gbuffer.height) {
+      *err = "the output is " + std::to_string(out.width) + "x" + std::to_string(out.height) + " but the G-buffer is " +
+             std::to_string(gbuffer.width) + "x" + std::to_string(gbuffer.height);
+      return false;
+    }
     adoptPendingCatalog();
     FrameSetup setup;
     // --cull none also skips the camera-frustum cull.
     if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None, options_.attenuation_cutoff))
       return false;
-    // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
-    if (out->width != gbuffer.width || out->height != gbuffer.height ||
-        out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
-      out->resize(gbuffer.width, gbuffer.height);
-    ctx_ = FrameContext{&gbuffer, &setup, &options_, out,
+    ctx_ = FrameContext{gbuffer, &setup, &options_, out,
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     ctx_.lights_visible = setup.visibleLights();
@@ -137,6 +139,9 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       total.calls_uber = total.overlay.resolved_uber;
     }
     total.isa = options_.isa;
+    total.local_store_budget = map_.total;
+    total.local_store_data = map_.data_bytes;
+    total.local_store_overlay = caches_.empty() ? 0 : map_.overlay_bytes;
     total.lights_in_file = setup.lights_in_file;
     total.lights_visible = setup.lights[0].size() + setup.lights[1].size() + setup.lights[2].size();
     if (stats) *stats = total;
@@ -216,6 +221,15 @@ class ThreadedFrameRenderer final : public FrameRenderer {
 
 }  // namespace
 
+bool FrameRenderer::render(const GBuffer& gbuffer, const LightList& lights, HdrImage* out, FrameStats* stats,
+                           std::string* err) {
+  // Every pixel is written by exactly one tile: reuse the buffer, no zero-fill per frame.
+  if (out->width != gbuffer.width || out->height != gbuffer.height ||
+      out->rgba.size() != size_t(gbuffer.width) * size_t(gbuffer.height) * 4)
+    out->resize(gbuffer.width, gbuffer.height);
+  return renderView(gbuffer.view(), lights, out->view(), stats, err);
+}
+
 std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& options, std::string* err) {
   RenderOptions o = options;
   if (!o.isa_forced) o.isa = bestCpuIsa();
@@ -225,9 +239,11 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   LocalStoreMap map;
   if (!planLocalStore(o.local_store_bytes, o.overlay_bytes, o.tile_light_capacity, &map, err)) return nullptr;
-  const uint64_t workers = uint64_t(o.workers > 0 ? o.workers : std::max(1, int(std::thread::hardware_concurrency())));
-  constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;  // every store is committed up front
-  if (workers * (o.local_store_bytes + o.overlay_bytes) > kMaxTotalLocalStore) {
+  const uint64_t workers = uint64_t(workerCount(o.workers));
+  // Committed up front per worker: the data block, and in perm mode the overlay's code memory.
+  const uint64_t per_worker = map.data_bytes + (o.mode == RenderMode::Perm ? map.overlay_bytes : 0);
+  constexpr uint64_t kMaxTotalLocalStore = uint64_t(4) << 30;
+  if (workers * per_worker > kMaxTotalLocalStore) {
     *err = "local stores of " + std::to_string(o.local_store_bytes) + " bytes for " + std::to_string(workers) +
            " workers exceed the 4 GiB total this renderer commits up front";
     return nullptr;

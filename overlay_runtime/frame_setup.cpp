@@ -252,7 +252,7 @@ double attenuationCutoffRadius(double radius, double cutoff) {
   return std::sqrt(std::max(0.0, 1.0 / (std::min(cutoff, 1.0) * half + far) - TS_ATT_BIAS));
 }
 
-bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull, double attenuation_cutoff) {
   FrameSetup s;
   if (!makeCameraRelative(gbuffer.camera, &s.camera, err)) return false;

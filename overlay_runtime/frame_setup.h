@@ -66,8 +66,12 @@ struct FrameSetup {
 /// camera_cull = false keeps lights outside the camera frustum too (for --cull none).
 /// attenuation_cutoff > 0 (an approximation, off by default) shades each light as if its radius
 /// were attenuationCutoffRadius(R, cutoff).
-bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull = true, double attenuation_cutoff = 0.0);
+inline bool prepareFrame(const GBuffer& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
+                         bool camera_cull = true, double attenuation_cutoff = 0.0) {
+  return prepareFrame(gbuffer.view(), lights, out, err, camera_cull, attenuation_cutoff);
+}
 
 /// The attenuation cut-off approximation: the radius R' < R at which the shipping attenuation
 /// 1/(0.01 + d^2) - 1/(0.01 + R^2) falls to `cutoff` times its value at d = R / 2 (the peak at

@@ -81,6 +81,7 @@ add_executable(overlay_tests
   test_blob_format.cpp
   test_executable_memory.cpp
   test_overlay_cache.cpp
+  test_overlay_stats.cpp
   test_key_parsing.cpp
   test_key_rules.cpp
   test_contracts.cpp
@@ -126,6 +127,29 @@ add_test(NAME "cli: commands answer --help and reject bad input"
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:tileshade> ${CMAKE_SOURCE_DIR}
                  $<IF:$<OR:$<BOOL:${TILESHADE_SANITIZE}>,$<BOOL:${TILESHADE_TSAN}>>,1,0>)
 set_tests_properties("cli: commands answer --help and reject bad input" PROPERTIES TIMEOUT 300)
+
+# The layer order of README "Layout": no include of a layer above (tests/test_layering.cpp).
+add_executable(layering_tests
+  main.cpp
+  test_layering.cpp
+)
+target_link_libraries(layering_tests PRIVATE ts_test_support)
+catch_discover_tests(layering_tests TEST_PREFIX "layers: " PROPERTIES TIMEOUT 60)
+
+# The public API (include/tileshade/, api/).
+add_executable(api_tests
+  main.cpp
+  test_api.cpp
+)
+target_link_libraries(api_tests PRIVATE ts_api Catch2::Catch2)
+catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
+
+# The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
+add_test(NAME "embed: the example built against the installed package writes the bytes tileshade render writes"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/embed_install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:tileshade> ${TILESHADE_BLOB_CACHE})
+set_tests_properties("embed: the example built against the installed package writes the bytes tileshade render writes"
+                     PROPERTIES TIMEOUT 300)
 
 # `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).
 add_executable(scan_tests
