@@ -20,6 +20,7 @@
 #include "cli/debug_views.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
+#include "cli/report_charts.h"
 #include "cli/report_data.h"
 #include "cli/report_html.h"
 #include "cli/watch_server.h"
@@ -193,7 +194,8 @@ int runWatch(const Argv& argv) {
     if (!recorder) return;
     const RecordedFrame recorded{&scene, &image, recorder.get(), &fs_last, &settings.runtime, label, "perm"};
     std::string html;
-    if (!reportHtml(reportData(recorded), &html, &err)) {
+    const nlohmann::json data = reportData(recorded);
+    if (!reportHtml(data, reportCharts(data, recorder->pixelLights()), &html, &err)) {
       std::cerr << "watch: report: " << err << "\n";
       html.clear();
     }
