@@ -40,7 +40,10 @@ MappedMaterial mapMaterial(const ModelMaterial& m, const MaterialOverride* o) {
   r.occlusion_texture = m.occlusion_texture;
   r.occlusion_strength = m.occlusion_strength;
   r.source = &m;
-  r.override_ = o;
+  if (o) {
+    r.override_ = *o;
+    r.has_override = true;
+  }
   switch (m.source) {
     case ModelMaterial::Source::Gltf: {
       const double metal = sat(m.metallic);
@@ -96,7 +99,9 @@ MappedMaterial surfaceAt(const MappedMaterial& m, const SurfaceSamples& s) {
   }
   if (m.emissive_texture >= 0) at.emissive *= s.emissive;
   at.metal_rough_texture = at.emissive_texture = -1;
-  return mapMaterial(at, m.override_);
+  MappedMaterial r = mapMaterial(at, m.has_override ? &m.override_ : nullptr);
+  r.source = m.source;  // `at` is this function's copy: keep pointing at the model's material
+  return r;
 }
 
 double occlusionAt(double r, double strength) {

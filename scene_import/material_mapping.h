@@ -27,7 +27,9 @@ struct MappedMaterial {
   int occlusion_texture = -1;    ///< R = ambient occlusion; linear
   double occlusion_strength = 1.0;
   const ModelMaterial* source = nullptr;      ///< the material mapped (for surfaceAt); null: none
-  const MaterialOverride* override_ = nullptr;  ///< its override (for surfaceAt); may be null
+  /// Its override, kept by value (for surfaceAt; the caller's override may not outlive the mapping).
+  MaterialOverride override_{};
+  bool has_override = false;
   bool perPixel() const { return metal_rough_texture >= 0 || emissive_texture >= 0; }
 };
 
