@@ -12,9 +12,15 @@
 
 namespace {
 
-/// Runs `body` in a forked child with stderr captured; returns (termination signal, stderr text).
+struct ChildEnd {
+  int signal = 0;     ///< the signal that ended it (0: it exited)
+  int exit_code = 0;  ///< its exit status when it exited
+  std::string text;   ///< what it wrote to stderr
+};
+
+/// Runs `body` in a forked child with stderr captured; the child exits 0 after `body`.
 template <typename Body>
-std::pair<int, std::string> inChild(Body body) {
+ChildEnd inChild(Body body) {
   int fds[2];
   REQUIRE(pipe(fds) == 0);
   const pid_t pid = fork();
@@ -32,7 +38,7 @@ std::pair<int, std::string> inChild(Body body) {
   close(fds[0]);
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);
-  return {WIFSIGNALED(status) ? WTERMSIG(status) : 0, text};
+  return {WIFSIGNALED(status) ? WTERMSIG(status) : 0, WIFEXITED(status) ? WEXITSTATUS(status) : 0, text};
 }
 
 }  // namespace
@@ -40,17 +46,21 @@ std::pair<int, std::string> inChild(Body body) {
 TEST_CASE("contracts: a violated TS_ASSERT aborts with the condition, the file and the line") {
   volatile int two = 2;
   const int line = __LINE__ + 1;
-  const auto [sig, text] = inChild([&] { TS_ASSERT(two + 1 == 4); });
-  CHECK(sig == SIGABRT);
+  const ChildEnd end = inChild([&] { TS_ASSERT(two + 1 == 4); });
+  const std::string& text = end.text;
+  // abort(): SIGABRT, or under ThreadSanitizer (which intercepts it) a non-zero exit; never the
+  // child's own exit 0 after the body.
+  CHECK((end.signal == SIGABRT || (end.signal == 0 && end.exit_code != 0)));
   CHECK(text.find("contract 'two + 1 == 4' violated") != std::string::npos);
   CHECK(text.find("test_contracts.cpp:" + std::to_string(line)) != std::string::npos);
 }
 
 TEST_CASE("contracts: a TS_ASSERT that holds lets the program go on") {
   volatile int two = 2;
-  const auto [sig, text] = inChild([&] { TS_ASSERT(two + 1 == 3); });
-  CHECK(sig == 0);
-  CHECK(text.empty());
+  const ChildEnd end = inChild([&] { TS_ASSERT(two + 1 == 3); });
+  CHECK(end.signal == 0);
+  CHECK(end.exit_code == 0);
+  CHECK(end.text.empty());
 }
 
 TEST_CASE("contracts: TS_DASSERT evaluates its condition only in builds that check contracts") {
