@@ -39,7 +39,7 @@ target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene t
 target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # ---- ts_live_reload: the hot-reload loop of `tileshade watch` (docs/hot_reload.md) ----
-add_library(ts_live_reload STATIC live_reload.cpp shader_watcher.cpp)
+add_library(ts_live_reload STATIC live_reload.cpp live_reload_keys.cpp shader_watcher.cpp)
 target_link_libraries(ts_live_reload PUBLIC ts_build_tool ts_source_scanner ts_runtime)
 
 # The standalone tool: tileshade itself embeds blobs built by it (tileshade_add_permutations).
