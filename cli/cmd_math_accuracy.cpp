@@ -1,5 +1,6 @@
 // cli/cmd_math_accuracy.cpp — `tileshade math-accuracy`: the kernel's exp2, log2, pow and rsqrt against double (max ULP, max rel, ns per call), in the style of SLEEF's tables.
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,16 +27,8 @@ vf rsqrtSteps(vf x, int steps) {
   return y;
 }
 
-float floatOf(uint32_t bits) {
-  float f;
-  std::memcpy(&f, &bits, 4);
-  return f;
-}
-uint32_t bitsOf(float f) {
-  uint32_t b;
-  std::memcpy(&b, &f, 4);
-  return b;
-}
+constexpr float floatOf(uint32_t bits) { return std::bit_cast<float>(bits); }
+constexpr uint32_t bitsOf(float f) { return std::bit_cast<uint32_t>(f); }
 
 // ULP of the float nearest to `want` (the spacing of floats in its binade).
 double ulpAt(double want) {
