@@ -280,7 +280,9 @@ FlipExposures hdrFlipExposures(const FloatImage& reference) {
   return e;
 }
 
-static RgbPlanes toneMapped(const FloatImage& img, double exposure) {
+/// Planes of f(channel) for every pixel's R, G and B.
+template <typename ChannelFn>
+static RgbPlanes mapChannels(const FloatImage& img, ChannelFn f) {
   RgbPlanes p;
   p.width = img.width;
   p.height = img.height;
@@ -288,14 +290,18 @@ static RgbPlanes toneMapped(const FloatImage& img, double exposure) {
   p.r.resize(n);
   p.g.resize(n);
   p.b.resize(n);
-  const double scale = std::exp2(exposure);
   for (size_t i = 0; i < n; ++i) {
     const float* c = &img.rgba[4 * i];
-    p.r[i] = float(std::clamp(acesTonemap(scale * finiteChannel(c[0])), 0.0, 1.0));
-    p.g[i] = float(std::clamp(acesTonemap(scale * finiteChannel(c[1])), 0.0, 1.0));
-    p.b[i] = float(std::clamp(acesTonemap(scale * finiteChannel(c[2])), 0.0, 1.0));
+    p.r[i] = float(f(c[0]));
+    p.g[i] = float(f(c[1]));
+    p.b[i] = float(f(c[2]));
   }
   return p;
+}
+
+static RgbPlanes toneMapped(const FloatImage& img, double exposure) {
+  const double scale = std::exp2(exposure);
+  return mapChannels(img, [scale](float c) { return std::clamp(acesTonemap(scale * finiteChannel(c)), 0.0, 1.0); });
 }
 
 HdrFlipReference::HdrFlipReference(const FloatImage& reference, double ppd) : ppd_(ppd), exposures_(hdrFlipExposures(reference)) {
@@ -332,20 +338,7 @@ bool hdrFlip(const FloatImage& reference, const FloatImage& test, double ppd, Fl
 }
 
 static RgbPlanes compareTonemapLinear(const FloatImage& img) {
-  RgbPlanes p;
-  p.width = img.width;
-  p.height = img.height;
-  const size_t n = size_t(img.width) * size_t(img.height);
-  p.r.resize(n);
-  p.g.resize(n);
-  p.b.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const float* c = &img.rgba[4 * i];
-    p.r[i] = float(flip::srgbToLinear(tonemapForPsnr(c[0])));
-    p.g[i] = float(flip::srgbToLinear(tonemapForPsnr(c[1])));
-    p.b[i] = float(flip::srgbToLinear(tonemapForPsnr(c[2])));
-  }
-  return p;
+  return mapChannels(img, [](float c) { return flip::srgbToLinear(tonemapForPsnr(c)); });
 }
 
 LdrFlipReference::LdrFlipReference(const FloatImage& reference, double ppd)
