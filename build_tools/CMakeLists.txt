@@ -12,6 +12,24 @@ if(TS_CLANG_RESOURCE_DIR)
   target_compile_definitions(ts_source_scanner PRIVATE TS_CLANG_RESOURCE_DIR="${TS_CLANG_RESOURCE_DIR}")
 endif()
 
+# ---- ts_inprocess_compiler: clang's and lld's libraries as a module (docs/permutation_build.md,
+# "Compile paths"), dlopen'ed by build_tools/inprocess_compiler.cpp on the first compile, so that a
+# build that compiles nothing, and `tileshade render`, never load LLVM (about 0.1 s per process).
+include(GNUInstallDirs)
+find_library(TS_LIBCLANG_CPP NAMES clang-cpp libclang-cpp.so.19.1 PATHS /usr/lib/llvm-19/lib NO_DEFAULT_PATH REQUIRED)
+find_library(TS_LIBLLVM NAMES LLVM-19 LLVM PATHS /usr/lib/llvm-19/lib NO_DEFAULT_PATH REQUIRED)
+find_library(TS_LIBLLD_ELF NAMES lldELF PATHS /usr/lib/llvm-19/lib NO_DEFAULT_PATH REQUIRED)
+find_library(TS_LIBLLD_COMMON NAMES lldCommon PATHS /usr/lib/llvm-19/lib NO_DEFAULT_PATH REQUIRED)
+add_library(ts_inprocess_compiler MODULE inprocess/inprocess_module.cpp)
+target_include_directories(ts_inprocess_compiler SYSTEM PRIVATE /usr/lib/llvm-19/include)
+target_link_libraries(ts_inprocess_compiler PRIVATE tileshade_flags ${TS_LIBLLD_ELF} ${TS_LIBLLD_COMMON}
+                      ${TS_LIBCLANG_CPP} ${TS_LIBLLVM})
+# LLVM is built without RTTI: classes derived from its own need -fno-rtti (and so no vptr check).
+target_compile_options(ts_inprocess_compiler PRIVATE -fno-rtti)
+if(TILESHADE_SANITIZE OR TILESHADE_FUZZ)
+  target_compile_options(ts_inprocess_compiler PRIVATE -fno-sanitize=vptr)
+endif()
+
 # ---- ts_build_tool: the permutation build (tileshade build / build-one), docs/permutation_build.md ----
 add_library(ts_build_tool STATIC
   blob_cache.cpp
@@ -27,7 +45,9 @@ add_library(ts_build_tool STATIC
   catalog_writer.cpp
   direct_hash.cpp
   elf_verifier.cpp
+  inprocess_compiler.cpp
   key_selection.cpp
+  local_build.cpp
   ninja_runner.cpp
   ninja_writer.cpp
   process.cpp
@@ -36,7 +56,12 @@ add_library(ts_build_tool STATIC
   toolchain.cpp
 )
 target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene ts_args)
-target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           TS_INPROCESS_MODULE_BUILD_PATH="$<TARGET_FILE:ts_inprocess_compiler>"
+                           TS_INPROCESS_MODULE_INSTALL_DIR="../${CMAKE_INSTALL_LIBDIR}/tileshade"
+                           TS_LIBCLANG_CPP_PATH="${TS_LIBCLANG_CPP}" TS_LIBLLVM_PATH="${TS_LIBLLVM}")
+target_link_libraries(ts_build_tool PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(ts_build_tool ts_inprocess_compiler)
 
 # ---- ts_live_reload: the hot-reload loop of `tileshade watch` (docs/hot_reload.md) ----
 add_library(ts_live_reload STATIC live_reload.cpp live_reload_keys.cpp shader_watcher.cpp)

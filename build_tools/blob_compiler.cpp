@@ -1,11 +1,15 @@
 // build_tools/blob_compiler.cpp — clang-19 -> verify object -> ld.lld-19 flat image -> verify
-// image -> flat bytes (as llvm-objcopy -O binary) -> makeBlob; plus the "built from" hash.
+// image -> flat bytes (as llvm-objcopy -O binary) -> makeBlob; plus the "built from" hash. The
+// tools run as processes (driver path) or in this process (build_tools/inprocess_compiler.h)
+// with the same command lines.
 #include "build_tools/blob_compiler.h"
 
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
+#include <mutex>
 
 #include "build_tools/blob_object.h"
 #include "build_tools/build_record.h"
@@ -54,7 +58,41 @@ std::string readAll(const std::string& path, std::string* err) {
   return bytes;
 }
 
+/// A command line for the in-process driver: argv[0] the real clang binary (/usr/lib/llvm-19/bin/
+/// clang), from whose directory the driver finds its resource headers as the binary itself does.
+std::vector<std::string> inprocessCommand(std::vector<std::string> cmd) {
+  std::error_code ec;
+  const fs::path real = fs::canonical(findExecutable(cmd[0]), ec);
+  if (!ec) cmd[0] = real.string();
+  return cmd;
+}
+
+bool printedAutoNote = false;
+std::mutex autoNoteMutex;
+
 }  // namespace
+
+bool resolveCompilePath(const BlobCompileRequest& req, CompilePath* path, std::string* err) {
+  if (!req.launcher.empty() || req.compile_path == CompilePath::Driver) return *path = CompilePath::Driver, true;
+  std::string why = "no in-process compiler module";
+  if (!inprocessModulePath().empty()) return *path = CompilePath::InProcess, true;
+  if (req.compile_path == CompilePath::InProcess) {
+    *err = why;
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(autoNoteMutex);
+  if (!printedAutoNote) std::cerr << "note: compiling through clang-19 and ld.lld-19 processes: " << why << "\n";
+  printedAutoNote = true;
+  *path = CompilePath::Driver;
+  return true;
+}
+
+bool compileProducer(const BlobCompileRequest& req, std::string* producer, std::string* err) {
+  CompilePath path;
+  if (!resolveCompilePath(req, &path, err)) return false;
+  if (path == CompilePath::Driver) return producer->clear(), true;
+  return inprocessProducer(producer, err);
+}
 
 std::vector<std::string> blobCompileCommand(const Toolchain& tc, const BlobCompileRequest& req,
                                             const std::string& object, const std::string& depfile) {
@@ -82,12 +120,24 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
                                depfile, std::string("-MT"), depfile_target, req.source, std::string("-o"),
                                std::string("-")})
     cmd.push_back(a);
-  const ProcessResult pp = runProcess(cmd);
-  if (pp.exit_code != 0)
-    return fail(result, req, BlobStage::Preprocess, pp.started() ? "preprocessing failed" : pp.err, pp.err);
+  CompilePath path;
+  if (!resolveCompilePath(req, &path, &err) ||
+      (path == CompilePath::InProcess && !loadInprocessCompiler(tc, req.cache_dir, &err)))
+    return fail(result, req, BlobStage::Setup, err);
+  std::string text;
+  if (path == CompilePath::InProcess) {
+    std::string diagnostics;
+    if (!inprocessPreprocess(inprocessCommand(cmd), &text, &diagnostics))
+      return fail(result, req, BlobStage::Preprocess, "preprocessing failed", diagnostics);
+  } else {
+    const ProcessResult pp = runProcess(cmd);
+    if (pp.exit_code != 0)
+      return fail(result, req, BlobStage::Preprocess, pp.started() ? "preprocessing failed" : pp.err, pp.err);
+    text = pp.out;
+  }
   ContentHash h;
   h.add("tileshade blob").add(uint64_t(kBlobRecipeVersion)).add(uint64_t(kBlobFormatVersion));
-  h.add(pp.out);
+  h.add(text);
   for (const std::string& d : keyToDefines(req.key)) h.add(d);
   h.add(identity);
   for (const std::string& f : kernelFlags()) h.add(f);
@@ -98,11 +148,12 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   return true;
 }
 
-uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher) {
-  if (launcher.empty()) return source_hash;
+uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher, const std::string& producer) {
+  if (launcher.empty() && producer.empty()) return source_hash;
   ContentHash h;
   h.add("tileshade cache address").add(source_hash).add(uint64_t(launcher.size()));
   for (const std::string& w : launcher) h.add(w);
+  if (!producer.empty()) h.add("producer").add(producer);
   return h.value();
 }
 
@@ -139,12 +190,33 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
   const std::string obj = tmp + "/" + stem + ".obj", elf = tmp + "/" + stem + ".elf",
                     script = tmp + "/" + stem + ".ld";
   std::string err;
-  const ProcessResult cc = runProcess(blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d"));
-  if (cc.exit_code != 0) {
-    fail(&r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
+  CompilePath path;
+  if (!resolveCompilePath(req, &path, &err) ||
+      (path == CompilePath::InProcess && !loadInprocessCompiler(tc, req.cache_dir, &err))) {
+    fail(&r, req, BlobStage::Setup, err);
     return r;
   }
-  std::string bytes = readAll(obj, &err);
+  const std::vector<std::string> compile = blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d");
+  std::string bytes;
+  if (path == CompilePath::InProcess) {
+    // The object is emitted into memory; lld reads its inputs from files, so it is written once.
+    std::string diagnostics;
+    if (!inprocessCompile(inprocessCommand(compile), &bytes, &diagnostics)) {
+      fail(&r, req, BlobStage::Compile, "compilation failed", diagnostics);
+      return r;
+    }
+    if (!writeBytesAtomically(obj, bytes, &err)) {
+      fail(&r, req, BlobStage::Setup, err);
+      return r;
+    }
+  } else {
+    const ProcessResult cc = runProcess(compile);
+    if (cc.exit_code != 0) {
+      fail(&r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
+      return r;
+    }
+    bytes = readAll(obj, &err);
+  }
   if (bytes.empty()) {
     fail(&r, req, BlobStage::Compile, "no object: " + err);
     return r;
@@ -173,11 +245,19 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
-  const ProcessResult ld = runProcess({tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
-                                       "--threads=1",
-                                       "-T", script, obj, "-o", elf});
-  if (ld.exit_code != 0) {
-    fail(&r, req, BlobStage::Link, "linking the flat image failed", ld.out + ld.err);
+  const std::vector<std::string> link = {tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
+                                         "--threads=1", "-T", script, obj, "-o", elf};
+  std::string link_output;
+  bool linked;
+  if (path == CompilePath::InProcess) {
+    linked = inprocessLink(link, &link_output);
+  } else {
+    const ProcessResult ld = runProcess(link);
+    linked = ld.exit_code == 0;
+    link_output = ld.out + ld.err;
+  }
+  if (!linked) {
+    fail(&r, req, BlobStage::Link, "linking the flat image failed", link_output);
     return r;
   }
   bytes = readAll(elf, &err);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "build_tools/elf_verifier.h"
+#include "build_tools/inprocess_compiler.h"
 #include "build_tools/toolchain.h"
 #include "permutations/blob_format.h"
 #include "permutations/local_store_plan.h"
@@ -26,6 +27,8 @@ struct BlobCompileRequest {
   bool trust_cache = false;           ///< --trust-cache: skip the cache's owner/mode checks
   uint64_t max_image_size = 0;        ///< 0: defaultOverlayBytes()
   std::string keep_dir;               ///< when set, the .obj, .ld and .elf are kept there
+  CompilePath compile_path = CompilePath::Auto;  ///< a launcher always means Driver
+  bool keep_current = false;          ///< outputs already of this hash and cache address stay as they are
   std::string stem() const { return blobStem(key, isa); }
 };
 
@@ -56,11 +59,22 @@ std::vector<std::string> blobCompileCommand(const Toolchain& tc, const BlobCompi
 bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const std::string& depfile,
                        const std::string& depfile_target, uint64_t* hash, BlobCompileResult* result);
 
-/// Compiles, links, verifies and extracts the blob (nothing is written to out_dir).
+/// The path a request takes: Driver with a launcher or when asked, else InProcess when the
+/// module loads (Auto says once on stderr why it did not). False when InProcess was asked for
+/// and is not available (*err says why).
+bool resolveCompilePath(const BlobCompileRequest& req, CompilePath* path, std::string* err);
+
 /// Where a blob of this source hash lives in the content cache: the launcher (ccache, distcc, an
 /// env prefix that passes compiler options) can change what compiles, so blobs built through one
 /// never serve a build without it or through another. The blob header keeps the plain hash.
-uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher);
+/// The in-process path adds its producer (inprocessIdentity: the libraries that compiled and
+/// linked), so the two paths never serve each other's blobs either.
+uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& launcher,
+                      const std::string& producer = "");
+/// The producer of a request's path for cacheAddress ("" for the driver path).
+bool compileProducer(const BlobCompileRequest& req, std::string* producer, std::string* err);
+
+/// Compiles, links, verifies and extracts the blob (nothing is written to out_dir).
 
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash);
 

@@ -14,6 +14,7 @@
 #include "build_tools/build_report.h"
 #include "build_tools/catalog_writer.h"
 #include "build_tools/key_selection.h"
+#include "build_tools/local_build.h"
 #include "build_tools/ninja_runner.h"
 #include "build_tools/ninja_writer.h"
 #include "build_tools/process.h"
@@ -43,7 +44,10 @@ cli::CommandSpec buildSpec(const std::string& program) {
            {"isa", "LIST", "comma-separated ISAs: " + isaNameList() + " (default: all)"},
            {"out", "DIR", "output directory (default build/permutations, or ./permutations-out)"},
            {"jobs", "N", "parallel compiles (default: all cores)", 'j'},
-           {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS)"},
+           {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS); implies --compile-path driver"},
+           {"compile-path", "PATH", "auto (default: inprocess when its module is installed), inprocess (clang's and "
+                                    "lld's libraries on -j threads in this process) or driver (ninja, clang-19 and "
+                                    "ld.lld-19 processes per blob)"},
            {"cache", "DIR", "content cache (default <out>/.cache)"},
            {"no-cache", "", "do not use the content cache"},
            {"trust-cache", "", "accept a cache directory or entries that group or others can write"},
@@ -89,11 +93,158 @@ bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string
   return true;
 }
 
+/// What the options ask for, checked: everything the build needs before it selects keys.
+struct BuildOptions {
+  std::vector<PermutationKey> modes;
+  std::vector<KernelIsa> isas;
+  long long jobs = 0, max_all = 0, max_size = 0;
+  std::string source, include, out, cache;
+  CompilePath compile_path = CompilePath::Auto;
+};
+
+bool readOptions(const cli::Arguments& args, BuildOptions* o, std::string* err) {
+  if (!parseSpecModes(args.get("spec", "both"), &o->modes, err) || !parseIsas(args.get("isa", allIsaNames()), &o->isas, err))
+    return false;
+  const long long cores = std::max(1u, std::thread::hardware_concurrency());
+  if (!args.getInt("jobs", 1, 4096, cores, &o->jobs, err) ||
+      !args.getInt("max", 1, 1LL << 32, kDefaultMaxAllKeys, &o->max_all, err) ||
+      !args.getInt("max-size", 1, 1LL << 32, 0, &o->max_size, err))
+    return false;
+  if (!parseCompilePath(args.get("compile-path", "auto"), &o->compile_path))
+    return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)", false;
+  if (args.has("launcher") && o->compile_path == CompilePath::InProcess)
+    return *err = "--launcher runs a compiler command line: it needs --compile-path driver (or auto)", false;
+  if (args.has("launcher")) o->compile_path = CompilePath::Driver;
+  const std::string root = TILESHADE_SOURCE_DIR;
+  o->source = absolute(args.get("source", root + "/master_shader/master_shader.c"));
+  o->include = absolute(args.get("include", root));
+  std::error_code ec;
+  if (!fs::is_regular_file(o->source, ec)) return *err = "master shader source " + o->source + " does not exist", false;
+  if (!fs::is_directory(o->include, ec)) return *err = "include directory " + o->include + " does not exist", false;
+  o->out = args.get("out");
+  if (o->out.empty()) o->out = fs::is_directory("build", ec) ? "build/permutations" : "permutations-out";
+  o->out = absolute(o->out);
+  o->cache = args.has("no-cache") ? "" : absolute(args.get("cache", o->out + "/.cache"));
+  return true;
+}
+
+/// Keys from --keys, --all and --profile, plus the übershaders. *profile_seconds: the profiling.
+bool selectKeys(const cli::Arguments& args, const BuildOptions& o, KeySelection* sel, double* profile_seconds,
+                std::string* err) {
+  for (const std::string& file : args.all("keys")) {
+    std::vector<PermutationKey> keys;
+    if (!readKeysFile(file, &keys, err)) return false;
+    sel->from_file += keys.size();
+    addKeys(sel, keys);
+  }
+  if (args.has("all")) {
+    const std::vector<PermutationKey> all = allCanonicalKeys(o.modes);
+    if (all.size() > size_t(o.max_all))
+      return *err = "--all would build " + std::to_string(all.size()) + " canonical keys (x " +
+                    std::to_string(o.isas.size()) + " ISAs = " + std::to_string(all.size() * o.isas.size()) +
+                    " blobs), above the limit of " + std::to_string(o.max_all) +
+                    " keys; narrow it with --spec or raise the limit with --max N",
+             false;
+    sel->from_all = all.size();
+    addKeys(sel, all);
+  }
+  const auto tp = std::chrono::steady_clock::now();
+  for (const std::string& scene : args.all("profile")) {
+    std::vector<PermutationKey> keys;
+    if (!profileSceneKeys(scene, o.modes, o.cache, &keys, err)) return false;
+    sel->from_profile += keys.size();
+    addKeys(sel, keys);
+  }
+  *profile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+  finishSelection(sel, o.modes);
+  return true;
+}
+
+/// The output and cache directories exist and may be used; a --sign key is readable.
+bool prepareDirectories(const cli::Arguments& args, const BuildOptions& o, std::string* err) {
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || access(o.out.c_str(), W_OK) != 0) return *err = "cannot write to output directory " + o.out, false;
+  if (!o.cache.empty()) {
+    fs::create_directories(o.cache, ec);
+    if (ec) return *err = "cannot create cache directory " + o.cache + ": " + ec.message(), false;
+    if (!args.has("trust-cache") && !checkTrustedDirectory(o.cache, {"content cache", "--trust-cache"}, err))
+      return false;
+  }
+  std::string key_text;
+  return !args.has("sign") ||
+         readTrustedFile(args.get("sign"), 4096, true, true, {"secret key", nullptr}, &key_text, err);
+}
+
+/// What building the blobs gave: ninja's or the local pool's outcome in one shape.
+struct BlobsRun {
+  bool ok = false;
+  std::vector<std::string> failed;  ///< stems
+  std::string error;                ///< the runner itself failed
+  bool fatal = false;               ///< ... before building anything
+  double seconds = 0;
+  bool catalog_written = false;     ///< ninja's catalog edge wrote it
+};
+
+BlobsRun buildWithNinja(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel,
+                        const std::string& catalog_name) {
+  BlobsRun b;
+  const std::string ninja = findNinja();
+  b.fatal = true;
+  if (ninja.empty()) return b.error = "cannot find ninja on PATH (install ninja-build)", b;
+  NinjaPlan plan;
+  plan.tool = selfExecutable();
+  plan.source = o.source;
+  plan.include_dir = o.include;
+  plan.out_dir = o.out;
+  plan.cache_dir = o.cache;
+  plan.launcher = args.get("launcher");
+  plan.trust_cache = args.has("trust-cache");
+  plan.catalog_name = catalog_name;
+  plan.max_size = (unsigned long long)o.max_size;
+  plan.keys = sel.keys;
+  plan.isas = o.isas;
+  if (!writeNinjaFile(plan, &b.error)) return b;
+  const NinjaRun run = runNinja(ninja, o.out, int(o.jobs), isatty(2), std::cerr);
+  if (run.exit_code < 0) return b.error = run.error, b;
+  b.fatal = false;
+  for (const std::string& f : run.failed)
+    b.failed.push_back(f.size() > 4 && f.ends_with(".bin") ? f.substr(0, f.size() - 4) : f);
+  b.ok = run.exit_code == 0 && b.failed.empty();
+  if (!b.ok && b.failed.empty()) b.error = "ninja failed: " + run.error;
+  b.seconds = run.seconds;
+  b.catalog_written = b.ok;
+  return b;
+}
+
+BlobsRun buildInProcess(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel) {
+  std::vector<BlobCompileRequest> requests;
+  for (PermutationKey k : sel.keys)
+    for (KernelIsa isa : o.isas) {
+      BlobCompileRequest req;
+      req.key = k;
+      req.isa = isa;
+      req.source = o.source;
+      req.include_dir = o.include;
+      req.out_dir = o.out;
+      req.cache_dir = o.cache;
+      req.trust_cache = args.has("trust-cache");
+      req.max_image_size = uint64_t(o.max_size);
+      req.compile_path = CompilePath::InProcess;
+      requests.push_back(req);
+    }
+  const LocalBuildRun run = runLocalBuild(requests, o.cache, int(o.jobs), isatty(2), std::cerr);
+  BlobsRun b;
+  b.failed = run.failed;
+  b.ok = run.failed.empty();
+  b.seconds = run.seconds;
+  return b;
+}
+
 }  // namespace
 
 int runBuildCommand(const std::vector<std::string>& argv, const std::string& program) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto since = [](auto t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
   const cli::CommandSpec cmd = buildSpec(program);
   cli::Arguments args;
   std::string err;
@@ -106,122 +257,52 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
     std::cout << cli::helpText(cmd);
     return 0;
   }
-  std::vector<PermutationKey> modes;
-  std::vector<KernelIsa> isas;
-  if (!parseSpecModes(args.get("spec", "both"), &modes, &err) || !parseIsas(args.get("isa", allIsaNames()), &isas, &err))
-    return fail(err);
-  long long jobs = 0, max_all = 0, max_size = 0;
-  const long long cores = std::max(1u, std::thread::hardware_concurrency());
-  if (!args.getInt("jobs", 1, 4096, cores, &jobs, &err) ||
-      !args.getInt("max", 1, 1LL << 32, kDefaultMaxAllKeys, &max_all, &err) ||
-      !args.getInt("max-size", 1, 1LL << 32, 0, &max_size, &err))
-    return fail(err);
-  const std::string root = TILESHADE_SOURCE_DIR;
-  const std::string source = absolute(args.get("source", root + "/master_shader/master_shader.c"));
-  const std::string include = absolute(args.get("include", root));
-  std::error_code ec;
-  if (!fs::is_regular_file(source, ec)) return fail("master shader source " + source + " does not exist");
-  if (!fs::is_directory(include, ec)) return fail("include directory " + include + " does not exist");
-
-  // ---- keys --------------------------------------------------------------------------------
+  BuildOptions o;
   KeySelection sel;
-  for (const std::string& file : args.all("keys")) {
-    std::vector<PermutationKey> keys;
-    if (!readKeysFile(file, &keys, &err)) return fail(err);
-    sel.from_file += keys.size();
-    addKeys(&sel, keys);
-  }
-  if (args.has("all")) {
-    const std::vector<PermutationKey> all = allCanonicalKeys(modes);
-    if (all.size() > size_t(max_all))
-      return fail("--all would build " + std::to_string(all.size()) + " canonical keys (x " +
-                  std::to_string(isas.size()) + " ISAs = " + std::to_string(all.size() * isas.size()) +
-                  " blobs), above the limit of " + std::to_string(max_all) +
-                  " keys; narrow it with --spec or raise the limit with --max N");
-    sel.from_all = all.size();
-    addKeys(&sel, all);
-  }
-  std::string out = args.get("out");
-  if (out.empty()) out = fs::is_directory("build", ec) ? "build/permutations" : "permutations-out";
-  out = absolute(out);
-  const std::string cache = args.has("no-cache") ? "" : absolute(args.get("cache", out + "/.cache"));
-  const auto tp = std::chrono::steady_clock::now();
-  for (const std::string& scene : args.all("profile")) {
-    std::vector<PermutationKey> keys;
-    if (!profileSceneKeys(scene, modes, cache, &keys, &err)) return fail(err);
-    sel.from_profile += keys.size();
-    addKeys(&sel, keys);
-  }
-  const double profile_seconds = since(tp);
-  finishSelection(&sel, modes);
-  // Created only now: bad keys or scenes leave nothing behind.
-  fs::create_directories(out, ec);
-  if (ec || access(out.c_str(), W_OK) != 0) return fail("cannot write to output directory " + out);
-  if (!cache.empty()) {
-    fs::create_directories(cache, ec);
-    if (ec) return fail("cannot create cache directory " + cache + ": " + ec.message());
-    if (!args.has("trust-cache") && !checkTrustedDirectory(cache, {"content cache", "--trust-cache"}, &err))
-      return fail(err);
-  }
-  if (args.has("sign")) {  // a bad key fails now, before any compile
-    std::string key_text;
-    if (!readTrustedFile(args.get("sign"), 4096, true, true, {"secret key", nullptr}, &key_text, &err))
-      return fail(err);
-  }
-
+  double profile_seconds = 0;
+  // Bad options, keys or scenes fail before the output directory is created.
+  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &err) ||
+      !prepareDirectories(args, o, &err))
+    return fail(err);
   Toolchain tc;
   if (!findToolchain(&tc, &err)) return fail(err);
-  const std::string ninja = findNinja();
-  if (ninja.empty()) return fail("cannot find ninja on PATH (install ninja-build)");
-
-  // ---- ninja -------------------------------------------------------------------------------
-  NinjaPlan plan;
-  plan.tool = selfExecutable();
-  plan.source = source;
-  plan.include_dir = include;
-  plan.out_dir = out;
-  plan.cache_dir = cache;
-  plan.launcher = args.get("launcher");
-  plan.trust_cache = args.has("trust-cache");
-  plan.catalog_name = args.get("name", "permutations");
-  plan.max_size = (unsigned long long)max_size;
-  plan.keys = sel.keys;
-  plan.isas = isas;
-  if (!writeNinjaFile(plan, &err)) return fail(err);
+  // auto: in process when the module is there (a launcher needs a command line: driver).
+  const bool in_process = o.compile_path == CompilePath::InProcess ||
+                          (o.compile_path == CompilePath::Auto && !inprocessModulePath().empty());
+  const std::string catalog_name = args.get("name", "permutations");
   std::vector<std::string> stems;
   std::map<std::string, fs::file_time_type> before;
+  std::error_code ec;
   for (PermutationKey k : sel.keys)
-    for (KernelIsa isa : isas) {
+    for (KernelIsa isa : o.isas) {
       stems.push_back(blobStem(k, isa));
-      const auto t = fs::last_write_time(out + "/" + stems.back() + ".json", ec);
+      const auto t = fs::last_write_time(o.out + "/" + stems.back() + ".json", ec);
       if (!ec) before[stems.back()] = t;
     }
-  std::cerr << program << " build: " << sel.keys.size() << " keys x " << isas.size() << " ISAs = " << stems.size()
-            << " blobs -> " << out << "\n";
-  const NinjaRun run = runNinja(ninja, out, int(jobs), isatty(2), std::cerr);
-  if (run.exit_code < 0) return fail(run.error);
+  std::cerr << program << " build: " << sel.keys.size() << " keys x " << o.isas.size() << " ISAs = " << stems.size()
+            << " blobs -> " << o.out << " (" << (in_process ? "in process" : "ninja + driver") << ")\n";
+  const BlobsRun run = in_process ? buildInProcess(args, o, sel) : buildWithNinja(args, o, sel, catalog_name);
+  if (run.fatal) return fail(run.error);
 
   // ---- catalog, extra outputs, report --------------------------------------------------------
   BuildSummary summary;
   summary.selection = sel;
-  summary.isas = isas;
-  summary.jobs = int(jobs);
+  summary.isas = o.isas;
+  summary.jobs = int(o.jobs);
   summary.profile_seconds = profile_seconds;
   summary.ninja_seconds = run.seconds;
-  if (!readRecords(out, stems, &summary.built, &err)) return fail(err);
+  summary.compile_path = in_process ? "in process" : "ninja";
+  if (!readRecords(o.out, stems, &summary.built, &err)) return fail(err);
   for (const BlobRecord& r : summary.built) {
     const auto it = before.find(r.stem);
-    const auto t = fs::last_write_time(out + "/" + r.stem + ".json", ec);
+    const auto t = fs::last_write_time(o.out + "/" + r.stem + ".json", ec);
     summary.ran.push_back(it == before.end() || ec || t != it->second);
   }
-  for (const std::string& f : run.failed) {
-    const std::string stem = f.size() > 4 && f.ends_with(".bin") ? f.substr(0, f.size() - 4) : f;
-    summary.failed.push_back(stem);
-  }
-  const bool ok = run.exit_code == 0 && summary.failed.empty();
-  if (!ok && !writeCatalog(out, plan.catalog_name, summary.built, &err)) return fail(err);
+  summary.failed = run.failed;
+  const bool ok = run.ok;
+  if ((!ok || !run.catalog_written) && !writeCatalog(o.out, catalog_name, summary.built, &err)) return fail(err);
   if (args.has("compile-commands") || args.has("compile-commands-key")) {
-    CompileCommandsInput cc{tc, source, include, out, sel.keys, isas};
+    CompileCommandsInput cc{tc, o.source, o.include, o.out, sel.keys, o.isas};
     if (args.has("compile-commands-key")) {
       const auto k = parseKey(args.get("compile-commands-key"), &err);
       if (!k) return fail(err);
@@ -230,18 +311,18 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
     if (!writeCompileCommands(cc, &err)) return fail(err);
   }
   if (ok && (args.has("embed-cpp") || args.has("archive")) &&
-      !writeEmbedding(out, summary.built, args.get("embed-cpp"), args.get("archive"), &err))
+      !writeEmbedding(o.out, summary.built, args.get("embed-cpp"), args.get("archive"), &err))
     return fail(err);
   if (ok && args.has("sign")) {
-    if (!signCatalog(out, args.get("sign"), &err)) return fail(err);
+    if (!signCatalog(o.out, args.get("sign"), &err)) return fail(err);
   } else {
-    removeCatalogSignature(out);
+    removeCatalogSignature(o.out);
   }
-  summary.wall_seconds = since(t0);
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << formatReport(summary);
   if (!ok) {
     if (!run.error.empty() && summary.failed.empty())
-      std::cerr << program << " build: ninja failed: " << run.error << "\n";
+      std::cerr << program << " build: " << run.error << "\n";
     else
       std::cerr << program << " build: " << summary.failed.size() << " of " << stems.size() << " blobs failed\n";
     return 1;

@@ -13,12 +13,17 @@
 #include "build_tools/process.h"
 #include "permutations/catalog_crypto.h"
 #include "permutations/trusted_files.h"
+#include "scene/atomic_file.h"
 
 namespace tileshade::build {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+std::string describeKey(const BlobCompileRequest& req) {
+  return "key " + keyToId(req.key) + " (" + keyToNames(req.key) + ") for " + isaName(req.isa);
+}
 
 void removeOutputs(const std::string& out_dir, const std::string& stem) {
   std::error_code ec;
@@ -36,6 +41,19 @@ BlobRecord recordOf(const BlobInfo& info, const std::string& stem, size_t blob_s
   r.source_hash = info.source_hash;
   r.code_checksum = info.code_checksum;
   return r;
+}
+
+/// The outputs in out_dir are already the blob of this hash and cache address, intact.
+bool currentOutputs(const std::string& out_dir, const std::string& stem, uint64_t hash, uint64_t address,
+                    BlobRecord* record) {
+  std::string err, bin;
+  std::error_code ec;
+  const std::string base = out_dir + "/" + stem;
+  if (!readRecord(base + ".json", record, &err) || record->source_hash != hash || record->cache_address != address ||
+      !fs::is_regular_file(base + ".h", ec) || !fs::is_regular_file(base + ".o", ec) ||
+      !readFileBytes(base + ".bin", 64u << 20, &bin, &err))
+    return false;
+  return toHex(blobDigest(bin.data(), bin.size())) == record->digest;
 }
 
 }  // namespace
@@ -64,10 +82,18 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
   const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
   BlobRecord rec;
   std::string bin, warning;
-  const uint64_t address = cacheAddress(hash, req.launcher);
+  std::string producer;
+  if (!compileProducer(req, &producer, &err)) return failWith(describeKey(req) + ": " + err);
+  const uint64_t address = cacheAddress(hash, req.launcher, producer);
+  if (req.keep_current && currentOutputs(req.out_dir, stem, hash, address, &rec)) {
+    res.record = rec;
+    res.up_to_date = true;
+    return res;
+  }
   if (cacheFetch(cache_dir, address, hash, stem, uint32_t(max_size), req.out_dir, !req.trust_cache, &rec, &bin, &warning)) {
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rec.digest = toHex(blobDigest(bin.data(), bin.size()));
+    rec.cache_address = address;
   } else {
     if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
     res.compile = compileBlob(tc, req, hash);
@@ -77,6 +103,7 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
     rec.digest = toHex(blobDigest(res.compile.blob.data(), res.compile.blob.size()));
     rec.compile_seconds = res.compile.seconds;
     rec.cached = false;
+    rec.cache_address = address;
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string cache_err;
     if (!cacheStore(cache_dir, address, stem, req.out_dir, rec, &cache_err))

@@ -13,6 +13,7 @@ struct BuildOneResult {
   BlobRecord record;          ///< on success
   BlobCompileResult compile;  ///< on failure: stage, verify failure, clang's diagnostics
   std::string error;          ///< on failure: one message naming the key
+  bool up_to_date = false;    ///< keep_current: the outputs were already this blob; nothing written
   bool ok() const { return error.empty(); }
 };
 

@@ -32,6 +32,7 @@ nlohmann::ordered_json recordJson(const BlobRecord& r) {
   j["compile_seconds"] = r.compile_seconds;
   j["seconds"] = r.seconds;
   j["cached"] = r.cached;
+  j["cache_address"] = hex16(r.cache_address);
   return j;
 }
 
@@ -55,6 +56,7 @@ bool readRecord(const std::string& path, BlobRecord* out, std::string* err) {
     out->compile_seconds = j.at("compile_seconds").get<double>();
     out->seconds = j.at("seconds").get<double>();
     out->cached = j.at("cached").get<bool>();
+    out->cache_address = std::stoull(j.value("cache_address", std::string("0")), nullptr, 16);
   } catch (const std::exception& e) {
     *err = path + ": not a blob record (" + e.what() + ")";
     return false;

@@ -24,6 +24,7 @@ struct BlobRecord {
   double compile_seconds = 0;   ///< of the compile that produced the blob (cached or not)
   double seconds = 0;           ///< of this build-one run
   bool cached = false;          ///< taken from the content cache
+  uint64_t cache_address = 0;   ///< cacheAddress() of the blob: which path and tools produced it
 };
 
 /// 16 lowercase hex digits.

@@ -76,8 +76,8 @@ std::string formatReport(const BuildSummary& s) {
   }
   r += "compile time per blob (s, min / median / max):\n";
   r += line("compiled this run", minMedMax(compile_times, "%.2f / %.2f / %.2f"));
-  std::snprintf(note, sizeof note, "(profile %.2f s, ninja %.2f s, -j %d)", s.profile_seconds, s.ninja_seconds,
-                s.jobs);
+  std::snprintf(note, sizeof note, "(profile %.2f s, %s %.2f s, -j %d)", s.profile_seconds, s.compile_path.c_str(),
+                s.ninja_seconds, s.jobs);
   char wall[32];
   std::snprintf(wall, sizeof wall, "%.2f s", s.wall_seconds);
   r += line("total wall time", wall, note);

@@ -17,7 +17,8 @@ struct BuildSummary {
   std::vector<bool> ran;               ///< per built record: produced by this run (else up to date)
   std::vector<std::string> failed;     ///< stems that failed
   double profile_seconds = 0;
-  double ninja_seconds = 0;
+  double ninja_seconds = 0;           ///< building the blobs (ninja, or the in-process pool)
+  std::string compile_path = "ninja"; ///< which of the two: "ninja" or "in process"
   double wall_seconds = 0;
   int jobs = 1;
 };

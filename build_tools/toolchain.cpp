@@ -3,6 +3,9 @@
 
 #include <sys/stat.h>
 
+#include <map>
+#include <mutex>
+
 #include "build_tools/process.h"
 #include "master_shader/kernel_flags.h"
 #include "permutations/content_hash.h"
@@ -60,14 +63,29 @@ std::vector<std::string> kernelCompileArgs(PermutationKey key, KernelIsa isa, co
 
 bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::string* out, std::string* err) {
   struct stat st;
-  std::string memo;
+  std::string memo, binary_id;
   const std::string path = findExecutable(clang);
-  if (!cache_dir.empty() && stat(path.c_str(), &st) == 0) {
+  if (stat(path.c_str(), &st) == 0) {
     ContentHash h;
     h.add(path).add(uint64_t(st.st_size)).add(uint64_t(st.st_mtim.tv_sec)).add(uint64_t(st.st_mtim.tv_nsec));
-    memo = cache_dir + "/tool-" + h.hex() + ".txt";
+    binary_id = h.hex();
+  }
+  // Also memoised in the process: a build without a cache directory asks each tool once.
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;
+  if (!binary_id.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = known.find(binary_id);
+    if (it != known.end()) return *out = it->second, true;
+  }
+  if (!cache_dir.empty() && !binary_id.empty()) {
+    memo = cache_dir + "/tool-" + binary_id + ".txt";
     std::string e;
-    if (readFileBytes(memo, 1 << 16, out, &e) && !out->empty()) return true;
+    if (readFileBytes(memo, 1 << 16, out, &e) && !out->empty()) {
+      std::lock_guard<std::mutex> lock(mutex);
+      known[binary_id] = *out;
+      return true;
+    }
   }
   const ProcessResult r = runProcess({clang, "--version"});
   if (r.exit_code != 0) {
@@ -77,6 +95,10 @@ bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::s
   *out = r.out;
   std::string ignored;
   if (!memo.empty()) writeBytesAtomically(memo, r.out, &ignored);  // best effort
+  if (!binary_id.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    known[binary_id] = r.out;
+  }
   return true;
 }
 

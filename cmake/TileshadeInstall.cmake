@@ -12,6 +12,8 @@ install(TARGETS ts_api ts_runtime ts_scene ts_permutations ts_uber_kernels ts_ke
         EXPORT tileshadeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The in-process compiler module tileshade-build loads from <bin>/../<libdir>/tileshade/.
+install(TARGETS ts_inprocess_compiler LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tileshade)
 install(EXPORT tileshadeTargets NAMESPACE tileshade:: DESTINATION ${TILESHADE_CMAKE_DIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/tileshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # tileshade-build compiles the master shader of the installed tree (--source/--include), so that

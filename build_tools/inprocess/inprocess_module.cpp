@@ -1,0 +1,152 @@
+// build_tools/inprocess/inprocess_module.cpp — the in-process compiler module: clang's driver
+// turns the very command line build-one would spawn into a CompilerInvocation, a
+// CompilerInstance per call preprocesses into memory or emits the object into memory, and lld's
+// ELF driver links (one link at a time). Loaded with dlopen (build_tools/inprocess_compiler.h).
+#include <clang/Basic/DiagnosticOptions.h>
+#include <clang/Basic/Version.h>
+#include <clang/CodeGen/CodeGenAction.h>
+#include <clang/Frontend/CompilerInstance.h>
+#include <clang/Frontend/CompilerInvocation.h>
+#include <clang/Frontend/FrontendActions.h>
+#include <clang/Frontend/TextDiagnosticPrinter.h>
+#include <clang/Frontend/Utils.h>
+#include <lld/Common/Driver.h>
+#include <llvm/ADT/SmallVector.h>
+#include <llvm/Support/TargetSelect.h>
+#include <llvm/Support/raw_ostream.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "build_tools/inprocess/inprocess_api.h"
+
+LLD_HAS_DRIVER(elf)
+
+// lld/Common/Version.h includes a Version.inc that liblld-19-dev does not ship; the function is
+// liblldCommon's.
+namespace lld {
+std::string getLLDVersion();
+}
+
+namespace tileshade::build {
+namespace {
+
+void initialiseTargets() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    llvm::InitializeAllTargetInfos();
+    llvm::InitializeAllTargets();
+    llvm::InitializeAllTargetMCs();
+    llvm::InitializeAllAsmPrinters();
+    llvm::InitializeAllAsmParsers();
+  });
+}
+
+/// -E as clang's PrintPreprocessedAction, into a string instead of the -o file.
+class PreprocessToString : public clang::PreprocessorFrontendAction {
+ public:
+  explicit PreprocessToString(std::string* out) : out_(out) {}
+
+ protected:
+  void ExecuteAction() override {
+    clang::CompilerInstance& ci = getCompilerInstance();
+    llvm::raw_string_ostream os(*out_);
+    clang::DoPrintPreprocessedInput(ci.getPreprocessor(), &os, ci.getPreprocessorOutputOpts());
+  }
+
+ private:
+  std::string* out_;
+};
+
+/// The driver's job for argv as a CompilerInvocation, then `action` on a fresh CompilerInstance.
+/// Nothing outlives the call: DisableFree (which the driver sets so a short-lived clang process
+/// skips freeing) is turned off.
+bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& action,
+                 std::unique_ptr<llvm::raw_pwrite_stream> output, std::string* diagnostics) {
+  initialiseTargets();
+  std::string text;
+  llvm::raw_string_ostream diag_os(text);
+  bool ok = false;
+  {
+    llvm::IntrusiveRefCntPtr<clang::DiagnosticOptions> driver_opts = new clang::DiagnosticOptions();
+    driver_opts->ShowColors = false;
+    clang::CreateInvocationOptions opts;
+    opts.Diags = clang::CompilerInstance::createDiagnostics(
+        driver_opts.get(), new clang::TextDiagnosticPrinter(diag_os, driver_opts.get()), true);
+    opts.ProbePrecompiled = false;
+    std::shared_ptr<clang::CompilerInvocation> invocation =
+        clang::createInvocation(llvm::ArrayRef<const char*>(argv, size_t(argc)), opts);
+    if (invocation && !opts.Diags->hasErrorOccurred()) {
+      invocation->getFrontendOpts().DisableFree = false;
+      invocation->getDiagnosticOpts().ShowColors = false;
+      clang::CompilerInstance ci;
+      ci.setInvocation(std::move(invocation));
+      ci.createDiagnostics(new clang::TextDiagnosticPrinter(diag_os, &ci.getDiagnosticOpts()), true);
+      ci.setVerboseOutputStream(diag_os);
+      if (output) ci.setOutputStream(std::move(output));
+      ok = ci.ExecuteAction(action) && !ci.getDiagnostics().hasErrorOccurred();
+    }
+  }
+  diag_os.flush();
+  *diagnostics = text;
+  return ok;
+}
+
+bool preprocess(const char* const* argv, int argc, std::string* text, std::string* diagnostics) {
+  text->clear();
+  PreprocessToString action(text);
+  return runFrontend(argv, argc, action, nullptr, diagnostics);
+}
+
+bool compile(const char* const* argv, int argc, std::string* object, std::string* diagnostics) {
+  llvm::SmallVector<char, 0> bytes;
+  bool ok;
+  {
+    clang::EmitObjAction action;
+    ok = runFrontend(argv, argc, action, std::make_unique<llvm::raw_svector_ostream>(bytes), diagnostics);
+  }
+  object->assign(bytes.data(), bytes.size());
+  return ok && !object->empty();
+}
+
+std::mutex link_mutex;
+bool lld_can_run = true;
+
+bool link(const char* const* argv, int argc, std::string* diagnostics) {
+  std::lock_guard<std::mutex> lock(link_mutex);
+  if (!lld_can_run) {
+    *diagnostics = "lld failed in a way that keeps it from running again in this process";
+    return false;
+  }
+  std::vector<const char*> args(argv, argv + argc);
+  args[0] = "ld.lld";
+  std::string out, err;
+  llvm::raw_string_ostream out_os(out), err_os(err);
+  const lld::Result r = lld::lldMain(args, out_os, err_os, {{lld::Gnu, &lld::elf::link}});
+  lld_can_run = r.canRunAgain;
+  out_os.flush();
+  err_os.flush();
+  *diagnostics = out + err;
+  return r.retCode == 0;
+}
+
+const char* clangVersion() {
+  static const std::string v = clang::getClangFullVersion();
+  return v.c_str();
+}
+
+const char* lldVersion() {
+  static const std::string v = lld::getLLDVersion();
+  return v.c_str();
+}
+
+const InprocessApi kApi{kInprocessApiVersion, clangVersion, lldVersion, preprocess, compile, link};
+
+}  // namespace
+}  // namespace tileshade::build
+
+extern "C" __attribute__((visibility("default"))) const tileshade::build::InprocessApi* tileshade_inprocess_api() {
+  return &tileshade::build::kApi;
+}

@@ -1,0 +1,165 @@
+// build_tools/inprocess_compiler.cpp — finding and dlopen'ing the compiler module, its identity
+// and version check, and the calls into it.
+#include "build_tools/inprocess_compiler.h"
+
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <mutex>
+
+#include "build_tools/inprocess/inprocess_api.h"
+#include "build_tools/process.h"
+
+namespace tileshade::build {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kModuleFile = "libts_inprocess_compiler.so";
+
+struct Loaded {
+  bool tried = false;
+  const InprocessApi* api = nullptr;
+  std::string error;
+};
+std::mutex load_mutex;
+Loaded loaded;  // under load_mutex until api is set, then read-only
+
+/// dlopen of the first module candidate; never closed (LLVM's global state lives until exit).
+const InprocessApi* openModule(std::string* err) {
+  const std::string path = inprocessModulePath();
+  if (path.empty()) {
+    *err = "no in-process compiler module " + std::string(kModuleFile) + " (looked in";
+    for (const std::string& c : inprocessModuleCandidates()) *err += " " + c;
+    *err += ")";
+    return nullptr;
+  }
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    *err = "cannot load the in-process compiler " + path + ": " + dlerror();
+    return nullptr;
+  }
+  auto entry = reinterpret_cast<InprocessApiEntry>(dlsym(handle, kInprocessApiSymbol));
+  const InprocessApi* api = entry ? entry() : nullptr;
+  if (!api || api->version != kInprocessApiVersion) {
+    *err = path + " is not a tileshade compiler module of interface version " + std::to_string(kInprocessApiVersion);
+    return nullptr;
+  }
+  return api;
+}
+
+/// The first line of `tool --version` (memoised), e.g. "Debian clang version 19.1.7 (3~deb12u1)".
+bool versionLine(const std::string& tool, const std::string& cache_dir, std::string* line, std::string* err) {
+  std::string identity;
+  if (!toolIdentity(tool, cache_dir, &identity, err)) return false;
+  *line = identity.substr(0, identity.find('\n'));
+  return true;
+}
+
+/// `clang-19 --version` prints getClangFullVersion() as its first line; `ld.lld-19 --version`
+/// prints getLLDVersion() and " (compatible with GNU linkers)".
+bool sameCompiler(const InprocessApi& api, const Toolchain& tc, const std::string& cache_dir, std::string* err) {
+  std::string clang_line, lld_line;
+  if (!versionLine(tc.clang, cache_dir, &clang_line, err) || !versionLine(tc.lld, cache_dir, &lld_line, err))
+    return false;
+  const std::string lib_clang = api.clang_version(), lib_lld = api.lld_version();
+  if (clang_line != lib_clang) {
+    *err = "the in-process compiler is '" + lib_clang + "' but " + tc.clang + " is '" + clang_line +
+           "': blobs must come from the compiler of the host's übershaders (use --compile-path driver)";
+    return false;
+  }
+  if (lld_line != lib_lld && lld_line.rfind(lib_lld + " (", 0) != 0) {
+    *err = "the in-process linker is '" + lib_lld + "' but " + tc.lld + " is '" + lld_line +
+           "' (use --compile-path driver)";
+    return false;
+  }
+  return true;
+}
+
+std::string fileIdentity(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return path + " (missing)";
+  return path + " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+std::vector<const char*> cArgs(const std::vector<std::string>& argv) {
+  std::vector<const char*> a;
+  for (const std::string& s : argv) a.push_back(s.c_str());
+  return a;
+}
+
+}  // namespace
+
+const char* compilePathName(CompilePath p) {
+  switch (p) {
+    case CompilePath::Auto: return "auto";
+    case CompilePath::Driver: return "driver";
+    case CompilePath::InProcess: return "inprocess";
+  }
+  return "?";
+}
+
+bool parseCompilePath(const std::string& name, CompilePath* out) {
+  for (CompilePath p : {CompilePath::Auto, CompilePath::Driver, CompilePath::InProcess})
+    if (name == compilePathName(p)) return *out = p, true;
+  return false;
+}
+
+std::vector<std::string> inprocessModuleCandidates() {
+  std::vector<std::string> c;
+  const fs::path exe = selfExecutable();
+  if (!exe.empty())
+    c.push_back((exe.parent_path() / TS_INPROCESS_MODULE_INSTALL_DIR / kModuleFile).lexically_normal().string());
+  c.push_back(TS_INPROCESS_MODULE_BUILD_PATH);
+  return c;
+}
+
+std::string inprocessModulePath() {
+  for (const std::string& c : inprocessModuleCandidates()) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c;
+  }
+  return "";
+}
+
+bool inprocessProducer(std::string* producer, std::string* err) {
+  const std::string module = inprocessModulePath();
+  if (module.empty()) {
+    *err = "no in-process compiler module " + std::string(kModuleFile);
+    return false;
+  }
+  *producer = "inprocess\nmodule: " + fileIdentity(module) + "\nlibclang-cpp: " + fileIdentity(TS_LIBCLANG_CPP_PATH) +
+              "\nlibLLVM: " + fileIdentity(TS_LIBLLVM_PATH);
+  return true;
+}
+
+bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err) {
+  std::lock_guard<std::mutex> lock(load_mutex);
+  if (!loaded.tried) {
+    loaded.tried = true;
+    const InprocessApi* api = openModule(&loaded.error);
+    if (api && sameCompiler(*api, tc, cache_dir, &loaded.error)) loaded.api = api;
+  }
+  if (!loaded.api) *err = loaded.error;
+  return loaded.api != nullptr;
+}
+
+bool inprocessPreprocess(const std::vector<std::string>& argv, std::string* text, std::string* diagnostics) {
+  const std::vector<const char*> a = cArgs(argv);
+  return loaded.api->preprocess(a.data(), int(a.size()), text, diagnostics);
+}
+
+bool inprocessCompile(const std::vector<std::string>& argv, std::string* object, std::string* diagnostics) {
+  const std::vector<const char*> a = cArgs(argv);
+  return loaded.api->compile(a.data(), int(a.size()), object, diagnostics);
+}
+
+bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostics) {
+  const std::vector<const char*> a = cArgs(argv);
+  return loaded.api->link(a.data(), int(a.size()), diagnostics);
+}
+
+}  // namespace tileshade::build

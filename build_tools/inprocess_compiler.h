@@ -1,0 +1,41 @@
+// build_tools/inprocess_compiler.h — the in-process compile path: loads the compiler module
+// (clang's and lld's libraries, build_tools/inprocess/) on first use, checks that it is this
+// machine's compiler, and runs a preprocess, compile or link command line inside the process.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "build_tools/toolchain.h"
+
+namespace tileshade::build {
+
+/// How a blob is compiled: `driver` spawns clang-19 twice and ld.lld-19 once per blob (and is
+/// the only path a --launcher can wrap); `inprocess` runs the same command lines through the
+/// libraries; `auto` is inprocess when the module loads, else driver.
+enum class CompilePath : uint8_t { Auto, Driver, InProcess };
+const char* compilePathName(CompilePath p);
+bool parseCompilePath(const std::string& name, CompilePath* out);
+
+/// Where the module is looked for: <executable dir>/../lib/tileshade/, then the build tree.
+std::vector<std::string> inprocessModuleCandidates();
+/// The first candidate that exists; empty when none does.
+std::string inprocessModulePath();
+
+/// The identity of the in-process compiler for the cache address, without loading it: the
+/// module file that would be loaded (lld is linked into it) and the libclang-cpp and libLLVM it
+/// links, each by path, size and modification time. False when no module file exists.
+bool inprocessProducer(std::string* producer, std::string* err);
+
+/// Loads the module (once per process; later calls return the first outcome) and checks that it
+/// is this machine's compiler: the linked libclang-cpp must print the clang-19 binary's version
+/// and the linked lld the ld.lld-19 binary's (their --version, memoised in cache_dir), because
+/// blobs must come from the compiler that built the host's übershaders. *err says what failed.
+bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err);
+
+/// The tool's command lines (argv[0] = the tool), run in the process. Diagnostics as the tool
+/// prints them. loadInprocessCompiler() must have returned true.
+bool inprocessPreprocess(const std::vector<std::string>& argv, std::string* text, std::string* diagnostics);
+bool inprocessCompile(const std::vector<std::string>& argv, std::string* object, std::string* diagnostics);
+bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostics);
+
+}  // namespace tileshade::build

@@ -1,0 +1,81 @@
+// build_tools/local_build.cpp — a work queue of blob requests drained by -j builder threads.
+#include "build_tools/local_build.h"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+namespace tileshade::build {
+
+namespace {
+
+std::string formatSeconds(double s) {
+  char buf[32];
+  if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+LocalBuildRun runLocalBuild(std::vector<BlobCompileRequest> requests, const std::string& cache_dir, int jobs,
+                            bool terminal, std::ostream& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  // Keys with more features compile longer: started first, they do not end the build alone.
+  std::sort(requests.begin(), requests.end(), [](const BlobCompileRequest& a, const BlobCompileRequest& b) {
+    const int fa = std::popcount(a.key.bits), fb = std::popcount(b.key.bits);
+    return fa != fb ? fa > fb : a.stem() < b.stem();
+  });
+  LocalBuildRun run;
+  run.total = requests.size();
+  std::atomic<size_t> next{0};
+  std::mutex mutex;  // run, log
+  bool status_shown = false;
+  auto report = [&](const BlobCompileRequest& req, const BuildOneResult& r) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++run.finished;
+    if (terminal && status_shown) log << "\r\033[K";
+    status_shown = false;
+    if (!r.ok()) {
+      run.failed.push_back(req.stem());
+      log << "FAILED: " << req.stem() << ": " << r.error << "\n";
+      if (!r.compile.diagnostics.empty()) log << r.compile.diagnostics;
+      if (!r.compile.diagnostics.empty() && r.compile.diagnostics.back() != '\n') log << "\n";
+    }
+    if (r.ok() && r.up_to_date && run.finished < run.total) return;  // nothing to show
+    const double e = elapsed();
+    std::string line = "[" + std::to_string(run.finished) + "/" + std::to_string(run.total) + "] ";
+    if (!run.failed.empty()) line += std::to_string(run.failed.size()) + " failed, ";
+    line += formatSeconds(e) + " elapsed";
+    if (run.finished < run.total)
+      line += ", ~" + formatSeconds(e / double(run.finished) * double(run.total - run.finished)) + " left";
+    const std::string what = req.stem() + (r.up_to_date ? " up to date" : r.record.cached ? " cached" : "");
+    if (terminal) {
+      log << "\r\033[K" << line << "  " << what << std::flush;
+      status_shown = true;
+    } else {
+      log << line << "  " << what << "\n";
+    }
+  };
+  auto worker = [&] {
+    for (size_t i = next++; i < requests.size(); i = next++) {
+      requests[i].keep_current = true;
+      report(requests[i], buildOne(requests[i], cache_dir));
+    }
+  };
+  const size_t threads = std::min(requests.size(), size_t(std::max(1, jobs)));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (terminal && status_shown) log << "\n";
+  run.seconds = elapsed();
+  return run;
+}
+
+}  // namespace tileshade::build
