@@ -92,6 +92,9 @@ bool directLookup(const Toolchain& tc, const BlobCompileRequest& req, const std:
   } catch (...) {
     return false;
   }
+  // Unchanged (a no-op build): left alone, as ninja's restat expects.
+  std::string current;
+  if (readFileBytes(depfile, 1 << 20, &current, &err) && current == deps + "\n") return true;
   return writeBytesAtomically(depfile, deps + "\n", &err);
 }
 

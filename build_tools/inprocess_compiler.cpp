@@ -58,26 +58,6 @@ bool versionLine(const std::string& tool, const std::string& cache_dir, std::str
   return true;
 }
 
-/// `clang-19 --version` prints getClangFullVersion() as its first line; `ld.lld-19 --version`
-/// prints getLLDVersion() and " (compatible with GNU linkers)".
-bool sameCompiler(const InprocessApi& api, const Toolchain& tc, const std::string& cache_dir, std::string* err) {
-  std::string clang_line, lld_line;
-  if (!versionLine(tc.clang, cache_dir, &clang_line, err) || !versionLine(tc.lld, cache_dir, &lld_line, err))
-    return false;
-  const std::string lib_clang = api.clang_version(), lib_lld = api.lld_version();
-  if (clang_line != lib_clang) {
-    *err = "the in-process compiler is '" + lib_clang + "' but " + tc.clang + " is '" + clang_line +
-           "': blobs must come from the compiler of the host's übershaders (use --compile-path driver)";
-    return false;
-  }
-  if (lld_line != lib_lld && lld_line.rfind(lib_lld + " (", 0) != 0) {
-    *err = "the in-process linker is '" + lib_lld + "' but " + tc.lld + " is '" + lld_line +
-           "' (use --compile-path driver)";
-    return false;
-  }
-  return true;
-}
-
 std::string fileIdentity(const std::string& path) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) return path + " (missing)";
@@ -136,15 +116,46 @@ bool inprocessProducer(std::string* producer, std::string* err) {
   return true;
 }
 
-bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err) {
+namespace {
+const InprocessApi* openOnce(std::string* err) {
   std::lock_guard<std::mutex> lock(load_mutex);
   if (!loaded.tried) {
     loaded.tried = true;
-    const InprocessApi* api = openModule(&loaded.error);
-    if (api && sameCompiler(*api, tc, cache_dir, &loaded.error)) loaded.api = api;
+    loaded.api = openModule(&loaded.error);
   }
   if (!loaded.api) *err = loaded.error;
-  return loaded.api != nullptr;
+  return loaded.api;
+}
+}  // namespace
+
+bool inprocessLibraryVersions(std::string* clang, std::string* lld, std::string* err) {
+  const InprocessApi* api = openOnce(err);
+  if (!api) return false;
+  *clang = api->clang_version();
+  *lld = api->lld_version();
+  return true;
+}
+
+bool sameCompilerVersions(const std::string& clang_binary_line, const std::string& lld_binary_line,
+                          const std::string& lib_clang, const std::string& lib_lld, std::string* err) {
+  // `clang-19 --version` prints getClangFullVersion() as its first line; `ld.lld-19 --version`
+  // prints getLLDVersion() and " (compatible with GNU linkers)".
+  if (clang_binary_line != lib_clang)
+    return *err = "the in-process compiler is '" + lib_clang + "' but clang-19 is '" + clang_binary_line +
+                  "': blobs must come from the compiler of the host's übershaders (use --compile-path driver)",
+           false;
+  if (lld_binary_line != lib_lld && lld_binary_line.rfind(lib_lld + " (", 0) != 0)
+    return *err = "the in-process linker is '" + lib_lld + "' but ld.lld-19 is '" + lld_binary_line +
+                  "' (use --compile-path driver)",
+           false;
+  return true;
+}
+
+bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err) {
+  std::string lib_clang, lib_lld, clang_line, lld_line;
+  return inprocessLibraryVersions(&lib_clang, &lib_lld, err) && versionLine(tc.clang, cache_dir, &clang_line, err) &&
+         versionLine(tc.lld, cache_dir, &lld_line, err) &&
+         sameCompilerVersions(clang_line, lld_line, lib_clang, lib_lld, err);
 }
 
 bool inprocessPreprocess(const std::vector<std::string>& argv, std::string* text, std::string* diagnostics) {

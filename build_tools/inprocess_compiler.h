@@ -32,6 +32,13 @@ bool inprocessProducer(std::string* producer, std::string* err);
 /// blobs must come from the compiler that built the host's übershaders. *err says what failed.
 bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err);
 
+/// The versions the module's libraries report, e.g. "Debian clang version 19.1.7 (3~deb12u1)" and
+/// "Debian LLD 19.1.7" (loads the module, without the check).
+bool inprocessLibraryVersions(std::string* clang, std::string* lld, std::string* err);
+/// The check of loadInprocessCompiler: the binaries' first --version lines against the libraries'.
+bool sameCompilerVersions(const std::string& clang_binary_line, const std::string& lld_binary_line,
+                          const std::string& lib_clang, const std::string& lib_lld, std::string* err);
+
 /// The tool's command lines (argv[0] = the tool), run in the process. Diagnostics as the tool
 /// prints them. loadInprocessCompiler() must have returned true.
 bool inprocessPreprocess(const std::vector<std::string>& argv, std::string* text, std::string* diagnostics);

@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 
@@ -17,6 +18,26 @@ namespace {
 const std::vector<std::string> kLlvmDirs = {"/usr/lib/llvm-19/bin"};
 }
 
+namespace {
+/// findExecutable, memoised per process for one PATH (a build asks per blob, each search is
+/// a stat per PATH directory).
+std::string findTool(const std::string& name, const std::vector<std::string>& fallback = {}) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;
+  const char* path_env = std::getenv("PATH");
+  std::string key = name + '\n' + (path_env ? path_env : "");
+  for (const std::string& d : fallback) key += '\n' + d;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = known.find(key);
+    if (it != known.end()) return it->second;
+  }
+  const std::string found = findExecutable(name, fallback);
+  std::lock_guard<std::mutex> lock(mutex);
+  return known[key] = found;
+}
+}  // namespace
+
 bool findToolchain(Toolchain* out, std::string* err) {
   struct Want {
     std::string* slot;
@@ -30,9 +51,9 @@ bool findToolchain(Toolchain* out, std::string* err) {
   for (const Want& w : wants) {
     // The versioned name on PATH, else LLVM 19's own directory (never another LLVM's plain name).
     // Found on PATH, the bare name is kept: distccd accepts only compiler names, not paths.
-    *w.slot = findExecutable(w.versioned, kLlvmDirs);
-    if (!w.slot->empty() && findExecutable(w.versioned) == *w.slot) *w.slot = w.versioned;
-    if (w.slot->empty()) *w.slot = findExecutable(kLlvmDirs[0] + "/" + w.plain);
+    *w.slot = findTool(w.versioned, kLlvmDirs);
+    if (!w.slot->empty() && findTool(w.versioned) == *w.slot) *w.slot = w.versioned;
+    if (w.slot->empty()) *w.slot = findTool(kLlvmDirs[0] + "/" + w.plain);
     if (w.slot->empty()) missing += std::string(missing.empty() ? "" : ", ") + w.versioned;
   }
   if (!missing.empty()) {
@@ -64,7 +85,7 @@ std::vector<std::string> kernelCompileArgs(PermutationKey key, KernelIsa isa, co
 bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::string* out, std::string* err) {
   struct stat st;
   std::string memo, binary_id;
-  const std::string path = findExecutable(clang);
+  const std::string path = findTool(clang);
   if (stat(path.c_str(), &st) == 0) {
     ContentHash h;
     h.add(path).add(uint64_t(st.st_size)).add(uint64_t(st.st_mtim.tv_sec)).add(uint64_t(st.st_mtim.tv_nsec));

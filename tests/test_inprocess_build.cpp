@@ -1,0 +1,148 @@
+// tests/test_inprocess_build.cpp — the in-process compile path (clang's and lld's libraries in
+// this process) against the driver path (clang-19 and ld.lld-19 processes): the same blob bytes,
+// separate cache entries, clang's own diagnostics, the compiler identity check, no-op builds.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "build_tools/build_one.h"
+#include "build_tools/inprocess_compiler.h"
+#include "tests/build_test_helpers.h"
+
+namespace tileshade::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+build::BuildOneResult buildBy(build::CompilePath path, const std::string& root, const std::string& out,
+                              PermutationKey key, KernelIsa isa, const std::string& cache = "") {
+  build::BlobCompileRequest req = blobRequest(root, out, key, isa);
+  req.compile_path = path;
+  req.cache_dir = cache;
+  return build::buildOne(req, cache);
+}
+
+/// The first line of `tool --version`, from the binary itself.
+std::string binaryVersionLine(const std::string& tool) {
+  const build::ProcessResult r = build::runProcess({tool, "--version"});
+  REQUIRE(r.exit_code == 0);
+  return r.out.substr(0, r.out.find('\n'));
+}
+
+}  // namespace
+
+TEST_CASE("the in-process path builds blobs byte-identical to the clang-19 and ld.lld-19 processes") {
+  PermutationKey spot = smallKey();
+  spot.set(Feature::LightSpot);
+  spot.set(Feature::SpecularLights);
+  const PermutationKey keys[] = {smallKey(), canonicalize(spot), uberKey(PermutationKey{0})};
+  const std::string driver_out = scratchDir("inproc-driver"), inproc_out = scratchDir("inproc-lib");
+  for (PermutationKey key : keys)
+    for (KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+      const build::BuildOneResult d = buildBy(build::CompilePath::Driver, TILESHADE_SOURCE_DIR, driver_out, key, isa);
+      const build::BuildOneResult l = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, inproc_out, key, isa);
+      INFO(keyToNames(key) << " " << isaName(isa) << ": " << d.error << l.error << l.compile.diagnostics);
+      REQUIRE(d.ok());
+      REQUIRE(l.ok());
+      const std::string stem = blobStem(key, isa);
+      const std::string bin = readText(driver_out + "/" + stem + ".bin");
+      REQUIRE(bin.size() > 64);
+      CHECK(readText(inproc_out + "/" + stem + ".bin") == bin);
+      CHECK(l.record.code_checksum == d.record.code_checksum);
+      CHECK(l.record.source_hash == d.record.source_hash);  // the same preprocessed text and flags
+      CHECK(l.record.cache_address != d.record.cache_address);
+    }
+}
+
+TEST_CASE("a blob compiled in process never serves the driver path from the cache, nor the reverse") {
+  const std::string cache = scratchDir("inproc-cache");
+  const std::string out = scratchDir("inproc-cache-out");
+  const PermutationKey key = smallKey();
+  const build::BuildOneResult first = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, out, key, KernelIsa::Avx2, cache);
+  REQUIRE(first.ok());
+  CHECK_FALSE(first.record.cached);
+  const build::BuildOneResult again = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, out, key, KernelIsa::Avx2, cache);
+  REQUIRE(again.ok());
+  CHECK(again.record.cached);
+  const build::BuildOneResult driver = buildBy(build::CompilePath::Driver, TILESHADE_SOURCE_DIR, out, key, KernelIsa::Avx2, cache);
+  REQUIRE(driver.ok());
+  CHECK_FALSE(driver.record.cached);
+  const build::BuildOneResult driver_again = buildBy(build::CompilePath::Driver, TILESHADE_SOURCE_DIR, out, key, KernelIsa::Avx2, cache);
+  REQUIRE(driver_again.ok());
+  CHECK(driver_again.record.cached);
+}
+
+TEST_CASE("an in-process compile error comes back as clang's file:line:col diagnostic naming the key") {
+  const std::string root = shaderCopy("inproc-error", "static int ts_broken_on_purpose = ;");
+  const build::BuildOneResult r =
+      buildBy(build::CompilePath::InProcess, root, root + "/out", smallKey(), KernelIsa::Avx2);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.compile.failed_stage == build::BlobStage::Compile);
+  CHECK(r.error.find(keyToId(smallKey())) != std::string::npos);
+  INFO(r.compile.diagnostics);
+  CHECK(r.compile.diagnostics.find("master_shader.c:") != std::string::npos);
+  CHECK(r.compile.diagnostics.find("error: expected expression") != std::string::npos);
+  CHECK(r.compile.diagnostics.find("\033[") == std::string::npos);  // no terminal colours
+  CHECK_FALSE(fs::exists(root + "/out/" + blobStem(smallKey(), KernelIsa::Avx2) + ".bin"));
+}
+
+TEST_CASE("the linked libclang-cpp and lld report the versions of this machine's clang-19 and ld.lld-19 binaries") {
+  build::Toolchain tc;
+  std::string err, lib_clang, lib_lld;
+  REQUIRE(build::findToolchain(&tc, &err));
+  REQUIRE(build::inprocessLibraryVersions(&lib_clang, &lib_lld, &err));
+  CHECK(binaryVersionLine(tc.clang) == lib_clang);
+  CHECK(binaryVersionLine(tc.lld).rfind(lib_lld, 0) == 0);
+  CHECK(build::loadInprocessCompiler(tc, "", &err));
+}
+
+TEST_CASE("a compiler library of another version than the clang-19 binary is refused, naming both") {
+  std::string err;
+  CHECK(build::sameCompilerVersions("Debian clang version 19.1.7 (3~deb12u1)", "Debian LLD 19.1.7 (compatible with GNU linkers)",
+                                    "Debian clang version 19.1.7 (3~deb12u1)", "Debian LLD 19.1.7", &err));
+  CHECK_FALSE(build::sameCompilerVersions("Debian clang version 19.1.7 (3~deb12u1)", "Debian LLD 19.1.7",
+                                          "clang version 19.1.0", "Debian LLD 19.1.7", &err));
+  CHECK(err.find("clang version 19.1.0") != std::string::npos);
+  CHECK(err.find("Debian clang version 19.1.7 (3~deb12u1)") != std::string::npos);
+  CHECK_FALSE(build::sameCompilerVersions("Debian clang version 19.1.7 (3~deb12u1)", "Debian LLD 19.1.7 (compatible)",
+                                          "Debian clang version 19.1.7 (3~deb12u1)", "LLD 18.1.8", &err));
+  CHECK(err.find("LLD 18.1.8") != std::string::npos);
+}
+
+TEST_CASE("an in-process rebuild keeps intact outputs of the same blob and rebuilds a damaged one") {
+  const std::string out = scratchDir("inproc-current");
+  build::BlobCompileRequest req = blobRequest(TILESHADE_SOURCE_DIR, out, smallKey(), KernelIsa::Avx2);
+  req.compile_path = build::CompilePath::InProcess;
+  req.keep_current = true;
+  const build::BuildOneResult first = build::buildOne(req, sharedBlobCache());
+  REQUIRE(first.ok());
+  CHECK_FALSE(first.up_to_date);
+  const std::string bin = out + "/" + req.stem() + ".bin", json = out + "/" + req.stem() + ".json";
+  const auto stamp = fs::last_write_time(json);
+  const build::BuildOneResult second = build::buildOne(req, sharedBlobCache());
+  REQUIRE(second.ok());
+  CHECK(second.up_to_date);
+  CHECK(fs::last_write_time(json) == stamp);
+  std::string bytes = readText(bin);
+  bytes[bytes.size() - 1] ^= 0x5a;  // a damaged blob no longer has its record's digest
+  writeText(bin, bytes);
+  const build::BuildOneResult third = build::buildOne(req, sharedBlobCache());
+  REQUIRE(third.ok());
+  CHECK_FALSE(third.up_to_date);
+  CHECK(readText(bin) != bytes);
+}
+
+TEST_CASE("build refuses --compile-path inprocess with a launcher, and an unknown compile path") {
+  const std::string out = scratchDir("inproc-cli");
+  const build::ProcessResult a = runBuildTool({"build", "--keys", "/dev/null", "--compile-path", "inprocess",
+                                               "--launcher", "ccache", "--out", out + "/a"});
+  CHECK(a.exit_code == 1);
+  CHECK(a.err.find("--launcher") != std::string::npos);
+  const build::ProcessResult b = runBuildTool({"build", "--keys", "/dev/null", "--compile-path", "fast", "--out", out + "/b"});
+  CHECK(b.exit_code == 1);
+  CHECK(b.err.find("unknown --compile-path 'fast'") != std::string::npos);
+  CHECK_FALSE(fs::exists(out + "/a"));
+  CHECK_FALSE(fs::exists(out + "/b"));
+}
+
+}  // namespace tileshade::test
