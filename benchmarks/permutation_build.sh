@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # benchmarks/permutation_build.sh — times the permutation build on the default scene's key set
-# (`--profile default`, both specular modes): cold for one ISA, cold for both ISAs, a no-op
-# rebuild, a rebuild after touching an include (content unchanged: cache hits) and after a real
-# edit of an include. Works on a scratch copy of master_shader/, so the tree is never touched.
+# (`--profile default`, both specular modes), by both compile paths side by side (`inprocess`:
+# clang's and lld's libraries on -j threads; `driver`: ninja + clang-19/ld.lld-19 processes):
+# cold for one ISA (interleaved), cold for both ISAs, no-op rebuilds, a rebuild after touching an
+# include (content unchanged: cache hits), after a comment and after a real edit of an include.
+# Wall and CPU (user + sys) seconds per row. Works on a scratch copy of master_shader/, so the
+# tree is never touched.
 #   usage: benchmarks/permutation_build.sh [-j N]      (TOOL=path/to/tileshade-build to override)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -13,9 +16,13 @@ jobs=2
 work="$(mktemp -d /tmp/tileshade-permbench.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/src"
-# A private copy of the tool: a concurrent rebuild of build/ must not swap it mid-run.
-cp "$tool" "$work/tileshade-build"
-tool="$work/tileshade-build"
+# A private copy of the tool and of its compiler module (found at <bin>/../lib/tileshade/, as
+# installed): a concurrent rebuild of build/ must not swap them mid-run.
+mkdir -p "$work/bin" "$work/lib/tileshade"
+cp "$tool" "$work/bin/tileshade-build"
+module="$(dirname "$tool")/libts_inprocess_compiler.so"
+[ -f "$module" ] && cp "$module" "$work/lib/tileshade/"
+tool="$work/bin/tileshade-build"
 cp -r "$root/master_shader" "$work/src/master_shader"
 include_file="$work/src/master_shader/shading_constants.h"
 common=(--profile default --source "$work/src/master_shader/master_shader.c" --include "$work/src" -j "$jobs")
@@ -23,19 +30,16 @@ common=(--profile default --source "$work/src/master_shader/master_shader.c" --i
 # run LABEL ARGS...: one build, timed; prints the wall time and the report's funnel counts.
 run() {
   local label="$1"; shift
-  local t0 t1
-  t0=$(date +%s.%N)
-  if ! "$tool" build "${common[@]}" "$@" >"$work/log" 2>&1; then
+  if ! /usr/bin/time -f "%e %U %S" -o "$work/time" "$tool" build "${common[@]}" "$@" >"$work/log" 2>&1; then
     cat "$work/log" >&2
     exit 1
   fi
-  t1=$(date +%s.%N)
   local blobs hits compiled
   blobs=$(awk '/blobs \(keys x ISAs\)/ {print $5}' "$work/log")
   hits=$(awk '/cache hits/ {print $3}' "$work/log")
   compiled=$(awk '$1 == "compiled" && $2 ~ /^[0-9]+$/ {print $2}' "$work/log")
-  printf '%-58s %8.2f s   (%s blobs: %s compiled, %s cache hits)\n' "$label" \
-    "$(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}')" "$blobs" "$compiled" "$hits"
+  printf '%-62s %7.2f s wall %7.2f s CPU   (%s blobs: %s compiled, %s cache hits)\n' "$label" \
+    "$(awk '{print $1}' "$work/time")" "$(awk '{print $2 + $3}' "$work/time")" "$blobs" "$compiled" "$hits"
 }
 
 # sizes: the report's code-size lines of the last run.
@@ -45,14 +49,24 @@ sizes() {
 }
 
 echo "permutation build benchmark: $(nproc) cores, -j $jobs, $(clang-19 --version | head -1)"
-run "cold build, --profile default, avx512 only" --isa avx512 --out "$work/one"
+inproc=(--compile-path inprocess)
+driver=(--compile-path driver)
+run "cold, avx2, inprocess" --isa avx2 --out "$work/in1" "${inproc[@]}"
+run "cold, avx2, driver" --isa avx2 --out "$work/dr1" "${driver[@]}"
+run "cold, avx2, inprocess (again, interleaved)" --isa avx2 --out "$work/in2" "${inproc[@]}"
+run "cold, avx2, driver (again, interleaved)" --isa avx2 --out "$work/dr2" "${driver[@]}"
 sizes
-run "cold build, --profile default, avx2 + avx512" --isa avx2,avx512 --out "$work/both"
-sizes
-run "no-op rebuild (both ISAs)" --isa avx2,avx512 --out "$work/both"
+for f in "$work"/in1/*.bin; do  # the two paths built the same bytes
+  cmp -s "$f" "$work/dr1/$(basename "$f")" || { echo "permutation_build.sh: $(basename "$f") differs between the paths" >&2; exit 1; }
+done
+run "no-op rebuild, avx2, inprocess" --isa avx2 --out "$work/in1" "${inproc[@]}"
+run "no-op rebuild, avx2, driver" --isa avx2 --out "$work/dr1" "${driver[@]}"
+run "no-op rebuild, avx2, inprocess (again)" --isa avx2 --out "$work/in1" "${inproc[@]}"
+run "no-op rebuild, avx2, driver (again)" --isa avx2 --out "$work/dr1" "${driver[@]}"
+run "cold, avx2 + avx512, inprocess" --isa avx2,avx512 --out "$work/both" "${inproc[@]}"
 touch "$include_file"
-run "rebuild after touching shading_constants.h (same content)" --isa avx2,avx512 --out "$work/both"
+run "after touching shading_constants.h (same content), inprocess" --isa avx2,avx512 --out "$work/both" "${inproc[@]}"
 printf '\n/* benchmark: a comment changes the file, not the preprocessed source */\n' >>"$include_file"
-run "rebuild after adding a comment to it (same tokens)" --isa avx2,avx512 --out "$work/both"
+run "after adding a comment to it (same tokens), inprocess" --isa avx2,avx512 --out "$work/both" "${inproc[@]}"
 printf 'typedef int ts_benchmark_edit_t;\n' >>"$include_file"
-run "rebuild after a real edit of it (every key includes it)" --isa avx2,avx512 --out "$work/both"
+run "after a real edit of it (every key includes it), inprocess" --isa avx2,avx512 --out "$work/both" "${inproc[@]}"

@@ -186,12 +186,8 @@ struct BlobsRun {
   bool catalog_written = false;     ///< ninja's catalog edge wrote it
 };
 
-BlobsRun buildWithNinja(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel,
-                        const std::string& catalog_name) {
-  BlobsRun b;
-  const std::string ninja = findNinja();
-  b.fatal = true;
-  if (ninja.empty()) return b.error = "cannot find ninja on PATH (install ninja-build)", b;
+NinjaPlan planOf(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel,
+                 const std::string& catalog_name) {
   NinjaPlan plan;
   plan.tool = selfExecutable();
   plan.source = o.source;
@@ -204,8 +200,16 @@ BlobsRun buildWithNinja(const cli::Arguments& args, const BuildOptions& o, const
   plan.max_size = (unsigned long long)o.max_size;
   plan.keys = sel.keys;
   plan.isas = o.isas;
+  return plan;
+}
+
+BlobsRun buildWithNinja(const NinjaPlan& plan, int jobs) {
+  BlobsRun b;
+  const std::string ninja = findNinja();
+  b.fatal = true;
+  if (ninja.empty()) return b.error = "cannot find ninja on PATH (install ninja-build)", b;
   if (!writeNinjaFile(plan, &b.error)) return b;
-  const NinjaRun run = runNinja(ninja, o.out, int(o.jobs), isatty(2), std::cerr);
+  const NinjaRun run = runNinja(ninja, plan.out_dir, jobs, isatty(2), std::cerr);
   if (run.exit_code < 0) return b.error = run.error, b;
   b.fatal = false;
   for (const std::string& f : run.failed)
@@ -261,15 +265,18 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   KeySelection sel;
   double profile_seconds = 0;
   // Bad options, keys or scenes fail before the output directory is created.
-  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &err) ||
-      !prepareDirectories(args, o, &err))
-    return fail(err);
+  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &err)) return fail(err);
+  const std::string catalog_name = args.get("name", "permutations");
+  // Both paths refuse what build.ninja could not hold (a control character in a path): the
+  // in-process path writes the same depfiles.
+  const NinjaPlan plan = planOf(args, o, sel, catalog_name);
+  if (const std::string problem = ninjaPlanProblem(plan); !problem.empty()) return fail(problem);
+  if (!prepareDirectories(args, o, &err)) return fail(err);
   Toolchain tc;
   if (!findToolchain(&tc, &err)) return fail(err);
   // auto: in process when the module is there (a launcher needs a command line: driver).
   const bool in_process = o.compile_path == CompilePath::InProcess ||
                           (o.compile_path == CompilePath::Auto && !inprocessModulePath().empty());
-  const std::string catalog_name = args.get("name", "permutations");
   std::vector<std::string> stems;
   std::map<std::string, fs::file_time_type> before;
   std::error_code ec;
@@ -281,7 +288,7 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
     }
   std::cerr << program << " build: " << sel.keys.size() << " keys x " << o.isas.size() << " ISAs = " << stems.size()
             << " blobs -> " << o.out << " (" << (in_process ? "in process" : "ninja + driver") << ")\n";
-  const BlobsRun run = in_process ? buildInProcess(args, o, sel) : buildWithNinja(args, o, sel, catalog_name);
+  const BlobsRun run = in_process ? buildInProcess(args, o, sel) : buildWithNinja(plan, int(o.jobs));
   if (run.fatal) return fail(run.error);
 
   // ---- catalog, extra outputs, report --------------------------------------------------------

@@ -127,6 +127,7 @@ bool LiveReload::buildKey(PermutationKey key, const std::string& source_dir, con
   req.include_dir = fs::path(source_dir).parent_path().string();
   req.out_dir = dir;
   req.cache_dir = config_.cache_dir;
+  req.compile_path = config_.compile_path;
   const BuildOneResult r = buildOne(req, config_.cache_dir);
   if (!r.ok()) {
     *err = replaceAll(r.error + (r.compile.diagnostics.empty() ? "" : "\n" + firstLines(r.compile.diagnostics, 3)),

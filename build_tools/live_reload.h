@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "build_tools/inprocess_compiler.h"
 #include "build_tools/shader_watcher.h"
 #include "overlay_runtime/catalog.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -35,6 +36,7 @@ struct LiveReloadConfig {
   std::vector<PermutationKey> background_keys;  ///< rebuilt after the used keys (e.g. embedded set)
   size_t max_keys = 0;          ///< >0: only the N keys of most screen area (no background keys)
   size_t builders = 2;          ///< keys built (and probed) at once
+  CompilePath compile_path = CompilePath::Auto;  ///< how blobs compile (auto: in process when available)
 };
 
 /// Timings of one reload, seconds from the first file event.

@@ -90,6 +90,8 @@ int runWatch(const Argv& argv) {
            {"interval", "MS", "milliseconds between frames when nothing changes (default 200; 0: back to back)"},
            {"probe-seconds", "S", "time limit of a blob's probe (default 2)"},
            {"rebuild-keys", "N", "rebuild only the N used keys of most screen area (default: all, then the embedded set)"},
+           {"compile-path", "PATH", "auto (default), inprocess (clang's and lld's libraries in this process) or driver "
+                                    "(clang-19 and ld.lld-19 processes per blob)"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
            {"report", "F.html", "the HTML report of the visualisation (docs/visualisation.md), rewritten per generation"},
@@ -131,6 +133,8 @@ int runWatch(const Argv& argv) {
   } remove_work{work};
 
   build::LiveReloadConfig config;
+  if (!build::parseCompilePath(args.get("compile-path", "auto"), &config.compile_path))
+    return fail("watch", "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)");
   config.source_dir = source;
   config.cache_dir = args.get("cache", defaultCacheDir());
   if (config.cache_dir.empty()) config.cache_dir = work + "/cache";

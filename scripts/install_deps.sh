@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs tileshade's build and test dependencies from Debian's package archive (idempotent).
 set -euo pipefail
-packages=(clang-19 lld-19 llvm-19 libclang-19-dev libclang-rt-19-dev libglm-dev libopenexr-dev
+packages=(clang-19 lld-19 llvm-19 llvm-19-dev liblld-19-dev libclang-cpp19-dev libclang-19-dev libclang-rt-19-dev libglm-dev libopenexr-dev
           catch2 nlohmann-json3-dev zlib1g-dev libpng-dev ninja-build cmake distcc libsodium-dev libcpp-httplib-dev chromium
           libtinyobjloader-dev libtinygltf-dev libembree-dev libstb-dev unzip valgrind)
 missing=()

@@ -35,8 +35,9 @@ TEST_CASE("keys given by several spellings are canonicalised and built once") {
             "k0241\n"
             "577\n"
             "MatStandard|LightPoint|SpecularLights      # no specular pixels: canonically diffuse-only\n");
+  // The ninja path (driver), whose build.ninja shows the edges.
   const auto r = runBuildTool({"build", "--keys", dir + "/keys.txt", "--isa", "avx512", "--spec", "exact", "--out",
-                               dir + "/out", "--cache", sharedBlobCache(), "-j", "2"});
+                               dir + "/out", "--cache", sharedBlobCache(), "-j", "2", "--compile-path", "driver"});
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   const std::string ninja = readText(dir + "/out/build.ninja");

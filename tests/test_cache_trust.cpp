@@ -33,7 +33,7 @@ TEST_CASE("cache trust: a poisoned cache entry is not a hit, and the rebuilt blo
   // The attack: the cached blob's code changed and both of its FNV-1a checksums recomputed.
   const unsigned char flipped = static_cast<unsigned char>(genuine[kBlobHeaderSize + 3] ^ 0x55);
   const std::string forged = forgeBlobCode(genuine, &flipped, 1, 3);
-  writeText(cachedBin(cache, first.record.source_hash, req.stem()), forged);
+  writeText(cachedBin(cache, first.record.cache_address, req.stem()), forged);
   fs::remove(root + "/out/" + req.stem() + ".bin");
   const build::BuildOneResult second = build::buildOne(req, cache);
   REQUIRE(second.ok());
