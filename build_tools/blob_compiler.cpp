@@ -245,8 +245,11 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
+  // --no-mmap-output-file: lld writes the image from memory instead of an mmap'ed temporary
+  // file, whose remove-on-signal would install LLVM's signal handlers (and alternate signal
+  // stack) in this process on the in-process path. The bytes are the same.
   const std::vector<std::string> link = {tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
-                                         "--threads=1", "-T", script, obj, "-o", elf};
+                                         "--threads=1", "--no-mmap-output-file", "-T", script, obj, "-o", elf};
   std::string link_output;
   bool linked;
   if (path == CompilePath::InProcess) {

@@ -1,7 +1,11 @@
 // build_tools/direct_hash.cpp — direct-mode manifests: <cache>/direct/<inputs hash>.
 #include "build_tools/direct_hash.h"
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <mutex>
+#include <unordered_map>
 #include <vector>
 
 #include "build_tools/build_record.h"
@@ -29,10 +33,29 @@ bool manifestPath(const Toolchain& tc, const BlobCompileRequest& req, const std:
   return true;
 }
 
+/// The content hash of a file, memoised in the process by its identity and change times: the
+/// keys of one build list the same dozen files, each hashed once per build instead of per key.
 bool fileHash(const std::string& path, std::string* hex) {
+  struct stat st {};
+  std::string stamp;
+  if (stat(path.c_str(), &st) == 0)
+    stamp = path + '\n' + std::to_string(st.st_dev) + ' ' + std::to_string(st.st_ino) + ' ' + std::to_string(st.st_size) +
+            ' ' + std::to_string(st.st_mtim.tv_sec) + '.' + std::to_string(st.st_mtim.tv_nsec) + ' ' +
+            std::to_string(st.st_ctim.tv_sec) + '.' + std::to_string(st.st_ctim.tv_nsec);
+  static std::mutex mutex;
+  static std::unordered_map<std::string, std::string> known;
+  if (!stamp.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = known.find(stamp);
+    if (it != known.end()) return *hex = it->second, true;
+  }
   std::string bytes, err;
   if (!readFileBytes(path, 64u << 20, &bytes, &err)) return false;
   *hex = hex16(fnv1a64(bytes.data(), bytes.size()));
+  if (!stamp.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    known[stamp] = *hex;
+  }
   return true;
 }
 

@@ -98,11 +98,15 @@ std::vector<std::string> inprocessModuleCandidates() {
 }
 
 std::string inprocessModulePath() {
-  for (const std::string& c : inprocessModuleCandidates()) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return c;
-  }
-  return "";
+  // Once per process: the module a process loads is the first it finds, and stays loaded.
+  static const std::string path = [] {
+    for (const std::string& c : inprocessModuleCandidates()) {
+      std::error_code ec;
+      if (fs::is_regular_file(c, ec)) return c;
+    }
+    return std::string();
+  }();
+  return path;
 }
 
 bool inprocessProducer(std::string* producer, std::string* err) {
@@ -111,8 +115,10 @@ bool inprocessProducer(std::string* producer, std::string* err) {
     *err = "no in-process compiler module " + std::string(kModuleFile);
     return false;
   }
-  *producer = "inprocess\nmodule: " + fileIdentity(module) + "\nlibclang-cpp: " + fileIdentity(TS_LIBCLANG_CPP_PATH) +
-              "\nlibLLVM: " + fileIdentity(TS_LIBLLVM_PATH);
+  // Once per process, like the module itself (the libraries it loaded stay loaded).
+  static const std::string identity = "inprocess\nmodule: " + fileIdentity(module) + "\nlibclang-cpp: " +
+                                      fileIdentity(TS_LIBCLANG_CPP_PATH) + "\nlibLLVM: " + fileIdentity(TS_LIBLLVM_PATH);
+  *producer = identity;
   return true;
 }
 

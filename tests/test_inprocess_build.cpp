@@ -3,7 +3,10 @@
 // separate cache entries, clang's own diagnostics, the compiler identity check, no-op builds.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+
 #include <filesystem>
+#include <thread>
 
 #include "build_tools/build_one.h"
 #include "build_tools/inprocess_compiler.h"
@@ -143,6 +146,31 @@ TEST_CASE("build refuses --compile-path inprocess with a launcher, and an unknow
   CHECK(b.err.find("unknown --compile-path 'fast'") != std::string::npos);
   CHECK_FALSE(fs::exists(out + "/a"));
   CHECK_FALSE(fs::exists(out + "/b"));
+}
+
+TEST_CASE("an in-process compile on a worker thread leaves the process's signal handlers and that thread's signal stack alone") {
+  // LLVM installs handlers (and a bigger alternate stack) the first time something asks it to
+  // remove a file on a signal; in `watch` that would take over SIGINT, under ASan it breaks the
+  // thread's exit. Checked on a fresh thread, as the -j builders and watch's builders are.
+  struct sigaction before[3], after[3];
+  const int signals[3] = {SIGINT, SIGTERM, SIGSEGV};
+  for (int i = 0; i < 3; ++i) sigaction(signals[i], nullptr, &before[i]);
+  const std::string out = scratchDir("inproc-signals");
+  stack_t stack_before{}, stack_after{};
+  bool ok = false;
+  std::thread builder([&] {
+    sigaltstack(nullptr, &stack_before);
+    ok = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, out, smallKey(), KernelIsa::Avx2).ok();
+    sigaltstack(nullptr, &stack_after);
+  });
+  builder.join();
+  REQUIRE(ok);
+  for (int i = 0; i < 3; ++i) {
+    sigaction(signals[i], nullptr, &after[i]);
+    CHECK(reinterpret_cast<void*>(after[i].sa_handler) == reinterpret_cast<void*>(before[i].sa_handler));
+  }
+  CHECK(stack_after.ss_sp == stack_before.ss_sp);
+  CHECK(stack_after.ss_size == stack_before.ss_size);
 }
 
 }  // namespace tileshade::test
