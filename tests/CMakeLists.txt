@@ -1,18 +1,24 @@
 # tests/ — Catch2 (v2) unit and integration tests, registered with CTest.
 include(Catch)
 
+# One Catch2 main for every test executable, compiled once (it alone took 20-35 s per executable),
+# and catch.hpp as a precompiled header for every test source (3-4 s of parsing per file). The
+# header is INTERFACE: main.cpp itself must see CATCH_CONFIG_MAIN before catch.hpp.
+add_library(ts_test_main STATIC main.cpp)
+target_link_libraries(ts_test_main PUBLIC Catch2::Catch2)
+target_precompile_headers(ts_test_main INTERFACE <catch2/catch.hpp>)
+
 add_library(ts_test_support STATIC
   support/synthetic_scene.cpp
   support/test_paths.cpp
 )
-target_link_libraries(ts_test_support PUBLIC ts_scene Catch2::Catch2)
+target_link_libraries(ts_test_support PUBLIC ts_scene ts_test_main)
 target_compile_definitions(ts_test_support PUBLIC
   TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TILESHADE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # Format and robustness tests: small, fast, and also run under ASan+UBSan in CI.
 add_executable(format_tests
-  main.cpp
   test_atomic_file.cpp
   test_atomic_file_safety.cpp
   test_gbuffer_exr.cpp
@@ -29,7 +35,6 @@ target_link_libraries(format_tests PRIVATE ts_test_support)
 catch_discover_tests(format_tests TEST_PREFIX "format: " PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 
 add_executable(unit_tests
-  main.cpp
   test_camera.cpp
   test_default_scene.cpp
   test_reference_lambert.cpp
@@ -43,7 +48,6 @@ catch_discover_tests(unit_tests PROPERTIES TIMEOUT 300)
 
 # Conservative light-culling geometry (overlay_runtime/cull_volume.h): brute-force conservativeness.
 add_executable(cull_tests
-  main.cpp
   test_cull_volume.cpp
   test_cull_cones.cpp
 )
@@ -52,7 +56,6 @@ catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
 
 # The kernel: its math, its exactness against the übershader, its accuracy against the reference.
 add_executable(kernel_tests
-  main.cpp
   test_kernel_math.cpp
 )
 target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_reference)
@@ -61,7 +64,6 @@ catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
 # The tile pipeline end to end: accuracy against the reference, exactness across options, hard cases.
 add_executable(pipeline_tests
-  main.cpp
   test_uber_accuracy.cpp
   test_uber_exactness.cpp
   test_hard_cases.cpp
@@ -77,7 +79,6 @@ catch_discover_tests(pipeline_tests TEST_PREFIX "pipeline: " PROPERTIES TIMEOUT 
 
 # The overlay runtime: blob validation, W^X code memory, the per-worker code cache.
 add_executable(overlay_tests
-  main.cpp
   test_blob_format.cpp
   test_executable_memory.cpp
   test_overlay_cache.cpp
@@ -92,7 +93,6 @@ catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 12
 # --mode perm against the übershader: parity, per-key equivalence, corrupted catalogs. Builds small
 # catalogs through the content cache in the build tree (fast after the first run).
 add_executable(perm_tests
-  main.cpp
   test_perm_parity.cpp
   test_perm_corrupt.cpp
   test_perm_keys.cpp
@@ -107,7 +107,6 @@ catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
 # Speed against error (cli/error_report.h): its figures against separate computations, the Pareto
 # front, the files; and the accuracy sweep of uber against the reference (seeds, sizes, lines).
 add_executable(pareto_tests
-  main.cpp
   test_error_report.cpp
   test_accuracy_sweep.cpp
 )
@@ -116,10 +115,9 @@ catch_discover_tests(pareto_tests TEST_PREFIX "pareto: " PROPERTIES TIMEOUT 300)
 
 # The one option parser of tileshade and tileshade-build (cli/arguments.h).
 add_executable(args_tests
-  main.cpp
   test_arguments.cpp
 )
-target_link_libraries(args_tests PRIVATE ts_args Catch2::Catch2)
+target_link_libraries(args_tests PRIVATE ts_args ts_test_main)
 catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
@@ -130,7 +128,6 @@ set_tests_properties("cli: commands answer --help and reject bad input" PROPERTI
 
 # The layer order of README "Layout": no include of a layer above (tests/test_layering.cpp).
 add_executable(layering_tests
-  main.cpp
   test_layering.cpp
 )
 target_link_libraries(layering_tests PRIVATE ts_test_support)
@@ -138,10 +135,9 @@ catch_discover_tests(layering_tests TEST_PREFIX "layers: " PROPERTIES TIMEOUT 60
 
 # The public API (include/tileshade/, api/).
 add_executable(api_tests
-  main.cpp
   test_api.cpp
 )
-target_link_libraries(api_tests PRIVATE ts_api Catch2::Catch2)
+target_link_libraries(api_tests PRIVATE ts_api ts_test_main)
 catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
 
 # The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
@@ -153,7 +149,6 @@ set_tests_properties("embed: the example built against the installed package wri
 
 # `tileshade scan`: the libclang scan of the master shader's PERM_* macros (build_tools/source_scanner.h).
 add_executable(scan_tests
-  main.cpp
   test_source_scanner.cpp
 )
 target_link_libraries(scan_tests PRIVATE ts_test_support ts_source_scanner)
@@ -161,7 +156,6 @@ catch_discover_tests(scan_tests TEST_PREFIX "scan: " PROPERTIES TIMEOUT 120)
 
 # The permutation build (build_tools/): verified blobs, the content cache, ninja, distcc, embedding.
 add_executable(build_tests
-  main.cpp
   test_blob_build.cpp
   test_blob_build_cli.cpp
   test_blob_distcc.cpp
@@ -180,7 +174,6 @@ catch_discover_tests(build_tests TEST_PREFIX "build: " PROPERTIES TIMEOUT 600)
 
 # The SVG charts of the HTML report and `tileshade bench --plot` (cli/svg_chart.h).
 add_executable(plot_tests
-  main.cpp
   test_svg_chart.cpp
 )
 target_link_libraries(plot_tests PRIVATE ts_test_support ts_svg_chart)
@@ -188,7 +181,6 @@ catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
 
 # The frame recorder and render's debug outputs (EXR layers, trace, culling validation).
 add_executable(viz_tests
-  main.cpp
   test_frame_recording.cpp
   embedded_key_set.cpp
 )
@@ -199,7 +191,6 @@ catch_discover_tests(viz_tests TEST_PREFIX "viz: " PROPERTIES TIMEOUT 300)
 # The HTML report in real headless Chromium (skipped, with a message, when /usr/bin/chromium is absent).
 find_package(PNG REQUIRED)
 add_executable(report_browser_tests
-  main.cpp
   test_report_browser.cpp
 )
 target_link_libraries(report_browser_tests PRIVATE ts_test_support PNG::PNG)
@@ -209,7 +200,6 @@ catch_discover_tests(report_browser_tests TEST_PREFIX "viz: " PROPERTIES TIMEOUT
 # Real scenes (scene_import/): tiny OBJ/glTF files with analytic G-buffers, bad input, and the
 # imported third-party scenes of ../shared/data through perm, uber and the reference.
 add_executable(import_tests
-  main.cpp
   test_scene_import_models.cpp
   test_scene_import_parity.cpp
   test_scene_import_gltf.cpp
@@ -226,7 +216,6 @@ set_tests_properties("import: import-scene command line: exit codes, messages, n
 
 # `tileshade watch` end to end (real inotify, compiles, probe children, signals).
 add_executable(watch_tests
-  main.cpp
   test_watch.cpp
   test_watch_live.cpp
 )
