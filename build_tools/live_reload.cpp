@@ -57,6 +57,31 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
   return text;
 }
 
+/// Copies the source folder file by file (symbolic links to files followed: the copy holds what
+/// the compiler would read); a file that cannot be read is named in *err.
+bool copySourceTree(const std::string& from, const std::string& to, std::string* err) {
+  std::error_code ec;
+  fs::create_directories(to, ec);
+  if (ec) {
+    *err = "cannot create " + to + ": " + ec.message();
+    return false;
+  }
+  for (fs::directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string target = (fs::path(to) / it->path().filename()).string();
+    std::error_code kind_ec;  // a link that cannot be followed is read below, which names it
+    if (fs::is_directory(it->symlink_status(kind_ec))) {
+      if (!copySourceTree(it->path().string(), target, err)) return false;
+      continue;
+    }
+    std::string bytes;
+    if (!readFileBytes(it->path().string(), 64u << 20, &bytes, err) ||  // the message names the file
+        !writeBytesAtomically(target, bytes, err))
+      return false;
+  }
+  if (ec) *err = "cannot list " + from + ": " + ec.message();
+  return !ec;
+}
+
 }  // namespace
 
 LiveReload::LiveReload(LiveReloadConfig config, FrameRenderer* renderer)
@@ -213,10 +238,8 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
   const std::string snapshot_root = config_.work_dir + "/s" + std::to_string(dir_counter_);
   const std::string snapshot = snapshot_root + "/master_shader";
   {
-    std::error_code ec;
-    fs::create_directories(snapshot_root, ec);
-    if (!ec) fs::copy(config_.source_dir, snapshot, fs::copy_options::recursive, ec);
-    if (ec) return finish("cannot copy " + config_.source_dir + " to " + snapshot + ": " + ec.message());
+    std::string copy_err;
+    if (!copySourceTree(config_.source_dir, snapshot, &copy_err)) return finish(copy_err);
   }
   const std::string real_root = fs::path(config_.source_dir).parent_path().string();
   std::string blob, build_err;

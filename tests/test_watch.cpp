@@ -1,7 +1,8 @@
 // tests/test_watch.cpp — `tileshade watch` end to end: the real executable on a temporary copy of
 // master_shader/, real inotify, real compiles and probe children. An edit lands as a new
 // generation with the picture of the edited source; a broken file, a deleted file and a key that
-// hangs are reported while the last good picture stays; SIGINT leaves nothing behind.
+// hangs, an include cycle and an unreadable file are reported while the last good picture stays;
+// SIGINT leaves nothing behind.
 #include "tests/watch_helpers.h"
 
 namespace tileshade::test {
@@ -71,6 +72,62 @@ TEST_CASE("watch: a deleted include is reported, rendering goes on, and restorin
   const nlohmann::json after = readStats(root);
   CHECK(after["watch"]["last_error"] == "");
   CHECK(after["watch"]["reloads"] == 2);
+}
+
+TEST_CASE("watch: an include cycle is reported with file:line, rendering goes on, and breaking it reloads") {
+  const std::string root = shaderCopy("watch-cycle");
+  WatchProcess w;
+  startWatch(&w, root, {"--reloads", "2"});
+  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) {
+    return j["watch"]["generation"] >= 1 && j["watch"]["keys_pending"] == 0 && j["catalog_generation"] == j["watch"]["generation"];
+  });
+  const FloatImage original = readImage(root + "/frame.exr");
+  const std::string file = root + "/master_shader/store_quad.inc";
+  const std::string text = readText(file);
+  saveByRename(file, "#include \"master_shader/store_quad.inc\"\n" + text);  // includes itself, unguarded
+  const nlohmann::json broken = waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["reloads"] >= 1; });
+  const std::string err = broken["watch"]["last_error"];
+  INFO(err);
+  CHECK(err.find("master_shader/store_quad.inc:1:") != std::string::npos);
+  CHECK(broken["watch"]["generation"] == before["watch"]["generation"]);
+  CHECK(readImage(root + "/frame.exr").rgba == original.rgba);
+  saveByRename(file, text);
+  REQUIRE(w.wait(300) == 0);
+  INFO(w.log());
+  const nlohmann::json after = readStats(root);
+  CHECK(after["watch"]["last_error"] == "");
+  CHECK(after["watch"]["reloads"] == 2);
+}
+
+TEST_CASE("watch: a shader file that cannot be read is reported, rendering goes on, and a readable one reloads") {
+  const std::string root = shaderCopy("watch-unreadable");
+  WatchProcess w;
+  startWatch(&w, root, {});
+  const nlohmann::json before = waitForStats(w, 120, [](const nlohmann::json& j) {
+    return j["watch"]["generation"] >= 1 && j["watch"]["keys_pending"] == 0 && j["catalog_generation"] == j["watch"]["generation"];
+  });
+  const FloatImage original = readImage(root + "/frame.exr");
+  const std::string file = root + "/master_shader/shading_constants.h";
+  const std::string text = readText(file);
+  // The tests may run as root, for whom file modes do not stop a read: a symbolic link to itself,
+  // moved into place in one rename, exists but every open fails (ELOOP).
+  fs::create_symlink("shading_constants.h", file + ".loop");
+  fs::rename(file + ".loop", file);
+  const nlohmann::json broken = waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["reloads"] >= 1; });
+  const std::string err = broken["watch"]["last_error"];
+  INFO(err);
+  CHECK(err.find("shading_constants.h") != std::string::npos);
+  CHECK(err.find("cannot open") != std::string::npos);
+  CHECK(broken["watch"]["generation"] == before["watch"]["generation"]);
+  CHECK(readImage(root + "/frame.exr").rgba == original.rgba);
+  fs::remove(file);
+  saveByRename(file, text);
+  const nlohmann::json after = waitForStats(w, 300, [](const nlohmann::json& j) { return j["watch"]["last_error"] == ""; });
+  CHECK(after["watch"]["generation"] > before["watch"]["generation"]);
+  kill(w.pid, SIGINT);
+  CHECK(w.wait(60) == 0);
+  INFO(w.log());
+  CHECK(readImage(root + "/frame.exr").rgba == original.rgba);  // the restored source's picture
 }
 
 TEST_CASE("watch: a key whose kernel loops forever is refused by the probe while its subtiles stay on the übershader") {
