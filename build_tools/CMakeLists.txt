@@ -47,3 +47,7 @@ add_executable(tileshade-build build_main.cpp)
 target_link_libraries(tileshade-build PRIVATE ts_build_tool)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TileshadePermutations.cmake)
+
+# nlohmann/json is parsed once for the library, not once per source (10 of its sources include it;
+# about 2 s of parsing each, more instrumented).
+target_precompile_headers(ts_build_tool PRIVATE <nlohmann/json.hpp>)

@@ -77,3 +77,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 tileshade_add_permutations(TARGET tileshade NAME tileshade_embedded KEYS uber ${default_keys} ISA ${TILESHADE_KERNEL_ISAS})
 # The kernel's 16-lane math compiled into the host (x86-64-v3) for `tileshade math-accuracy`.
 set_source_files_properties(cmd_math_accuracy.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+
+# nlohmann/json parsed once per target, not once per source (6 sources in each use it).
+target_precompile_headers(ts_debug_outputs PRIVATE <nlohmann/json.hpp>)
+target_precompile_headers(tileshade PRIVATE <nlohmann/json.hpp>)
