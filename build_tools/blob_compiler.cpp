@@ -245,9 +245,8 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
-  // --no-mmap-output-file: lld writes the image from memory instead of an mmap'ed temporary
-  // file, whose remove-on-signal would install LLVM's signal handlers (and alternate signal
-  // stack) in this process on the in-process path. The bytes are the same.
+  // --no-mmap-output-file: lld writes the image from memory instead of an mmap'ed temporary file
+  // (fewer files to remove on a signal on the in-process path); the bytes are the same.
   const std::vector<std::string> link = {tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
                                          "--threads=1", "--no-mmap-output-file", "-T", script, obj, "-o", elf};
   std::string link_output;

@@ -15,6 +15,8 @@
 #include <llvm/Support/TargetSelect.h>
 #include <llvm/Support/raw_ostream.h>
 
+#include <signal.h>
+
 #include <memory>
 #include <mutex>
 #include <string>
@@ -114,6 +116,43 @@ bool compile(const char* const* argv, int argc, std::string* object, std::string
 std::mutex link_mutex;
 bool lld_can_run = true;
 
+/// lld checks early that it can create its output (FileOutputBuffer without F_no_mmap, a temporary
+/// file to remove on a signal), and the first such file makes LLVM install its signal handlers
+/// for the whole process and a signal stack of its own on the calling thread. Both would change
+/// the host process (watch's SIGINT; under ASan the thread's exit unmaps a stack it did not map),
+/// so every signal disposition and the thread's signal stack are put back after each link. Only
+/// links do this, one at a time.
+class SignalStateGuard {
+ public:
+  SignalStateGuard() {
+    for (int s = 1; s < NSIG; ++s) saved_ok_[s] = sigaction(s, nullptr, &saved_[s]) == 0;
+    stack_ok_ = sigaltstack(nullptr, &stack_) == 0;
+  }
+  ~SignalStateGuard() {
+    for (int s = 1; s < NSIG; ++s) {
+      struct sigaction now {};
+      if (saved_ok_[s] && sigaction(s, nullptr, &now) == 0 && !same(now, saved_[s])) sigaction(s, &saved_[s], nullptr);
+    }
+    stack_t now{};
+    if (stack_ok_ && sigaltstack(nullptr, &now) == 0 && (now.ss_sp != stack_.ss_sp || now.ss_size != stack_.ss_size)) {
+      stack_t restore = stack_;
+      if (!restore.ss_sp) restore.ss_flags = SS_DISABLE;
+      restore.ss_flags &= ~SS_ONSTACK;
+      sigaltstack(&restore, nullptr);
+    }
+  }
+
+ private:
+  static bool same(const struct sigaction& a, const struct sigaction& b) {
+    return a.sa_flags == b.sa_flags && ((a.sa_flags & SA_SIGINFO) ? a.sa_sigaction == b.sa_sigaction
+                                                                   : a.sa_handler == b.sa_handler);
+  }
+  struct sigaction saved_[NSIG] {};
+  bool saved_ok_[NSIG] {};
+  stack_t stack_{};
+  bool stack_ok_ = false;
+};
+
 bool link(const char* const* argv, int argc, std::string* diagnostics) {
   std::lock_guard<std::mutex> lock(link_mutex);
   if (!lld_can_run) {
@@ -124,7 +163,11 @@ bool link(const char* const* argv, int argc, std::string* diagnostics) {
   args[0] = "ld.lld";
   std::string out, err;
   llvm::raw_string_ostream out_os(out), err_os(err);
-  const lld::Result r = lld::lldMain(args, out_os, err_os, {{lld::Gnu, &lld::elf::link}});
+  lld::Result r;
+  {
+    SignalStateGuard keep_signals;
+    r = lld::lldMain(args, out_os, err_os, {{lld::Gnu, &lld::elf::link}});
+  }
   lld_can_run = r.canRunAgain;
   out_os.flush();
   err_os.flush();
