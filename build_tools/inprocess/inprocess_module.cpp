@@ -64,7 +64,8 @@ class PreprocessToString : public clang::PreprocessorFrontendAction {
 
 /// The driver's job for argv as a CompilerInvocation, then `action` on a fresh CompilerInstance.
 /// Nothing outlives the call: DisableFree (which the driver sets so a short-lived clang process
-/// skips freeing) is turned off.
+/// skips freeing: the AST, the module, the TargetMachine) is turned off for the frontend and code
+/// generation.
 bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& action,
                  std::unique_ptr<llvm::raw_pwrite_stream> output, std::string* diagnostics) {
   initialiseTargets();
@@ -82,6 +83,7 @@ bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& actio
         clang::createInvocation(llvm::ArrayRef<const char*>(argv, size_t(argc)), opts);
     if (invocation && !opts.Diags->hasErrorOccurred()) {
       invocation->getFrontendOpts().DisableFree = false;
+      invocation->getCodeGenOpts().DisableFree = false;  // else the TargetMachine is "buried" (leaked)
       invocation->getDiagnosticOpts().ShowColors = false;
       clang::CompilerInstance ci;
       ci.setInvocation(std::move(invocation));
