@@ -76,9 +76,6 @@ TS_INLINE vf ts_pow_unit(vf x, vf y) {
   return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
-/* x^y for x >= 0 as exp2(y log2 x) (general; x = 0 -> 0 for y > 0). */
-TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
-
 /* 1/sqrt(x) for finite x >= 0: bit-trick estimate refined by three Newton steps
  * y' = y (1.5 - 0.5 x y^2) (relative error ~1e-7), without special-value guards. x = 0 gives a
  * large finite value, so callers that select a fallback for tiny x (the light at the surface

@@ -26,7 +26,6 @@ TS_INLINE vf vand(vi m, vf a) { return (vf)((vi)a & m); } /* a where m, else +0 
 TS_INLINE vf vmax(vf a, vf b) { return __builtin_elementwise_max(a, b); }
 TS_INLINE vf vmin(vf a, vf b) { return __builtin_elementwise_min(a, b); }
 TS_INLINE vf vsaturate(vf x) { return vmin(vmax(x, vsplat(0.0f)), vsplat(1.0f)); }
-TS_INLINE vf vabs(vf x) { return __builtin_elementwise_abs(x); }
 /* a * b + c with one rounding (vfmadd on AVX2 and AVX-512 alike, so both ISAs agree bit for bit). */
 TS_INLINE vf vfma(vf a, vf b, vf c) { return __builtin_elementwise_fma(a, b, c); }
 /* Dot products, fused in a fixed order. */
@@ -34,7 +33,6 @@ TS_INLINE vf vdot3(vf ax, vf ay, vf az, vf bx, vf by, vf bz) { return vfma(ax, b
 
 TS_INLINE int vany(vi m) { return __builtin_reduce_or(m) != 0; }
 TS_INLINE int vall(vi m) { return __builtin_reduce_and(m) == -1; }
-TS_INLINE uint32_t vcount(vi m) { return (uint32_t)__builtin_reduce_add(m & visplat(1)); }
 
 TS_INLINE vf vu2f(vu x) { return __builtin_convertvector((vi)x, vf); } /* x < 2^31 */
 

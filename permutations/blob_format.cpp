@@ -36,9 +36,11 @@ static_assert(kAbiStructs.size() <= kAbiSizeSlots, "more ABI structs than the bl
 }  // namespace
 
 uint32_t kernelAbiLayout() {
-  uint32_t h = 2166136261u;
-  for (const AbiStruct& s : kAbiStructs)
-    for (int b = 0; b < 4; ++b) h = (h ^ ((s.size >> (8 * b)) & 0xFFu)) * 16777619u;
+  uint32_t h = kFnv1a32Offset;
+  for (const AbiStruct& s : kAbiStructs) {
+    const unsigned char size_le[4] = {uint8_t(s.size), uint8_t(s.size >> 8), uint8_t(s.size >> 16), uint8_t(s.size >> 24)};
+    h = fnv1a32(size_le, sizeof size_le, h);
+  }
   return h;
 }
 

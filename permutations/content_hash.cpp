@@ -1,30 +1,44 @@
-// permutations/content_hash.cpp — FNV-1a 64 with delimiters.
+// permutations/content_hash.cpp — FNV-1a 64 and 32, and the delimited content hash over FNV-1a 64.
 #include "permutations/content_hash.h"
 
 namespace tileshade {
 
 namespace {
-constexpr uint64_t kPrime = 1099511628211ull;
+constexpr uint64_t kPrime64 = 1099511628211ull;
+constexpr uint32_t kPrime32 = 16777619u;
+
+/// Writes the 8 little-endian bytes of v to out.
+void littleEndian(uint64_t v, unsigned char* out) {
+  for (int i = 0; i < 8; ++i, v >>= 8) out[i] = static_cast<unsigned char>(v & 0xFFu);
+}
+}  // namespace
+
+uint64_t fnv1a64(const void* data, size_t size, uint64_t h) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * kPrime64;
+  return h;
 }
 
-uint64_t fnv1a64(const void* data, size_t size) {
-  uint64_t h = 1469598103934665603ull;
+uint32_t fnv1a32(const void* data, size_t size, uint32_t h) {
   const unsigned char* p = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * kPrime;
+  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * kPrime32;
   return h;
 }
 
 ContentHash& ContentHash::add(std::string_view bytes) {
-  for (unsigned char c : bytes) h_ = (h_ ^ c) * kPrime;
+  h_ = fnv1a64(bytes.data(), bytes.size(), h_);
   // Delimiter: the length, so concatenations of different splits differ.
-  uint64_t n = bytes.size();
-  for (int i = 0; i < 8; ++i, n >>= 8) h_ = (h_ ^ (n & 0xFFu)) * kPrime;
+  unsigned char n[8];
+  littleEndian(bytes.size(), n);
+  h_ = fnv1a64(n, sizeof n, h_);
   return *this;
 }
 
 ContentHash& ContentHash::add(uint64_t value) {
-  for (int i = 0; i < 8; ++i, value >>= 8) h_ = (h_ ^ (value & 0xFFu)) * kPrime;
-  h_ = (h_ ^ 0xA5u) * kPrime;
+  unsigned char v[9];
+  littleEndian(value, v);
+  v[8] = 0xA5u;  // delimiter of a number
+  h_ = fnv1a64(v, sizeof v, h_);
   return *this;
 }
 

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cstdlib>
 
+#include "permutations/content_hash.h"
+
 namespace tileshade {
 
 namespace {
@@ -197,10 +199,10 @@ std::vector<std::string> keyToDefines(PermutationKey key) {
 uint64_t featureTableHash() { return featureTableHash(featureTable()); }
 
 uint64_t featureTableHash(const std::vector<FeatureInfo>& rows) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = kFnv1a64Offset;
   auto mix = [&h](std::string_view s) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-    h = (h ^ 0xFFu) * 1099511628211ull;  // delimiter
+    static constexpr unsigned char kDelimiter = 0xFFu;
+    h = fnv1a64(&kDelimiter, 1, fnv1a64(s.data(), s.size(), h));
   };
   for (const FeatureInfo& f : rows) {
     mix(std::to_string(f.bit));

@@ -105,11 +105,11 @@ TEST_CASE("kernel rsqrt guards zero, Inf and negative inputs", "[kernel-math]") 
   CHECK(y[4] == Approx(0.5).epsilon(1e-7));
 }
 
-TEST_CASE("kernel pow keeps the n = 2048 lobe within 1e-4 relative of double pow", "[kernel-math]") {
+TEST_CASE("kernel pow_unit keeps the n = 2048 lobe within 1e-4 relative of double pow", "[kernel-math]") {
   for (float n : {2.0f, 10.0f, 64.0f, 2048.0f}) {
     std::vector<float> x;
     for (int i = 0; i <= 20000; ++i) x.push_back(float(1.0 - std::pow(double(i) / 20000.0, 3.0)));
-    const auto y = applyLanes(x, [n](vf v) { return ts_pow(v, vsplat(n)); });
+    const auto y = applyLanes(x, [n](vf v) { return ts_pow_unit(v, vsplat(n)); });
     double worst = 0;
     for (size_t i = 0; i < x.size(); ++i) {
       const double want = std::pow(double(x[i]), double(n));
@@ -118,7 +118,7 @@ TEST_CASE("kernel pow keeps the n = 2048 lobe within 1e-4 relative of double pow
     INFO("n = " << n << " worst relative error " << worst);
     CHECK(worst < 1e-4);
   }
-  const auto z = applyLanes({0.0f, 1.0f}, [](vf v) { return ts_pow(v, vsplat(2048.0f)); });
+  const auto z = applyLanes({0.0f, 1.0f}, [](vf v) { return ts_pow_unit(v, vsplat(2048.0f)); });
   CHECK(z[0] == 0.0f);
   CHECK(z[1] == 1.0f);
 }
