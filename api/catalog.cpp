@@ -47,6 +47,22 @@ bool Catalog::fromDirectory(const std::string& dir, const DirectoryTrust& trust,
 
 size_t Catalog::blobCount() const { return impl_->catalog->entries().size(); }
 
+std::string Catalog::refusalSummary() const {
+  return impl_->catalog->refusals().empty() ? "" : impl_->catalog->refusalSummary();
+}
+
+Catalog Catalog::withExecutableUbershaders(Specular specular, std::vector<std::string>* added_isas) const {
+  auto catalog = std::make_shared<tileshade::Catalog>(*impl_->catalog);
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, specular == Specular::SphericalGaussian);
+  const std::vector<KernelIsa> added = catalog->addEmbeddedUbershaders(mode);
+  if (added_isas) {
+    added_isas->clear();
+    for (KernelIsa isa : added) added_isas->push_back(isaName(isa));
+  }
+  return Catalog(wrap(std::move(catalog)));
+}
+
 std::vector<std::string> Catalog::refusals() const {
   std::vector<std::string> lines;
   for (const CatalogRefusal& r : impl_->catalog->refusals()) lines.push_back(r.source + ": " + r.reason);

@@ -6,30 +6,30 @@
 
 #include "api/catalog_impl.h"
 #include "api/light_conversion.h"
+#include "api/renderer_internals.h"
 #include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/stats_json.h"
 
 namespace tileshade::api {
 
 namespace {
 
-bool toRuntimeOptions(const RendererOptions& in, const Catalog::Impl& catalog, RenderOptions* out, std::string* error) {
-  RenderOptions& o = *out;
-  o.mode = in.kernels == KernelMode::Ubershader ? RenderMode::Uber : RenderMode::Perm;
-  o.specular_sg = in.specular == Specular::SphericalGaussian;
-  if (in.workers < 0 || in.workers > 256) {
-    *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
-    return false;
+CullMode runtimeCulling(Culling c) {
+  switch (c) {
+    case Culling::None: return CullMode::None;
+    case Culling::Tile: return CullMode::Tile;
+    case Culling::Subtile: return CullMode::Subtile;
+    default: return CullMode::Full;
   }
-  o.workers = in.workers;
-  o.isa_forced = in.isa != Isa::Best;
-  if (in.isa == Isa::Avx2) o.isa = KernelIsa::Avx2;
-  if (in.isa == Isa::Avx512) o.isa = KernelIsa::Avx512;
-  if (in.local_store_bytes) o.local_store_bytes = in.local_store_bytes;
-  o.overlay_bytes = in.overlay_bytes;
-  if (in.tile_light_capacity) o.tile_light_capacity = in.tile_light_capacity;
-  o.strict = in.strict;
-  if (o.mode == RenderMode::Perm) o.catalog = catalog.catalog;
-  return true;
+}
+
+uint32_t runtimeKernelOptions(uint32_t disabled) {
+  uint32_t o = TS_OPT_ALL;
+  if (disabled & kSkipSkyQuads) o &= ~TS_OPT_SKIP_SKY_QUADS;
+  if (disabled & kAttenuationSkip) o &= ~TS_OPT_ATT_SKIP;
+  if (disabled & kUnpackLut) o &= ~TS_OPT_LUT;
+  if (disabled & kDiffuseFast) o &= ~TS_OPT_DIFFUSE_FAST;
+  return o;
 }
 
 bool checkGBuffer(const GBufferView& g, std::string* error) {
@@ -106,25 +106,76 @@ RenderStatistics publicStatistics(const FrameStats& s) {
 
 struct Renderer::Impl {
   std::unique_ptr<FrameRenderer> frames;
+  RenderOptions options;                  ///< what `frames` was created with
   LightList lights;                       ///< reused every frame (no allocation once large enough)
+  FrameStats last;                        ///< of the last successful frame
+  bool rendered = false;
   std::atomic<uint64_t> next_generation{1};
 };
 
-Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Renderer::~Renderer() = default;
+bool RendererInternals::runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOptions* out,
+                                       std::string* error) {
+  RenderOptions& o = *out;
+  o.mode = in.kernels == KernelMode::Ubershader ? RenderMode::Uber : RenderMode::Perm;
+  o.specular_sg = in.specular == Specular::SphericalGaussian;
+  if (in.workers < 0 || in.workers > 256) {
+    *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
+    return false;
+  }
+  if (in.disabled_optimisations & ~uint32_t(kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast)) {
+    *error = "disabled_optimisations has unknown bits (" + std::to_string(in.disabled_optimisations) + ")";
+    return false;
+  }
+  if (!(in.resident_slack >= -1.0f && in.resident_slack <= 100.0f)) {
+    *error = "resident_slack must be in [-1, 100] (got " + std::to_string(in.resident_slack) + ")";
+    return false;
+  }
+  o.workers = in.workers;
+  o.isa_forced = in.isa != Isa::Best;
+  if (in.isa == Isa::Avx2) o.isa = KernelIsa::Avx2;
+  if (in.isa == Isa::Avx512) o.isa = KernelIsa::Avx512;
+  if (in.local_store_bytes) o.local_store_bytes = in.local_store_bytes;
+  o.overlay_bytes = in.overlay_bytes;
+  if (in.tile_light_capacity) o.tile_light_capacity = in.tile_light_capacity;
+  o.strict = in.strict;
+  o.cull = runtimeCulling(in.culling);
+  o.kernel_options = runtimeKernelOptions(in.disabled_optimisations);
+  o.eviction = in.eviction == Eviction::FlushAll ? EvictionPolicy::FlushAll : EvictionPolicy::Lru;
+  o.group_by_key = in.group_by_key;
+  o.resident_slack = in.resident_slack;
+  if (o.mode == RenderMode::Perm) o.catalog = catalog.impl_->catalog;
+  return true;
+}
 
-std::unique_ptr<Renderer> Renderer::create(const RendererOptions& options, const Catalog& catalog, std::string* error) {
+std::shared_ptr<const tileshade::Catalog> RendererInternals::runtimeCatalog(const Catalog& catalog) {
+  return catalog.impl_->catalog;
+}
+
+std::unique_ptr<Renderer> RendererInternals::createRecording(const RendererOptions& options, const Catalog& catalog,
+                                                             FrameRecorder* recorder, std::string* error) {
   RenderOptions o;
-  if (!toRuntimeOptions(options, *catalog.impl_, &o, error)) return nullptr;
+  if (!runtimeOptions(options, catalog, &o, error)) return nullptr;
+  o.recorder = recorder;
   if (o.mode == RenderMode::Perm && catalog.impl_->catalog->entries().empty()) {
     *error = "the catalog holds no blobs (Catalog::embedded() of an executable without tileshade_add_permutations(), "
              "or an empty directory): use KernelMode::Ubershader or give a catalog";
     return nullptr;
   }
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<Renderer::Impl>();
   impl->frames = FrameRenderer::create(o, error);
   if (!impl->frames) return nullptr;
+  impl->options = o;
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+}
+
+const FrameStats& RendererInternals::lastFrameStats(const Renderer& r) { return r.impl_->last; }
+const RenderOptions& RendererInternals::options(const Renderer& r) { return r.impl_->options; }
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+std::unique_ptr<Renderer> Renderer::create(const RendererOptions& options, const Catalog& catalog, std::string* error) {
+  return RendererInternals::createRecording(options, catalog, nullptr, error);
 }
 
 bool Renderer::render(const GBufferView& gbuffer, std::span<const Light> lights, const OutputView& output,
@@ -135,8 +186,14 @@ bool Renderer::render(const GBufferView& gbuffer, std::span<const Light> lights,
                          output.row_stride ? output.row_stride : size_t(output.width)};
   FrameStats fs;
   if (!impl_->frames->renderView(runtimeView(gbuffer), impl_->lights, out, &fs, error)) return false;
-  if (statistics) *statistics = publicStatistics(fs);
+  impl_->last = std::move(fs);
+  impl_->rendered = true;
+  if (statistics) *statistics = publicStatistics(impl_->last);
   return true;
+}
+
+std::string Renderer::statisticsJson() const {
+  return impl_->rendered ? frameStatsToJson(impl_->last).dump(2) : "{}";
 }
 
 bool Renderer::setCatalog(const Catalog& catalog, std::string* error) {

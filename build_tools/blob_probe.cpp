@@ -9,7 +9,7 @@
 #include <iostream>
 
 #include "build_tools/process.h"
-#include "cli/arguments.h"
+#include "command_line/arguments.h"
 #include "overlay_runtime/catalog.h"
 #include "overlay_runtime/executable_memory.h"
 #include "overlay_runtime/synthetic_subtile.h"
@@ -101,21 +101,21 @@ ProbeVerdict probeBlob(const std::vector<std::string>& command, const std::strin
 }
 
 int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string& program) {
-  const cli::CommandSpec cmd{"probe-blob", program + " probe-blob --blob FILE --uber FILE",
+  const command_line::CommandSpec cmd{"probe-blob", program + " probe-blob --blob FILE --uber FILE",
                              "Runs a permutation blob and the übershader blob of its mode on synthetic subtiles of\n"
                              "exactly the blob's features and compares every output bit (the probe `watch` runs in\n"
                              "a child process before a blob may render). Exit 0: identical; 3: differs; 4: wrote\n"
                              "outside its output; 5: a blob was refused.",
                              {{"blob", "FILE", "the permutation blob (.bin)"}, {"uber", "FILE", "the übershader blob (.bin)"}},
                              0, 0, program};
-  cli::Arguments args;
+  command_line::Arguments args;
   std::string err;
   if (!args.parse(cmd, argv, &err)) {
     std::cerr << program << " probe-blob: " << err << "\n";
     return 2;
   }
   if (args.wantsHelp()) {
-    std::cout << cli::helpText(cmd);
+    std::cout << command_line::helpText(cmd);
     return 0;
   }
   if (!args.has("blob") || !args.has("uber")) {

@@ -9,7 +9,6 @@
 #include <map>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "build_tools/build_outputs.h"
 #include "build_tools/build_report.h"
 #include "build_tools/catalog_writer.h"
@@ -18,6 +17,7 @@
 #include "build_tools/ninja_writer.h"
 #include "build_tools/process.h"
 #include "build_tools/profile_keys.h"
+#include "command_line/arguments.h"
 #include "permutations/blob_format.h"
 #include "permutations/trusted_files.h"
 
@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-cli::CommandSpec buildSpec(const std::string& program) {
+command_line::CommandSpec buildSpec(const std::string& program) {
   return {"build",
           program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
@@ -94,18 +94,14 @@ bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string
 int runBuildCommand(const std::vector<std::string>& argv, const std::string& program) {
   const auto t0 = std::chrono::steady_clock::now();
   auto since = [](auto t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-  const cli::CommandSpec cmd = buildSpec(program);
-  cli::Arguments args;
+  const command_line::CommandSpec cmd = buildSpec(program);
+  command_line::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build: " << m << "\n";
     return 1;
   };
-  if (!args.parse(cmd, argv, &err)) return fail(err);
-  if (args.wantsHelp()) {
-    std::cout << cli::helpText(cmd);
-    return 0;
-  }
+  if (int rc = command_line::handleParse(cmd, args, argv); rc >= 0) return rc;
   std::vector<PermutationKey> modes;
   std::vector<KernelIsa> isas;
   if (!parseSpecModes(args.get("spec", "both"), &modes, &err) || !parseIsas(args.get("isa", allIsaNames()), &isas, &err))

@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "build_tools/blob_cache.h"
-#include "cli/arguments.h"
 #include "build_tools/direct_hash.h"
 #include "build_tools/process.h"
+#include "command_line/arguments.h"
 #include "permutations/catalog_crypto.h"
 #include "permutations/trusted_files.h"
 
@@ -88,7 +88,7 @@ BuildOneResult buildOne(const BlobCompileRequest& req, const std::string& cache_
 }
 
 int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& program) {
-  const cli::CommandSpec cmd{
+  const command_line::CommandSpec cmd{
       "build-one",
       program + " build-one --key K --isa ISA --source S --include DIR --out DIR [options]",
       "Builds ONE permutation blob (the step `build` runs per key and ISA through ninja): hashes\n"
@@ -104,17 +104,13 @@ int runBuildOneCommand(const std::vector<std::string>& argv, const std::string& 
        {"trust-cache", "", "accept a cache directory or entries that others can write"},
        {"max-size", "BYTES", "largest image accepted (default: the default overlay area)"}},
       0, 0, program};
-  cli::Arguments args;
+  command_line::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build-one: " << m << "\n";
     return 1;
   };
-  if (!args.parse(cmd, argv, &err)) return fail(err);
-  if (args.wantsHelp()) {
-    std::cout << cli::helpText(cmd);
-    return 0;
-  }
+  if (int rc = command_line::handleParse(cmd, args, argv); rc >= 0) return rc;
   for (const char* required : {"key", "isa", "source", "include", "out"})
     if (!args.has(required)) return fail(std::string("--") + required + " is required");
   BlobCompileRequest req;

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/arguments.h"
+#include "command_line/arguments.h"
 #include "master_shader/kernel_abi.h"
 #include "permutations/blob_format.h"
 #include "permutations/catalog_crypto.h"
@@ -88,7 +88,7 @@ bool readRecords(const std::string& out_dir, const std::vector<std::string>& ste
 }
 
 int runBuildCatalogCommand(const std::vector<std::string>& argv, const std::string& program) {
-  const cli::CommandSpec cmd{"build-catalog",
+  const command_line::CommandSpec cmd{"build-catalog",
                        program + " build-catalog --out DIR --records FILE [--name NAME]",
                        "Writes DIR/catalog.json from the blob records listed in FILE (the final step of a\n"
                        "`build`, run by ninja).",
@@ -96,17 +96,13 @@ int runBuildCatalogCommand(const std::vector<std::string>& argv, const std::stri
                         {"records", "FILE", "file listing one <stem>.json record per line"},
                         {"name", "NAME", "catalog name"}},
                        0, 0, program};
-  cli::Arguments args;
+  command_line::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build-catalog: " << m << "\n";
     return 1;
   };
-  if (!args.parse(cmd, argv, &err)) return fail(err);
-  if (args.wantsHelp()) {
-    std::cout << cli::helpText(cmd);
-    return 0;
-  }
+  if (int rc = command_line::handleParse(cmd, args, argv); rc >= 0) return rc;
   if (!args.has("out") || !args.has("records")) return fail("--out and --records are required");
   const std::string out = args.get("out");
   std::string list;

@@ -20,6 +20,20 @@ bool parseSpecModes(const std::string& spec, std::vector<PermutationKey>* modes,
   return true;
 }
 
+bool parseKeyWord(const std::string& word, std::vector<PermutationKey>* out, std::string* err) {
+  PermutationKey sg;
+  sg.set(Feature::SpecSg);
+  if (word == "uber" || word == "uber-exact" || word == "uber-sg") {
+    if (word != "uber-sg") out->push_back(uberKey(PermutationKey{0}));
+    if (word != "uber-exact") out->push_back(uberKey(sg));
+    return true;
+  }
+  const auto key = parseKey(word, err);
+  if (!key) return false;
+  out->push_back(*key);
+  return true;
+}
+
 bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std::string* err) {
   std::string text;
   if (!readFileBytes(path, 16u << 20, &text, err)) {
@@ -36,21 +50,11 @@ bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std
     if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const size_t b = line.find_first_not_of(" \t"), e_ = line.find_last_not_of(" \t\r");
-    const std::string word = line.substr(b, e_ - b + 1);
-    PermutationKey sg;
-    sg.set(Feature::SpecSg);
-    if (word == "uber" || word == "uber-exact" || word == "uber-sg") {
-      if (word != "uber-sg") out->push_back(uberKey(PermutationKey{0}));
-      if (word != "uber-exact") out->push_back(uberKey(sg));
-      continue;
-    }
     std::string e;
-    const auto key = parseKey(word, &e);
-    if (!key) {
+    if (!parseKeyWord(line.substr(b, e_ - b + 1), out, &e)) {
       *err = path + ":" + std::to_string(line_no) + ": " + e;
       return false;
     }
-    out->push_back(*key);
   }
   return true;
 }

@@ -15,6 +15,10 @@ constexpr size_t kDefaultMaxAllKeys = 4096;
 /// The mode keys of --spec exact|sg|both.
 bool parseSpecModes(const std::string& spec, std::vector<PermutationKey>* modes, std::string* err);
 
+/// One key as a keys-file line writes it (feature names A|B|C, a number, an id k0241, or `uber`,
+/// `uber-exact`, `uber-sg` for the übershaders), appended to *out; false with *err when unknown.
+bool parseKeyWord(const std::string& word, std::vector<PermutationKey>* out, std::string* err);
+
 /// Reads one key per line (feature names A|B|C, a number, or an id k0241; '#' starts a comment;
 /// blank lines ignored; `uber`, `uber-exact`, `uber-sg` name the übershaders). An unknown name
 /// fails with the file and line.

@@ -1,8 +1,4 @@
 # cli/ — the tileshade executable: one file per subcommand.
-# The one option parser of both executables (tileshade and tileshade-build, whose build commands
-# live in build_tools/ and link it; CMake resolves this target when build_tools/ names it first).
-add_library(ts_args STATIC arguments.cpp)
-target_link_libraries(ts_args PUBLIC tileshade_flags)
 # SVG charts (the HTML report's charts, `tileshade bench --plot`): a library so tests/test_svg_chart.cpp links it.
 add_library(ts_svg_chart STATIC svg_chart.cpp)
 target_link_libraries(ts_svg_chart PUBLIC tileshade_flags)
@@ -67,7 +63,7 @@ add_executable(tileshade
 # cpp-httplib (libcpp-httplib-dev): the live page of `watch --serve` (cli/watch_server.cpp).
 find_library(CPP_HTTPLIB NAMES cpp-httplib REQUIRED)
 target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
-target_link_libraries(tileshade PRIVATE ts_args ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
+target_link_libraries(tileshade PRIVATE ts_args ts_api ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/arguments.h"
+#include "cli/commands.h"
 #include "overlay_runtime/catalog.h"
 #include "scene/default_scene.h"
 #include "scene/hdr_image.h"

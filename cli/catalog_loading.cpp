@@ -1,10 +1,9 @@
-// cli/catalog_loading.cpp — trust options to CatalogTrust, refusal summary, übershader fallback.
+// cli/catalog_loading.cpp — trust options to api::DirectoryTrust, refusal summary, übershader fallback.
 #include "cli/catalog_loading.h"
 
 #include <cstdio>
 
-#include "permutations/trusted_files.h"
-#include "scene/atomic_file.h"
+#include "api/renderer_internals.h"
 
 namespace tileshade::cli {
 
@@ -16,43 +15,46 @@ std::vector<OptionSpec> catalogOptions() {
   };
 }
 
-bool loadCatalog(const Arguments& args, const std::string& command, PermutationKey mode,
-                 std::shared_ptr<Catalog>* out, std::string* err) {
-  auto catalog = std::make_shared<Catalog>();
+bool loadCatalog(const Arguments& args, const std::string& command, api::Specular specular, api::Catalog* out,
+                 std::string* err) {
   if (!args.has("permutations")) {
     if (args.has("require-signature") || args.has("trust-catalog")) {
       *err = "--require-signature and --trust-catalog apply to a --permutations DIR catalog (the embedded one is "
              "part of the executable)";
       return false;
     }
-    catalog->addEmbedded();
-    *out = catalog;
+    *out = api::Catalog::embedded();
     return true;
   }
   const std::string dir = args.get("permutations");
-  CatalogTrust trust;
+  api::DirectoryTrust trust;
   trust.trust_permissions = args.has("trust-catalog");
-  if (args.has("require-signature")) {
-    const std::string pub = args.get("require-signature");
-    std::string text;
-    if (!readFileBytes(pub, 4096, &text, err)) return false;
-    if (!parsePublicKey(text, &trust.signer, err)) return *err = pub + ": " + *err, false;
-    trust.require_signature = true;
-  }
-  if (!catalog->addDirectory(dir, err, trust)) return false;
-  if (!catalog->refusals().empty())
-    std::fprintf(stderr, "tileshade %s: warning: catalog %s: %s\n", command.c_str(), dir.c_str(),
-                 catalog->refusalSummary().c_str());
-  const std::vector<KernelIsa> added = catalog->addEmbeddedUbershaders(mode);
+  trust.require_signature_key = args.get("require-signature");
+  api::Catalog catalog;
+  if (!api::Catalog::fromDirectory(dir, trust, &catalog, err)) return false;
+  if (const std::string refused = catalog.refusalSummary(); !refused.empty())
+    std::fprintf(stderr, "tileshade %s: warning: catalog %s: %s\n", command.c_str(), dir.c_str(), refused.c_str());
+  std::vector<std::string> added;
+  *out = catalog.withExecutableUbershaders(specular, &added);
   if (!added.empty()) {
     std::string isas;
-    for (KernelIsa isa : added) isas += std::string(isas.empty() ? "" : ", ") + isaName(isa);
+    for (const std::string& isa : added) isas += (isas.empty() ? "" : ", ") + isa;
+    PermutationKey mode;
+    mode.set(Feature::SpecSg, specular == api::Specular::SphericalGaussian);
     std::fprintf(stderr,
                  "tileshade %s: warning: catalog %s has no valid übershader %s for %s: using this executable's own "
                  "(same bits)\n",
                  command.c_str(), dir.c_str(), keyToId(uberKey(mode)).c_str(), isas.c_str());
   }
-  *out = catalog;
+  return true;
+}
+
+bool loadCatalog(const Arguments& args, const std::string& command, PermutationKey mode,
+                 std::shared_ptr<Catalog>* out, std::string* err) {
+  api::Catalog catalog;
+  const api::Specular specular = mode.has(Feature::SpecSg) ? api::Specular::SphericalGaussian : api::Specular::Exact;
+  if (!loadCatalog(args, command, specular, &catalog, err)) return false;
+  *out = std::make_shared<Catalog>(*api::RendererInternals::runtimeCatalog(catalog));
   return true;
 }
 

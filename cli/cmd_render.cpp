@@ -1,4 +1,5 @@
-// cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats.
+// cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats. The
+// perm and uber frames are rendered by the public tileshade::api::Renderer, like any client's.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -6,12 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/light_conversion.h"
+#include "api/renderer_internals.h"
 #include "cli/commands.h"
 #include "cli/png_image.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
-#include "overlay_runtime/frame_renderer.h"
-#include "overlay_runtime/stats_json.h"
 #include "reference/reference_shader.h"
 #include "scene/atomic_file.h"
 #include "scene/image_compare.h"
@@ -19,8 +20,25 @@
 
 namespace tileshade::cli {
 
+namespace {
 
-int runRender(const Argv& argv) {
+/// The loaded scene's G-buffer as the public view (no copy).
+api::GBufferView publicView(const GBuffer& g) {
+  api::GBufferView v;
+  v.width = g.width;
+  v.height = g.height;
+  const std::vector<uint32_t>* planes[5] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
+  for (int p = 0; p < 5; ++p) v.planes[p] = planes[p]->data();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) {
+      v.camera.world_to_camera[c * 4 + r] = g.camera.world_to_camera[c][r];
+      v.camera.world_to_ndc[c * 4 + r] = g.camera.world_to_ndc[c][r];
+    }
+  v.irradiance_scale = g.irradiance_scale;
+  return v;
+}
+
+CommandSpec renderSpec() {
   CommandSpec spec{
       "render",
       "tileshade render (--scene default | --gbuffer G.exr --lights L.json) [--out F.exr] [options]",
@@ -38,6 +56,87 @@ int runRender(const Argv& argv) {
   spec.options.push_back({"repeat", "N", "render N frames (for profiling); report the median frame time"});
   for (const OptionSpec& o : renderSettingOptions()) spec.options.push_back(o);
   for (const OptionSpec& o : debugOutputOptions()) spec.options.push_back(o);
+  return spec;
+}
+
+/// One rendered frame and what `--stats` reports of it.
+struct RenderedFrame {
+  HdrImage image;
+  FrameStats stats;         ///< perm and uber
+  nlohmann::json stats_json;
+  double seconds = 0;       ///< the median of --repeat frames
+};
+
+bool renderWithReference(const RenderSettings& settings, const Scene& scene, RenderedFrame* f, std::string* err) {
+  ReferenceOptions ro;
+  ro.specular = settings.runtime.specular_sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact;
+  ro.workers = settings.runtime.workers;
+  ReferenceStats rs;
+  if (!renderReference(scene.gbuffer, scene.lights, ro, &f->image, &rs, err)) return false;
+  f->seconds = rs.seconds;
+  f->stats_json["frame_seconds"] = rs.seconds;
+  f->stats_json["workers"] = workerCount(ro.workers);
+  f->stats_json["work"] = {{"lit_light_pixels", rs.lit_light_pixels},
+                           {"sky_pixels", rs.sky_pixels},
+                           {"unknown_material_pixels", rs.unknown_material_pixels}};
+  return true;
+}
+
+/// perm and uber: `repeat` frames through the public renderer (recorded when `recorder` is set).
+/// *setup_failed tells a renderer that could not be created from a frame that failed.
+bool renderWithApi(const RenderSettings& settings, const Scene& scene, FrameRecorder* recorder, long long repeat,
+                   RenderedFrame* f, bool* setup_failed, std::string* err) {
+  auto renderer = api::RendererInternals::createRecording(settings.options, settings.catalog, recorder, err);
+  *setup_failed = !renderer;
+  if (!renderer) return false;
+  std::vector<api::Light> lights;
+  lights.reserve(scene.lights.lights.size());
+  for (const Light& l : scene.lights.lights) lights.push_back(api::publicLight(l));
+  f->image.resize(scene.gbuffer.width, scene.gbuffer.height);
+  const api::OutputView output{f->image.rgba.data(), f->image.width, f->image.height, 0};
+  std::vector<double> times;
+  for (long long r = 0; r < repeat; ++r) {
+    api::RenderStatistics rs;
+    if (!renderer->render(publicView(scene.gbuffer), lights, output, &rs, err)) return false;
+    times.push_back(rs.frame_seconds);
+  }
+  std::sort(times.begin(), times.end());
+  f->seconds = times[times.size() / 2];
+  f->stats = api::RendererInternals::lastFrameStats(*renderer);
+  f->stats_json = nlohmann::json::parse(renderer->statisticsJson());
+  return true;
+}
+
+/// --preview: the frame tonemapped like `compare` (x/(1+x), sRGB) as a PNG.
+bool stagePreview(const std::string& path, const HdrImage& image, OutputTransaction* outputs, std::string* err) {
+  Rgba8Image r;
+  r.resize(image.width, image.height);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const uint16_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+      auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
+      uint8_t* q = r.at(x, y);
+      q[0] = c(0), q[1] = c(1), q[2] = c(2), q[3] = 255;
+    }
+  std::vector<uint8_t> png;
+  std::string perr;
+  if (!encodePngRgba(r, &png, &perr)) return *err = path + ": " + perr, false;
+  return outputs->stage(path, std::string(png.begin(), png.end()), err);
+}
+
+std::unique_ptr<FrameRecorder> makeRecorder(const DebugOutputRequest& debug) {
+  if (!debug.wantsRecorder()) return nullptr;
+  FrameRecorder::Options ro;
+  ro.pixel_lights = debug.wantsPixelLights();
+  ro.validate_culling = debug.validate;
+  ro.validate_rate = debug.validate_rate;
+  return std::make_unique<FrameRecorder>(ro);
+}
+
+}  // namespace
+
+int runRender(const Argv& argv) {
+  const CommandSpec spec = renderSpec();
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
 
@@ -55,49 +154,22 @@ int runRender(const Argv& argv) {
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
-  std::unique_ptr<FrameRecorder> recorder;
-  if (debug.wantsRecorder()) {
-    FrameRecorder::Options ro;
-    ro.pixel_lights = debug.wantsPixelLights();
-    ro.validate_culling = debug.validate;
-    ro.validate_rate = debug.validate_rate;
-    recorder = std::make_unique<FrameRecorder>(ro);
-    settings.runtime.recorder = recorder.get();
-  }
+  const std::unique_ptr<FrameRecorder> recorder = makeRecorder(debug);
+  settings.runtime.recorder = recorder.get();
 
-  HdrImage image;
-  FrameStats fs;
-  nlohmann::json stats_json;
-  double seconds = 0;
+  RenderedFrame frame;
   if (settings.reference) {
-    ReferenceOptions ro;
-    ro.specular = settings.runtime.specular_sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact;
-    ro.workers = settings.runtime.workers;
-    ReferenceStats rs;
-    if (!renderReference(scene.gbuffer, scene.lights, ro, &image, &rs, &err))
-      return fail("render", label + ": " + err);
-    seconds = rs.seconds;
-    stats_json["frame_seconds"] = rs.seconds;
-    stats_json["workers"] = workerCount(ro.workers);
-    stats_json["work"] = {{"lit_light_pixels", rs.lit_light_pixels},
-                          {"sky_pixels", rs.sky_pixels},
-                          {"unknown_material_pixels", rs.unknown_material_pixels}};
+    if (!renderWithReference(settings, scene, &frame, &err)) return fail("render", label + ": " + err);
   } else {
-    auto renderer = FrameRenderer::create(settings.runtime, &err);
-    if (!renderer) return fail("render", err);
     long long repeat;
+    bool setup_failed = false;
     if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
-    std::vector<double> times;
-    for (long long r = 0; r < repeat; ++r) {
-      if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs, &err))
-        return fail("render", label + ": " + err);
-      times.push_back(fs.frame_seconds);
-    }
-    std::sort(times.begin(), times.end());
-    seconds = times[times.size() / 2];
-    stats_json = frameStatsToJson(fs);
+    if (!renderWithApi(settings, scene, recorder.get(), repeat, &frame, &setup_failed, &err))
+      return fail("render", setup_failed ? err : label + ": " + err);
   }
-  const RecordedFrame recorded{&scene, &image, recorder.get(), &fs, &settings.runtime, label,
+  const HdrImage& image = frame.image;
+  nlohmann::json& stats_json = frame.stats_json;
+  const RecordedFrame recorded{&scene, &image, recorder.get(), &frame.stats, &settings.runtime, label,
                                settings.mode_name};
   uint64_t culling_errors = 0;
   if (recorder && debug.validate) culling_errors = reportCullingValidation(*recorder, stdout);
@@ -115,21 +187,7 @@ int runRender(const Argv& argv) {
     stats_json["lights"] = scene.lights.lights.size();
     if (!outputs.stage(args.get("stats"), stats_json.dump(2) + "\n", &err)) return fail("render", err);
   }
-  if (args.has("preview")) {
-    Rgba8Image r;
-    r.resize(image.width, image.height);
-    for (int y = 0; y < image.height; ++y)
-      for (int x = 0; x < image.width; ++x) {
-        const uint16_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
-        auto c = [&](int i) { return uint8_t(tonemapForPsnr(halfToFloat(p[i])) * 255.0 + 0.5); };
-        uint8_t* q = r.at(x, y);
-        q[0] = c(0), q[1] = c(1), q[2] = c(2), q[3] = 255;
-      }
-    std::vector<uint8_t> png;
-    std::string perr;
-    if (!encodePngRgba(r, &png, &perr)) return fail("render", args.get("preview") + ": " + perr);
-    if (!outputs.stage(args.get("preview"), std::string(png.begin(), png.end()), &err)) return fail("render", err);
-  }
+  if (args.has("preview") && !stagePreview(args.get("preview"), image, &outputs, &err)) return fail("render", err);
   DebugOutputFiles debug_files;  // removes a --debug-png directory it created if the render fails
   if (recorder && !stageDebugOutputs(debug, recorded, &outputs, &debug_files, &err)) return fail("render", err);
   if (!outputs.stage(out, recorder ? outImageWriter(debug, recorded) : hdrExrWriter(image), &err) ||
@@ -137,7 +195,7 @@ int runRender(const Argv& argv) {
     return fail("render", err);
   debug_files.keep();
   std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
-            << settings.mode_name << ", " << seconds << " s)\n";
+            << settings.mode_name << ", " << frame.seconds << " s)\n";
   for (const std::string& w : debug_files.written()) std::cout << "wrote " << w << "\n";
   if (culling_errors) return fail("render", "--validate-culling: " + std::to_string(culling_errors) + " culling error(s)");
   return 0;

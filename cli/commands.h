@@ -3,12 +3,18 @@
 #include <string>
 #include <vector>
 
-#include "cli/arguments.h"
+#include "command_line/arguments.h"
 #include "scene/default_scene.h"
 
 namespace tileshade::cli {
 
 using Argv = std::vector<std::string>;
+// The parser's names, as every command (and every cli/ header) uses them.
+using command_line::Arguments;
+using command_line::CommandSpec;
+using command_line::handleParse;
+using command_line::helpText;
+using command_line::OptionSpec;
 
 int runRender(const Argv& argv);
 int runExportScene(const Argv& argv);
@@ -34,7 +40,5 @@ bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::str
 
 /// Prints "tileshade <command>: <message>" to stderr and returns exit status 1.
 int fail(const std::string& command, const std::string& message);
-/// Prints help or a usage error for a parse result; returns -1 when the command should go on.
-int handleParse(const CommandSpec& spec, Arguments& args, const Argv& argv);
 
 }  // namespace tileshade::cli

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/arguments.h"
+#include "cli/commands.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/render_options.h"
 #include "scene/atomic_file.h"

@@ -2,9 +2,9 @@
 // local-store budget flags.
 #include "cli/render_settings.h"
 
+#include "api/renderer_internals.h"
 #include "cli/catalog_loading.h"
 
-#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -33,87 +33,107 @@ std::vector<OptionSpec> renderSettingOptions() {
 
 const char* defaultModeName() { return "perm"; }
 
-bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
-  s->mode_name = args.get("mode", defaultModeName());
-  if (s->mode_name == "reference") s->reference = true;
-  else if (s->mode_name == "uber") s->runtime.mode = RenderMode::Uber;
-  else if (s->mode_name == "perm") {
-    s->runtime.mode = RenderMode::Perm;
-    PermutationKey mode;
-    mode.set(Feature::SpecSg, args.get("spec", "exact") == "sg");
-    std::shared_ptr<Catalog> catalog;
-    if (!loadCatalog(args, "render", mode, &catalog, err)) return false;
-    s->runtime.catalog = catalog;
-    s->runtime.strict = args.has("strict");
-    s->runtime.group_by_key = !args.has("no-group");
-    if (args.has("resident-slack")) {
-      char* end = nullptr;
-      const std::string v = args.get("resident-slack");
-      const double f = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(f >= -1.0 && f <= 100.0)) {
-        *err = "option --resident-slack: expected a number in [-1, 100], got '" + v + "'";
-        return false;
-      }
-      s->runtime.resident_slack = float(f);
-    }
-    const std::string ev = args.get("eviction", "lru");
-    if (ev == "lru") s->runtime.eviction = EvictionPolicy::Lru;
-    else if (ev == "flush") s->runtime.eviction = EvictionPolicy::FlushAll;
-    else {
-      *err = "unknown --eviction '" + ev + "' (lru|flush)";
+namespace {
+
+/// A --name word among `names` (index into `values`), or an error listing them.
+template <typename T>
+bool parseChoice(const Arguments& args, const char* name, const char* fallback,
+                 std::initializer_list<std::pair<const char*, T>> choices, T* out, std::string* err) {
+  const std::string v = args.get(name, fallback);
+  std::string list;
+  for (const auto& [word, value] : choices) {
+    if (v == word) return *out = value, true;
+    list += (list.empty() ? "" : "|") + std::string(word);
+  }
+  *err = "unknown --" + std::string(name) + " '" + v + "' (" + list + ")";
+  return false;
+}
+
+bool parseNumber(const Arguments& args, const char* name, double lo, double hi, const char* what, double* out,
+                 std::string* err) {
+  if (!args.has(name)) return true;
+  char* end = nullptr;
+  const std::string v = args.get(name);
+  const double f = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(f >= lo && f <= hi)) {
+    *err = "option --" + std::string(name) + ": expected " + what + ", got '" + v + "'";
+    return false;
+  }
+  *out = f;
+  return true;
+}
+
+bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) {
+  std::stringstream ss(args.get("disable"));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "sky-skip") *disabled |= api::kSkipSkyQuads;
+    else if (item == "att-skip") *disabled |= api::kAttenuationSkip;
+    else if (item == "lut") *disabled |= api::kUnpackLut;
+    else if (item == "diffuse-fast") *disabled |= api::kDiffuseFast;
+    else if (!item.empty()) {
+      *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast)";
       return false;
     }
-  } else {
+  }
+  return true;
+}
+
+/// --mode perm's options: catalog, strict, grouping, resident slack, eviction.
+bool parsePermSettings(const Arguments& args, RenderSettings* s, std::string* err) {
+  api::RendererOptions& o = s->options;
+  o.kernels = api::KernelMode::Permutations;
+  if (!loadCatalog(args, "render", o.specular, &s->catalog, err)) return false;
+  o.strict = args.has("strict");
+  o.group_by_key = !args.has("no-group");
+  double slack = o.resident_slack;
+  if (!parseNumber(args, "resident-slack", -1.0, 100.0, "a number in [-1, 100]", &slack, err)) return false;
+  o.resident_slack = float(slack);
+  return parseChoice<api::Eviction>(args, "eviction", "lru",
+                                    {{"lru", api::Eviction::LeastRecentlyUsed}, {"flush", api::Eviction::FlushAll}},
+                                    &o.eviction, err);
+}
+
+}  // namespace
+
+bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
+  api::RendererOptions& o = s->options;
+  s->mode_name = args.get("mode", defaultModeName());
+  if (s->mode_name != "reference" && s->mode_name != "uber" && s->mode_name != "perm") {
     *err = "unknown --mode '" + s->mode_name + "' (reference|uber|perm)";
     return false;
   }
-  const std::string spec = args.get("spec", "exact");
-  if (spec == "exact") s->runtime.specular_sg = false;
-  else if (spec == "sg") s->runtime.specular_sg = true;
-  else {
-    *err = "unknown --spec '" + spec + "' (exact|sg)";
+  s->reference = s->mode_name == "reference";
+  o.kernels = api::KernelMode::Ubershader;
+  if (!parseChoice<api::Specular>(args, "spec", "exact",
+                                  {{"exact", api::Specular::Exact}, {"sg", api::Specular::SphericalGaussian}},
+                                  &o.specular, err))
     return false;
-  }
+  if (s->mode_name == "perm" && !parsePermSettings(args, s, err)) return false;
   long long v;
   if (!args.getInt("workers", 0, 256, 0, &v, err)) return false;
-  s->runtime.workers = int(v);
-  const std::string cull = args.get("cull", "full");
-  if (cull == "none") s->runtime.cull = CullMode::None;
-  else if (cull == "tile") s->runtime.cull = CullMode::Tile;
-  else if (cull == "subtile") s->runtime.cull = CullMode::Subtile;
-  else if (cull == "full") s->runtime.cull = CullMode::Full;
-  else {
-    *err = "unknown --cull '" + cull + "' (none|tile|subtile|full)";
+  o.workers = int(v);
+  if (!parseChoice<api::Culling>(args, "cull", "full",
+                                 {{"none", api::Culling::None}, {"tile", api::Culling::Tile},
+                                  {"subtile", api::Culling::Subtile}, {"full", api::Culling::Full}},
+                                 &o.culling, err) ||
+      !parseDisabled(args, &o.disabled_optimisations, err))
     return false;
-  }
-  if (args.has("disable")) {
-    std::stringstream ss(args.get("disable"));
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      if (item == "sky-skip") s->runtime.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS;
-      else if (item == "att-skip") s->runtime.kernel_options &= ~TS_OPT_ATT_SKIP;
-      else if (item == "lut") s->runtime.kernel_options &= ~TS_OPT_LUT;
-      else if (item == "diffuse-fast") s->runtime.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
-      else if (!item.empty()) {
-        *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast)";
-        return false;
-      }
-    }
-  }
   if (args.has("isa")) {
-    if (!parseIsa(args.get("isa"), &s->runtime.isa)) {
+    KernelIsa isa;
+    if (!parseIsa(args.get("isa"), &isa)) {
       *err = "unknown --isa '" + args.get("isa") + "' (" + isaNameList() + ")";
       return false;
     }
-    s->runtime.isa_forced = true;
+    o.isa = isa == KernelIsa::Avx2 ? api::Isa::Avx2 : api::Isa::Avx512;
   }
   if (!args.getInt("local-store", 4096, 1LL << 30, (long long)kDefaultLocalStoreBytes, &v, err)) return false;
-  s->runtime.local_store_bytes = size_t(v);
+  o.local_store_bytes = size_t(v);
   if (!args.getInt("overlay", 0, 1LL << 30, 0, &v, err)) return false;
-  s->runtime.overlay_bytes = size_t(v);
+  o.overlay_bytes = size_t(v);
   if (!args.getInt("tile-lights", 16, 65535, kDefaultTileLightCapacity, &v, err)) return false;
-  s->runtime.tile_light_capacity = uint32_t(v);
-  return true;
+  o.tile_light_capacity = uint32_t(v);
+  return api::RendererInternals::runtimeOptions(o, s->catalog, &s->runtime, err);
 }
 
 }  // namespace tileshade::cli

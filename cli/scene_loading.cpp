@@ -73,14 +73,4 @@ int fail(const std::string& command, const std::string& message) {
   return 1;
 }
 
-int handleParse(const CommandSpec& spec, Arguments& args, const Argv& argv) {
-  std::string err;
-  if (!args.parse(spec, argv, &err)) return fail(spec.name, err);
-  if (args.wantsHelp()) {
-    std::cout << helpText(spec);
-    return 0;
-  }
-  return -1;
-}
-
 }  // namespace tileshade::cli

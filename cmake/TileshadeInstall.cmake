@@ -1,6 +1,7 @@
 # cmake/TileshadeInstall.cmake — `cmake --install` rules and the package config, so that another
 # project's find_package(tileshade) gives tileshade::runtime (the public API of include/tileshade/,
-# with the runtime layers it stands on), tileshade::tileshade-build and tileshade_add_permutations().
+# with the runtime layers it stands on), tileshade::build (buildCatalog() of catalog_build.h, with
+# the build layers), tileshade::tileshade-build and tileshade_add_permutations().
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -8,7 +9,7 @@ set(TILESHADE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tileshade)
 # The static layers under the API, in link order; tileshade_flags and ts_kernel_abi carry nothing
 # outside this build but a sanitized build's link options.
 install(TARGETS ts_api ts_runtime ts_scene ts_permutations ts_uber_kernels ts_kernel_abi tileshade_flags
-                tileshade-build
+                ts_api_build ts_build_tool ts_args tileshade-build
         EXPORT tileshadeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -85,6 +85,7 @@ add_executable(overlay_tests
   test_key_parsing.cpp
   test_key_rules.cpp
   test_contracts.cpp
+  test_content_hash.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
@@ -114,13 +115,16 @@ add_executable(pareto_tests
 target_link_libraries(pareto_tests PRIVATE ts_test_support ts_error_report)
 catch_discover_tests(pareto_tests TEST_PREFIX "pareto: " PROPERTIES TIMEOUT 300)
 
-# The one option parser of tileshade and tileshade-build (cli/arguments.h).
+# The one option parser of tileshade and tileshade-build (command_line/arguments.h).
 add_executable(args_tests
   main.cpp
   test_arguments.cpp
 )
 target_link_libraries(args_tests PRIVATE ts_args Catch2::Catch2)
 catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
+add_test(NAME "args: tileshade and tileshade-build agree on --out --help, ranges and help layout"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/parser_agreement_test.sh $<TARGET_FILE:tileshade> $<TARGET_FILE:tileshade-build>)
+set_tests_properties("args: tileshade and tileshade-build agree on --out --help, ranges and help layout" PROPERTIES TIMEOUT 60)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
@@ -143,6 +147,13 @@ add_executable(api_tests
 )
 target_link_libraries(api_tests PRIVATE ts_api Catch2::Catch2)
 catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
+# tileshade::build: buildCatalog() from a key list (compiles through the tree's content cache).
+add_executable(api_build_tests
+  main.cpp
+  test_catalog_build.cpp
+)
+target_link_libraries(api_build_tests PRIVATE ts_api_build ts_test_support)
+catch_discover_tests(api_build_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 300)
 
 # The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
 add_test(NAME "embed: the example built against the installed package writes the bytes tileshade render writes"

@@ -1,10 +1,10 @@
-// tests/test_arguments.cpp — the one option parser of tileshade and tileshade-build (cli/arguments.h).
+// tests/test_arguments.cpp — the one option parser of tileshade and tileshade-build (command_line/arguments.h).
 #include <catch2/catch.hpp>
 
-#include "cli/arguments.h"
+#include "command_line/arguments.h"
 
-using tileshade::cli::Arguments;
-using tileshade::cli::CommandSpec;
+using tileshade::command_line::Arguments;
+using tileshade::command_line::CommandSpec;
 
 namespace {
 
@@ -104,7 +104,7 @@ TEST_CASE("arguments: --help stops parsing, and the help lists every option with
   std::string err;
   REQUIRE(parse(&a, {"--help", "--frobs"}, &err));
   CHECK(a.wantsHelp());
-  const std::string h = tileshade::cli::helpText(spec());
+  const std::string h = tileshade::command_line::helpText(spec());
   for (const char* s : {"usage: tileshade demo", "--out F", "--json", "-j, --jobs N", "--profile SCENE...", "-h, --help"})
     CHECK(h.find(s) != std::string::npos);
 }

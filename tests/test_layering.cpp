@@ -19,9 +19,9 @@ struct Layer {
   std::set<std::string> may_include_headers;   ///< single headers of other layers, each with a reason below
 };
 
-// The one table of the layer order. Single-header exceptions:
-//   tileshade/embedded_blobs.h — the contract between generated code (build_tools) and the runtime;
-//   cli/arguments.h — the one option parser, shared by tileshade and tileshade-build's commands.
+// The one table of the layer order. Single-header exception:
+//   tileshade/embedded_blobs.h — the contract between generated code (build_tools) and the runtime.
+// command_line/ (the one option parser) is a layer of its own below both executables' commands.
 const std::map<std::string, Layer>& layers() {
   static const std::map<std::string, Layer> table = {
       {"master_shader", {{}, {}}},
@@ -31,11 +31,13 @@ const std::map<std::string, Layer>& layers() {
       {"scene_import", {{"master_shader", "scene"}, {}}},
       {"overlay_runtime", {{"master_shader", "permutations", "scene"}, {"tileshade/embedded_blobs.h"}}},
       {"api", {{"master_shader", "permutations", "scene", "overlay_runtime", "tileshade"}, {}}},
+      {"command_line", {{}, {}}},
       {"build_tools",
-       {{"master_shader", "permutations", "scene", "overlay_runtime"}, {"tileshade/embedded_blobs.h", "cli/arguments.h"}}},
+       {{"master_shader", "permutations", "scene", "overlay_runtime", "command_line"}, {"tileshade/embedded_blobs.h"}}},
+      {"api_build", {{"master_shader", "permutations", "scene", "overlay_runtime", "build_tools", "tileshade"}, {}}},
       {"cli",
        {{"master_shader", "permutations", "scene", "reference", "scene_import", "overlay_runtime", "api", "build_tools",
-         "tileshade"},
+         "api_build", "command_line", "tileshade"},
         {}}},
       {"include/tileshade", {{"tileshade"}, {}}},
   };

@@ -7,11 +7,15 @@
 // reference, so a Catalog may be destroyed while renderers still use its blobs.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace tileshade::api {
+
+enum class Specular : uint8_t { Exact, SphericalGaussian };
+enum class Isa : uint8_t { Best, Avx2, Avx512 };
 
 /// What a catalog directory must prove before its blobs can run (docs/overlay_runtime.md, "Trust").
 struct DirectoryTrust {
@@ -38,11 +42,18 @@ class Catalog {
   size_t blobCount() const;
   /// One line per refused blob: "<file>: <reason>".
   std::vector<std::string> refusals() const;
+  /// The refusals in one line (counts by kind and the first few files), for a warning; "" if none.
+  std::string refusalSummary() const;
+  /// This catalog plus the übershaders of `specular` linked into this executable (those of
+  /// embedded()), for every ISA whose own übershader the catalog lacks (e.g. refused): a frame then
+  /// never lacks one. *added_isas (optional) receives the names of the ISAs added ("avx2", ...).
+  Catalog withExecutableUbershaders(Specular specular, std::vector<std::string>* added_isas) const;
 
   struct Impl;  ///< defined inside the library
 
  private:
   friend class Renderer;
+  friend struct RendererInternals;
   explicit Catalog(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
 };

@@ -24,8 +24,23 @@ enum class KernelMode : uint8_t {
   Permutations,  ///< each subtile's specialised kernel from the catalog, through an overlay cache
   Ubershader,    ///< the übershader linked into the library on every subtile (same bits)
 };
-enum class Specular : uint8_t { Exact, SphericalGaussian };
-enum class Isa : uint8_t { Best, Avx2, Avx512 };
+/// Which culling stages run; each removes only lights whose contribution is exactly zero, so every
+/// level gives the same bits (fewer stages: slower, for measuring them).
+enum class Culling : uint8_t {
+  Full,     ///< frustum, 64x64 tile, 32x16 subtile bounds, clip planes, stencil masks, normal cones
+  Subtile,  ///< frustum, tile and subtile bounds
+  Tile,     ///< frustum and tile
+  None,     ///< every subtile gets every light
+};
+/// The overlay cache's choice of what to evict when a kernel does not fit.
+enum class Eviction : uint8_t { LeastRecentlyUsed, FlushAll };
+/// Kernel optimisations RendererOptions::disabled_optimisations switches off, to measure them.
+enum Optimisation : uint32_t {
+  kSkipSkyQuads = 1u << 0,     ///< skip all-sky quads
+  kAttenuationSkip = 1u << 1,  ///< skip a light for a quad whose 16 attenuations are all 0
+  kUnpackLut = 1u << 2,        ///< 8-bit G-buffer unpacking by lookup table (else computed)
+  kDiffuseFast = 1u << 3,      ///< the diffuse-only path of a quad no lane needs specular for
+};
 
 struct RendererOptions {
   KernelMode kernels = KernelMode::Permutations;
@@ -36,6 +51,13 @@ struct RendererOptions {
   size_t overlay_bytes = 0;          ///< its overlay (code) part; 0: what the data leaves of the budget
   uint32_t tile_light_capacity = 0;  ///< lights one tile pass holds; 0: the default (512)
   bool strict = false;               ///< Permutations: a subtile without an exact permutation fails the frame
+  Culling culling = Culling::Full;
+  uint32_t disabled_optimisations = 0;  ///< Optimisation bits to switch off (0: all on)
+  Eviction eviction = Eviction::LeastRecentlyUsed;  ///< Permutations: overlay-cache policy
+  bool group_by_key = true;          ///< Permutations: shade a tile's subtiles grouped by key (fewer loads)
+  /// Permutations: serve a subtile with a resident superset kernel up to this much costlier
+  /// instead of loading a cheaper one (-1..100; negative: off).
+  float resident_slack = 0.25f;
 };
 
 /// What one frame did.
@@ -71,8 +93,13 @@ class Renderer {
   /// mixes two). False with *error, nothing changed, when it lacks the übershader or in
   /// Ubershader mode.
   bool setCatalog(const Catalog& catalog, std::string* error);
+  /// Every statistic of the last successful render() as the JSON document `tileshade render
+  /// --stats` writes (docs/formats.md, "Frame statistics": timings, work counts, per-key counts,
+  /// overlay cache); "{}" before the first frame. Built on request: render() does not pay for it.
+  std::string statisticsJson() const;
 
  private:
+  friend struct RendererInternals;  ///< the project's own tools (api/renderer_internals.h)
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

@@ -1,10 +1,11 @@
-// cli/arguments.h — the one declarative command-line parser of tileshade and tileshade-build.
+// command_line/arguments.h — the one declarative command-line parser of tileshade (cli/) and
+// tileshade-build (build_tools/): options, help layout, range checks, the parse-or-exit step.
 #pragma once
 #include <map>
 #include <string>
 #include <vector>
 
-namespace tileshade::cli {
+namespace tileshade::command_line {
 
 struct OptionSpec {
   std::string name;        ///< long name without the leading "--"
@@ -50,4 +51,9 @@ class Arguments {
 /// Formats the --help text of a command (one layout for every command of both executables).
 std::string helpText(const CommandSpec& spec);
 
-}  // namespace tileshade::cli
+/// The first step of every command of both executables: parses argv; on an error prints
+/// "<program> <command>: <error>" to stderr and returns 1, on --help prints helpText() to stdout
+/// and returns 0; returns -1 when the command should go on.
+int handleParse(const CommandSpec& spec, Arguments& args, const std::vector<std::string>& argv);
+
+}  // namespace tileshade::command_line

@@ -1,11 +1,12 @@
-// cli/arguments.cpp — parsing "--name value", "--name=value", "-j N", flags, greedy lists, positionals.
-#include "cli/arguments.h"
+// command_line/arguments.cpp — parsing "--name value", "--name=value", "-j N", flags, greedy lists, positionals.
+#include "command_line/arguments.h"
 
 #include <cerrno>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 
-namespace tileshade::cli {
+namespace tileshade::command_line {
 
 namespace {
 
@@ -150,4 +151,17 @@ std::string helpText(const CommandSpec& spec) {
   return o.str();
 }
 
-}  // namespace tileshade::cli
+int handleParse(const CommandSpec& spec, Arguments& args, const std::vector<std::string>& argv) {
+  std::string err;
+  if (!args.parse(spec, argv, &err)) {
+    std::cerr << spec.program << " " << spec.name << ": " << err << "\n";
+    return 1;
+  }
+  if (args.wantsHelp()) {
+    std::cout << helpText(spec);
+    return 0;
+  }
+  return -1;
+}
+
+}  // namespace tileshade::command_line
