@@ -34,14 +34,22 @@ bool selectKeys(const std::vector<std::string>& words, std::vector<PermutationKe
   return true;
 }
 
-bool selectIsas(const std::vector<Isa>& in, std::vector<KernelIsa>* out) {
-  for (Isa isa : in) {
-    if (isa == Isa::Best) continue;
-    const KernelIsa k = isa == Isa::Avx2 ? KernelIsa::Avx2 : KernelIsa::Avx512;
+/// Isa::Best: the most preferred ISA this CPU runs; none given: every ISA of the table.
+void selectIsas(const std::vector<Isa>& in, std::vector<KernelIsa>* out) {
+  auto add = [out](KernelIsa k) {
     if (std::find(out->begin(), out->end(), k) == out->end()) out->push_back(k);
+  };
+  for (Isa isa : in) {
+    if (isa == Isa::Avx2) add(KernelIsa::Avx2);
+    if (isa == Isa::Avx512) add(KernelIsa::Avx512);
+    if (isa == Isa::Best)
+      for (KernelIsa k : kernelIsasByPreference())
+        if (cpuSupports(k)) {
+          add(k);
+          break;
+        }
   }
-  if (out->empty()) *out = kernelIsasByPreference();
-  return true;
+  if (in.empty()) *out = kernelIsasByPreference();
 }
 
 std::string absolute(const std::string& p) {
@@ -71,7 +79,8 @@ bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOption
     return *error = "CatalogBuildOptions::jobs must be 0..4096 (got " + std::to_string(options.jobs) + ")", false;
   std::vector<PermutationKey> selected;
   std::vector<KernelIsa> isas;
-  if (!selectKeys(keys, &selected, error) || !selectIsas(options.isas, &isas)) return false;
+  if (!selectKeys(keys, &selected, error)) return false;
+  selectIsas(options.isas, &isas);
   const std::string root = absolute(options.shader_root.empty() ? std::string(TILESHADE_SOURCE_DIR) : options.shader_root);
   const std::string source = root + "/master_shader/master_shader.c";
   std::error_code ec;

@@ -146,6 +146,10 @@ add_executable(api_tests
   test_api.cpp
 )
 target_link_libraries(api_tests PRIVATE ts_api Catch2::Catch2)
+# Catalog::embedded() of the option tests: the tileshade executable's keys (grouping and the resident
+# slack change overlay traffic only with several permutations; the content cache holds them already).
+file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt api_test_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
+tileshade_add_permutations(TARGET api_tests NAME api_tests_embedded ISA ${TILESHADE_KERNEL_ISAS} KEYS uber ${api_test_keys})
 catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
 # tileshade::build: buildCatalog() from a key list (compiles through the tree's content cache).
 add_executable(api_build_tests

@@ -2,7 +2,9 @@
 # tests/embed_install_test.sh — installs this build tree into a temporary prefix, configures and
 # builds examples/embed_render against the installed package alone (find_package(tileshade)), and
 # checks that its frames are byte for byte the EXRs `tileshade render` writes for the same scene,
-# in Permutations mode (its own embedded blobs) and in Ubershader mode.
+# in Permutations mode (its own embedded blobs) and in Ubershader mode; then builds
+# examples/build_catalog (tileshade::build), which compiles a catalog from a key list at run time,
+# and checks its frame too.
 #   embed_install_test.sh BUILD_DIR SOURCE_DIR TILESHADE_EXE BLOB_CACHE
 set -euo pipefail
 build="$1"; root="$2"; ts="$3"; cache="$4"
@@ -44,4 +46,16 @@ if "$example" "$work/bad.exr" "$work/scene/lights.json" "$work/none.exr" 2>"$wor
 fi
 grep -qF "$work/bad.exr" "$work/err.txt" || { echo "FAIL: message lacks the file name: $(cat "$work/err.txt")"; exit 1; }
 [ ! -e "$work/none.exr" ]
-echo "embed: the installed package's example wrote the same bytes as tileshade render (perm and uber)"
+
+step "build examples/build_catalog (tileshade::build) and build a catalog at run time"
+cmake -S "$root/examples/build_catalog" -B "$work/builder" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$work/prefix" >"$work/configure2.log" 2>&1 || { cat "$work/configure2.log"; exit 1; }
+cmake --build "$work/builder" >"$work/builder-build.log" 2>&1 || { cat "$work/builder-build.log"; exit 1; }
+# Two keys of the street scene, compiled from the installed master shader (through the tree's cache).
+"$work/builder/build_catalog" "$work/scene/gbuffer.exr" "$work/scene/lights.json" "$work/api_built.exr" \
+    "$work/built" "$cache" "MatStandard|LightPoint|DiffuseOnlyLights|Sky" \
+    "MatStandard|LightPoint|LightSpot|DiffuseOnlyLights|SpecularLights|SpecularAlbedo" | tee "$work/built.txt"
+grep -q "^built [0-9]* blobs" "$work/built.txt"
+[ -f "$work/built/catalog.json" ] || { echo "FAIL: no catalog.json in the built directory"; exit 1; }
+cmp "$work/cli_perm.exr" "$work/api_built.exr"
+echo "embed: the installed package's examples wrote the same bytes as tileshade render (perm and uber, embedded and run-time built catalogs)"

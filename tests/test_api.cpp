@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstring>
 
+#include <nlohmann/json.hpp>
+
+#include "api/renderer_internals.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "scene/default_scene.h"
 #include "tileshade/tileshade.h"
@@ -183,4 +186,106 @@ TEST_CASE("permutations need a catalog with blobs, an ubershader renderer takes 
   CHECK_FALSE(api::Catalog::fromDirectory("/nonexistent/tileshade-catalog", {}, &c, &err));
   CHECK(err.find("/nonexistent/tileshade-catalog") != std::string::npos);
   CHECK(c.blobCount() == 0);
+}
+
+namespace {
+
+/// What the switches change: light-culling outcomes, shaded and skipped quads, overlay traffic.
+struct SwitchCounts {
+  uint64_t kernel_calls_permutation, quads_shaded, misses, evictions, hits, substitutes;
+  bool operator==(const SwitchCounts&) const = default;
+};
+
+// One worker (tiles in a fixed order, so overlay counts repeat) and an overlay area of a few kernels.
+SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
+  static const tileshade::Scene scene = tileshade::makeDefaultScene({320, 180, 300, 7});
+  tileshade::RenderOptions ro;
+  ro.mode = tileshade::RenderMode::Perm;
+  ro.workers = 1;
+  ro.overlay_bytes = 25000;
+  auto catalog = std::make_shared<tileshade::Catalog>();
+  catalog->addEmbedded();
+  ro.catalog = catalog;
+  set(&ro);
+  std::string err;
+  auto runtime = tileshade::FrameRenderer::create(ro, &err);
+  INFO(err);
+  REQUIRE(runtime);
+  tileshade::HdrImage image;
+  tileshade::FrameStats s;
+  REQUIRE(runtime->render(scene.gbuffer, scene.lights, &image, &s, &err));
+  return {s.calls_permutation, s.quads_shaded, s.overlay.misses, s.overlay.evictions, s.overlay.hits,
+          s.overlay.resident_substitutes};
+}
+
+SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
+  static const tileshade::Scene scene = tileshade::makeDefaultScene({320, 180, 300, 7});
+  api::RendererOptions o;
+  o.workers = 1;
+  o.overlay_bytes = 25000;
+  set(&o);
+  std::string err;
+  auto r = api::Renderer::create(o, api::Catalog::embedded(), &err);
+  INFO(err);
+  REQUIRE(r);
+  std::vector<uint16_t> pixels(size_t(scene.gbuffer.width) * size_t(scene.gbuffer.height) * 4);
+  api::RenderStatistics st;
+  REQUIRE(r->render(publicView(scene.gbuffer), publicLights(scene.lights),
+                    {pixels.data(), scene.gbuffer.width, scene.gbuffer.height, 0}, &st, &err));
+  const tileshade::FrameStats& s = api::RendererInternals::lastFrameStats(*r);
+  return {st.kernel_calls_permutation, st.quads_shaded, st.overlay_misses, st.overlay_evictions, st.overlay_hits,
+          s.overlay.resident_substitutes};
+}
+
+}  // namespace
+
+TEST_CASE("culling, disabled optimisations, eviction and grouping reach the runtime as its own options say", "[api]") {
+  // Each switch written twice, as the runtime's option and as the public one, independently of
+  // api/'s mapping; each but eviction changes the counts of this scene (checked against the default).
+  const SwitchCounts defaults = runtimeCounts([](tileshade::RenderOptions*) {});
+  CHECK(apiCounts([](api::RendererOptions*) {}) == defaults);
+  const SwitchCounts tile_culling = runtimeCounts([](tileshade::RenderOptions* o) { o->cull = tileshade::CullMode::Tile; });
+  CHECK(tile_culling != defaults);
+  CHECK(apiCounts([](api::RendererOptions* o) { o->culling = api::Culling::Tile; }) == tile_culling);
+  const SwitchCounts no_sky_skip = runtimeCounts(
+      [](tileshade::RenderOptions* o) { o->kernel_options = TS_OPT_ALL & ~(TS_OPT_LUT | TS_OPT_SKIP_SKY_QUADS); });
+  CHECK(no_sky_skip != defaults);
+  CHECK(apiCounts([](api::RendererOptions* o) { o->disabled_optimisations = api::kUnpackLut | api::kSkipSkyQuads; }) ==
+        no_sky_skip);
+  const SwitchCounts ungrouped = runtimeCounts([](tileshade::RenderOptions* o) { o->group_by_key = false; });
+  CHECK(ungrouped != defaults);
+  CHECK(apiCounts([](api::RendererOptions* o) { o->group_by_key = false; }) == ungrouped);
+  const SwitchCounts no_slack = runtimeCounts([](tileshade::RenderOptions* o) { o->resident_slack = -1.0f; });
+  CHECK(no_slack != defaults);
+  CHECK(apiCounts([](api::RendererOptions* o) { o->resident_slack = -1.0f; }) == no_slack);
+  CHECK(apiCounts([](api::RendererOptions* o) { o->eviction = api::Eviction::FlushAll; }) ==
+        runtimeCounts([](tileshade::RenderOptions* o) { o->eviction = tileshade::EvictionPolicy::FlushAll; }));
+}
+
+TEST_CASE("statisticsJson is the runtime's statistics document of the last frame, and {} before one", "[api]") {
+  const tileshade::Scene& s = smallScene();
+  auto r = uberRenderer();
+  CHECK(r->statisticsJson() == "{}");
+  std::string err;
+  std::vector<uint16_t> pixels(size_t(s.gbuffer.width) * size_t(s.gbuffer.height) * 4);
+  api::RenderStatistics stats;
+  REQUIRE(r->render(publicView(s.gbuffer), publicLights(s.lights), {pixels.data(), s.gbuffer.width, s.gbuffer.height, 0},
+                    &stats, &err));
+  const nlohmann::json j = nlohmann::json::parse(r->statisticsJson());
+  CHECK(j.at("frame_seconds").get<double>() == stats.frame_seconds);
+  CHECK(j.at("work").at("tiles").get<uint64_t>() == 3 * 2);
+  CHECK(j.at("work").at("kernel_calls").get<uint64_t>() == stats.kernel_calls);
+}
+
+TEST_CASE("out-of-range option values are refused with the option's name", "[api]") {
+  std::string err;
+  api::RendererOptions o;
+  o.kernels = api::KernelMode::Ubershader;
+  o.resident_slack = 200.0f;
+  CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
+  CHECK(err.find("resident_slack") != std::string::npos);
+  o.resident_slack = 0.25f;
+  o.disabled_optimisations = 1u << 7;
+  CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
+  CHECK(err.find("disabled_optimisations") != std::string::npos);
 }

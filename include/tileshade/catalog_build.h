@@ -17,7 +17,7 @@ namespace tileshade::api {
 
 struct CatalogBuildOptions {
   std::string out_dir;              ///< required: where <key>.<isa>.bin/.h/.o and catalog.json go (created)
-  std::vector<Isa> isas;            ///< empty or {Isa::Best}: every ISA of the kernel table
+  std::vector<Isa> isas;            ///< Isa::Best: the best this CPU runs; empty: every ISA of the kernel table
   /// The directory holding master_shader/ (an installed package: find_package(tileshade) sets
   /// tileshade_SHADER_ROOT). Empty: the source tree this library was built from.
   std::string shader_root;
