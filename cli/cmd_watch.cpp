@@ -35,6 +35,15 @@ namespace fs = std::filesystem;
 volatile sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
 
+/// SIGINT and SIGTERM end the loop after the frame in flight (the session then cleans up).
+void stopOnSignals() {
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 std::string defaultCacheDir() {
   if (const char* x = getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/tileshade/blobs";
   if (const char* h = getenv("HOME"); h && *h) return std::string(h) + "/.cache/tileshade/blobs";
@@ -63,9 +72,124 @@ nlohmann::json reloadJson(const build::LiveReloadStatus& st) {
                            {"keys_done_s", st.last.keys_done}, {"compiles", st.last.compiles}}}};
 }
 
-}  // namespace
+/// The files and the live page of a watch session: every new generation's frame, stats, report
+/// and views, and the status the page polls.
+struct WatchOutputs {
+  const Arguments& args;
+  const Scene& scene;
+  const std::string& label;
+  const RenderOptions& options;
+  const FrameRecorder* recorder;  ///< --report / --serve
+  const HdrImage& image;          ///< the last frame
+  const FrameStats& stats;        ///< ... and its statistics
+  WatchServer& server;
 
-int runWatch(const Argv& argv) {
+  void write(const build::LiveReloadStatus& st, bool frame_too) const {
+    std::string err;
+    // The frame first: a reader that sees the stats of a generation finds its picture.
+    if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
+    if (args.has("stats")) {
+      nlohmann::json j = frameStatsToJson(stats);
+      j["scene"] = label;
+      j["watch"] = reloadJson(st);
+      if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
+    }
+  }
+  /// A new generation's picture: the report file and the page's frame, views and report.
+  void publishPicture() const {
+    if (!recorder) return;
+    std::string err;
+    const RecordedFrame recorded{&scene, &image, recorder, &stats, &options, label, "perm"};
+    std::string html;
+    const nlohmann::json data = reportData(recorded);
+    if (!reportHtml(data, reportCharts(data, recorder->pixelLights()), &html, &err)) {
+      std::cerr << "watch: report: " << err << "\n";
+      html.clear();
+    }
+    if (args.has("report") && !html.empty() && !writeBytesAtomically(args.get("report"), html, &err))
+      std::cerr << "watch: " << err << "\n";
+    if (!args.has("serve")) return;
+    std::vector<uint8_t> frame_png;
+    if (!encodePngRgba(tonemapped(image), &frame_png, &err)) std::cerr << "watch: " << err << "\n";
+    std::vector<WatchServer::View> views;
+    for (ViewImage& v : renderViews(image, *recorder)) {
+      WatchServer::View view{v.name, v.legend, {}};
+      if (encodePngRgba(v.image, &view.png, &err)) views.push_back(std::move(view));
+    }
+    server.setPicture(stats.catalog_generation, std::move(frame_png), std::move(views), std::move(html));
+  }
+  void serveStatus(const build::LiveReloadStatus& s, uint64_t frame) const {
+    if (!args.has("serve")) return;
+    nlohmann::json j = reloadJson(s);
+    j["published_generation"] = s.generation;
+    j["generation"] = stats.catalog_generation;
+    j["frame"] = frame;
+    j["frame_ms"] = stats.frame_seconds * 1e3;
+    j["busy"] = s.busy;
+    j["kernel_calls_permutation"] = stats.calls_permutation;
+    j["kernel_calls_uber"] = stats.calls_uber;
+    server.setStatus(std::move(j));
+  }
+};
+
+void printFrameLine(uint64_t frame, const FrameStats& fs, const build::LiveReloadStatus& st) {
+  std::cerr << "watch: frame " << frame << " | gen " << fs.catalog_generation << " | keys " << st.rebuilt
+            << " rebuilt, " << st.pending << " pending, " << st.refused << " refused | " << std::fixed
+            << std::setprecision(1) << fs.frame_seconds * 1e3 << std::defaultfloat << " ms | perm "
+            << fs.calls_permutation << " uber " << fs.calls_uber << " | "
+            << (st.last_error.empty() ? "ok" : "error: " + oneLine(st.last_error)) << "\n";
+}
+
+void printReloadDone(const build::LiveReloadStatus& st) {
+  std::cerr << "watch: reload " << st.reloads << " done: detect " << seconds(st.last.detect) << ", scan "
+            << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << " (build "
+            << seconds(st.last.uber_compile) << ", probe " << seconds(st.last.uber_probe) << "), first frame "
+            << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "
+            << st.last.compiles << " compiles\n";
+}
+
+struct WatchLimits {
+  long long frames = 0, reloads = 0, interval_ms = 200, probe_seconds = 2, max_keys = 0;
+};
+
+bool parseWatchLimits(const Arguments& args, WatchLimits* l, std::string* err) {
+  return args.getInt("frames", 1, 1LL << 40, 0, &l->frames, err) &&
+         args.getInt("reloads", 1, 1LL << 40, 0, &l->reloads, err) &&
+         args.getInt("interval", 0, 60000, 200, &l->interval_ms, err) &&
+         args.getInt("probe-seconds", 1, 600, 2, &l->probe_seconds, err) &&
+         args.getInt("rebuild-keys", 0, 1 << 16, 0, &l->max_keys, err);
+}
+
+/// --source: a folder named master_shader holding master_shader.c (default: the tree's).
+bool watchedSource(const Arguments& args, std::string* source, std::string* err) {
+  *source =
+      fs::absolute(args.get("source", std::string(TILESHADE_SOURCE_DIR) + "/master_shader")).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(*source + "/master_shader.c", ec))
+    return *err = *source + ": no master_shader.c in this folder", false;
+  if (fs::path(*source).filename() != "master_shader")
+    return *err = *source + ": the folder must be named master_shader (its files include \"master_shader/...\")", false;
+  return true;
+}
+
+/// The live-reload loop's settings; creates the cache folder (--cache, else the user's, else `work`'s).
+bool liveReloadConfig(const Arguments& args, const std::string& source, const std::string& work, const WatchLimits& l,
+                      bool specular_sg, build::LiveReloadConfig* config, std::string* err) {
+  config->source_dir = source;
+  config->cache_dir = args.get("cache", defaultCacheDir());
+  if (config->cache_dir.empty()) config->cache_dir = work + "/cache";
+  std::error_code ec;
+  fs::create_directories(config->cache_dir, ec);
+  if (ec) return *err = "cannot create cache folder " + config->cache_dir + ": " + ec.message(), false;
+  config->work_dir = work + "/generations";
+  config->probe_command = {build::selfExecutable()};
+  config->probe_seconds = double(l.probe_seconds);
+  config->max_keys = size_t(l.max_keys);
+  config->specular_sg = specular_sg;
+  return true;
+}
+
+CommandSpec watchSpec() {
   CommandSpec spec{
       "watch",
       "tileshade watch (--scene default | --gbuffer G.exr --lights L.json) [--source DIR] [options]",
@@ -97,6 +221,13 @@ int runWatch(const Argv& argv) {
            {"serve-remote", "", "allow --serve on an address other than loopback (the page is then reachable from other machines)"},
            {"quiet", "", "no status line per frame (reload summaries and errors only)"}})
     spec.options.push_back(o);
+  return spec;
+}
+
+}  // namespace
+
+int runWatch(const Argv& argv) {
+  const CommandSpec spec = watchSpec();
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   RenderSettings settings;
@@ -104,20 +235,9 @@ int runWatch(const Argv& argv) {
   if (!parseRenderSettings(args, &settings, &err)) return fail("watch", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("watch", err);
-  long long frames_limit, reloads_limit, interval_ms, probe_s, max_keys;
-  if (!args.getInt("frames", 1, 1LL << 40, 0, &frames_limit, &err) ||
-      !args.getInt("reloads", 1, 1LL << 40, 0, &reloads_limit, &err) ||
-      !args.getInt("interval", 0, 60000, 200, &interval_ms, &err) ||
-      !args.getInt("probe-seconds", 1, 600, 2, &probe_s, &err) ||
-      !args.getInt("rebuild-keys", 0, 1 << 16, 0, &max_keys, &err))
-    return fail("watch", err);
-  const std::string source =
-      fs::absolute(args.get("source", std::string(TILESHADE_SOURCE_DIR) + "/master_shader")).lexically_normal().string();
-  std::error_code ec;
-  if (!fs::is_regular_file(source + "/master_shader.c", ec))
-    return fail("watch", source + ": no master_shader.c in this folder");
-  if (fs::path(source).filename() != "master_shader")
-    return fail("watch", source + ": the folder must be named master_shader (its files include \"master_shader/...\")");
+  WatchLimits limits;
+  std::string source;
+  if (!parseWatchLimits(args, &limits, &err) || !watchedSource(args, &source, &err)) return fail("watch", err);
 
   char tmpl[] = "/tmp/tileshade-watch.XXXXXX";
   if (!mkdtemp(tmpl)) return fail("watch", std::string("cannot create a scratch folder in /tmp: ") + strerror(errno));
@@ -131,16 +251,8 @@ int runWatch(const Argv& argv) {
   } remove_work{work};
 
   build::LiveReloadConfig config;
-  config.source_dir = source;
-  config.cache_dir = args.get("cache", defaultCacheDir());
-  if (config.cache_dir.empty()) config.cache_dir = work + "/cache";
-  fs::create_directories(config.cache_dir, ec);
-  if (ec) return fail("watch", "cannot create cache folder " + config.cache_dir + ": " + ec.message());
-  config.work_dir = work + "/generations";
-  config.probe_command = {build::selfExecutable()};
-  config.probe_seconds = double(probe_s);
-  config.max_keys = size_t(max_keys);
-  config.specular_sg = settings.runtime.specular_sg;
+  if (!liveReloadConfig(args, source, work, limits, settings.runtime.specular_sg, &config, &err))
+    return fail("watch", err);
   std::string serve_host;
   int serve_port = 0;
   if (args.has("serve") && !parseServeAddress(args.get("serve"), args.has("serve-remote"), &serve_host, &serve_port, &err))
@@ -163,11 +275,7 @@ int runWatch(const Argv& argv) {
   for (const CatalogEntry& e : settings.runtime.catalog->entries())
     if (e.info.isa == config.isa && e.info.key != uberKey(e.info.key)) config.background_keys.push_back(e.info.key);
 
-  struct sigaction sa{};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  stopOnSignals();
 
   build::LiveReload live(config, renderer.get());
   if (!live.start(&err)) return fail("watch", source + ": " + err);
@@ -179,50 +287,7 @@ int runWatch(const Argv& argv) {
   uint64_t frame = 0, written_generation = ~uint64_t(0), reported_reloads = 0;
   std::string shown_error;
   std::string written_status;
-  auto writeOutputs = [&](const build::LiveReloadStatus& st, bool frame_too) {
-    // The frame first: a reader that sees the stats of a generation finds its picture.
-    if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
-    if (args.has("stats")) {
-      nlohmann::json j = frameStatsToJson(fs_last);
-      j["scene"] = label;
-      j["watch"] = reloadJson(st);
-      if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
-    }
-  };
-  // A new generation's picture: the report file and the page's frame, views and report.
-  auto publishPicture = [&] {
-    if (!recorder) return;
-    const RecordedFrame recorded{&scene, &image, recorder.get(), &fs_last, &settings.runtime, label, "perm"};
-    std::string html;
-    const nlohmann::json data = reportData(recorded);
-    if (!reportHtml(data, reportCharts(data, recorder->pixelLights()), &html, &err)) {
-      std::cerr << "watch: report: " << err << "\n";
-      html.clear();
-    }
-    if (args.has("report") && !html.empty() && !writeBytesAtomically(args.get("report"), html, &err))
-      std::cerr << "watch: " << err << "\n";
-    if (!args.has("serve")) return;
-    std::vector<uint8_t> frame_png;
-    if (!encodePngRgba(tonemapped(image), &frame_png, &err)) std::cerr << "watch: " << err << "\n";
-    std::vector<WatchServer::View> views;
-    for (ViewImage& v : renderViews(image, *recorder)) {
-      WatchServer::View view{v.name, v.legend, {}};
-      if (encodePngRgba(v.image, &view.png, &err)) views.push_back(std::move(view));
-    }
-    server.setPicture(fs_last.catalog_generation, std::move(frame_png), std::move(views), std::move(html));
-  };
-  auto serveStatus = [&](const build::LiveReloadStatus& s) {
-    if (!args.has("serve")) return;
-    nlohmann::json j = reloadJson(s);
-    j["published_generation"] = s.generation;
-    j["generation"] = fs_last.catalog_generation;
-    j["frame"] = frame;
-    j["frame_ms"] = fs_last.frame_seconds * 1e3;
-    j["busy"] = s.busy;
-    j["kernel_calls_permutation"] = fs_last.calls_permutation;
-    j["kernel_calls_uber"] = fs_last.calls_uber;
-    server.setStatus(std::move(j));
-  };
+  const WatchOutputs outputs{args, scene, label, settings.runtime, recorder.get(), image, fs_last, server};
   build::LiveReloadStatus st;
   while (!g_stop) {
     if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs_last, &err)) {
@@ -232,47 +297,38 @@ int runWatch(const Argv& argv) {
     ++frame;
     live.noteFrame(fs_last);
     st = live.status();
-    if (!args.has("quiet"))
-      std::cerr << "watch: frame " << frame << " | gen " << fs_last.catalog_generation << " | keys " << st.rebuilt
-                << " rebuilt, " << st.pending << " pending, " << st.refused << " refused | "
-                << std::fixed << std::setprecision(1) << fs_last.frame_seconds * 1e3 << std::defaultfloat << " ms | perm " << fs_last.calls_permutation << " uber "
-                << fs_last.calls_uber << " | " << (st.last_error.empty() ? "ok" : "error: " + oneLine(st.last_error))
-                << "\n";
+    if (!args.has("quiet")) printFrameLine(frame, fs_last, st);
     if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)
       if (!st.last_error.empty()) std::cerr << "watch: error:\n" << st.last_error << "\n";
       shown_error = st.last_error;
     }
     if (st.reloads > reported_reloads) {
       reported_reloads = st.reloads;
-      std::cerr << "watch: reload " << st.reloads << " done: detect " << seconds(st.last.detect) << ", scan "
-                << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << " (build "
-                << seconds(st.last.uber_compile) << ", probe " << seconds(st.last.uber_probe) << "), first frame "
-                << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "
-                << st.last.compiles << " compiles\n";
+      printReloadDone(st);
     }
     // The frame when a generation lands; the stats also when the reload status changes.
     const std::string status_key = std::to_string(st.reloads) + "/" + std::to_string(st.refused) + "/" + st.last_error;
     if (fs_last.catalog_generation != written_generation) {
       written_generation = fs_last.catalog_generation;
       written_status = status_key;
-      writeOutputs(st, true);
-      publishPicture();
+      outputs.write(st, true);
+      outputs.publishPicture();
     } else if (status_key != written_status) {
       written_status = status_key;
-      writeOutputs(st, false);
+      outputs.write(st, false);
     }
-    serveStatus(st);
-    if (frames_limit && frame >= uint64_t(frames_limit)) break;
-    if (reloads_limit && st.reloads >= uint64_t(reloads_limit)) break;
+    outputs.serveStatus(st, frame);
+    if (limits.frames && frame >= uint64_t(limits.frames)) break;
+    if (limits.reloads && st.reloads >= uint64_t(limits.reloads)) break;
     // Wait for the interval, or less when a generation lands (the new code renders at once).
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(interval_ms);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(limits.interval_ms);
     while (!g_stop && std::chrono::steady_clock::now() < until && live.status().generation == st.generation)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   live.stop();
   server.stop();
   st = live.status();
-  writeOutputs(st, true);
+  outputs.write(st, true);
   std::cerr << "watch: " << (g_stop ? "interrupted" : "done") << " after " << frame << " frames, generation "
             << st.generation << ", " << st.reloads << " reloads\n";
   return 0;
