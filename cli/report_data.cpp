@@ -23,12 +23,10 @@ std::string base64Of(const void* data, size_t bytes) {
   return base64(std::vector<uint8_t>(p, p + bytes));
 }
 
-}  // namespace
-
-nlohmann::json reportData(const RecordedFrame& f) {
+/// The frame's facts, its picture and the legends (heat stops, resolutions, cull stages).
+void addMeta(const RecordedFrame& f, nlohmann::json& d) {
   const FrameRecorder& rec = *f.recorder;
   const FrameStats& st = *f.stats;
-  nlohmann::json d;
   d["meta"] = {{"label", f.label}, {"mode", f.mode_name}, {"width", rec.width()}, {"height", rec.height()},
                {"tiles_x", rec.tilesX()}, {"tiles_y", rec.tilesY()}, {"workers", rec.workers()},
                {"frame_ms", st.frame_seconds * 1e3}, {"isa", isaName(st.isa)}, {"lights_in_file", st.lights_in_file},
@@ -49,8 +47,12 @@ nlohmann::json reportData(const RecordedFrame& f) {
   d["stages"] = nlohmann::json::array();
   for (int s = 0; s < kCullStages; ++s) d["stages"].push_back(cullStageName(s));
 
-  // Keys, most used first; subtiles refer to them by index.
-  const KeyPalette palette = makeKeyPalette(rec);
+}
+
+/// The keys, most used first (subtiles refer to them by index): use, cost, cache and resolution.
+void addKeys(const RecordedFrame& f, const KeyPalette& palette, nlohmann::json& d) {
+  const FrameRecorder& rec = *f.recorder;
+  const FrameStats& st = *f.stats;
   std::map<uint32_t, KeyUse> use;
   uint64_t total_subtiles = 0, total_shade = 0;
   for (const SubtileRecord& s : rec.subtiles()) {
@@ -93,7 +95,10 @@ nlohmann::json reportData(const RecordedFrame& f) {
   }
   d["keys"] = keys;
 
-  // Per-subtile columns (tile-major, 8 per tile).
+}
+
+/// One column per subtile field (tile-major, 8 per tile) and the keys the subtiles ran.
+void addSubtileColumns(const FrameRecorder& rec, const KeyPalette& palette, nlohmann::json& d) {
   std::map<uint32_t, int> run_index;
   nlohmann::json run_keys = nlohmann::json::array();
   nlohmann::json col_key, col_run, col_res, col_cache, col_ev, col_passes, col_cull, col_shade, col_quads, col_sky,
@@ -134,7 +139,12 @@ nlohmann::json reportData(const RecordedFrame& f) {
                    {"light_quads_tested", col_tested}, {"lit_light_pixels", col_litpx}, {"culling_errors", col_err},
                    {"inside", col_inside}, {"lights", col_lights}};
 
-  // Tiles, and the funnel per worker.
+}
+
+/// Tiles (worker, times, phases), and the culling funnel per worker and in all.
+void addTilesAndFunnel(const RecordedFrame& f, nlohmann::json& d) {
+  const FrameRecorder& rec = *f.recorder;
+  const FrameStats& st = *f.stats;
   nlohmann::json tiles = nlohmann::json::array();
   std::vector<std::array<uint64_t, kCullStages + 1>> funnel(size_t(rec.workers()) + 1);
   for (int t = 0; t < int(rec.tiles().size()); ++t) {
@@ -166,6 +176,19 @@ nlohmann::json reportData(const RecordedFrame& f) {
                    {"subtile_refs", funnel[w][kStageNormalCone]}, {"lit_pairs", funnel[w][kCullStages]}});
   }
   d["funnel"] = fun;
+}
+
+}  // namespace
+
+nlohmann::json reportData(const RecordedFrame& f) {
+  const FrameRecorder& rec = *f.recorder;
+  const FrameStats& st = *f.stats;
+  nlohmann::json d;
+  addMeta(f, d);
+  const KeyPalette palette = makeKeyPalette(rec);
+  addKeys(f, palette, d);
+  addSubtileColumns(rec, palette, d);
+  addTilesAndFunnel(f, d);
   const nlohmann::json stats = frameStatsToJson(st);
   d["overlay"] = stats.contains("overlay_cache") ? stats["overlay_cache"] : nlohmann::json();
   nlohmann::json errors = nlohmann::json::array();
