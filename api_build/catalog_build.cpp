@@ -14,6 +14,7 @@
 #include "build_tools/catalog_writer.h"
 #include "build_tools/key_selection.h"
 #include "permutations/trusted_files.h"
+#include "scene/worker_count.h"
 
 namespace tileshade::api {
 
@@ -117,10 +118,9 @@ bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOption
         first_error = r.error + (r.compile.diagnostics.empty() ? "" : "\n" + r.compile.diagnostics.substr(0, 2000));
     }
   };
-  const unsigned threads = std::min<size_t>(jobs.size(), options.jobs ? unsigned(options.jobs)
-                                                                      : std::max(1u, std::thread::hardware_concurrency()));
+  const size_t threads = std::min<size_t>(jobs.size(), size_t(workerCount(options.jobs)));
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   if (!first_error.empty()) return *error = first_error, false;

@@ -152,6 +152,8 @@ add_executable(api_build_tests
   test_catalog_build.cpp
 )
 target_link_libraries(api_build_tests PRIVATE ts_api_build ts_test_support)
+# The content cache the embedded blobs are built through (the sanitizer trees share the Release tree's).
+target_compile_definitions(api_build_tests PRIVATE TILESHADE_BLOB_CACHE="${TILESHADE_BLOB_CACHE}")
 catch_discover_tests(api_build_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 300)
 
 # The public API as another project sees it: install, find_package(tileshade), examples/embed_render.

@@ -18,7 +18,7 @@ namespace {
 api::CatalogBuildOptions options(const std::string& name) {
   api::CatalogBuildOptions o;
   o.out_dir = tileshade::test::scratchDir(name);
-  o.cache_dir = std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache";
+  o.cache_dir = TILESHADE_BLOB_CACHE;
   o.isas = {tileshade::cpuSupports(tileshade::KernelIsa::Avx512) ? api::Isa::Avx512 : api::Isa::Avx2};
   o.jobs = 2;
   return o;
