@@ -131,9 +131,11 @@ bool RendererInternals::runtimeOptions(const RendererOptions& in, const Catalog&
     return false;
   }
   o.workers = in.workers;
-  o.isa_forced = in.isa != Isa::Best;
-  if (in.isa == Isa::Avx2) o.isa = KernelIsa::Avx2;
-  if (in.isa == Isa::Avx512) o.isa = KernelIsa::Avx512;
+  o.isa_forced = !in.isa.empty();
+  if (o.isa_forced && !parseIsa(in.isa, &o.isa)) {
+    *error = "unknown ISA '" + in.isa + "' (" + isaNameList() + ")";
+    return false;
+  }
   if (in.local_store_bytes) o.local_store_bytes = in.local_store_bytes;
   o.overlay_bytes = in.overlay_bytes;
   if (in.tile_light_capacity) o.tile_light_capacity = in.tile_light_capacity;

@@ -35,22 +35,28 @@ bool selectKeys(const std::vector<std::string>& words, std::vector<PermutationKe
   return true;
 }
 
-/// Isa::Best: the most preferred ISA this CPU runs; none given: every ISA of the table.
-void selectIsas(const std::vector<Isa>& in, std::vector<KernelIsa>* out) {
+/// "best": the most preferred ISA this CPU runs; none given: every ISA of the table.
+bool selectIsas(const std::vector<std::string>& names, std::vector<KernelIsa>* out, std::string* error) {
   auto add = [out](KernelIsa k) {
     if (std::find(out->begin(), out->end(), k) == out->end()) out->push_back(k);
   };
-  for (Isa isa : in) {
-    if (isa == Isa::Avx2) add(KernelIsa::Avx2);
-    if (isa == Isa::Avx512) add(KernelIsa::Avx512);
-    if (isa == Isa::Best)
+  for (const std::string& name : names) {
+    KernelIsa isa;
+    if (name == "best") {
       for (KernelIsa k : kernelIsasByPreference())
         if (cpuSupports(k)) {
           add(k);
           break;
         }
+    } else if (parseIsa(name, &isa)) {
+      add(isa);
+    } else {
+      *error = "unknown ISA '" + name + "' in CatalogBuildOptions::isas (best, " + isaNameList() + ")";
+      return false;
+    }
   }
-  if (in.empty()) *out = kernelIsasByPreference();
+  if (names.empty()) *out = kernelIsasByPreference();
+  return true;
 }
 
 std::string absolute(const std::string& p) {
@@ -80,8 +86,7 @@ bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOption
     return *error = "CatalogBuildOptions::jobs must be 0..4096 (got " + std::to_string(options.jobs) + ")", false;
   std::vector<PermutationKey> selected;
   std::vector<KernelIsa> isas;
-  if (!selectKeys(keys, &selected, error)) return false;
-  selectIsas(options.isas, &isas);
+  if (!selectKeys(keys, &selected, error) || !selectIsas(options.isas, &isas, error)) return false;
   const std::string root = absolute(options.shader_root.empty() ? std::string(TILESHADE_SOURCE_DIR) : options.shader_root);
   const std::string source = root + "/master_shader/master_shader.c";
   std::error_code ec;

@@ -125,7 +125,7 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
       *err = "unknown --isa '" + args.get("isa") + "' (" + isaNameList() + ")";
       return false;
     }
-    o.isa = isa == KernelIsa::Avx2 ? api::Isa::Avx2 : api::Isa::Avx512;
+    o.isa = args.get("isa");
   }
   if (!args.getInt("local-store", 4096, 1LL << 30, (long long)kDefaultLocalStoreBytes, &v, err)) return false;
   o.local_store_bytes = size_t(v);

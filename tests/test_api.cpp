@@ -277,7 +277,7 @@ TEST_CASE("statisticsJson is the runtime's statistics document of the last frame
   CHECK(j.at("work").at("kernel_calls").get<uint64_t>() == stats.kernel_calls);
 }
 
-TEST_CASE("out-of-range option values are refused with the option's name", "[api]") {
+TEST_CASE("out-of-range option values and unknown ISA names are refused, naming them", "[api]") {
   std::string err;
   api::RendererOptions o;
   o.kernels = api::KernelMode::Ubershader;
@@ -288,4 +288,8 @@ TEST_CASE("out-of-range option values are refused with the option's name", "[api
   o.disabled_optimisations = 1u << 7;
   CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
   CHECK(err.find("disabled_optimisations") != std::string::npos);
+  o.disabled_optimisations = 0;
+  o.isa = "sse9";
+  CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
+  CHECK(err.find("unknown ISA 'sse9'") != std::string::npos);
 }

@@ -19,7 +19,7 @@ api::CatalogBuildOptions options(const std::string& name) {
   api::CatalogBuildOptions o;
   o.out_dir = tileshade::test::scratchDir(name);
   o.cache_dir = TILESHADE_BLOB_CACHE;
-  o.isas = {tileshade::cpuSupports(tileshade::KernelIsa::Avx512) ? api::Isa::Avx512 : api::Isa::Avx2};
+  o.isas = {"best"};
   o.jobs = 2;
   return o;
 }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   build.out_dir = argv[4];
   build.cache_dir = argv[5];
   build.shader_root = TILESHADE_SHADER_ROOT;
-  build.isas = {ts::Isa::Best};  // the CPU's own: what this process renders with
+  build.isas = {"best"};  // the CPU's own: what this process renders with
   build.jobs = 2;
   const std::vector<std::string> keys(argv + 6, argv + argc);
   ts::Catalog catalog;

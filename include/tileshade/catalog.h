@@ -15,7 +15,6 @@
 namespace tileshade::api {
 
 enum class Specular : uint8_t { Exact, SphericalGaussian };
-enum class Isa : uint8_t { Best, Avx2, Avx512 };
 
 /// What a catalog directory must prove before its blobs can run (docs/overlay_runtime.md, "Trust").
 struct DirectoryTrust {

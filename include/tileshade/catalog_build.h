@@ -17,7 +17,9 @@ namespace tileshade::api {
 
 struct CatalogBuildOptions {
   std::string out_dir;              ///< required: where <key>.<isa>.bin/.h/.o and catalog.json go (created)
-  std::vector<Isa> isas;            ///< Isa::Best: the best this CPU runs; empty: every ISA of the kernel table
+  /// Kernel ISAs by name ("avx2", "avx512"; "best": the best this CPU runs); empty: every ISA of the
+  /// kernel table.
+  std::vector<std::string> isas;
   /// The directory holding master_shader/ (an installed package: find_package(tileshade) sets
   /// tileshade_SHADER_ROOT). Empty: the source tree this library was built from.
   std::string shader_root;

@@ -46,7 +46,9 @@ struct RendererOptions {
   KernelMode kernels = KernelMode::Permutations;
   Specular specular = Specular::Exact;
   int workers = 0;                   ///< worker threads; 0: one per hardware thread
-  Isa isa = Isa::Best;               ///< Best: the best the CPU runs (and, with permutations, the catalog holds)
+  /// A kernel ISA by name, as `tileshade render --isa` takes it ("avx2", "avx512": the rows of the
+  /// kernel table); empty: the best the CPU runs (and, with permutations, the catalog holds).
+  std::string isa;
   size_t local_store_bytes = 0;      ///< each worker's local-store budget; 0: the default (docs/local_store.md)
   size_t overlay_bytes = 0;          ///< its overlay (code) part; 0: what the data leaves of the budget
   uint32_t tile_light_capacity = 0;  ///< lights one tile pass holds; 0: the default (512)
