@@ -130,108 +130,135 @@ std::vector<double> subtileValues(const FrameRecorder& rec, const std::string& v
   return v;
 }
 
-std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& rec) {
-  const Rgba8Image base = tonemapped(frame);
-  const int strip = 12;  // legend strip under each view
-  auto canvas = [&]() {
+namespace {
+
+/// The views' common drawing: the darkened frame with a legend strip below, subtile fills, the
+/// heat-scale strip.
+class ViewPainter {
+ public:
+  static constexpr int kStrip = 12;  // legend strip under each view
+  ViewPainter(const HdrImage& frame, const FrameRecorder& rec) : base_(tonemapped(frame)), rec_(rec) {}
+
+  Rgba8Image canvas() const {
     Rgba8Image im;
-    im.resize(base.width, base.height + strip);
-    for (int y = 0; y < base.height; ++y)
-      for (int x = 0; x < base.width; ++x) {
-        const uint8_t* s = base.at(x, y);
+    im.resize(base_.width, base_.height + kStrip);
+    for (int y = 0; y < base_.height; ++y)
+      for (int x = 0; x < base_.width; ++x) {
+        const uint8_t* s = base_.at(x, y);
         uint8_t* d = im.at(x, y);
         for (int c = 0; c < 3; ++c) d[c] = uint8_t(s[c] / 2);
         d[3] = 255;
       }
-    for (int y = base.height; y < im.height; ++y)
+    for (int y = base_.height; y < im.height; ++y)
       for (int x = 0; x < im.width; ++x) im.at(x, y)[3] = 255;
     return im;
-  };
-  auto fillSubtile = [&](Rgba8Image& im, int t, int s, const uint8_t rgb[3], double a) {
+  }
+  /// Subtile i (tile-major, 8 per tile) blended with rgb at opacity a.
+  void fillSubtile(Rgba8Image& im, int i, const uint8_t rgb[3], double a) const {
     int x0, y0, x1, y1;
-    subtileRect(rec, t, s, &x0, &y0, &x1, &y1);
+    subtileRect(rec_, i / 8, i % 8, &x0, &y0, &x1, &y1);
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) blend(im.at(x, y), rgb, a);
-  };
-  auto heatStrip = [&](Rgba8Image& im) {
+  }
+  void heatStrip(Rgba8Image& im) const {
     for (int x = 0; x < im.width; ++x) {
       uint8_t rgb[3];
       heatColour(im.width > 1 ? double(x) / double(im.width - 1) : 0.0, rgb);
-      for (int y = base.height + 2; y < im.height; ++y) std::copy(rgb, rgb + 3, im.at(x, y));
+      for (int y = base_.height + 2; y < im.height; ++y) std::copy(rgb, rgb + 3, im.at(x, y));
     }
-  };
-  const int n = int(rec.subtiles().size());
-  std::vector<ViewImage> views;
+  }
+  int frameHeight() const { return base_.height; }
 
+ private:
+  Rgba8Image base_;
+  const FrameRecorder& rec_;
+};
+
+ViewImage keyView(const ViewPainter& p, const FrameRecorder& rec) {
   const KeyPalette palette = makeKeyPalette(rec);
-  {
-    ViewImage v{"key", "a distinct colour per permutation key; strip: keys by use, most used first", canvas()};
-    for (int i = 0; i < n; ++i) {
-      const SubtileRecord& s = rec.subtiles()[size_t(i)];
-      if (s.passes) fillSubtile(v.image, i / 8, i % 8, palette.colours[size_t(palette.indexOf(s.key))].data(), 0.75);
-    }
-    const int k = std::max<int>(1, int(palette.keys.size()));
-    for (int x = 0; x < v.image.width; ++x)
-      for (int y = base.height + 2; y < v.image.height; ++y)
-        if (!palette.keys.empty()) std::copy_n(palette.colours[size_t(std::min(k - 1, x * k / v.image.width))].data(), 3, v.image.at(x, y));
-    views.push_back(std::move(v));
+  ViewImage v{"key", "a distinct colour per permutation key; strip: keys by use, most used first", p.canvas()};
+  for (size_t i = 0; i < rec.subtiles().size(); ++i) {
+    const SubtileRecord& s = rec.subtiles()[i];
+    if (s.passes) p.fillSubtile(v.image, int(i), palette.colours[size_t(palette.indexOf(s.key))].data(), 0.75);
   }
-  {
-    ViewImage v{"resolution_green-exact_yellow-superset_blue-resident_red-uber", "resolution kind", canvas()};
-    for (int i = 0; i < n; ++i) {
-      const SubtileRecord& s = rec.subtiles()[size_t(i)];
+  const int k = std::max<int>(1, int(palette.keys.size()));
+  for (int x = 0; x < v.image.width; ++x)
+    for (int y = p.frameHeight() + 2; y < v.image.height; ++y)
+      if (!palette.keys.empty()) std::copy_n(palette.colours[size_t(std::min(k - 1, x * k / v.image.width))].data(), 3, v.image.at(x, y));
+  return v;
+}
+
+ViewImage resolutionView(const ViewPainter& p, const FrameRecorder& rec) {
+  ViewImage v{"resolution_green-exact_yellow-superset_blue-resident_red-uber", "resolution kind", p.canvas()};
+  for (size_t i = 0; i < rec.subtiles().size(); ++i) {
+    const SubtileRecord& s = rec.subtiles()[i];
+    uint8_t rgb[3];
+    resolutionColour(s.resolution, rgb);
+    if (s.passes) p.fillSubtile(v.image, int(i), rgb, 0.7);
+  }
+  return v;
+}
+
+ViewImage heatView(const ViewPainter& p, const FrameRecorder& rec, const char* heat) {
+  double max = 0;
+  const std::vector<double> val = subtileValues(rec, heat, &max);
+  const bool cost = std::string(heat).find("cost") != std::string::npos;
+  ViewImage v{std::string(heat) + "_" + rangeName(max) + (cost ? "-ns" : "") + "-p99", "heat map, strip: 0 to p99", p.canvas()};
+  for (size_t i = 0; i < rec.subtiles().size(); ++i) {
+    if (!rec.subtiles()[i].inside) continue;
+    uint8_t rgb[3];
+    heatColour(max > 0 ? val[i] / max : 0.0, rgb);
+    p.fillSubtile(v.image, int(i), rgb, 0.8);
+  }
+  p.heatStrip(v.image);
+  return v;
+}
+
+ViewImage pixelLightsView(const ViewPainter& p, const FrameRecorder& rec) {
+  const uint16_t max = *std::max_element(rec.pixelLights().begin(), rec.pixelLights().end());
+  ViewImage v{"pixel-lights_" + rangeName(max), "lights with a non-zero contribution per pixel", p.canvas()};
+  for (int y = 0; y < rec.height(); ++y)
+    for (int x = 0; x < rec.width(); ++x) {
       uint8_t rgb[3];
-      resolutionColour(s.resolution, rgb);
-      if (s.passes) fillSubtile(v.image, i / 8, i % 8, rgb, 0.7);
+      const uint16_t c = rec.pixelLights()[size_t(y) * size_t(rec.width()) + size_t(x)];
+      heatColour(max ? double(c) / max : 0.0, rgb);
+      blend(v.image.at(x, y), rgb, 0.85);
     }
-    views.push_back(std::move(v));
+  p.heatStrip(v.image);
+  return v;
+}
+
+ViewImage overlayMissView(const ViewPainter& p, const FrameRecorder& rec) {
+  ViewImage v{"overlay-misses_red-miss_magenta-too-large", "overlay cache misses", p.canvas()};
+  const uint8_t red[3] = {255, 30, 30}, magenta[3] = {230, 0, 230};
+  for (size_t i = 0; i < rec.subtiles().size(); ++i) {
+    const SubtileRecord& s = rec.subtiles()[i];
+    if (s.cache == CacheEvent::Miss) p.fillSubtile(v.image, int(i), red, 0.75);
+    if (s.cache == CacheEvent::TooLarge) p.fillSubtile(v.image, int(i), magenta, 0.75);
   }
-  for (const char* heat : {"tile-lights", "subtile-lights", "tile-cost", "subtile-cost"}) {
-    double max = 0;
-    const std::vector<double> val = subtileValues(rec, heat, &max);
-    const bool cost = std::string(heat).find("cost") != std::string::npos;
-    ViewImage v{std::string(heat) + "_" + rangeName(max) + (cost ? "-ns" : "") + "-p99", "heat map, strip: 0 to p99", canvas()};
-    for (int i = 0; i < n; ++i) {
-      const SubtileRecord& s = rec.subtiles()[size_t(i)];
-      if (!s.inside) continue;
-      uint8_t rgb[3];
-      heatColour(max > 0 ? val[size_t(i)] / max : 0.0, rgb);
-      fillSubtile(v.image, i / 8, i % 8, rgb, 0.8);
-    }
-    heatStrip(v.image);
-    views.push_back(std::move(v));
-  }
-  if (!rec.pixelLights().empty()) {
-    const uint16_t max = rec.pixelLights().empty() ? 0 : *std::max_element(rec.pixelLights().begin(), rec.pixelLights().end());
-    ViewImage v{"pixel-lights_" + rangeName(max), "lights with a non-zero contribution per pixel", canvas()};
-    for (int y = 0; y < rec.height(); ++y)
-      for (int x = 0; x < rec.width(); ++x) {
-        uint8_t rgb[3];
-        const uint16_t c = rec.pixelLights()[size_t(y) * size_t(rec.width()) + size_t(x)];
-        heatColour(max ? double(c) / max : 0.0, rgb);
-        blend(v.image.at(x, y), rgb, 0.85);
-      }
-    heatStrip(v.image);
-    views.push_back(std::move(v));
-  }
-  {
-    ViewImage v{"overlay-misses_red-miss_magenta-too-large", "overlay cache misses", canvas()};
-    for (int i = 0; i < n; ++i) {
-      const SubtileRecord& s = rec.subtiles()[size_t(i)];
-      const uint8_t red[3] = {255, 30, 30}, magenta[3] = {230, 0, 230};
-      if (s.cache == CacheEvent::Miss) fillSubtile(v.image, i / 8, i % 8, red, 0.75);
-      if (s.cache == CacheEvent::TooLarge) fillSubtile(v.image, i / 8, i % 8, magenta, 0.75);
-    }
-    views.push_back(std::move(v));
-  }
-  if (rec.options().validate_culling) {
-    ViewImage v{"culling-errors_green-error", "subtiles where a culled light contributes (pure green)", canvas()};
-    for (int i = 0; i < n; ++i) {
-      const uint8_t green[3] = {0, 255, 0};
-      if (rec.subtiles()[size_t(i)].culling_errors) fillSubtile(v.image, i / 8, i % 8, green, 1.0);
-    }
-    views.push_back(std::move(v));
-  }
+  return v;
+}
+
+ViewImage cullingErrorView(const ViewPainter& p, const FrameRecorder& rec) {
+  ViewImage v{"culling-errors_green-error", "subtiles where a culled light contributes (pure green)", p.canvas()};
+  const uint8_t green[3] = {0, 255, 0};
+  for (size_t i = 0; i < rec.subtiles().size(); ++i)
+    if (rec.subtiles()[i].culling_errors) p.fillSubtile(v.image, int(i), green, 1.0);
+  return v;
+}
+
+}  // namespace
+
+std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& rec) {
+  const ViewPainter painter(frame, rec);
+  std::vector<ViewImage> views;
+  views.push_back(keyView(painter, rec));
+  views.push_back(resolutionView(painter, rec));
+  for (const char* heat : {"tile-lights", "subtile-lights", "tile-cost", "subtile-cost"})
+    views.push_back(heatView(painter, rec, heat));
+  if (!rec.pixelLights().empty()) views.push_back(pixelLightsView(painter, rec));
+  views.push_back(overlayMissView(painter, rec));
+  if (rec.options().validate_culling) views.push_back(cullingErrorView(painter, rec));
   return views;
 }
 
