@@ -39,6 +39,12 @@ target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene t
 add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp)
 target_link_libraries(ts_error_report PUBLIC ts_debug_outputs ts_runtime ts_reference ts_scene)
 
+# The bench's peer row: plain float C++ tiled deferred shading compiled the way a user would
+# (-O3 -march=native); a library so tests/test_bench_peer.cpp checks it against the reference.
+add_library(ts_bench_peer STATIC bench_peer.cpp)
+target_compile_options(ts_bench_peer PRIVATE -O3 -march=native)
+target_link_libraries(ts_bench_peer PUBLIC ts_runtime ts_reference ts_scene)
+
 add_executable(tileshade
   main.cpp
   scene_loading.cpp
@@ -61,13 +67,16 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
   bench_scenes.cpp
+  bench_baselines.cpp
+  bench_feature_cost.cpp
+  bench_scaling.cpp
   cmd_error_report.cpp
   cmd_math_accuracy.cpp
 )
 # cpp-httplib (libcpp-httplib-dev): the live page of `watch --serve` (cli/watch_server.cpp).
 find_library(CPP_HTTPLIB NAMES cpp-httplib REQUIRED)
 target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
-target_link_libraries(tileshade PRIVATE ts_args ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
+target_link_libraries(tileshade PRIVATE ts_args ts_bench_peer ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the

@@ -5,8 +5,11 @@
 #include <iostream>
 #include <thread>
 
+#include "cli/bench_baselines.h"
+#include "cli/bench_feature_cost.h"
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
+#include "cli/bench_scaling.h"
 #include "cli/bench_scenes.h"
 #include "cli/catalog_loading.h"
 #include "cli/commands.h"
@@ -115,6 +118,9 @@ int runBench(const Argv& argv) {
       "a diffuse-dominant variant of the scene, overlay-cache hit rates and miss cost, LRU vs\n"
       "flush-all, grouping by key on/off, and an overlay-size sweep (table + SVG chart).\n"
       "Recording-cost rows: the frame recorder off and on, interleaved (--recording-only: just those).\n"
+      "Baselines, interleaved: the static übershader (every feature everywhere, branch-free), the\n"
+      "übershader, perm and a plain float C++ tiled-deferred peer; cost per feature per quad (cycles).\n"
+      "--scaling: only the lights x resolution table (minutes; --frames defaults to 3 there).\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
       0,
@@ -128,12 +134,23 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
+  spec.options.push_back({"scaling", "", "only the scaling table: lights 256..64k x 360p..4K (frame, culling share, ns per lit light-pixel)"});
+  spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
+  spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
   spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   long long frames;
   std::string err, label;
-  if (!args.getInt("frames", 1, 1000, 7, &frames, &err)) return fail("bench", err);
+  if (!args.getInt("frames", 1, 1000, args.has("scaling") ? 3 : 7, &frames, &err)) return fail("bench", err);
+  if (args.has("scaling")) {
+    long long max_pixels, max_lights;
+    if (!args.getInt("scaling-max-pixels", 1, 1LL << 40, 0, &max_pixels, &err) ||
+        !args.getInt("scaling-max-lights", 1, 1LL << 40, 0, &max_lights, &err))
+      return fail("bench", err);
+    if (!runScalingBench(frames, max_pixels, max_lights, &err)) return fail("bench", err);
+    return 0;
+  }
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("bench", err);
   const int cores = workerCount(0);
@@ -168,6 +185,11 @@ int runBench(const Argv& argv) {
     if (!renderReference(scene.gbuffer, scene.lights, rso, &reference_sg, &rs_sg, &err)) return fail("bench", err);
     if (!runUberRows(scene, rs, ref_f, toFloatImage(reference_sg), frames, args.has("quick"), cores, &err))
       return fail("bench", err);
+  }
+  if (!args.has("perm-only")) {
+    if (!runBaselineBench(scene, ref_f, recording_catalog, frames, &err)) return fail("bench", err);
+    runFeatureCostBench(args.has("quick"));
+    std::printf("\nkey-set table for several `build --max-keys N`: not measured, `build` has no --max-keys option.\n");
   }
   if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
   if (have != BenchCatalog::Loaded) {

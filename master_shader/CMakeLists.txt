@@ -20,10 +20,12 @@ add_library(ts_kernel_abi INTERFACE)
 target_include_directories(ts_kernel_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
-# Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>.
+# Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>; mode
+# `static` is the bench's static übershader (exact specular, TS_STATIC_UBER: no runtime
+# specialisation), never a permutation.
 add_library(ts_uber_kernels STATIC uber_kernels_archive.c)
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
-  foreach(mode exact sg)
+  foreach(mode exact sg static)
     set(target ts_uber_${mode}_${isa})
     add_library(${target} OBJECT master_shader.c)
     set(defs "")
@@ -36,6 +38,9 @@ foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
         list(APPEND defs ${macro}=0)
       endif()
     endforeach()
+    if(mode STREQUAL "static")
+      list(APPEND defs TS_STATIC_UBER=1)
+    endif()
     list(APPEND defs TS_KERNEL_ENTRY=ts_uber_${mode}_${isa})
     target_compile_definitions(${target} PRIVATE ${defs})
     target_compile_options(${target} PRIVATE ${TILESHADE_KERNEL_FLAGS} -march=${TILESHADE_ISA_MARCH_${isa}})

@@ -14,6 +14,16 @@
 #define TS_KERNEL_ENTRY ts_shade_subtile
 #endif
 
+/* TS_STATIC_UBER (defined only for the bench's static übershader, never for a permutation or the
+ * shipping übershader): no runtime specialisation at all. Every feature is evaluated on every quad
+ * and every light, branch-free, and its result selected by masks (a GPU megashader's form): no
+ * sky-quad skip, no attenuation early-out, no per-quad material or specular branches. */
+#ifdef TS_STATIC_UBER
+#define TS_SPECIALISE 0
+#else
+#define TS_SPECIALISE 1
+#endif
+
 #include "master_shader/surface.inc"
 #include "master_shader/shade_light.inc"
 #include "master_shader/store_quad.inc"
@@ -38,7 +48,7 @@ __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob*
     const vu z = vload_quad(job->gbuffer[TS_GBZ] + off, stride);
 #if PERM_SKY
     const vi sky = (vi)(z >= vusplat(0xFFFFFF00u));
-    if ((job->options & TS_OPT_SKIP_SKY_QUADS) && vall(sky)) {
+    if (TS_SPECIALISE && (job->options & TS_OPT_SKIP_SKY_QUADS) && vall(sky)) {
       if (job->pass & TS_PASS_LAST) store_sky_quad(job, qx, qy);
       ++quads_sky;
       continue;

@@ -32,7 +32,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     lvz = vsplat(L->pos[2]) - s->pz;
   }
   const vf d2 = vdot3(lvx, lvy, lvz, lvx, lvy, lvz);
-  if (job->options & TS_OPT_ATT_SKIP) {
+  if (TS_SPECIALISE && (job->options & TS_OPT_ATT_SKIP)) {
     /* Division-free early out: d2 >= cull_dist2 proves att == 0 (kernel_abi.h). */
     vi in_range = d2 < vsplat(L->cull_dist2);
 #if PERM_SKY
@@ -63,7 +63,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     }
   }
 #endif
-  if ((job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
+  if (TS_SPECIALISE && (job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
     ++st->att_skipped;
     return;
   }
@@ -78,7 +78,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf cd = -vdot3(vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2]), lx, ly, lz);
     const vf shape = vsaturate(vfma(cd, vsplat(L->spot_scale), vsplat(L->spot_offset)));
     att = att * (shape * shape);
-    if ((job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
+    if (TS_SPECIALISE && (job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
       ++st->att_skipped;
       return;
     }
@@ -127,7 +127,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   spec_light = !(L->flags & TS_LIGHT_FLAG_DIFFUSE_ONLY);
 #endif
   /* No lane facing the light: every specular term is exactly 0 (it carries saturate(N . L)). */
-  if (spec_light && s->any_spec && vany(nl > vsplat(0.0f))) {
+  if (!TS_SPECIALISE || (spec_light && s->any_spec && vany(nl > vsplat(0.0f)))) {
     const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
     const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);
     const vf inv_h = ts_rsqrt_nonneg(h2); /* h2 ~ 0 is masked off by `on` below */
@@ -142,7 +142,11 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf lobe = ts_pow_unit(x, s->spec_power);
 #endif
     const vf ks = s->spec_norm * lobe * sat_nl;
+#if TS_SPECIALISE
     const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
+#else /* TS_STATIC_UBER evaluates diffuse-only lights too: their specular is masked off */
+    const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2)) & visplat(-(int32_t)spec_light);
+#endif
 #if PERM_MAT_METALLIC
     if (s->any_metal) {
       dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);

@@ -108,11 +108,12 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   s->is_trans = (vi)(id == vusplat(TS_MATERIAL_TRANSLUCENT)) & live;
   s->is_fol = (vi)(id == vusplat(TS_MATERIAL_FOLIAGE)) & live;
   s->is_em = (vi)(id == vusplat(TS_MATERIAL_EMISSIVE)) & live;
-  s->any_skin = PERM_MAT_SKIN && vany(s->is_skin);
-  s->any_trans = PERM_MAT_TRANSLUCENT && vany(s->is_trans);
-  s->any_fol = PERM_MAT_FOLIAGE && vany(s->is_fol);
-  s->any_em = PERM_MAT_EMISSIVE && vany(s->is_em);
-  s->any_metal = PERM_MAT_METALLIC && vany(s->is_metal);
+  /* TS_STATIC_UBER: every material term on every quad (TS_SPECIALISE, master_shader.c). */
+  s->any_skin = PERM_MAT_SKIN && (!TS_SPECIALISE || vany(s->is_skin));
+  s->any_trans = PERM_MAT_TRANSLUCENT && (!TS_SPECIALISE || vany(s->is_trans));
+  s->any_fol = PERM_MAT_FOLIAGE && (!TS_SPECIALISE || vany(s->is_fol));
+  s->any_em = PERM_MAT_EMISSIVE && (!TS_SPECIALISE || vany(s->is_em));
+  s->any_metal = PERM_MAT_METALLIC && (!TS_SPECIALISE || vany(s->is_metal));
 
   s->f0r = s->f0g = s->f0b = f0;
 #if PERM_MAT_METALLIC
@@ -123,7 +124,7 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
 #else
   s->has_spec = (vi)(f0 > vsplat(0.0f)) & live;
 #endif
-  s->any_spec = vany(s->has_spec) || !(job->options & TS_OPT_DIFFUSE_FAST);
+  s->any_spec = !TS_SPECIALISE || vany(s->has_spec) || !(job->options & TS_OPT_DIFFUSE_FAST);
 
   s->skin_w = s->m * vsplat((float)TS_SKIN_MAX_WRAP);
   s->skin_inv = vsplat(1.0f);

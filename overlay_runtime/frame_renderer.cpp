@@ -35,7 +35,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));
       } else {
-        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg));
+        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg, options_.static_uber));
       }
       workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
@@ -235,6 +235,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   if (!o.isa_forced) o.isa = bestCpuIsa();
   if (!cpuSupports(o.isa)) {
     *err = std::string("this CPU cannot run ") + isaName(o.isa) + " kernels";
+    return nullptr;
+  }
+  if (o.static_uber && (o.mode != RenderMode::Uber || o.specular_sg)) {
+    *err = "the static übershader exists for uber mode with exact specular only";
     return nullptr;
   }
   LocalStoreMap map;

@@ -32,10 +32,14 @@ class KernelResolver {
 /// The host-linked übershader for an ISA and specular mode.
 ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg);
 
-/// Always the übershader (--mode uber).
+/// The static übershader (exact specular): every feature evaluated on every quad, branch-free,
+/// selected by masks (master_shader.c, TS_STATIC_UBER). Only `tileshade bench` runs it.
+ts_KernelEntry staticUberKernel(KernelIsa isa);
+
+/// Always the übershader (--mode uber); static_uber: the static one (RenderOptions::static_uber).
 class UberResolver final : public KernelResolver {
  public:
-  UberResolver(KernelIsa isa, bool specular_sg);
+  UberResolver(KernelIsa isa, bool specular_sg, bool static_uber = false);
   KernelChoice resolve(PermutationKey) override {
     return {entry_, KernelResolution::Uber, false, CacheEvent::None, 0, uber_bits_};
   }

@@ -28,6 +28,9 @@ class FrameRecorder;  // overlay_runtime/frame_recording.h
 struct RenderOptions {
   RenderMode mode = RenderMode::Uber;
   bool specular_sg = false;          ///< spherical-Gaussian specular (else exact pow)
+  /// Uber mode, exact specular: run the static übershader (no runtime specialisation; the bench's
+  /// baseline row, kernel_resolver.h) instead of the shipping one. Same image within fp16.
+  bool static_uber = false;
   int workers = 0;                   ///< 0 = all hardware threads
   CullMode cull = CullMode::Full;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches

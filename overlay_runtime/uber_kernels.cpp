@@ -5,7 +5,8 @@
 extern "C" {
 #define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc) \
   void ts_uber_exact_##name(const ts_SubtileJob*);                  \
-  void ts_uber_sg_##name(const ts_SubtileJob*);
+  void ts_uber_sg_##name(const ts_SubtileJob*);                     \
+  void ts_uber_static_##name(const ts_SubtileJob*);
 #include "permutations/kernel_isas.def"
 }
 
@@ -20,7 +21,17 @@ ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg) {
   return nullptr;  // not a row of the table: the caller's isa came from a validated source
 }
 
-UberResolver::UberResolver(KernelIsa isa, bool specular_sg) : entry_(uberKernel(isa, specular_sg)) {
+ts_KernelEntry staticUberKernel(KernelIsa isa) {
+  switch (isa) {
+#define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc) \
+  case KernelIsa::Enum: return ts_uber_static_##name;
+#include "permutations/kernel_isas.def"
+  }
+  return nullptr;
+}
+
+UberResolver::UberResolver(KernelIsa isa, bool specular_sg, bool static_uber)
+    : entry_(static_uber ? staticUberKernel(isa) : uberKernel(isa, specular_sg)) {
   PermutationKey mode;
   mode.set(Feature::SpecSg, specular_sg);
   uber_bits_ = uberKey(mode).bits;

@@ -59,6 +59,14 @@ target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_referen
 target_compile_options(kernel_tests PRIVATE -Wno-psabi)
 catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
+# The bench's baseline rows (static übershader, float C++ peer) render the right image.
+add_executable(bench_tests
+  main.cpp
+  test_bench_baselines.cpp
+)
+target_link_libraries(bench_tests PRIVATE ts_test_support ts_runtime ts_reference ts_bench_peer)
+catch_discover_tests(bench_tests TEST_PREFIX "bench: " PROPERTIES TIMEOUT 120)
+
 # The tile pipeline end to end: accuracy against the reference, exactness across options, hard cases.
 add_executable(pipeline_tests
   main.cpp

@@ -1,0 +1,126 @@
+// cli/bench_feature_cost.cpp — cost per feature per quad: each row's synthetic subtile classifies
+// as a base key plus one feature (overlay_runtime/synthetic_subtile.h); the kernel is called on it
+// repeatedly and its best time per call turned into cycles at the calibrated clock.
+#include "cli/bench_feature_cost.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "overlay_runtime/kernel_resolver.h"
+#include "overlay_runtime/synthetic_subtile.h"
+#include "permutations/kernel_isa.h"
+
+namespace tileshade::cli {
+
+double measureCoreGhz() {
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    uint64_t iters = 20000000, acc = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    // 8 dependent adds per iteration: 8 cycles (the loop counter runs beside them).
+    asm volatile(
+        "1:\n\t"
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+        "dec %1\n\tjnz 1b\n"
+        : "+r"(acc), "+r"(iters));
+    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, 8.0 * 20000000.0 / ns);
+  }
+  return best;
+}
+
+namespace {
+
+struct Job {
+  SyntheticSubtile st;
+  std::vector<uint16_t> out = std::vector<uint16_t>(TS_TILE_SIZE * TS_SUBTILE_H * 4);
+  std::vector<float> accum = std::vector<float>(3 * TS_SUBTILE_PIXELS);
+  ts_KernelCounters counters{};
+  ts_SubtileJob job{};
+  uint32_t lights = 0;
+  explicit Job(PermutationKey key) : st(makeSyntheticSubtile(key, 0)) {
+    for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = st.planes[p].data();
+    job.row_stride = TS_TILE_SIZE;
+    job.options = TS_OPT_ALL;
+    for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+      job.lights[t] = st.lights[t].data();
+      job.list[t] = st.lists[t].data();
+      job.count[t] = uint32_t(st.lights[t].size());
+      lights += job.count[t];
+    }
+    job.pass = TS_PASS_FIRST | TS_PASS_LAST;
+    job.planes = reinterpret_cast<const float(*)[4]>(st.planes4.data());
+    job.frame = &st.frame;
+    job.origin = &st.origin;
+    job.tables = &st.tables;
+    job.accum = accum.data();
+    job.out_rgba = out.data();
+    job.out_stride = TS_TILE_SIZE;
+    job.counters = &counters;
+  }
+};
+
+/// Best (minimum over repetitions) nanoseconds per kernel call.
+double nsPerCall(ts_KernelEntry entry, const ts_SubtileJob& job, int calls) {
+  double best = 1e30;
+  for (int rep = 0; rep < 7; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < calls; ++i) entry(&job);
+    best = std::min(best, std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / calls);
+  }
+  return best;
+}
+
+}  // namespace
+
+void runFeatureCostBench(bool quick) {
+  const KernelIsa isa = bestCpuIsa();
+  const ts_KernelEntry uber = uberKernel(isa, false), stat = staticUberKernel(isa);
+  const double ghz = measureCoreGhz();
+  PermutationKey base;
+  for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights}) base.set(f, true);
+  struct Row {
+    std::string name;
+    std::vector<Feature> add;
+  };
+  const std::vector<Row> rows = {
+      {"base: standard, 4 diffuse-only points", {}},
+      {"+ specular (lights and albedo)", {Feature::SpecularLights, Feature::SpecularAlbedo}},
+      {"+ metallic", {Feature::MatMetallic, Feature::SpecularAlbedo, Feature::SpecularLights}},
+      {"+ skin", {Feature::MatSkin}},
+      {"+ translucent", {Feature::MatTranslucent}},
+      {"+ foliage", {Feature::MatFoliage}},
+      {"+ emissive", {Feature::MatEmissive}},
+      {"+ 4 spot lights", {Feature::LightSpot}},
+      {"+ 4 line lights", {Feature::LightLine}},
+      {"+ clip planes (1 light)", {Feature::ClipPlanes}},
+      {"+ stencil mask (1 light)", {Feature::StencilMask}},
+      {"+ sky pixels", {Feature::Sky}},
+  };
+  const int calls = quick ? 200 : 2000;
+  std::printf("\ncost per feature per quad (%s kernels, one thread; cycles = ns x %.2f GHz, the clock calibrated by\n"
+              "a dependent-add chain: this VM gives perf no cycle counter)\n",
+              isaName(isa), ghz);
+  std::printf("%-40s %6s %10s %10s %11s %10s %10s %11s\n", "synthetic subtile (32 quads)", "lights", "uber cyc/q",
+              "delta", "cyc/q/light", "static c/q", "delta", "static/uber");
+  double base_u = 0, base_s = 0;
+  for (const Row& r : rows) {
+    PermutationKey key = base;
+    for (Feature f : r.add) key.set(f, true);
+    Job j(key);
+    const double cu = nsPerCall(uber, j.job, calls) * ghz / TS_QUADS_PER_SUBTILE;
+    const double cs = nsPerCall(stat, j.job, calls) * ghz / TS_QUADS_PER_SUBTILE;
+    if (r.add.empty()) base_u = cu, base_s = cs;
+    std::printf("%-40s %6u %10.0f %+10.0f %11.1f %10.0f %+10.0f %10.2fx\n", r.name.c_str(), j.lights, cu, cu - base_u,
+                cu / std::max(1u, j.lights), cs, cs - base_s, cs / cu);
+  }
+  std::printf("cyc/q: cycles per 4x4 quad per kernel call (all its lights); delta: against the base row. Every\n"
+              "quad of these subtiles holds each material present (the worst case for per-quad branches).\n");
+}
+
+}  // namespace tileshade::cli

@@ -1,0 +1,64 @@
+// cli/bench_scaling.cpp — the scaling table: how frame time, the fixed phases and culling grow with
+// lights and resolution (the default scene generated per cell, rendered by the uber pipeline).
+#include "cli/bench_scaling.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "cli/bench_baselines.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "scene/default_scene.h"
+#include "scene/worker_count.h"
+
+namespace tileshade::cli {
+
+bool runScalingBench(long long frames, long long max_pixels, long long max_lights, std::string* err) {
+  struct Res {
+    const char* name;
+    int w, h;
+  };
+  const Res resolutions[] = {{"360p", 640, 360}, {"720p", 1280, 720}, {"1080p", 1920, 1080}, {"4K", 3840, 2160}};
+  const int light_counts[] = {256, 1024, 4096, 16384, 65536};
+  auto renderer = FrameRenderer::create(RenderOptions{}, err);
+  if (!renderer) return false;
+  std::printf("\nscaling (uber, %d workers, %lld frames per cell after a warm-up; default scene per cell)\n",
+              workerCount(0), frames);
+  std::printf("%-6s %7s %10s %18s %7s %7s %9s %9s %9s %9s\n", "res", "lights", "median ms", "p25..p75 ms", "cull %",
+              "fixed %", "ns/lp/c", "shade ns", "tile lts", "sub lts");
+  for (const Res& r : resolutions) {
+    if (max_pixels > 0 && (long long)r.w * r.h > max_pixels) continue;
+    for (int n : light_counts) {
+      if (max_lights > 0 && n > max_lights) continue;
+      const Scene scene = makeDefaultScene(DefaultSceneParams{r.w, r.h, n, 1});
+      HdrImage img;
+      FrameStats fs;
+      std::vector<double> ms;
+      FrameStats sum;
+      for (long long f = 0; f <= frames; ++f) {
+        if (!renderer->render(scene.gbuffer, scene.lights, &img, &fs, err)) return false;
+        if (f == 0) continue;
+        ms.push_back(fs.frame_seconds * 1e3);
+        sum.add(fs);
+      }
+      const Spread s = spreadOf(ms);
+      const double cull = double(sum.cull_tile_ns + sum.cull_subtile_ns);
+      const double fixed = cull + double(sum.dma_in_ns + sum.dma_out_ns + sum.scan_ns);
+      const double phases = fixed + double(sum.shade_ns);
+      const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
+      const double tiles = double(std::max<uint64_t>(1, fs.tiles - fs.tiles_all_sky));
+      const double subtiles = double(std::max<uint64_t>(1, fs.subtiles));
+      std::printf("%-6s %7d %10.2f %8.2f..%-9.2f %6.1f%% %6.1f%% %9.3f %9.3f %9.1f %9.1f\n", r.name, n, s.median, s.p25,
+                  s.p75, phases > 0 ? 100.0 * cull / phases : 0.0, phases > 0 ? 100.0 * fixed / phases : 0.0,
+                  s.median * 1e6 * fs.workers / lit, double(sum.shade_ns) / double(frames) / lit,
+                  double(fs.tile_light_refs) / tiles, double(fs.subtile_light_refs) / subtiles);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("cull %%: tile + subtile culling of the summed phase time; fixed %%: culling + DMA in/out + scan;\n"
+              "ns/lp/c: median frame x workers per lit light-pixel; shade ns: kernel time per lit light-pixel;\n"
+              "tile lts / sub lts: mean lights per non-sky tile / per shaded subtile after culling.\n");
+  return true;
+}
+
+}  // namespace tileshade::cli
