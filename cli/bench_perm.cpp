@@ -122,42 +122,38 @@ BenchCatalog loadBenchCatalog(const Arguments& args, std::shared_ptr<const Catal
   return BenchCatalog::Loaded;
 }
 
-int runPermBench(const PermBenchInput& in) {
-  const Catalog& catalog = *in.catalog;
-  const PermutationKey exact_mode{};  // the bench scene shades with exact specular
-  KernelIsa isa;
-  if (!catalog.chooseIsa(exact_mode, &isa)) {
-    std::printf("\nperm rows skipped: catalog %s has no übershader %s for an ISA this CPU runs\n",
-                in.catalog_label.c_str(), keyToId(uberKey(exact_mode)).c_str());
-    return 0;
-  }
-  const SweepBudget budget = sweepBudget(catalog, isa, exact_mode);
-  std::string err;
-  LocalStoreMap map;
-  if (!planLocalStore(kDefaultLocalStoreBytes, 0, kDefaultTileLightCapacity, &map, &err)) {
-    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
-    return 1;
-  }
-  const Scene variant = makeDiffuseVariant(*in.scene);
+namespace {
 
+/// The interleaved configurations of the perm tables and where each group of rows starts.
+struct PermConfigs {
+  std::vector<BenchConfig> configs;
+  size_t policy_first = 0, sweep_first = 0;
+  RenderOptions perm;
+};
+
+PermConfigs permConfigs(const PermBenchInput& in, KernelIsa isa, const SweepBudget& budget, const LocalStoreMap& map,
+                        const Scene* variant) {
+  PermConfigs pc;
   RenderOptions uber_o;
   uber_o.isa = isa;
   uber_o.isa_forced = true;
   RenderOptions perm_o = uber_o;
   perm_o.mode = RenderMode::Perm;
   perm_o.catalog = in.catalog;
-  std::vector<BenchConfig> configs = {{"uber", in.scene, uber_o, 0},
-                                      {"perm", in.scene, perm_o, map.overlay_bytes},
-                                      {"diffuse variant: uber", &variant, uber_o, 0},
-                                      {"diffuse variant: perm", &variant, perm_o, map.overlay_bytes}};
+  pc.perm = perm_o;
+  std::vector<BenchConfig>& configs = pc.configs;
+  configs = {{"uber", in.scene, uber_o, 0},
+             {"perm", in.scene, perm_o, map.overlay_bytes},
+             {"diffuse variant: uber", variant, uber_o, 0},
+             {"diffuse variant: perm", variant, perm_o, map.overlay_bytes}};
   if (!in.quick) {  // rows 4, 5: how much of perm's gain uber's run-time diffuse-fast path already has
     RenderOptions u = uber_o, p = perm_o;
     u.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
     p.kernel_options &= ~TS_OPT_DIFFUSE_FAST;
-    configs.push_back({"diffuse variant: uber no diffuse-fast", &variant, u, 0});
-    configs.push_back({"diffuse variant: perm no diffuse-fast", &variant, p, map.overlay_bytes});
+    configs.push_back({"diffuse variant: uber no diffuse-fast", variant, u, 0});
+    configs.push_back({"diffuse variant: perm no diffuse-fast", variant, p, map.overlay_bytes});
   }
-  const size_t policy_first = configs.size();
+  pc.policy_first = configs.size();
   if (!in.quick) {
     RenderOptions o = perm_o;
     o.eviction = EvictionPolicy::FlushAll;
@@ -166,47 +162,26 @@ int runPermBench(const PermBenchInput& in) {
     o.group_by_key = false;
     configs.push_back({"perm no group-by-key", in.scene, o, map.overlay_bytes});
   }
-  const size_t sweep_first = configs.size();
-  const std::vector<SweepStep> steps = sweepSteps(budget, map.overlay_bytes, in.quick);
-  for (const SweepStep& st : steps) {
+  pc.sweep_first = configs.size();
+  for (const SweepStep& st : sweepSteps(budget, map.overlay_bytes, in.quick)) {
     RenderOptions o = perm_o;
     o.overlay_bytes = st.bytes;
     configs.push_back({"perm overlay " + st.label, in.scene, o, st.bytes});
   }
+  return pc;
+}
 
-  std::printf("\nperm rows: catalog %s (%zu blobs; %zu for %s exact specular, mean %.1f KiB, largest %.1f KiB, "
-              "übershader %.1f KiB), %zu configurations, one cold frame each, then %lld frames interleaved "
-              "round-robin\n",
-              in.catalog_label.c_str(), catalog.entries().size(), budget.blobs, isaName(isa),
-              kib(budget.mean_blob), kib(double(budget.largest_blob)), kib(double(budget.uber_bytes)),
-              configs.size(), in.frames);
-  HdrImage variant_ref;
-  ReferenceStats vrs;
-  if (!renderReference(variant.gbuffer, variant.lights, ReferenceOptions{}, &variant_ref, &vrs, &err)) {
-    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
-    return 1;
-  }
-  const FloatImage variant_ref_f = toFloatImage(variant_ref);
-  std::vector<BenchResult> res;
-  if (!measureInterleaved(configs, in.frames, &res, &err)) {
-    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
-    return 1;
-  }
-  if (!res[0].ok() || !res[1].ok()) {
-    std::printf("perm rows skipped: %s\n", (!res[0].ok() ? res[0] : res[1]).skipped.c_str());
-    return 0;
-  }
-
-  const double uber_ms = res[0].medianMs();
+void printPermVsUber(const PermBenchInput& in, const PermConfigs& pc, const std::vector<BenchResult>& res,
+                     const FloatImage& variant_ref_f) {
   std::printf("\n%-36s %9s %8s %9s %8s %9s %10s %10s %10s %5s\n", "perm vs uber", "median ms", "vs uber",
               "shade ms", "shade x", "other ms", "p99 rel", "max rel", "px!=uber", "keys");
   printErrorRow("uber", res[0], res[0], *in.reference, false);
   printErrorRow("perm", res[1], res[0], *in.reference, true);
   printErrorRow("diffuse variant: uber", res[2], res[2], variant_ref_f, false);
   printErrorRow("diffuse variant: perm", res[3], res[2], variant_ref_f, true);
-  if (policy_first == 6) {
-    printErrorRow(configs[4].name, res[4], res[4], variant_ref_f, false);
-    printErrorRow(configs[5].name, res[5], res[4], variant_ref_f, true);
+  if (pc.policy_first == 6) {
+    printErrorRow(pc.configs[4].name, res[4], res[4], variant_ref_f, false);
+    printErrorRow(pc.configs[5].name, res[5], res[4], variant_ref_f, true);
   }
   std::printf("vs uber / shade x: speed-up of the median frame / of the median shade phase (kernels + overlay\n"
               "loads, summed over workers) against the uber row above it; other ms: DMA, scan and culling\n"
@@ -215,9 +190,11 @@ int runPermBench(const PermBenchInput& in) {
               "standard (0): %.1f%% of shaded subtile passes need no specular code (scene: %.1f%%). Its rows are\n"
               "compared with its own reference; 'vs uber' is against the uber row of the same G-buffer.\n",
               diffuseOnlyShare(res[3].steady), diffuseOnlyShare(res[1].steady));
+}
 
-  printCacheFigures(res[1], res[0], map.overlay_bytes);
-
+void printCacheTable(const PermBenchInput& in, const PermConfigs& pc, const std::vector<BenchResult>& res,
+                     KernelIsa isa, size_t overlay_bytes) {
+  const double uber_ms = res[0].medianMs();
   std::printf("\n%-30s %8s %10s %8s %9s %9s %8s %8s %9s %8s %8s\n", "overlay cache (perm)", "ovl KiB",
               "median ms", "vs uber", "hit% 1st", "hit% stdy", "miss/fr", "evict/fr", "KiB ld/fr", "exact%",
               "px!=uber");
@@ -232,50 +209,97 @@ int runPermBench(const PermBenchInput& in) {
                 hitRatePercent(s), (unsigned long long)s.misses, (unsigned long long)s.evictions,
                 kib(double(s.bytes_loaded)), exactPercent(s), differingPixels(res[0].image, r.image));
   };
-  cacheRow({"perm LRU (default)", in.scene, perm_o, map.overlay_bytes}, res[1]);
-  for (size_t i = policy_first; i < sweep_first; ++i) cacheRow(configs[i], res[i]);
+  cacheRow({"perm LRU (default)", in.scene, pc.perm, overlay_bytes}, res[1]);
+  for (size_t i = pc.policy_first; i < pc.sweep_first; ++i) cacheRow(pc.configs[i], res[i]);
   std::printf("overlay-size sweep (LRU, grouped; '1 blob' = room for the largest %s blob beside the übershader):\n",
               isaName(isa));
-  cacheRow({"perm overlay default", in.scene, perm_o, map.overlay_bytes}, res[1]);
-  for (size_t i = sweep_first; i < configs.size(); ++i) cacheRow(configs[i], res[i]);
+  cacheRow({"perm overlay default", in.scene, pc.perm, overlay_bytes}, res[1]);
+  for (size_t i = pc.sweep_first; i < pc.configs.size(); ++i) cacheRow(pc.configs[i], res[i]);
   std::printf("hit%%: hits / (hits + misses) of the first (cold) and the last frame; miss/fr, evict/fr, KiB ld/fr\n"
               "and exact%% (resolutions served by an exact permutation) of the last frame; px!=uber: pixels that\n"
               "differ from the uber row (expected 0). A key whose blob can never fit counts one miss, then\n"
               "hits on the pinned übershader.\n");
+}
 
-  {  // a third miss-cost estimate: slope of frame time over misses across the sweep rows without uber
-    std::vector<std::pair<double, double>> xy;  // misses per frame, median ms
-    auto take = [&](const BenchResult& r) {
-      if (r.ok() && r.steady.overlay.resolved_uber == 0) xy.push_back({double(r.steady.overlay.misses), r.medianMs()});
-    };
-    take(res[1]);
-    for (size_t i = sweep_first; i < configs.size(); ++i) take(res[i]);
-    double mx = 0, my = 0, sxx = 0, sxy = 0;
-    for (const auto& [x, y] : xy) mx += x / double(xy.size()), my += y / double(xy.size());
-    for (const auto& [x, y] : xy) sxx += (x - mx) * (x - mx), sxy += (x - mx) * (y - my);
-    if (xy.size() >= 3 && sxx > 0)
-      std::printf("miss cost from the sweep: slope of median frame ms over misses/frame across the %zu rows that\n"
-                  "never fall back to the übershader = %.2f us of frame time per miss (%.0f..%.0f misses/frame; noise-limited)\n",
-                  xy.size(), sxy / sxx * 1e3, std::min_element(xy.begin(), xy.end())->first,
-                  std::max_element(xy.begin(), xy.end())->first);
-  }
+/// A third miss-cost estimate: slope of frame time over misses across the sweep rows without uber.
+void printMissSlope(const PermConfigs& pc, const std::vector<BenchResult>& res) {
+  std::vector<std::pair<double, double>> xy;  // misses per frame, median ms
+  auto take = [&](const BenchResult& r) {
+    if (r.ok() && r.steady.overlay.resolved_uber == 0) xy.push_back({double(r.steady.overlay.misses), r.medianMs()});
+  };
+  take(res[1]);
+  for (size_t i = pc.sweep_first; i < pc.configs.size(); ++i) take(res[i]);
+  double mx = 0, my = 0, sxx = 0, sxy = 0;
+  for (const auto& [x, y] : xy) mx += x / double(xy.size()), my += y / double(xy.size());
+  for (const auto& [x, y] : xy) sxx += (x - mx) * (x - mx), sxy += (x - mx) * (y - my);
+  if (xy.size() >= 3 && sxx > 0)
+    std::printf("miss cost from the sweep: slope of median frame ms over misses/frame across the %zu rows that\n"
+                "never fall back to the übershader = %.2f us of frame time per miss (%.0f..%.0f misses/frame; noise-limited)\n",
+                xy.size(), sxy / sxx * 1e3, std::min_element(xy.begin(), xy.end())->first,
+                std::max_element(xy.begin(), xy.end())->first);
+}
 
+bool plotSweep(const PermBenchInput& in, const PermConfigs& pc, const std::vector<BenchResult>& res, KernelIsa isa,
+               size_t overlay_bytes, std::string* err) {
   std::vector<SweepPoint> points;
-  points.push_back({kib(double(map.overlay_bytes)), res[1].medianMs(), hitRatePercent(res[1].steady.overlay),
+  points.push_back({kib(double(overlay_bytes)), res[1].medianMs(), hitRatePercent(res[1].steady.overlay),
                     exactPercent(res[1].steady.overlay)});
-  for (size_t i = sweep_first; i < configs.size(); ++i)
+  for (size_t i = pc.sweep_first; i < pc.configs.size(); ++i)
     if (res[i].ok())
-      points.push_back({kib(double(configs[i].overlay_bytes)), res[i].medianMs(),
+      points.push_back({kib(double(pc.configs[i].overlay_bytes)), res[i].medianMs(),
                         hitRatePercent(res[i].steady.overlay), exactPercent(res[i].steady.overlay)});
   const std::string title = "tileshade perm: overlay size sweep (" + std::string(isaName(isa)) + ", " +
                             std::to_string(res[1].steady.workers) + " workers, " +
                             std::to_string(in.scene->gbuffer.width) + "x" + std::to_string(in.scene->gbuffer.height) + ")";
-  if (!writeSweepPlot(in.plot_path, title, points, uber_ms, &err)) {
-    std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
-    return 1;
-  }
+  if (!writeSweepPlot(in.plot_path, title, points, res[0].medianMs(), err)) return false;
   std::printf("wrote %s (frame ms and hit rate against overlay KiB)\n", in.plot_path.c_str());
-  return 0;
+  return true;
+}
+
+int benchFailure(const std::string& err) {
+  std::fprintf(stderr, "tileshade bench: %s\n", err.c_str());
+  return 1;
+}
+
+}  // namespace
+
+int runPermBench(const PermBenchInput& in) {
+  const Catalog& catalog = *in.catalog;
+  const PermutationKey exact_mode{};  // the bench scene shades with exact specular
+  KernelIsa isa;
+  if (!catalog.chooseIsa(exact_mode, &isa)) {
+    std::printf("\nperm rows skipped: catalog %s has no übershader %s for an ISA this CPU runs\n",
+                in.catalog_label.c_str(), keyToId(uberKey(exact_mode)).c_str());
+    return 0;
+  }
+  const SweepBudget budget = sweepBudget(catalog, isa, exact_mode);
+  std::string err;
+  LocalStoreMap map;
+  if (!planLocalStore(kDefaultLocalStoreBytes, 0, kDefaultTileLightCapacity, &map, &err)) return benchFailure(err);
+  const Scene variant = makeDiffuseVariant(*in.scene);
+  const PermConfigs pc = permConfigs(in, isa, budget, map, &variant);
+
+  std::printf("\nperm rows: catalog %s (%zu blobs; %zu for %s exact specular, mean %.1f KiB, largest %.1f KiB, "
+              "übershader %.1f KiB), %zu configurations, one cold frame each, then %lld frames interleaved "
+              "round-robin\n",
+              in.catalog_label.c_str(), catalog.entries().size(), budget.blobs, isaName(isa),
+              kib(budget.mean_blob), kib(double(budget.largest_blob)), kib(double(budget.uber_bytes)),
+              pc.configs.size(), in.frames);
+  HdrImage variant_ref;
+  ReferenceStats vrs;
+  if (!renderReference(variant.gbuffer, variant.lights, ReferenceOptions{}, &variant_ref, &vrs, &err))
+    return benchFailure(err);
+  std::vector<BenchResult> res;
+  if (!measureInterleaved(pc.configs, in.frames, &res, &err)) return benchFailure(err);
+  if (!res[0].ok() || !res[1].ok()) {
+    std::printf("perm rows skipped: %s\n", (!res[0].ok() ? res[0] : res[1]).skipped.c_str());
+    return 0;
+  }
+  printPermVsUber(in, pc, res, toFloatImage(variant_ref));
+  printCacheFigures(res[1], res[0], map.overlay_bytes);
+  printCacheTable(in, pc, res, isa, map.overlay_bytes);
+  printMissSlope(pc, res);
+  return plotSweep(in, pc, res, isa, map.overlay_bytes, &err) ? 0 : benchFailure(err);
 }
 
 }  // namespace tileshade::cli

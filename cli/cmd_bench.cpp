@@ -134,6 +134,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
+  spec.options.push_back({"baselines-only", "", "only the baseline table (static uber, uber, perm, float C++ peer) and the cost per feature"});
   spec.options.push_back({"scaling", "", "only the scaling table: lights 256..64k x 360p..4K (frame, culling share, ns per lit light-pixel)"});
   spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
@@ -177,6 +178,11 @@ int runBench(const Argv& argv) {
     return fail("bench", err);
   const FloatImage ref_f = toFloatImage(reference);
 
+  if (args.has("baselines-only")) {
+    if (!runBaselineBench(scene, ref_f, recording_catalog, frames, &err)) return fail("bench", err);
+    runFeatureCostBench(args.has("quick"));
+    return 0;
+  }
   if (!args.has("perm-only")) {
     HdrImage reference_sg;
     ReferenceOptions rso;
