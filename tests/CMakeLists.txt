@@ -64,7 +64,6 @@ catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
 # The bench's baseline rows (static übershader, float C++ peer) render the right image.
 add_executable(bench_tests
-  main.cpp
   test_bench_baselines.cpp
 )
 target_link_libraries(bench_tests PRIVATE ts_test_support ts_runtime ts_reference ts_bench_peer)
