@@ -18,6 +18,7 @@ add_library(ts_runtime STATIC
   subtile_scan.cpp
   tile_debug_passes.cpp
   synthetic_subtile.cpp
+  tile_light_bins.cpp
   tile_passes.cpp
   tile_worker.cpp
   uber_kernels.cpp

@@ -88,6 +88,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     ctx_.lights_visible = setup.visibleLights();
+    if (options_.light_bins && options_.cull != CullMode::None) {
+      bins_.build(setup, gbuffer.width, gbuffer.height);
+      ctx_.bins = &bins_;
+    }
     FrameSetup all_lights;
     std::vector<uint8_t> visible;
     if (FrameRecorder* rec = options_.recorder) {
@@ -206,6 +210,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   std::vector<std::unique_ptr<TileWorker>> workers_;
   std::vector<std::thread> threads_;
   FrameContext ctx_;
+  TileLightBins bins_;  ///< per-frame light bins (storage reused across frames)
   std::atomic<int> next_tile_{0};
   int tile_count_ = 0;
   std::mutex mutex_;

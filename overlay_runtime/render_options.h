@@ -33,6 +33,9 @@ struct RenderOptions {
   bool static_uber = false;
   int workers = 0;                   ///< 0 = all hardware threads
   CullMode cull = CullMode::Full;
+  /// Bin the frame's lights to tiles by screen rectangle once per frame (tile_light_bins.h), so a
+  /// tile's cull reads only its bin instead of every visible light. Same lists, same bits.
+  bool light_bins = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

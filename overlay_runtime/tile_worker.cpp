@@ -100,6 +100,20 @@ void TileWorker::cullTile(const RegionBounds* bounds, int x0, int y0, int x1, in
   }
 }
 
+// The same list from the tile's bin (every light in it passes the rectangle test): the exact
+// volume tests only, in the same order, 16 at a time with the next batch prefetched.
+void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile) {
+  tile_list_.clear();
+  const FrameLight* const* b = ctx_->bins->begin(tile);
+  const FrameLight* const* e = ctx_->bins->end(tile);
+  for (const FrameLight* const* p = b; p < e; p += 16) {
+    const FrameLight* const* q = std::min(e, p + 16);
+    for (const FrameLight* const* k = q; k < std::min(e, q + 16); ++k) __builtin_prefetch(*k);
+    for (const FrameLight* const* k = p; k < q; ++k)
+      if (lightTouchesRegion(**k, bounds)) tile_list_.push_back(*k);
+  }
+}
+
 void TileWorker::renderTile(int index) {
   const RenderOptions& opt = *ctx_->options;
   const int tx = index % ctx_->tiles_x, ty = index / ctx_->tiles_x;
@@ -156,7 +170,10 @@ void TileWorker::renderTile(int index) {
     } else {
       const int w = std::min(int(TS_TILE_SIZE), g.width - x0), h = std::min(int(TS_TILE_SIZE), g.height - y0);
       const RegionBounds tb = regionBounds(ctx_->setup->camera, g.width, g.height, x0, y0, x0 + w, y0 + h, zmin, zmax);
-      cullTile(&tb, x0, y0, x0 + w, y0 + h);
+      if (ctx_->bins)
+        cullTileFromBin(tb, index);
+      else
+        cullTile(&tb, x0, y0, x0 + w, y0 + h);
     }
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());

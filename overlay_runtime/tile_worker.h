@@ -10,6 +10,7 @@
 #include "overlay_runtime/local_store.h"
 #include "overlay_runtime/render_options.h"
 #include "overlay_runtime/subtile_scan.h"
+#include "overlay_runtime/tile_light_bins.h"
 #include "scene/hdr_image.h"
 
 namespace tileshade {
@@ -25,6 +26,7 @@ struct FrameContext {
   FrameRecorder* recorder = nullptr;          ///< options->recorder, or null
   const FrameSetup* all_lights = nullptr;     ///< --validate-culling: setup without the camera cull
   const std::vector<uint8_t>* visible = nullptr;  ///< --validate-culling: file index -> survived the camera cull
+  const TileLightBins* bins = nullptr;  ///< RenderOptions::light_bins: each tile's candidate lights
 };
 
 class TileWorker {
@@ -43,6 +45,7 @@ class TileWorker {
   void dmaIn(int x0, int y0);
   void dmaOut(int x0, int y0);
   void cullTile(const RegionBounds* bounds, int x0, int y0, int x1, int y1);
+  void cullTileFromBin(const RegionBounds& bounds, int tile);
   void shadePasses(int tile_x0, int tile_y0);
   /// A subtile pass after culling and classification, ready to run.
   struct PreparedSubtile {

@@ -77,6 +77,7 @@ add_executable(pipeline_tests
   test_hard_cases_lights.cpp
   test_clip_plane_scale.cpp
   test_extension_tables.cpp
+  test_light_bins.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).
