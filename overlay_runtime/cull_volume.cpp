@@ -21,6 +21,8 @@ float roundUp(double v) {
   return f;
 }
 
+bool regionFinite(const RegionBounds& r);  // below, with the other finiteness helpers
+
 double maxCornerDistance2(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
   double m = 0.0;
   for (const glm::dvec3& q : c) m = std::max(m, glm::dot(q - p, q - p));
@@ -102,6 +104,7 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   if (maxCornerDistance2(c, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
   rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));
+  rb.inputs_finite = regionFinite(rb) ? 1 : 0;
   return rb;
 }
 
@@ -226,11 +229,17 @@ bool coneOutside(const FrameLight& l, const RegionBounds& r) {
 
 }  // namespace
 
+bool lightCullInputsFinite(const FrameLight& light) {
+  return finite(light.seg_a) && finite(light.seg_b) && finite(light.sphere_center) && finite(light.reach) &&
+         finite(light.sphere_radius) && finite(light.margin);
+}
+
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region) {
-  if (!finite(light.seg_a) || !finite(light.seg_b) || !finite(light.sphere_center) ||
-      !finite(light.reach) || !finite(light.sphere_radius) || !finite(light.margin) ||
-      !regionFinite(region))
-    return true;
+  // The finiteness of each side is computed once when it was made (prepareFrame, regionBounds).
+  const bool light_finite =
+      light.cull_inputs_finite >= 0 ? light.cull_inputs_finite == 1 : lightCullInputsFinite(light);
+  const bool region_finite = region.inputs_finite >= 0 ? region.inputs_finite == 1 : regionFinite(region);
+  if (!light_finite || !region_finite) return true;
   switch (light.type) {
     case TS_LIGHT_POINT:
       return !sphereOutside(region, light.seg_a, light.reach);

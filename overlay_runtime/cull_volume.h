@@ -18,6 +18,9 @@ struct RegionBounds {
   glm::vec3 aabb_min, aabb_max;
   glm::vec3 center;            ///< bounding sphere of the corners
   float radius = 0.0f;
+  /// Whether the AABB, centre and radius are all finite: set by regionBounds(); -1 = unknown
+  /// (checked on every test).
+  int8_t inputs_finite = -1;
 };
 
 /// Bounds of pixels [x0, x1) x [y0, y1) (pixel edges, so every pixel centre is inside) whose
@@ -30,6 +33,9 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
 /// cone test for spots (SHADING_REFERENCE 3.4, 3.5), plus further separating axes against the
 /// region's corners (each one conservative on its own). NaN or Inf in any input keeps the light.
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region);
+
+/// Every float of the light's culling volumes (segment, sphere, reach, margin) is finite.
+bool lightCullInputsFinite(const FrameLight& light);
 
 /// How a light's clip planes relate to a region.
 enum class PlaneCoverage : uint8_t {

@@ -274,6 +274,7 @@ bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetu
       continue;
     }
     screenRect(f, gbuffer.camera, s.camera.position, gbuffer.width, gbuffer.height, &f);
+    f.cull_inputs_finite = lightCullInputsFinite(f) ? 1 : 0;
     if (camera_cull && !lightTouchesRegion(f, screen)) {
       ++s.lights_outside_camera;
       continue;

@@ -36,6 +36,9 @@ struct FrameLight {
   glm::vec3 spot_axis{0.0f, 0.0f, -1.0f};
   float spot_cos_outer = -1.0f, spot_sin_outer = 0.0f;  ///< cone half-angle (outer)
   float margin = 0.0f;
+  /// Whether every culling input above is finite (cull_volume.h, lightCullInputsFinite): set by
+  /// prepareFrame once per frame; -1 (a light made by hand) = checked on every test.
+  int8_t cull_inputs_finite = -1;
   /// Conservative screen rectangle [x0, x1) x [y0, y1) in pixels: the projection of the bounding
   /// sphere's box (the whole screen when that box reaches behind the camera). A tile or subtile
   /// outside it cannot receive the light: a cheap integer test before the exact ones.
