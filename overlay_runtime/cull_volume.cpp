@@ -105,6 +105,11 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   rb.center = glm::vec3(best);
   rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));
   rb.inputs_finite = regionFinite(rb) ? 1 : 0;
+  // Exactly separatedAlong's former per-test maximum (same order, so NaN corners give the same).
+  auto l1_of = [](const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+  float kmax = l1_of(rb.corners[0]);
+  for (int k = 1; k < 8; ++k) kmax = std::max(kmax, l1_of(rb.corners[k]));
+  rb.corner_l1_max = kmax;
   return rb;
 }
 
@@ -142,10 +147,12 @@ float l1(const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fab
 bool separatedAlong(const RegionBounds& r, const glm::vec3& n, const glm::vec3& a, const glm::vec3& b, float rad) {
   const float n2 = glm::dot(n, n);
   if (!(n2 > 0.0f)) return false;
-  float support = glm::dot(n, r.corners[0]), kmax = l1(r.corners[0]);
-  for (int k = 1; k < 8; ++k) {
-    support = std::max(support, glm::dot(n, r.corners[k]));
-    kmax = std::max(kmax, l1(r.corners[k]));
+  float support = glm::dot(n, r.corners[0]);
+  for (int k = 1; k < 8; ++k) support = std::max(support, glm::dot(n, r.corners[k]));
+  float kmax = r.corner_l1_max;  // precomputed by regionBounds (the same maximum)
+  if (!(kmax >= 0.0f) && !std::isnan(kmax)) {
+    kmax = l1(r.corners[0]);
+    for (int k = 1; k < 8; ++k) kmax = std::max(kmax, l1(r.corners[k]));
   }
   const float err = 1e-6f * (kmax + std::max(l1(a), l1(b)));
   return std::min(glm::dot(n, a), glm::dot(n, b)) - support > (rad + err) * std::sqrt(n2);

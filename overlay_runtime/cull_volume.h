@@ -21,6 +21,9 @@ struct RegionBounds {
   /// Whether the AABB, centre and radius are all finite: set by regionBounds(); -1 = unknown
   /// (checked on every test).
   int8_t inputs_finite = -1;
+  /// max over the corners of |x| + |y| + |z| (the float-error scale of the separating-axis
+  /// tests): set by regionBounds(); negative = computed on every test.
+  float corner_l1_max = -1.0f;
 };
 
 /// Bounds of pixels [x0, x1) x [y0, y1) (pixel edges, so every pixel centre is inside) whose
