@@ -18,8 +18,8 @@ namespace tileshade::cli {
 
 double measureCoreGhz() {
   double best = 0;
-  for (int rep = 0; rep < 5; ++rep) {
-    uint64_t iters = 20000000, acc = 0;
+  for (int rep = 0; rep < 25; ++rep) {  // short runs, best of many: a shared core preempts long ones
+    uint64_t iters = 500000, acc = 0;
     const auto t0 = std::chrono::steady_clock::now();
     // 8 dependent adds per iteration: 8 cycles (the loop counter runs beside them).
     asm volatile(
@@ -29,7 +29,7 @@ double measureCoreGhz() {
         "dec %1\n\tjnz 1b\n"
         : "+r"(acc), "+r"(iters));
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    best = std::max(best, 8.0 * 20000000.0 / ns);
+    best = std::max(best, 8.0 * 500000.0 / ns);
   }
   return best;
 }
@@ -65,10 +65,11 @@ struct Job {
   }
 };
 
-/// Best (minimum over repetitions) nanoseconds per kernel call.
-double nsPerCall(ts_KernelEntry entry, const ts_SubtileJob& job, int calls) {
+/// Best (minimum over repetitions) nanoseconds per kernel call: many short repetitions, so that
+/// on a shared machine some run without preemption.
+double nsPerCall(ts_KernelEntry entry, const ts_SubtileJob& job, int calls, int reps) {
   double best = 1e30;
-  for (int rep = 0; rep < 7; ++rep) {
+  for (int rep = 0; rep < reps; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < calls; ++i) entry(&job);
     best = std::min(best, std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / calls);
@@ -81,7 +82,7 @@ double nsPerCall(ts_KernelEntry entry, const ts_SubtileJob& job, int calls) {
 void runFeatureCostBench(bool quick) {
   const KernelIsa isa = bestCpuIsa();
   const ts_KernelEntry uber = uberKernel(isa, false), stat = staticUberKernel(isa);
-  const double ghz = measureCoreGhz();
+  double ghz = measureCoreGhz();
   PermutationKey base;
   for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights}) base.set(f, true);
   struct Row {
@@ -102,7 +103,7 @@ void runFeatureCostBench(bool quick) {
       {"+ stencil mask (1 light)", {Feature::StencilMask}},
       {"+ sky pixels", {Feature::Sky}},
   };
-  const int calls = quick ? 200 : 2000;
+  const int calls = 50, reps = quick ? 20 : 200;
   std::printf("\ncost per feature per quad (%s kernels, one thread; cycles = ns x %.2f GHz, the clock calibrated by\n"
               "a dependent-add chain: this VM gives perf no cycle counter)\n",
               isaName(isa), ghz);
@@ -113,12 +114,14 @@ void runFeatureCostBench(bool quick) {
     PermutationKey key = base;
     for (Feature f : r.add) key.set(f, true);
     Job j(key);
-    const double cu = nsPerCall(uber, j.job, calls) * ghz / TS_QUADS_PER_SUBTILE;
-    const double cs = nsPerCall(stat, j.job, calls) * ghz / TS_QUADS_PER_SUBTILE;
+    const double cu = nsPerCall(uber, j.job, calls, reps) * ghz / TS_QUADS_PER_SUBTILE;
+    const double cs = nsPerCall(stat, j.job, calls, reps) * ghz / TS_QUADS_PER_SUBTILE;
     if (r.add.empty()) base_u = cu, base_s = cs;
     std::printf("%-40s %6u %10.0f %+10.0f %11.1f %10.0f %+10.0f %10.2fx\n", r.name.c_str(), j.lights, cu, cu - base_u,
                 cu / std::max(1u, j.lights), cs, cs - base_s, cs / cu);
   }
+  ghz = std::max(ghz, measureCoreGhz());  // the clock again after the rows (best of both)
+  std::printf("clock after the rows: %.2f GHz\n", ghz);
   std::printf("cyc/q: cycles per 4x4 quad per kernel call (all its lights); delta: against the base row. Every\n"
               "quad of these subtiles holds each material present (the worst case for per-quad branches).\n");
 }
