@@ -49,6 +49,9 @@ check "compare --flip-map and --flip-hdr-map naming one file fail with no output
 check "error-report without --out fails" fails_cleanly "$work/nothing" "--out DIR is required" "$ts" error-report
 check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work/t' --width 8 --height 8 --lights 3 >/dev/null && '$ts' render --gbuffer '$work/t/gbuffer.exr' --lights '$work/t/lights.json' --out '$work/t.exr' >/dev/null && ! '$ts' compare '$work/r.exr' '$work/t.exr' 2>/dev/null"
 
+check "bench --scaling prints one row per cell within the caps" bash -c "'$ts' bench --scaling --scaling-max-pixels 230400 --scaling-max-lights 256 --frames 1 | grep -cE '^360p +256 ' | grep -qx 1"
+check "bench --scaling rejects a cap below 1" fails_cleanly "$work/none" "--scaling-max-lights" "$ts" bench --scaling --scaling-max-lights 0
+
 # tileshade scan: the master shader's PERM_* macros against the feature table.
 check "scan --help exits 0 and prints usage" bash -c "'$ts' scan --help | grep -q '^usage: tileshade scan'"
 check "scan of the real master shader exits 0" bash -c "'$ts' scan >/dev/null 2>&1"
