@@ -35,7 +35,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));
       } else {
-        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg));
+        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg, options_.static_uber));
       }
       workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
@@ -88,6 +88,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     ctx_.lights_visible = setup.visibleLights();
+    if (options_.light_bins && options_.cull != CullMode::None) {
+      bins_.build(setup, gbuffer.width, gbuffer.height);
+      ctx_.bins = &bins_;
+    }
     FrameSetup all_lights;
     std::vector<uint8_t> visible;
     if (FrameRecorder* rec = options_.recorder) {
@@ -206,6 +210,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   std::vector<std::unique_ptr<TileWorker>> workers_;
   std::vector<std::thread> threads_;
   FrameContext ctx_;
+  TileLightBins bins_;  ///< per-frame light bins (storage reused across frames)
   std::atomic<int> next_tile_{0};
   int tile_count_ = 0;
   std::mutex mutex_;
@@ -235,6 +240,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   if (!o.isa_forced) o.isa = bestCpuIsa();
   if (!cpuSupports(o.isa)) {
     *err = std::string("this CPU cannot run ") + isaName(o.isa) + " kernels";
+    return nullptr;
+  }
+  if (o.static_uber && (o.mode != RenderMode::Uber || o.specular_sg)) {
+    *err = "the static übershader exists for uber mode with exact specular only";
     return nullptr;
   }
   LocalStoreMap map;

@@ -28,8 +28,14 @@ class FrameRecorder;  // overlay_runtime/frame_recording.h
 struct RenderOptions {
   RenderMode mode = RenderMode::Uber;
   bool specular_sg = false;          ///< spherical-Gaussian specular (else exact pow)
+  /// Uber mode, exact specular: run the static übershader (no runtime specialisation; the bench's
+  /// baseline row, kernel_resolver.h) instead of the shipping one. Same image within fp16.
+  bool static_uber = false;
   int workers = 0;                   ///< 0 = all hardware threads
   CullMode cull = CullMode::Full;
+  /// Bin the frame's lights to tiles by screen rectangle once per frame (tile_light_bins.h), so a
+  /// tile's cull reads only its bin instead of every visible light. Same lists, same bits.
+  bool light_bins = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;
