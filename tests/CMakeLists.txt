@@ -95,6 +95,7 @@ add_executable(overlay_tests
   test_key_rules.cpp
   test_contracts.cpp
   test_content_hash.cpp
+  test_local_store_plan.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
