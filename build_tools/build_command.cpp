@@ -9,7 +9,6 @@
 #include <map>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "build_tools/build_outputs.h"
 #include "build_tools/build_report.h"
 #include "build_tools/catalog_writer.h"
@@ -19,6 +18,7 @@
 #include "build_tools/ninja_writer.h"
 #include "build_tools/process.h"
 #include "build_tools/profile_keys.h"
+#include "command_line/arguments.h"
 #include "permutations/blob_format.h"
 #include "permutations/trusted_files.h"
 
@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-cli::CommandSpec buildSpec(const std::string& program) {
+command_line::CommandSpec buildSpec(const std::string& program) {
   return {"build",
           program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
@@ -102,7 +102,7 @@ struct BuildOptions {
   CompilePath compile_path = CompilePath::Auto;
 };
 
-bool readOptions(const cli::Arguments& args, BuildOptions* o, std::string* err) {
+bool readOptions(const command_line::Arguments& args, BuildOptions* o, std::string* err) {
   if (!parseSpecModes(args.get("spec", "both"), &o->modes, err) || !parseIsas(args.get("isa", allIsaNames()), &o->isas, err))
     return false;
   const long long cores = std::max(1u, std::thread::hardware_concurrency());
@@ -129,7 +129,7 @@ bool readOptions(const cli::Arguments& args, BuildOptions* o, std::string* err) 
 }
 
 /// Keys from --keys, --all and --profile, plus the übershaders. *profile_seconds: the profiling.
-bool selectKeys(const cli::Arguments& args, const BuildOptions& o, KeySelection* sel, double* profile_seconds,
+bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, KeySelection* sel, double* profile_seconds,
                 std::string* err) {
   for (const std::string& file : args.all("keys")) {
     std::vector<PermutationKey> keys;
@@ -161,7 +161,7 @@ bool selectKeys(const cli::Arguments& args, const BuildOptions& o, KeySelection*
 }
 
 /// The output and cache directories exist and may be used; a --sign key is readable.
-bool prepareDirectories(const cli::Arguments& args, const BuildOptions& o, std::string* err) {
+bool prepareDirectories(const command_line::Arguments& args, const BuildOptions& o, std::string* err) {
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec || access(o.out.c_str(), W_OK) != 0) return *err = "cannot write to output directory " + o.out, false;
@@ -186,7 +186,7 @@ struct BlobsRun {
   bool catalog_written = false;     ///< ninja's catalog edge wrote it
 };
 
-NinjaPlan planOf(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel,
+NinjaPlan planOf(const command_line::Arguments& args, const BuildOptions& o, const KeySelection& sel,
                  const std::string& catalog_name) {
   NinjaPlan plan;
   plan.tool = selfExecutable();
@@ -221,7 +221,7 @@ BlobsRun buildWithNinja(const NinjaPlan& plan, int jobs) {
   return b;
 }
 
-BlobsRun buildInProcess(const cli::Arguments& args, const BuildOptions& o, const KeySelection& sel) {
+BlobsRun buildInProcess(const command_line::Arguments& args, const BuildOptions& o, const KeySelection& sel) {
   std::vector<BlobCompileRequest> requests;
   for (PermutationKey k : sel.keys)
     for (KernelIsa isa : o.isas) {
@@ -249,18 +249,14 @@ BlobsRun buildInProcess(const cli::Arguments& args, const BuildOptions& o, const
 
 int runBuildCommand(const std::vector<std::string>& argv, const std::string& program) {
   const auto t0 = std::chrono::steady_clock::now();
-  const cli::CommandSpec cmd = buildSpec(program);
-  cli::Arguments args;
+  const command_line::CommandSpec cmd = buildSpec(program);
+  command_line::Arguments args;
   std::string err;
   auto fail = [&](const std::string& m) {
     std::cerr << program << " build: " << m << "\n";
     return 1;
   };
-  if (!args.parse(cmd, argv, &err)) return fail(err);
-  if (args.wantsHelp()) {
-    std::cout << cli::helpText(cmd);
-    return 0;
-  }
+  if (int rc = command_line::handleParse(cmd, args, argv); rc >= 0) return rc;
   BuildOptions o;
   KeySelection sel;
   double profile_seconds = 0;

@@ -21,6 +21,8 @@ float roundUp(double v) {
   return f;
 }
 
+bool regionFinite(const RegionBounds& r);  // below, with the other finiteness helpers
+
 double maxCornerDistance2(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
   double m = 0.0;
   for (const glm::dvec3& q : c) m = std::max(m, glm::dot(q - p, q - p));
@@ -102,6 +104,12 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   if (maxCornerDistance2(c, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
   rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));
+  rb.inputs_finite = regionFinite(rb) ? 1 : 0;
+  // Exactly separatedAlong's former per-test maximum (same order, so NaN corners give the same).
+  auto l1_of = [](const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+  float kmax = l1_of(rb.corners[0]);
+  for (int k = 1; k < 8; ++k) kmax = std::max(kmax, l1_of(rb.corners[k]));
+  rb.corner_l1_max = kmax;
   return rb;
 }
 
@@ -139,10 +147,12 @@ float l1(const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fab
 bool separatedAlong(const RegionBounds& r, const glm::vec3& n, const glm::vec3& a, const glm::vec3& b, float rad) {
   const float n2 = glm::dot(n, n);
   if (!(n2 > 0.0f)) return false;
-  float support = glm::dot(n, r.corners[0]), kmax = l1(r.corners[0]);
-  for (int k = 1; k < 8; ++k) {
-    support = std::max(support, glm::dot(n, r.corners[k]));
-    kmax = std::max(kmax, l1(r.corners[k]));
+  float support = glm::dot(n, r.corners[0]);
+  for (int k = 1; k < 8; ++k) support = std::max(support, glm::dot(n, r.corners[k]));
+  float kmax = r.corner_l1_max;  // precomputed by regionBounds (the same maximum)
+  if (!(kmax >= 0.0f) && !std::isnan(kmax)) {
+    kmax = l1(r.corners[0]);
+    for (int k = 1; k < 8; ++k) kmax = std::max(kmax, l1(r.corners[k]));
   }
   const float err = 1e-6f * (kmax + std::max(l1(a), l1(b)));
   return std::min(glm::dot(n, a), glm::dot(n, b)) - support > (rad + err) * std::sqrt(n2);
@@ -226,11 +236,17 @@ bool coneOutside(const FrameLight& l, const RegionBounds& r) {
 
 }  // namespace
 
+bool lightCullInputsFinite(const FrameLight& light) {
+  return finite(light.seg_a) && finite(light.seg_b) && finite(light.sphere_center) && finite(light.reach) &&
+         finite(light.sphere_radius) && finite(light.margin);
+}
+
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region) {
-  if (!finite(light.seg_a) || !finite(light.seg_b) || !finite(light.sphere_center) ||
-      !finite(light.reach) || !finite(light.sphere_radius) || !finite(light.margin) ||
-      !regionFinite(region))
-    return true;
+  // The finiteness of each side is computed once when it was made (prepareFrame, regionBounds).
+  const bool light_finite =
+      light.cull_inputs_finite >= 0 ? light.cull_inputs_finite == 1 : lightCullInputsFinite(light);
+  const bool region_finite = region.inputs_finite >= 0 ? region.inputs_finite == 1 : regionFinite(region);
+  if (!light_finite || !region_finite) return true;
   switch (light.type) {
     case TS_LIGHT_POINT:
       return !sphereOutside(region, light.seg_a, light.reach);

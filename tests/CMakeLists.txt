@@ -62,6 +62,13 @@ target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_referen
 target_compile_options(kernel_tests PRIVATE -Wno-psabi)
 catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
+# The bench's baseline rows (static übershader, float C++ peer) render the right image.
+add_executable(bench_tests
+  test_bench_baselines.cpp
+)
+target_link_libraries(bench_tests PRIVATE ts_test_support ts_runtime ts_reference ts_bench_peer)
+catch_discover_tests(bench_tests TEST_PREFIX "bench: " PROPERTIES TIMEOUT 120)
+
 # The tile pipeline end to end: accuracy against the reference, exactness across options, hard cases.
 add_executable(pipeline_tests
   test_uber_accuracy.cpp
@@ -70,6 +77,7 @@ add_executable(pipeline_tests
   test_hard_cases_lights.cpp
   test_clip_plane_scale.cpp
   test_extension_tables.cpp
+  test_light_bins.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).
@@ -86,6 +94,8 @@ add_executable(overlay_tests
   test_key_parsing.cpp
   test_key_rules.cpp
   test_contracts.cpp
+  test_content_hash.cpp
+  test_local_store_plan.cpp
 )
 target_link_libraries(overlay_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(overlay_tests TEST_PREFIX "overlay: " PROPERTIES TIMEOUT 120)
@@ -113,12 +123,15 @@ add_executable(pareto_tests
 target_link_libraries(pareto_tests PRIVATE ts_test_support ts_error_report)
 catch_discover_tests(pareto_tests TEST_PREFIX "pareto: " PROPERTIES TIMEOUT 300)
 
-# The one option parser of tileshade and tileshade-build (cli/arguments.h).
+# The one option parser of tileshade and tileshade-build (command_line/arguments.h).
 add_executable(args_tests
   test_arguments.cpp
 )
 target_link_libraries(args_tests PRIVATE ts_args ts_test_main)
 catch_discover_tests(args_tests TEST_PREFIX "args: " PROPERTIES TIMEOUT 60)
+add_test(NAME "args: tileshade and tileshade-build agree on --out --help, ranges and help layout"
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/parser_agreement_test.sh $<TARGET_FILE:tileshade> $<TARGET_FILE:tileshade-build>)
+set_tests_properties("args: tileshade and tileshade-build agree on --out --help, ranges and help layout" PROPERTIES TIMEOUT 60)
 
 # End-to-end checks of the tileshade command line (exit codes, no partial output).
 add_test(NAME "cli: commands answer --help and reject bad input"
@@ -138,7 +151,19 @@ add_executable(api_tests
   test_api.cpp
 )
 target_link_libraries(api_tests PRIVATE ts_api ts_test_main)
+# Catalog::embedded() of the option tests: the tileshade executable's keys (grouping and the resident
+# slack change overlay traffic only with several permutations; the content cache holds them already).
+file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt api_test_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
+tileshade_add_permutations(TARGET api_tests NAME api_tests_embedded ISA ${TILESHADE_KERNEL_ISAS} KEYS uber ${api_test_keys})
 catch_discover_tests(api_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 120)
+# tileshade::build: buildCatalog() from a key list (compiles through the tree's content cache).
+add_executable(api_build_tests
+  test_catalog_build.cpp
+)
+target_link_libraries(api_build_tests PRIVATE ts_api_build ts_test_support)
+# The content cache the embedded blobs are built through (the sanitizer trees share the Release tree's).
+target_compile_definitions(api_build_tests PRIVATE TILESHADE_BLOB_CACHE="${TILESHADE_BLOB_CACHE}")
+catch_discover_tests(api_build_tests TEST_PREFIX "api: " PROPERTIES TIMEOUT 300)
 
 # The public API as another project sees it: install, find_package(tileshade), examples/embed_render.
 add_test(NAME "embed: the example built against the installed package writes the bytes tileshade render writes"
