@@ -175,7 +175,7 @@ bool watchedSource(const Arguments& args, std::string* source, std::string* err)
 /// The live-reload loop's settings; creates the cache folder (--cache, else the user's, else `work`'s).
 bool liveReloadConfig(const Arguments& args, const std::string& source, const std::string& work, const WatchLimits& l,
                       bool specular_sg, build::LiveReloadConfig* config, std::string* err) {
-  if (!build::parseCompilePath(args.get("compile-path", "auto"), &config->compile_path))
+  if (!build::parseCompilePath(args.get("compile-path", "driver"), &config->compile_path))
     return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)", false;
   config->source_dir = source;
   config->cache_dir = args.get("cache", defaultCacheDir());
@@ -216,8 +216,8 @@ CommandSpec watchSpec() {
            {"interval", "MS", "milliseconds between frames when nothing changes (default 200; 0: back to back)"},
            {"probe-seconds", "S", "time limit of a blob's probe (default 2)"},
            {"rebuild-keys", "N", "rebuild only the N used keys of most screen area (default: all, then the embedded set)"},
-           {"compile-path", "PATH", "auto (default), inprocess (clang's and lld's libraries in this process) or driver "
-                                    "(clang-19 and ld.lld-19 processes per blob)"},
+           {"compile-path", "PATH", "driver (default: clang-19 and ld.lld-19 processes per blob, so a crash of the compiler "
+                                    "is reported, never fatal), inprocess (clang's and lld's libraries in this process) or auto"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
            {"report", "F.html", "the HTML report of the visualisation (docs/visualisation.md), rewritten per generation"},
