@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include "reference/reference_shader.h"
+#include "scene/gbuffer.h"
 #include "scene/lights.h"
 
 namespace tileshade::ref {
@@ -45,6 +46,12 @@ struct Surface {
   uint8_t stencil = 0;
   bool specular = false;     ///< specular presence
 };
+
+/// §1, §2: decodes G-buffer pixel i at camera-relative position P (v_fallback: viewFallback()).
+Surface decodeSurface(const GBuffer& g, size_t i, const glm::dvec3& P, const glm::dvec3& v_fallback);
+
+/// The view-vector fallback: the camera's backward axis (+z of camera space) in world space.
+glm::dvec3 viewFallback(const Camera& camera);
 
 /// Adds one light's contribution to *rgb. Returns true when every mask passed and att > 0 (the
 /// "lit light-pixel" of the statistics); false means the contribution is exactly zero.

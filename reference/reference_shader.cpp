@@ -34,38 +34,6 @@ const std::array<double, 256>& srgbTable() {
   return table;
 }
 
-/// The view-vector fallback: the camera's backward axis (+z of camera space) in world space.
-glm::dvec3 viewFallback(const Camera& camera) {
-  const glm::dmat4& m = camera.world_to_camera;
-  return ref::robustNormalize(glm::dvec3(m[0][2], m[1][2], m[2][2]), glm::dvec3(0.0, 0.0, 1.0));
-}
-
-/// §1 and §2: decode pixel i at camera-relative position P.
-Surface decodeSurface(const GBuffer& g, size_t i, const glm::dvec3& P, const glm::dvec3& v_fallback) {
-  const auto& srgb = srgbTable();
-  Surface s;
-  s.P = P;
-  s.V = ref::robustNormalize(-P, v_fallback);
-  const uint32_t w0 = g.gb0[i], w1 = g.gb1[i], w2 = g.gb2[i], w3 = g.gb3[i];
-  const glm::dvec3 n(ref::decodeNormalComponent(byteOf(w0, 0)), ref::decodeNormalComponent(byteOf(w0, 1)),
-                     ref::decodeNormalComponent(byteOf(w0, 2)));
-  s.N = ref::robustNormalize(n, s.V);
-  s.power = ref::specularPower(byteOf(w0, 3) / 255.0);
-  s.albedo = glm::dvec3(srgb[byteOf(w1, 0)], srgb[byteOf(w1, 1)], srgb[byteOf(w1, 2)]);
-  const double f0 = byteOf(w1, 3) / 255.0;
-  s.m = byteOf(w2, 2) / 255.0;
-  s.material = byteOf(w2, 3);
-  const bool metallic = s.material == TS_MATERIAL_METALLIC;
-  s.specular = f0 > 0.0 || metallic;
-  s.f0 = metallic ? s.albedo : glm::dvec3(f0);
-  const glm::dvec3 E = glm::dvec3(byteOf(w3, 0) / 255.0, byteOf(w3, 1) / 255.0, byteOf(w3, 2) / 255.0) *
-                       g.irradiance_scale;
-  s.base = s.albedo * E;
-  if (s.material == TS_MATERIAL_EMISSIVE) s.base += s.albedo * s.m * TS_EMISSIVE_SCALE;
-  s.stencil = uint8_t(g.z[i] & 0xFFu);
-  return s;
-}
-
 /// §5: ambient + emission + the listed lights. Counts lit light-pixels into *lit.
 glm::dvec3 shadeSurface(const Surface& s, const std::vector<PreparedLight>& lights, const uint32_t* idx,
                         size_t count, SpecularModel model, uint64_t* lit) {
@@ -144,7 +112,7 @@ void renderBlocks(RenderJob* job, WorkerStats* st) {
       for (int x = x0; x < x1; ++x) {
         const size_t i = g.index(x, y);
         if (g.z[i] >= kSkyThreshold) continue;
-        const Surface s = decodeSurface(g, i, pos[size_t((y - y0) * kBlock + (x - x0))], job->v_fallback);
+        const Surface s = ref::decodeSurface(g, i, pos[size_t((y - y0) * kBlock + (x - x0))], job->v_fallback);
         if (s.material >= TS_MATERIAL_COUNT) ++st->unknown;
         const glm::dvec3 rgb = shadeSurface(s, lights, cand.data(), cand.size(), job->model, &st->lit);
         uint16_t* o = &job->out->rgba[4 * i];
@@ -157,6 +125,38 @@ void renderBlocks(RenderJob* job, WorkerStats* st) {
 }
 
 }  // namespace
+
+/// The view-vector fallback: the camera's backward axis (+z of camera space) in world space.
+glm::dvec3 ref::viewFallback(const Camera& camera) {
+  const glm::dmat4& m = camera.world_to_camera;
+  return ref::robustNormalize(glm::dvec3(m[0][2], m[1][2], m[2][2]), glm::dvec3(0.0, 0.0, 1.0));
+}
+
+/// §1 and §2: decode pixel i at camera-relative position P.
+Surface ref::decodeSurface(const GBuffer& g, size_t i, const glm::dvec3& P, const glm::dvec3& v_fallback) {
+  const auto& srgb = srgbTable();
+  Surface s;
+  s.P = P;
+  s.V = ref::robustNormalize(-P, v_fallback);
+  const uint32_t w0 = g.gb0[i], w1 = g.gb1[i], w2 = g.gb2[i], w3 = g.gb3[i];
+  const glm::dvec3 n(ref::decodeNormalComponent(byteOf(w0, 0)), ref::decodeNormalComponent(byteOf(w0, 1)),
+                     ref::decodeNormalComponent(byteOf(w0, 2)));
+  s.N = ref::robustNormalize(n, s.V);
+  s.power = ref::specularPower(byteOf(w0, 3) / 255.0);
+  s.albedo = glm::dvec3(srgb[byteOf(w1, 0)], srgb[byteOf(w1, 1)], srgb[byteOf(w1, 2)]);
+  const double f0 = byteOf(w1, 3) / 255.0;
+  s.m = byteOf(w2, 2) / 255.0;
+  s.material = byteOf(w2, 3);
+  const bool metallic = s.material == TS_MATERIAL_METALLIC;
+  s.specular = f0 > 0.0 || metallic;
+  s.f0 = metallic ? s.albedo : glm::dvec3(f0);
+  const glm::dvec3 E = glm::dvec3(byteOf(w3, 0) / 255.0, byteOf(w3, 1) / 255.0, byteOf(w3, 2) / 255.0) *
+                       g.irradiance_scale;
+  s.base = s.albedo * E;
+  if (s.material == TS_MATERIAL_EMISSIVE) s.base += s.albedo * s.m * TS_EMISSIVE_SCALE;
+  s.stencil = uint8_t(g.z[i] & 0xFFu);
+  return s;
+}
 
 bool renderReference(const GBuffer& gbuffer, const LightList& lights, const ReferenceOptions& options,
                      HdrImage* out, ReferenceStats* stats, std::string* err) {
@@ -174,7 +174,7 @@ bool renderReference(const GBuffer& gbuffer, const LightList& lights, const Refe
   job.cam = &cam;
   job.lights = &prepared;
   job.model = options.specular;
-  job.v_fallback = viewFallback(gbuffer.camera);
+  job.v_fallback = ref::viewFallback(gbuffer.camera);
   job.out = out;
   job.blocks_x = (gbuffer.width + kBlock - 1) / kBlock;
   job.blocks_total = job.blocks_x * ((gbuffer.height + kBlock - 1) / kBlock);
@@ -214,7 +214,7 @@ ReferencePixel shadeReferencePixel(const GBuffer& gbuffer, const LightList& ligh
   if (z >= kSkyThreshold) return result;
   const std::vector<PreparedLight> prepared = ref::prepareLights(lights, cam.position);
   const glm::dvec3 P = reconstructPosition(cam, x, y, gbuffer.width, gbuffer.height, z >> 8);
-  const Surface s = decodeSurface(gbuffer, i, P, viewFallback(gbuffer.camera));
+  const Surface s = ref::decodeSurface(gbuffer, i, P, ref::viewFallback(gbuffer.camera));
   uint64_t lit = 0;
   result.rgb = shadeSurface(s, prepared, nullptr, prepared.size(), options.specular, &lit);
   result.lit = true;
