@@ -36,7 +36,7 @@ target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene t
 
 # `tileshade error-report`: settings, interleaved measurement, Pareto front, report files (a
 # library so tests/test_error_report.cpp checks its figures against its own computation).
-add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp)
+add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp error_report_scenes.cpp)
 target_link_libraries(ts_error_report PUBLIC ts_debug_outputs ts_runtime ts_reference ts_scene)
 
 add_executable(tileshade

@@ -3,39 +3,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include <unistd.h>
-
-#include <glm/gtc/matrix_transform.hpp>
-
 #include "cli/catalog_loading.h"
 #include "cli/commands.h"
 #include "cli/error_report.h"
 
 namespace tileshade::cli {
-
-namespace {
-
-struct NamedScene {
-  std::string name, label;
-  Scene scene;
-};
-
-// The same scene seen from a world origin `shift` away: every light, clip plane and the camera
-// moved by it (SHADING_REFERENCE §5, precision far from the origin); the image is unchanged.
-Scene shiftedScene(Scene s, const glm::dvec3& shift) {
-  const glm::dmat4 back = glm::translate(glm::dmat4(1.0), -shift);
-  s.gbuffer.camera.world_to_camera = s.gbuffer.camera.world_to_camera * back;
-  s.gbuffer.camera.world_to_ndc = s.gbuffer.camera.world_to_ndc * back;
-  for (Light& l : s.lights.lights) {
-    l.position += shift;
-    l.end += shift;
-    for (int i = 0; i < l.num_clip_planes; ++i)
-      l.clip_planes[i].w -= glm::dot(glm::dvec3(l.clip_planes[i]), shift);
-  }
-  return s;
-}
-
-}  // namespace
 
 int runErrorReport(const Argv& argv) {
   CommandSpec spec{
@@ -79,30 +51,9 @@ int runErrorReport(const Argv& argv) {
   p.num_lights = int(n);
   scenes.push_back({"default", "default scene " + std::to_string(w) + "x" + std::to_string(h), makeDefaultScene(p)});
   if (!args.has("no-hard-cases")) {
-    DefaultSceneParams s11;
-    s11.width = 640;
-    s11.height = 360;
-    s11.seed = 11;
-    // Through its files, as `export-scene` writes them (the EXR stores the camera in float, which
-    // moves the picture): the scene of issue 11 exactly.
-    NamedScene exported{"seed11", "hard case: export-scene --width 640 --height 360 --seed 11 (issue 11)", {}};
-    const std::filesystem::path tmp =
-        std::filesystem::temp_directory_path() / ("tileshade-error-report-" + std::to_string(::getpid()));
-    std::error_code ec;
-    std::filesystem::create_directories(tmp, ec);
-    const Scene s11_scene = makeDefaultScene(s11);
-    const bool ok = !ec && writeGBufferExr((tmp / "gbuffer.exr").string(), s11_scene.gbuffer, &err) &&
-                    writeLightsJson((tmp / "lights.json").string(), s11_scene.lights, &err) &&
-                    readGBufferExr((tmp / "gbuffer.exr").string(), &exported.scene.gbuffer, &err) &&
-                    readLightsJson((tmp / "lights.json").string(), &exported.scene.lights, &err);
-    std::filesystem::remove_all(tmp, ec);
-    if (!ok) return fail("error-report", "seed 11 scene through " + tmp.string() + ": " + err);
-    scenes.push_back(std::move(exported));
-    DefaultSceneParams far = p;
-    far.width = int(std::min<long long>(w, 640));
-    far.height = int(std::min<long long>(h, 360));
-    scenes.push_back({"far_origin", "hard case: default scene 20 km from the world origin",
-                      shiftedScene(makeDefaultScene(far), glm::dvec3(2.0e4, 0.0, 1.2e4))});
+    std::vector<NamedScene> hard;
+    if (!errorReportHardCases(p, 640, 360, &hard, &err)) return fail("error-report", err);
+    for (NamedScene& ns : hard) scenes.push_back(std::move(ns));
   }
   for (const std::string& dir : args.all("scene")) {
     const std::filesystem::path d(dir);
@@ -140,13 +91,27 @@ int runErrorReport(const Argv& argv) {
     if (!measureScene(ns.scene, settings, int(frames), catalogs, &r, &err)) return fail("error-report", ns.label + ": " + err);
     std::printf("\n%s (%dx%d, %zu lights; reference %.1f ms)\n", r.label.c_str(), r.width, r.height, r.lights,
                 r.reference_seconds * 1e3);
-    std::printf("%-18s %9s %15s %8s %10s %10s %8s %10s %10s %6s %s\n", "setting", "median ms", "IQR ms", "ns/lp/c",
-                "max rel", "p99 rel", "PSNR", "LDR-FLIP", "HDR-FLIP", "front", "perm px!=uber");
-    for (const ReportPoint& pt : r.points)
-      std::printf("%-18s %9.3f %7.3f-%-7.3f %8.3f %10.2e %10.2e %8.2f %10.2e %10.2e %6s %lld\n", pt.setting.name.c_str(),
-                  pt.median_ms, pt.q1_ms, pt.q3_ms, pt.ns_per_lit_px_core, pt.compare.max_rel, pt.compare.p99_rel,
-                  std::isfinite(pt.compare.psnr_db) ? pt.compare.psnr_db : 999.0, pt.ldr_flip_mean, pt.hdr_flip_mean,
-                  pt.on_front ? "yes" : "", (long long)pt.perm_pixels_differing);
+    std::printf("speed: %lld interleaved repetitions per setting (after a warm-up round), %d workers; IQR = spread of\n"
+                "its frames; vs shipping = median and IQR of its frame minus the shipping frame of the same round,\n"
+                "'not resolved' when that IQR contains 0 (the difference is smaller than the spread)\n",
+                frames, r.points.empty() ? 0 : r.points[0].workers);
+    std::printf("%-16s %9s %15s %8s %24s %10s %10s %8s %10s %10s %6s %5s %6s\n", "setting", "median ms", "IQR ms",
+                "ns/lp/c", "vs shipping ms (IQR)", "max rel", "p99 rel", "PSNR", "LDR-FLIP", "HDR-FLIP", "front", "bound",
+                "perm!=");
+    for (const ReportPoint& pt : r.points) {
+      char vs[64];
+      if (pt.setting.shipping) std::snprintf(vs, sizeof vs, "-");
+      else
+        std::snprintf(vs, sizeof vs, "%+.3f (%+.3f..%+.3f)%s", pt.vs_shipping_ms, pt.vs_shipping_q1, pt.vs_shipping_q3,
+                      pt.speed_resolved ? "" : " nr");
+      std::printf("%-16s %9.3f %7.3f-%-7.3f %8.3f %24s %10.2e %10.2e %8.2f %10.2e %10.2e %6s %5s %6lld\n",
+                  pt.setting.name.c_str(), pt.median_ms, pt.q1_ms, pt.q3_ms, pt.ns_per_lit_px_core, vs,
+                  pt.compare.max_rel, pt.compare.p99_rel, std::isfinite(pt.compare.psnr_db) ? pt.compare.psnr_db : 999.0,
+                  pt.ldr_flip_mean, pt.hdr_flip_mean, pt.on_front ? "yes" : "", pt.within_bound ? "ok" : "OVER",
+                  (long long)pt.perm_pixels_differing);
+    }
+    std::printf("(nr: not resolved; bound: the setting's documented error bound, docs/error_report.md; perm!=: pixels\n"
+                "where --mode perm differs from uber, -1 = not checked)\n");
     reports.push_back(std::move(r));
   }
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());

@@ -18,13 +18,11 @@ namespace tileshade::cli {
 
 namespace {
 
-// The kernel's rsqrt estimate (ts_rsqrt_nonneg) with `steps` Newton steps; steps = 3 is
-// bit-identical to the kernel's function (checked below before it is reported).
-vf rsqrtSteps(vf x, int steps) {
-  const vf half_x = vsplat(0.5f) * x;
-  vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
-  for (int i = 0; i < steps; ++i) y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  return y;
+// ts_pow_unit built from the fast tier's cores (TS_MATH_FAST_EXP_LOG = 1), as that kernel has it.
+vf powUnitFast(vf x, vf y) {
+  const vf t = y * ts_log2_normal_deg5(x);
+  const vf r = ts_exp2_in_range_deg5(vmax(t, vsplat(-126.0f)));
+  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
 constexpr float floatOf(uint32_t bits) { return std::bit_cast<float>(bits); }
@@ -118,7 +116,8 @@ int runMathAccuracy(const Argv& argv) {
       "max error in ULPs of the float result, max relative error, and ns per call (16 lanes at a\n"
       "time on one core, best of 7). Exhaustive over every float of the stated range, which covers\n"
       "the inputs the kernel uses; pow is sampled (two arguments). The rsqrt rows show the\n"
-      "kernel's estimate with 1, 2 and 3 (shipping) Newton steps.",
+      "kernel's estimate with 1, 2 and 3 (shipping) Newton steps; the 'fast' rows the degree-5\n"
+      "exp2/log2 tier (TS_MATH_FAST_EXP_LOG, measured for speed and image error by error-report).",
       {},
       0,
       0};
@@ -139,14 +138,13 @@ int runMathAccuracy(const Argv& argv) {
       {"ts_log2", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2, log2d, 1e-30, 0.01f, 1},
       {"ts_log2", "(1, 2^24] every float", bitsOf(1.0f) + 1, bitsOf(16777216.0f), ts_log2, log2d, 1e-30, 1, 1000},
       {"ts_rsqrt_nonneg", "[1, 4) every float (= all normals)", bitsOf(1.0f), bitsOf(4.0f) - 1, ts_rsqrt_nonneg, rsqrtd, 0, 0.01f, 100},
-      {"rsqrt 2 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return rsqrtSteps(x, 2); }, rsqrtd, 0, 0.01f, 100},
-      {"rsqrt 1 Newton step", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return rsqrtSteps(x, 1); }, rsqrtd, 0, 0.01f, 100},
+      {"rsqrt 2 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 2); }, rsqrtd, 0, 0.01f, 100},
+      {"rsqrt 1 Newton step", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 1); }, rsqrtd, 0, 0.01f, 100},
+      {"exp2 fast (deg 5)", "[-126, -2^-20] every float", bitsOf(-std::ldexp(1.0f, -20)), bitsOf(-126.0f), ts_exp2_in_range_deg5, exp2d, 0, -30, 0},
+      {"exp2 fast (deg 5)", "[2^-20, 127] every float", bitsOf(std::ldexp(1.0f, -20)), bitsOf(127.0f), ts_exp2_in_range_deg5, exp2d, 0, 0, 30},
+      {"log2 fast (deg 5)", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2_normal_deg5, log2d, 1e-30, 0.01f, 1},
+      {"log2 fast (deg 5)", "(1, 2^24] every float", bitsOf(1.0f) + 1, bitsOf(16777216.0f), ts_log2_normal_deg5, log2d, 1e-30, 1, 1000},
   };
-  // The 3-step local copy must be the kernel's function before its rows stand for it.
-  for (float x : {1.0f, 1.5f, 2.0f, 3.999f, 1e-10f, 7e12f}) {
-    const vf a = rsqrtSteps(vsplat(x), 3), b = ts_rsqrt_nonneg(vsplat(x));
-    if (bitsOf(a[0]) != bitsOf(b[0])) return fail("math-accuracy", "rsqrt copy differs from ts_rsqrt_nonneg");
-  }
   std::printf("%-22s %-36s %14s %10s %12s %14s %8s\n", "function", "input range", "floats", "max ULP", "max rel",
               "worst x", "ns/call");
   for (const Row& r : rows) {
@@ -157,13 +155,20 @@ int runMathAccuracy(const Argv& argv) {
     std::fflush(stdout);
   }
   // pow on the specular domain: x in (0, 1], n in [2, 2048]; sampled, results >= 2^-24 only.
-  for (float n : {2.0f, 16.0f, 128.0f, 1024.0f, 2048.0f}) {
+  struct PowRow {
+    float n;
+    bool fast;
+  };
+  for (const PowRow pr : {PowRow{2, false}, PowRow{16, false}, PowRow{128, false}, PowRow{1024, false},
+                          PowRow{2048, false}, PowRow{16, true}, PowRow{2048, true}}) {
+    const float n = pr.n;
+    const auto pow_f = [pr](vf x, vf y) { return pr.fast ? powUnitFast(x, y) : ts_pow_unit(x, y); };
     Accuracy a;
     for (uint32_t b = bitsOf(std::ldexp(1.0f, -24)); b <= bitsOf(1.0f); b += 7) {
       const float x = floatOf(b);
       const double w = std::pow(double(x), double(n));
       if (w < std::ldexp(1.0, -24)) continue;
-      const double got = ts_pow_unit(vsplat(x), vsplat(n))[0];
+      const double got = pow_f(vsplat(x), vsplat(n))[0];
       const double d = std::fabs(got - w);
       if (d / ulpAt(w) > a.max_ulp) {
         a.max_ulp = d / ulpAt(w);
@@ -173,10 +178,10 @@ int runMathAccuracy(const Argv& argv) {
       ++a.count;
     }
     char name[64], range[64];
-    std::snprintf(name, sizeof name, "ts_pow_unit n=%g", double(n));
+    std::snprintf(name, sizeof name, pr.fast ? "pow fast n=%g" : "ts_pow_unit n=%g", double(n));
     std::snprintf(range, sizeof range, "(0, 1], every 7th float, x^n >= 2^-24");
     std::printf("%-22s %-36s %14llu %10.2f %12.3e %14.7g %8.3f\n", name, range, (unsigned long long)a.count, a.max_ulp,
-                a.max_rel, a.worst_x, nsPerCall([n](vf x) { return ts_pow_unit(x, vsplat(n)); }, 0.5f, 1.0f));
+                a.max_rel, a.worst_x, nsPerCall([&pow_f, n](vf x) { return pow_f(x, vsplat(n)); }, 0.5f, 1.0f));
     std::fflush(stdout);
   }
   std::printf("\nULP: |kernel - double| in units of the last place of the float nearest the double result.\n"

@@ -7,11 +7,15 @@
 
 #include "overlay_runtime/catalog.h"
 #include "overlay_runtime/render_options.h"
+#include "reference/rounding_bound.h"
 #include "scene/default_scene.h"
 #include "scene/flip.h"
 #include "scene/image_compare.h"
 
 namespace tileshade::cli {
+
+/// The shipping accuracy target: max relative error per channel (beyond it: the rounding bound).
+constexpr double kShippingMaxRel = 4e-3;
 
 /// One setting of the approximations: a name, what it changes, and the render options.
 struct ReportSetting {
@@ -19,6 +23,14 @@ struct ReportSetting {
   std::string what;
   RenderOptions options;
   bool shipping = false;  ///< the default `render` setting
+  /// The documented error bound of the setting (docs/error_report.md, "Settings"), which every
+  /// scene, hard cases included, must keep (tests `pareto: error-report bounds ...`):
+  /// exact_bound: the shipping accuracy (every channel within 4e-3 relative or the per-pixel
+  /// light-vector rounding bound, reference/rounding_bound.h; p99 <= 1e-3); else p99 rel and
+  /// HDR-FLIP mean at most these.
+  bool exact_bound = true;
+  double p99_bound = 1e-3;
+  double hdr_flip_bound = 1.0;
 };
 
 /// Every approximation alone (on and off against the shipping setting) and the shipping
@@ -37,8 +49,13 @@ struct WorstPixel {
 struct ReportPoint {
   ReportSetting setting;
   // Speed: frames interleaved with every other setting's.
-  std::vector<double> frame_ms;
+  std::vector<double> frame_ms;  ///< one per round (frame_ms.size() repetitions)
   double median_ms = 0, q1_ms = 0, q3_ms = 0, min_ms = 0, max_ms = 0;
+  /// Against the shipping setting, round by round (the two frames of a round ran back to back):
+  /// median and quartiles of this frame minus the shipping frame. Resolved when that IQR excludes
+  /// 0; else the difference is smaller than the spread ("not resolved").
+  double vs_shipping_ms = 0, vs_shipping_q1 = 0, vs_shipping_q3 = 0;
+  bool speed_resolved = false;
   uint64_t lit_light_pixels = 0;
   int workers = 0;
   double ns_per_lit_px_core = 0;  ///< median frame x workers / lit light-pixels (of this setting)
@@ -47,6 +64,9 @@ struct ReportPoint {
   double ldr_flip_mean = 0, hdr_flip_mean = 0, hdr_flip_p99 = 0, hdr_flip_max = 0;
   std::vector<WorstPixel> worst;
   int64_t perm_pixels_differing = -1;  ///< perm (embedded catalog) vs uber, -1 when not checked
+  /// exact_bound settings: the per-pixel check against 4e-3 + the rounding bound.
+  RoundingBoundCheck bound;
+  bool within_bound = false;  ///< the setting's documented bound holds on this scene
   bool on_front = false;
 };
 
@@ -61,6 +81,18 @@ struct SceneReport {
   FlipMap shipping_map, worst_map;  ///< HDR-FLIP maps of the shipping and the worst setting
   std::string worst_name;
 };
+
+/// A scene of the report: short id (file names), what it is, the scene.
+struct NamedScene {
+  std::string name, label;
+  Scene scene;
+};
+
+/// The hard cases (SHADING_REFERENCE §5, issue 11): "seed11", the built-in scene with seed 11
+/// through its export files (the EXR's float camera), and "far_origin", `base` 20 km from the world
+/// origin; each at most max_width x max_height (seed11: exactly that size, 640x360 is the issue's).
+bool errorReportHardCases(const DefaultSceneParams& base, int max_width, int max_height,
+                          std::vector<NamedScene>* out, std::string* err);
 
 /// Renders the scene's reference once, then every setting `frames` times interleaved (after one
 /// warm-up frame each), and computes each setting's errors, worst pixels and, with catalogs

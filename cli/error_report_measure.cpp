@@ -18,11 +18,18 @@ std::vector<ReportSetting> errorReportSettings() {
     tweak(r.options);
     s.push_back(r);
   };
+  // An approximation's documented bound (docs/error_report.md, "Settings"): p99 rel, HDR-FLIP mean.
+  auto bound = [&](double p99, double hdr_flip) {
+    s.back().exact_bound = false;
+    s.back().p99_bound = p99;
+    s.back().hdr_flip_bound = hdr_flip;
+  };
   add("shipping", "exact specular, LUT unpacking, att-skip, diffuse-fast, sky-skip, full culling, no cut-off",
       [](RenderOptions&) {});
   s.back().shipping = true;
   add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",
       [](RenderOptions& o) { o.specular_sg = true; });
+  bound(5e-2, 1e-2);
   add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
   add("no att-skip", "no per-quad skip of lights whose 16 attenuations are 0",
@@ -33,17 +40,32 @@ std::vector<ReportSetting> errorReportSettings() {
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });
-  for (double c : {1e-3, 1e-2, 3e-2, 1e-1}) {
+  add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
+      [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt2; });
+  bound(2e-3, 1e-3);
+  add("rsqrt 1 step", "rsqrt estimate + 1 Newton step instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
+      [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt1; });
+  bound(1e-1, 3e-2);
+  add("fast exp2/log2", "exp2, log2 (so pow) by degree-5 polynomials, ~1e-5 (kernel_math.h TS_MATH_FAST_EXP_LOG)",
+      [](RenderOptions& o) { o.kernel_math = KernelMath::FastExpLog; });  // keeps the shipping bound
+  struct CutoffBound {
+    double cutoff, p99, hdr_flip;
+  };
+  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 1e-2, 1e-2}, CutoffBound{1e-2, 1e-1, 5e-2},
+                                         CutoffBound{3e-2, 3e-1, 1e-1}, CutoffBound{1e-1, 6e-1, 2.5e-1}}) {
+    const double c = cutoff_bound.cutoff;
     char name[64], what[96];
     std::snprintf(name, sizeof name, "cutoff %g", c);
     std::snprintf(what, sizeof what, "attenuation cut where it falls to %g of its value at R/2 (smaller radius)", c);
     add(name, what,
         [c](RenderOptions& o) { o.attenuation_cutoff = c; });
+    bound(cutoff_bound.p99, cutoff_bound.hdr_flip);
   }
   add("sg + cutoff 0.01", "sg specular and the 1e-2 attenuation cut-off", [](RenderOptions& o) {
     o.specular_sg = true;
     o.attenuation_cutoff = 1e-2;
   });
+  bound(1e-1, 5e-2);
   return s;
 }
 
@@ -134,6 +156,9 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
     }
   renderers.clear();
 
+  size_t ship = 0;
+  for (size_t i = 0; i < settings.size(); ++i)
+    if (settings[i].shipping) ship = i;
   const double ppd = flipDefaultPixelsPerDegree();
   const HdrFlipReference hdr_ref(ref_f, ppd);
   const LdrFlipReference ldr_ref(ref_f, ppd);
@@ -147,6 +172,12 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
     p.min_ms = quantileOf(p.frame_ms, 0.0);
     p.max_ms = quantileOf(p.frame_ms, 1.0);
     p.ns_per_lit_px_core = p.median_ms * 1e6 * p.workers / double(std::max<uint64_t>(1, p.lit_light_pixels));
+    std::vector<double> paired;
+    for (size_t k = 0; k < p.frame_ms.size(); ++k) paired.push_back(p.frame_ms[k] - out->points[ship].frame_ms[k]);
+    p.vs_shipping_ms = quantileOf(paired, 0.5);
+    p.vs_shipping_q1 = quantileOf(paired, 0.25);
+    p.vs_shipping_q3 = quantileOf(paired, 0.75);
+    p.speed_resolved = i != ship && (p.vs_shipping_q1 > 0 || p.vs_shipping_q3 < 0);
     const FloatImage test = toFloatImage(images[i]);
     if (!compareImages(ref_f, test, &p.compare, err)) return false;
     FlipMap hdr, ldr;
@@ -156,6 +187,14 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
     p.hdr_flip_max = hdr.quantile(1.0);
     p.ldr_flip_mean = ldr.mean();
     p.worst = worstPixels(ref_f, test, scene.gbuffer, 5);
+    if (settings[i].exact_bound) {
+      if (!checkRoundingBound(scene.gbuffer, scene.lights, reference, images[i], kShippingMaxRel, ReferenceOptions{},
+                              &p.bound, err))
+        return false;
+      p.within_bound = p.bound.beyond_bound == 0 && p.compare.p99_rel <= settings[i].p99_bound;
+    } else {
+      p.within_bound = p.compare.p99_rel <= settings[i].p99_bound && p.hdr_flip_mean <= settings[i].hdr_flip_bound;
+    }
     // The keys of the worst pixels' subtiles, from one recorded frame of the setting.
     FrameRecorder rec;
     RenderOptions ro = settings[i].options;
@@ -169,7 +208,8 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
       FrameRecorder::locate(w.x, w.y, rec.tilesX(), &tile, &slot);
       w.key = keyToNames(PermutationKey{rec.subtile(tile, slot).key});
     }
-    if (const auto& catalog = perm_catalogs[settings[i].options.specular_sg ? 1 : 0]) {
+    const auto& catalog = perm_catalogs[settings[i].options.specular_sg ? 1 : 0];
+    if (catalog && settings[i].options.kernel_math == KernelMath::Shipping) {  // tiers are übershader only
       RenderOptions po = settings[i].options;
       po.mode = RenderMode::Perm;
       po.catalog = catalog;

@@ -50,6 +50,16 @@ nlohmann::json pointJson(const ReportPoint& p) {
   j["workers"] = p.workers;
   j["lit_light_pixels"] = p.lit_light_pixels;
   j["ns_per_lit_light_pixel_per_core"] = p.ns_per_lit_px_core;
+  j["repetitions"] = p.frame_ms.size();
+  j["vs_shipping_ms"] = {{"median", p.vs_shipping_ms}, {"q1", p.vs_shipping_q1}, {"q3", p.vs_shipping_q3}};
+  j["speed_resolved"] = p.speed_resolved;
+  j["within_documented_bound"] = p.within_bound;
+  if (p.setting.exact_bound)
+    j["rounding_bound"] = {{"pixels", p.bound.pixels}, {"conditioned", p.bound.conditioned},
+                           {"beyond_bound", p.bound.beyond_bound}, {"worst_x", p.bound.worst_x},
+                           {"worst_y", p.bound.worst_y}, {"worst_ratio", p.bound.worst_ratio}};
+  else
+    j["documented_bound"] = {{"p99_rel", p.setting.p99_bound}, {"hdr_flip_mean", p.setting.hdr_flip_bound}};
   j["max_rel"] = p.compare.max_rel;
   j["p99_rel"] = p.compare.p99_rel;
   j["mean_rel"] = p.compare.mean_rel;
@@ -70,14 +80,17 @@ nlohmann::json pointJson(const ReportPoint& p) {
 
 std::string csvOf(const std::vector<SceneReport>& scenes) {
   std::ostringstream o;
-  o << "scene,setting,shipping,median_ms,q1_ms,q3_ms,min_ms,max_ms,workers,lit_light_pixels,ns_per_lit_px_core,"
-       "max_rel,p99_rel,psnr_db,ldr_flip_mean,hdr_flip_mean,hdr_flip_p99,perm_px_differing,on_front,worst_x,worst_y,"
+  o << "scene,setting,shipping,repetitions,median_ms,q1_ms,q3_ms,min_ms,max_ms,vs_shipping_ms,vs_shipping_q1,"
+       "vs_shipping_q3,speed_resolved,workers,lit_light_pixels,ns_per_lit_px_core,within_bound,max_rel,p99_rel,psnr_db,ldr_flip_mean,hdr_flip_mean,hdr_flip_p99,perm_px_differing,on_front,worst_x,worst_y,"
        "worst_rel,worst_material,worst_key\n";
   for (const SceneReport& s : scenes)
     for (const ReportPoint& p : s.points) {
-      o << s.name << ',' << p.setting.name << ',' << (p.setting.shipping ? 1 : 0) << ',' << fmt("%.4f", p.median_ms) << ','
-        << fmt("%.4f", p.q1_ms) << ',' << fmt("%.4f", p.q3_ms) << ',' << fmt("%.4f", p.min_ms) << ',' << fmt("%.4f", p.max_ms)
+      o << s.name << ',' << p.setting.name << ',' << (p.setting.shipping ? 1 : 0) << ',' << p.frame_ms.size() << ','
+        << fmt("%.4f", p.median_ms) << ',' << fmt("%.4f", p.q1_ms) << ',' << fmt("%.4f", p.q3_ms) << ','
+        << fmt("%.4f", p.min_ms) << ',' << fmt("%.4f", p.max_ms) << ',' << fmt("%.4f", p.vs_shipping_ms) << ','
+        << fmt("%.4f", p.vs_shipping_q1) << ',' << fmt("%.4f", p.vs_shipping_q3) << ',' << (p.speed_resolved ? 1 : 0)
         << ',' << p.workers << ',' << p.lit_light_pixels << ',' << fmt("%.4f", p.ns_per_lit_px_core) << ','
+        << (p.within_bound ? 1 : 0) << ','
         << fmt("%.6e", p.compare.max_rel) << ',' << fmt("%.6e", p.compare.p99_rel) << ','
         << (std::isfinite(p.compare.psnr_db) ? fmt("%.3f", p.compare.psnr_db) : "inf") << ','
         << fmt("%.6e", p.ldr_flip_mean) << ',' << fmt("%.6e", p.hdr_flip_mean) << ',' << fmt("%.6e", p.hdr_flip_p99) << ','
@@ -226,14 +239,23 @@ bool writeErrorReport(const std::string& dir, const std::vector<SceneReport>& sc
     }
     html << "<h2>" << escapeXml(s.label) << "</h2>\n<p>" << s.width << "x" << s.height << ", " << s.lights
          << " lights; reference " << fmt("%.1f", s.reference_seconds * 1e3) << " ms.</p>\n" << svg;
-    html << "<table><tr><th>setting</th><th>median ms</th><th>IQR ms</th><th>ns/lit px/core</th><th>max rel</th>"
+    const size_t reps = s.points.empty() ? 0 : s.points[0].frame_ms.size();
+    html << "<p>Speed: " << reps << " interleaved repetitions per setting (after a warm-up round). IQR: the spread of a "
+            "setting's frames. vs shipping: median (IQR) of its frame minus the shipping frame of the same round; "
+            "<b>not resolved</b> when that IQR contains 0, i.e. the difference is smaller than the spread.</p>\n";
+    html << "<table><tr><th>setting</th><th>median ms</th><th>IQR ms</th><th>ns/lit px/core</th><th>vs shipping ms</th>"
+            "<th>bound</th><th>max rel</th>"
             "<th>p99 rel</th><th>PSNR dB</th><th>LDR-FLIP</th><th>HDR-FLIP</th><th>HDR-FLIP p99</th><th>perm px != uber</th>"
             "<th>worst pixel (x,y): rel, material, key</th></tr>\n";
     for (const ReportPoint& p : s.points) {
       html << "<tr" << (p.on_front ? " class=\"front\"" : "") << "><td title=\"" << escapeXml(p.setting.what) << "\">"
            << escapeXml(p.setting.name) << (p.setting.shipping ? " (shipping)" : "") << "</td><td>" << fmt("%.3f", p.median_ms)
            << "</td><td>" << fmt("%.3f", p.q1_ms) << "-" << fmt("%.3f", p.q3_ms) << "</td><td>" << fmt("%.3f", p.ns_per_lit_px_core)
-           << "</td><td>" << fmt("%.2e", p.compare.max_rel) << "</td><td>" << fmt("%.2e", p.compare.p99_rel) << "</td><td>"
+           << "</td><td>"
+           << (p.setting.shipping ? std::string("-")
+                                  : fmt("%+.3f", p.vs_shipping_ms) + " (" + fmt("%+.3f", p.vs_shipping_q1) + ".." +
+                                        fmt("%+.3f", p.vs_shipping_q3) + ")" + (p.speed_resolved ? "" : " not resolved"))
+           << "</td><td>" << (p.within_bound ? "within" : "<b>over</b>") << "</td><td>" << fmt("%.2e", p.compare.max_rel) << "</td><td>" << fmt("%.2e", p.compare.p99_rel) << "</td><td>"
            << (std::isfinite(p.compare.psnr_db) ? fmt("%.2f", p.compare.psnr_db) : "inf") << "</td><td>"
            << fmt("%.2e", p.ldr_flip_mean) << "</td><td>" << fmt("%.2e", p.hdr_flip_mean) << "</td><td>"
            << fmt("%.2e", p.hdr_flip_p99) << "</td><td>"

@@ -7,10 +7,23 @@
 
 #define TS_INF_BITS 0x7F800000
 
+/* Accuracy tiers (compile-time, so the shipping kernel is unchanged when they are off; the
+ * host-linked übershader variants of master_shader/CMakeLists.txt set them, `error-report` measures
+ * them, `math-accuracy` tabulates them):
+ *   TS_MATH_RSQRT_STEPS  Newton steps after the rsqrt estimate: 3 (shipping), 2 or 1;
+ *   TS_MATH_FAST_EXP_LOG 1: exp2 and log2 (so pow) by degree-5 polynomials (~1e-5 relative)
+ *                        instead of degree 7 and 9 (~1e-7). */
+#ifndef TS_MATH_RSQRT_STEPS
+#define TS_MATH_RSQRT_STEPS 3
+#endif
+#ifndef TS_MATH_FAST_EXP_LOG
+#define TS_MATH_FAST_EXP_LOG 0
+#endif
+
 /* 2^xc for xc already in [-126, 127]: round-to-nearest split xc = n + f, |f| <= 0.5, 2^f by a
  * degree-7 Taylor polynomial of e^(f ln 2) (truncation < 5e-9 relative), scaled through the
  * exponent bits. The core of ts_exp2 and ts_pow_unit. */
-TS_INLINE vf ts_exp2_in_range(vf xc) {
+TS_INLINE vf ts_exp2_in_range_deg7(vf xc) {
   const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
   const vf f = (xc - n) * vsplat(0.69314718055994531f); /* |f| <= ln(2) / 2 */
   vf p = vsplat(1.0f / 5040.0f);
@@ -24,6 +37,26 @@ TS_INLINE vf ts_exp2_in_range(vf xc) {
   return p * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
 }
 
+/* The fast tier of ts_exp2_in_range_deg7: the Taylor polynomial to degree 5 (truncation
+ * f^6 / 720 < 2.5e-6 relative). */
+TS_INLINE vf ts_exp2_in_range_deg5(vf xc) {
+  const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
+  const vf f = (xc - n) * vsplat(0.69314718055994531f);
+  vf p = vsplat(1.0f / 120.0f);
+  p = vfma(p, f, vsplat(1.0f / 24.0f));
+  p = vfma(p, f, vsplat(1.0f / 6.0f));
+  p = vfma(p, f, vsplat(0.5f));
+  p = vfma(p, f, vsplat(1.0f));
+  p = vfma(p, f, vsplat(1.0f));
+  return p * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
+}
+
+#if TS_MATH_FAST_EXP_LOG
+#define ts_exp2_in_range ts_exp2_in_range_deg5
+#else
+#define ts_exp2_in_range ts_exp2_in_range_deg7
+#endif
+
 /* 2^x. x < -126 -> 0 (a denormal result would be flushed anyway), x > 127.5 -> +Inf, NaN -> NaN. */
 TS_INLINE vf ts_exp2(vf x) {
   vf r = ts_exp2_in_range(vmin(vmax(x, vsplat(-126.0f)), vsplat(127.0f)));
@@ -36,14 +69,21 @@ TS_INLINE vf ts_exp2(vf x) {
  * u = m - 1 (exact), P a degree-9 Chebyshev fit of ln(1 + u) / u on that interval (relative error
  * ~1e-7 in float, and no division; relative accuracy holds near x = 1, where pow(x, 2048) is
  * most sensitive). The core of ts_log2 and ts_pow_unit. */
-TS_INLINE vf ts_log2_normal(vf x) {
+/* The mantissa split of ts_log2_normal: x = 2^e m, u = m - 1 in [sqrt(1/2) - 1, sqrt(2) - 1). */
+TS_INLINE vf ts_log2_split(vf x, vf* e_out) {
   const vi bits = (vi)x;
   vi e = ((bits >> 23) & visplat(0xFF)) - visplat(127);
   vi mb = (bits & visplat(0x007FFFFF)) | visplat(0x3F800000); /* m in [1, 2) */
   const vi big = (vf)mb > vsplat(1.41421356f);
   mb = (vi)vsel(big, (vf)(mb - visplat(0x00800000)), (vf)mb); /* m /= 2 */
   e = e + (big & visplat(1));
-  const vf u = (vf)mb - vsplat(1.0f);
+  *e_out = __builtin_convertvector(e, vf);
+  return (vf)mb - vsplat(1.0f);
+}
+
+TS_INLINE vf ts_log2_normal_deg9(vf x) {
+  vf e;
+  const vf u = ts_log2_split(x, &e);
   vf p = vsplat(-0.07451186226757509f);
   p = vfma(p, u, vsplat(0.12806610435006951f));
   p = vfma(p, u, vsplat(-0.13266031360917081f));
@@ -54,8 +94,28 @@ TS_INLINE vf ts_log2_normal(vf x) {
   p = vfma(p, u, vsplat(0.33333345349807466f));
   p = vfma(p, u, vsplat(-0.49999988496142867f));
   p = vfma(p, u, vsplat(0.99999999938325496f));
-  return vfma(u * p, vsplat(1.44269504088896341f), __builtin_convertvector(e, vf));
+  return vfma(u * p, vsplat(1.44269504088896341f), e);
 }
+
+/* The fast tier of ts_log2_normal_deg9: a degree-5 fit of ln(1 + u) / u at the Chebyshev nodes of
+ * the same interval (relative error 8.4e-6). */
+TS_INLINE vf ts_log2_normal_deg5(vf x) {
+  vf e;
+  const vf u = ts_log2_split(x, &e);
+  vf p = vsplat(-0.14021623281128265f);
+  p = vfma(p, u, vsplat(0.2196570849519359f));
+  p = vfma(p, u, vsplat(-0.2543335636139886f));
+  p = vfma(p, u, vsplat(0.3326590581299036f));
+  p = vfma(p, u, vsplat(-0.49989480240361933f));
+  p = vfma(p, u, vsplat(1.0000037423879464f));
+  return vfma(u * p, vsplat(1.44269504088896341f), e);
+}
+
+#if TS_MATH_FAST_EXP_LOG
+#define ts_log2_normal ts_log2_normal_deg5
+#else
+#define ts_log2_normal ts_log2_normal_deg9
+#endif
 
 /* log2(x). x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ). */
 TS_INLINE vf ts_log2(vf x) {
@@ -79,18 +139,19 @@ TS_INLINE vf ts_pow_unit(vf x, vf y) {
 /* x^y for x >= 0 as exp2(y log2 x) (general; x = 0 -> 0 for y > 0). */
 TS_INLINE vf ts_pow(vf x, vf y) { return ts_exp2(y * ts_log2(x)); }
 
-/* 1/sqrt(x) for finite x >= 0: bit-trick estimate refined by three Newton steps
- * y' = y (1.5 - 0.5 x y^2) (relative error ~1e-7), without special-value guards. x = 0 gives a
- * large finite value, so callers that select a fallback for tiny x (the light at the surface
- * point, L = -V) never see a NaN. */
-TS_INLINE vf ts_rsqrt_nonneg(vf x) {
+/* 1/sqrt(x) for finite x >= 0: bit-trick estimate refined by `steps` Newton steps
+ * y' = y (1.5 - 0.5 x y^2) (3 steps: relative error ~1e-7), without special-value guards. x = 0
+ * gives a large finite value, so callers that select a fallback for tiny x (the light at the
+ * surface point, L = -V) never see a NaN. `steps` is a constant: the loop unrolls. */
+TS_INLINE vf ts_rsqrt_nonneg_steps(vf x, const int steps) {
   const vf half_x = vsplat(0.5f) * x;
   vf y = (vf)(visplat(0x5F375A86) - ((vi)x >> 1));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
-  y = y * vfma(-half_x * y, y, vsplat(1.5f));
+  for (int i = 0; i < steps; ++i) y = y * vfma(-half_x * y, y, vsplat(1.5f));
   return y;
 }
+
+/* The kernel's rsqrt: TS_MATH_RSQRT_STEPS Newton steps (3 shipping). */
+TS_INLINE vf ts_rsqrt_nonneg(vf x) { return ts_rsqrt_nonneg_steps(x, TS_MATH_RSQRT_STEPS); }
 
 /* 1/sqrt(x) with guards: x = 0 (or denormal) -> +Inf, x = +Inf -> 0, x < 0 / NaN -> NaN.
  * (A raw rsqrt(0) = Inf would make the Newton step produce NaN; rsqrt(Inf) = 0 likewise.) */

@@ -35,7 +35,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));
       } else {
-        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg));
+        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg, options_.kernel_math));
       }
       workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
@@ -235,6 +235,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   if (!o.isa_forced) o.isa = bestCpuIsa();
   if (!cpuSupports(o.isa)) {
     *err = std::string("this CPU cannot run ") + isaName(o.isa) + " kernels";
+    return nullptr;
+  }
+  if (o.kernel_math != KernelMath::Shipping && (o.mode != RenderMode::Uber || o.specular_sg)) {
+    *err = "a kernel math tier other than the shipping one exists only as the exact-specular übershader (--mode uber)";
     return nullptr;
   }
   LocalStoreMap map;

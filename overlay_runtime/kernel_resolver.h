@@ -29,13 +29,23 @@ class KernelResolver {
   virtual KernelChoice resolve(PermutationKey key) = 0;
 };
 
-/// The host-linked übershader for an ISA and specular mode.
-ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg);
+/// The kernel's math accuracy tier (master_shader/kernel_math.h, TS_MATH_*): compile-time, so a
+/// tier other than Shipping is a separate host-linked übershader (exact specular, --mode uber).
+enum class KernelMath : uint8_t {
+  Shipping,    ///< rsqrt with 3 Newton steps, exp2/log2 degree 7/9 (~1e-7)
+  Rsqrt2,      ///< rsqrt with 2 Newton steps
+  Rsqrt1,      ///< rsqrt with 1 Newton step
+  FastExpLog,  ///< exp2/log2 (and pow) by degree-5 polynomials (~1e-5)
+};
+
+/// The host-linked übershader for an ISA and specular mode (and math tier: a tier other than
+/// Shipping exists for exact specular only; null for sg).
+ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg, KernelMath math = KernelMath::Shipping);
 
 /// Always the übershader (--mode uber).
 class UberResolver final : public KernelResolver {
  public:
-  UberResolver(KernelIsa isa, bool specular_sg);
+  UberResolver(KernelIsa isa, bool specular_sg, KernelMath math = KernelMath::Shipping);
   KernelChoice resolve(PermutationKey) override {
     return {entry_, KernelResolution::Uber, false, CacheEvent::None, 0, uber_bits_};
   }

@@ -7,6 +7,7 @@
 
 #include "master_shader/kernel_abi.h"
 #include "permutations/kernel_isa.h"
+#include "overlay_runtime/kernel_resolver.h"
 #include "overlay_runtime/local_store.h"
 #include "overlay_runtime/overlay_cache.h"
 #include "permutations/permutation_key.h"
@@ -23,6 +24,7 @@ enum class CullMode : uint8_t {
 
 enum class RenderMode : uint8_t { Uber, Perm };
 
+
 class FrameRecorder;  // overlay_runtime/frame_recording.h
 
 struct RenderOptions {
@@ -33,6 +35,8 @@ struct RenderOptions {
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;
+  /// Math accuracy tier; not Shipping only with mode Uber and exact specular (FrameRenderer::create).
+  KernelMath kernel_math = KernelMath::Shipping;
   KernelIsa isa = KernelIsa::Avx512;
   bool isa_forced = false;           ///< false: the best the CPU runs
   size_t local_store_bytes = kDefaultLocalStoreBytes;

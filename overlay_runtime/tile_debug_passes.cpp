@@ -124,7 +124,7 @@ void TileWorker::validateCulling(const PreparedSubtile& p, const ts_SubtileJob& 
         if (f.file_index >= in_tile_.size() || !in_tile_[f.file_index])
           take(f, (*ctx_->visible)[f.file_index] ? kStageTile : kStageCamera);
 
-  const ts_KernelEntry uber = uberKernel(opt.isa, opt.specular_sg);
+  const ts_KernelEntry uber = uberKernel(opt.isa, opt.specular_sg, opt.kernel_math);
   const ts_Light* lights[TS_LIGHT_TYPES];
   const uint16_t* lists[TS_LIGHT_TYPES];
   uint32_t count[TS_LIGHT_TYPES];

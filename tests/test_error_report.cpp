@@ -101,8 +101,97 @@ TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures 
     CHECK(p.frame_ms.size() == 2);
     CHECK(p.median_ms > 0);
   }
+  // Speed figures: ns per lit light-pixel per core and the paired difference to shipping (point 0),
+  // from the frame times: with 2 rounds the median and quartiles of the two differences are their
+  // mean, and the 1/4 and 3/4 interpolations between them.
+  for (const ReportPoint& p : rep.points) {
+    INFO(p.setting.name);
+    const double a = p.frame_ms[0] - rep.points[0].frame_ms[0], b = p.frame_ms[1] - rep.points[0].frame_ms[1];
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    CHECK(p.vs_shipping_ms == Approx(0.5 * (a + b)).margin(1e-12));
+    CHECK(p.vs_shipping_q1 == Approx(lo + 0.25 * (hi - lo)).margin(1e-12));
+    CHECK(p.vs_shipping_q3 == Approx(lo + 0.75 * (hi - lo)).margin(1e-12));
+    CHECK(p.speed_resolved == (&p != &rep.points[0] && (lo + 0.25 * (hi - lo) > 0 || lo + 0.75 * (hi - lo) < 0)));
+    const double median = 0.5 * (p.frame_ms[0] + p.frame_ms[1]);
+    CHECK(p.ns_per_lit_px_core == Approx(median * 1e6 * p.workers / double(p.lit_light_pixels)).epsilon(1e-12));
+  }
   // The shipping setting has the error of uber against the reference; the 10% cut-off is darker.
   CHECK(rep.points[2].hdr_flip_mean > rep.points[0].hdr_flip_mean);
+}
+
+namespace {
+
+// Every setting of the report on one scene, frames 1: each keeps its documented bound.
+void checkDocumentedBounds(const NamedScene& ns) {
+  const std::vector<ReportSetting> settings = errorReportSettings();
+  const std::shared_ptr<const Catalog> no_catalogs[2];
+  SceneReport rep;
+  std::string err;
+  REQUIRE(measureScene(ns.scene, settings, 1, no_catalogs, &rep, &err));
+  REQUIRE(rep.points.size() == settings.size());
+  for (const ReportPoint& pt : rep.points) {
+    INFO(ns.name << ": " << pt.setting.name << ": p99 " << pt.compare.p99_rel << " (bound " << pt.setting.p99_bound
+                 << "), HDR-FLIP " << pt.hdr_flip_mean << " (bound " << pt.setting.hdr_flip_bound << "), "
+                 << pt.bound.beyond_bound << " px beyond the rounding bound");
+    CHECK(pt.compare.p99_rel <= pt.setting.p99_bound);
+    CHECK(pt.compare.nan_b + pt.compare.inf_b == 0);
+    if (pt.setting.exact_bound) {
+      CHECK(pt.bound.pixels > 0);
+      CHECK(pt.bound.beyond_bound == 0);
+    } else {
+      CHECK(pt.hdr_flip_mean <= pt.setting.hdr_flip_bound);
+    }
+    CHECK(pt.within_bound);
+  }
+}
+
+DefaultSceneParams boundsSceneParams() {
+  DefaultSceneParams p;
+  p.width = 128;
+  p.height = 72;
+  p.num_lights = 256;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound on the default scene", "[error-report]") {
+  checkDocumentedBounds({"default", "default", makeDefaultScene(boundsSceneParams())});
+}
+
+NamedScene hardCase(const std::string& name) {
+  std::vector<NamedScene> hard;
+  std::string err;
+  REQUIRE(errorReportHardCases(boundsSceneParams(), 160, 96, &hard, &err));
+  for (NamedScene& ns : hard)
+    if (ns.name == name) return std::move(ns);
+  FAIL("no hard case " << name);
+  return {};
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound on the seed-11 scene through its files", "[error-report]") {
+  checkDocumentedBounds(hardCase("seed11"));
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound 20 km from the origin", "[error-report]") {
+  checkDocumentedBounds(hardCase("far_origin"));
+}
+
+TEST_CASE("math tiers: rsqrt steps and fast exp2/log2 are separate kernels whose images differ from shipping", "[error-report]") {
+  const Scene scene = smallScene();
+  const FloatImage shipping = renderWith(scene, RenderOptions{});
+  for (KernelMath m : {KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog}) {
+    RenderOptions o;
+    o.kernel_math = m;
+    const FloatImage img = renderWith(scene, o);
+    INFO("tier " << int(m));
+    CHECK(img.rgba != shipping.rgba);
+    RenderOptions perm = o;
+    perm.mode = RenderMode::Perm;
+    std::string err;
+    CHECK(FrameRenderer::create(perm, &err) == nullptr);  // übershader only: refused, not silently shipping
+    CHECK(err.find("übershader") != std::string::npos);
+  }
 }
 
 TEST_CASE("attenuation cut-off radius: att(R') is the cut-off fraction of att(R/2), 0 gives R", "[error-report]") {
