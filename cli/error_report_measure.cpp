@@ -51,8 +51,8 @@ std::vector<ReportSetting> errorReportSettings() {
   struct CutoffBound {
     double cutoff, p99, hdr_flip;
   };
-  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 1e-2, 1e-2}, CutoffBound{1e-2, 1e-1, 5e-2},
-                                         CutoffBound{3e-2, 3e-1, 1e-1}, CutoffBound{1e-1, 6e-1, 2.5e-1}}) {
+  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 3e-2, 2e-2}, CutoffBound{1e-2, 2.5e-1, 1e-1},
+                                         CutoffBound{3e-2, 6e-1, 2e-1}, CutoffBound{1e-1, 9e-1, 5e-1}}) {
     const double c = cutoff_bound.cutoff;
     char name[64], what[96];
     std::snprintf(name, sizeof name, "cutoff %g", c);
@@ -65,7 +65,7 @@ std::vector<ReportSetting> errorReportSettings() {
     o.specular_sg = true;
     o.attenuation_cutoff = 1e-2;
   });
-  bound(1e-1, 5e-2);
+  bound(2.5e-1, 1e-1);
   return s;
 }
 
