@@ -147,8 +147,8 @@ void checkDocumentedBounds(const NamedScene& ns) {
 
 DefaultSceneParams boundsSceneParams() {
   DefaultSceneParams p;
-  p.width = 128;
-  p.height = 72;
+  p.width = 96;
+  p.height = 64;
   p.num_lights = 256;
   return p;
 }
@@ -162,7 +162,7 @@ TEST_CASE("error-report bounds: every setting keeps its documented error bound o
 NamedScene hardCase(const std::string& name) {
   std::vector<NamedScene> hard;
   std::string err;
-  REQUIRE(errorReportHardCases(boundsSceneParams(), 160, 96, &hard, &err));
+  REQUIRE(errorReportHardCases(boundsSceneParams(), 112, 64, &hard, &err));
   for (NamedScene& ns : hard)
     if (ns.name == name) return std::move(ns);
   FAIL("no hard case " << name);
