@@ -20,15 +20,17 @@ add_library(ts_kernel_abi INTERFACE)
 target_include_directories(ts_kernel_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
-# Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>, and
-# the accuracy-tier variants of the exact one (kernel_math.h: TS_MATH_*; measured by `tileshade
-# error-report`, übershader only: blobs and the shipping entries keep kernel_math.h's defaults),
-# entry ts_uber_exact_<variant>_<isa>. The variant list is overlay_runtime/uber_kernels.cpp's.
+# Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>; mode
+# `static` is the bench's static übershader (exact specular, TS_STATIC_UBER: no runtime
+# specialisation), never a permutation; and the accuracy-tier variants of the exact one
+# (kernel_math.h: TS_MATH_*; measured by `tileshade error-report`, übershader only: blobs and the
+# shipping entries keep kernel_math.h's defaults), entry ts_uber_exact_<variant>_<isa>. The variant
+# list is overlay_runtime/uber_kernels.cpp's.
 set(TILESHADE_MATH_VARIANTS "rsqrt2:TS_MATH_RSQRT_STEPS=2" "rsqrt1:TS_MATH_RSQRT_STEPS=1"
                             "fastexplog:TS_MATH_FAST_EXP_LOG=1")
 add_library(ts_uber_kernels STATIC uber_kernels_archive.c)
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
-  set(variants "exact:" "sg:")
+  set(variants "exact:" "sg:" "static:")
   foreach(v IN LISTS TILESHADE_MATH_VARIANTS)
     list(APPEND variants "exact_${v}")
   endforeach()
@@ -52,6 +54,9 @@ foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
         list(APPEND defs ${macro}=0)
       endif()
     endforeach()
+    if(name STREQUAL "static")
+      list(APPEND defs TS_STATIC_UBER=1)
+    endif()
     list(APPEND defs TS_KERNEL_ENTRY=ts_uber_${name}_${isa})
     target_compile_definitions(${target} PRIVATE ${defs})
     target_compile_options(${target} PRIVATE ${TILESHADE_KERNEL_FLAGS} -march=${TILESHADE_ISA_MARCH_${isa}})

@@ -42,10 +42,15 @@ enum class KernelMath : uint8_t {
 /// Shipping exists for exact specular only; null for sg).
 ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg, KernelMath math = KernelMath::Shipping);
 
-/// Always the übershader (--mode uber).
+/// The static übershader (exact specular): every feature evaluated on every quad, branch-free,
+/// selected by masks (master_shader.c, TS_STATIC_UBER). Only `tileshade bench` runs it.
+ts_KernelEntry staticUberKernel(KernelIsa isa);
+
+/// Always the übershader (--mode uber); static_uber: the static one (RenderOptions::static_uber);
+/// math: the accuracy tier (RenderOptions::kernel_math; not with static_uber).
 class UberResolver final : public KernelResolver {
  public:
-  UberResolver(KernelIsa isa, bool specular_sg, KernelMath math = KernelMath::Shipping);
+  UberResolver(KernelIsa isa, bool specular_sg, bool static_uber = false, KernelMath math = KernelMath::Shipping);
   KernelChoice resolve(PermutationKey) override {
     return {entry_, KernelResolution::Uber, false, CacheEvent::None, 0, uber_bits_};
   }

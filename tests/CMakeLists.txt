@@ -62,6 +62,13 @@ target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_referen
 target_compile_options(kernel_tests PRIVATE -Wno-psabi)
 catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
+# The bench's baseline rows (static übershader, float C++ peer) render the right image.
+add_executable(bench_tests
+  test_bench_baselines.cpp
+)
+target_link_libraries(bench_tests PRIVATE ts_test_support ts_runtime ts_reference ts_bench_peer)
+catch_discover_tests(bench_tests TEST_PREFIX "bench: " PROPERTIES TIMEOUT 120)
+
 # The tile pipeline end to end: accuracy against the reference, exactness across options, hard cases.
 add_executable(pipeline_tests
   test_uber_accuracy.cpp
@@ -70,6 +77,7 @@ add_executable(pipeline_tests
   test_hard_cases_lights.cpp
   test_clip_plane_scale.cpp
   test_extension_tables.cpp
+  test_light_bins.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).
