@@ -22,26 +22,42 @@ target_include_directories(ts_kernel_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_SOU
 
 # Host-linked übershaders: one object per (ISA, specular mode), entry ts_uber_<mode>_<isa>; mode
 # `static` is the bench's static übershader (exact specular, TS_STATIC_UBER: no runtime
-# specialisation), never a permutation.
+# specialisation), never a permutation; and the accuracy-tier variants of the exact one
+# (kernel_math.h: TS_MATH_*; measured by `tileshade error-report`, übershader only: blobs and the
+# shipping entries keep kernel_math.h's defaults), entry ts_uber_exact_<variant>_<isa>. The variant
+# list is overlay_runtime/uber_kernels.cpp's.
+set(TILESHADE_MATH_VARIANTS "rsqrt2:TS_MATH_RSQRT_STEPS=2" "rsqrt1:TS_MATH_RSQRT_STEPS=1"
+                            "fastexplog:TS_MATH_FAST_EXP_LOG=1")
 add_library(ts_uber_kernels STATIC uber_kernels_archive.c)
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
-  foreach(mode exact sg static)
-    set(target ts_uber_${mode}_${isa})
+  set(variants "exact:" "sg:" "static:")
+  foreach(v IN LISTS TILESHADE_MATH_VARIANTS)
+    list(APPEND variants "exact_${v}")
+  endforeach()
+  foreach(variant IN LISTS variants)
+    string(REPLACE ":" ";" parts "${variant}")
+    list(GET parts 0 name)
+    list(LENGTH parts nparts)
+    set(math_def "")
+    if(nparts GREATER 1)
+      list(GET parts 1 math_def)
+    endif()
+    set(target ts_uber_${name}_${isa})
     add_library(${target} OBJECT master_shader.c)
-    set(defs "")
+    set(defs ${math_def})
     foreach(macro IN LISTS TILESHADE_FEATURE_MACROS)
       if(TILESHADE_FEATURE_KIND_${macro} STREQUAL "PRESENCE")
         list(APPEND defs ${macro}=1)
-      elseif(macro STREQUAL "PERM_SPEC_SG" AND mode STREQUAL "sg")
+      elseif(macro STREQUAL "PERM_SPEC_SG" AND name STREQUAL "sg")
         list(APPEND defs ${macro}=1)
       else()
         list(APPEND defs ${macro}=0)
       endif()
     endforeach()
-    if(mode STREQUAL "static")
+    if(name STREQUAL "static")
       list(APPEND defs TS_STATIC_UBER=1)
     endif()
-    list(APPEND defs TS_KERNEL_ENTRY=ts_uber_${mode}_${isa})
+    list(APPEND defs TS_KERNEL_ENTRY=ts_uber_${name}_${isa})
     target_compile_definitions(${target} PRIVATE ${defs})
     target_compile_options(${target} PRIVATE ${TILESHADE_KERNEL_FLAGS} -march=${TILESHADE_ISA_MARCH_${isa}})
     target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})

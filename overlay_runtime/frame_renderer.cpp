@@ -35,7 +35,8 @@ class ThreadedFrameRenderer final : public FrameRenderer {
         caches_.push_back(cache.get());
         resolvers_.push_back(std::move(cache));
       } else {
-        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg, options_.static_uber));
+        resolvers_.push_back(std::make_unique<UberResolver>(options_.isa, options_.specular_sg, options_.static_uber,
+                                                            options_.kernel_math));
       }
       workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
@@ -244,6 +245,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   if (o.static_uber && (o.mode != RenderMode::Uber || o.specular_sg)) {
     *err = "the static übershader exists for uber mode with exact specular only";
+    return nullptr;
+  }
+  if (o.kernel_math != KernelMath::Shipping && (o.mode != RenderMode::Uber || o.specular_sg || o.static_uber)) {
+    *err = "a kernel math tier other than the shipping one exists only as the exact-specular übershader (--mode uber)";
     return nullptr;
   }
   LocalStoreMap map;
