@@ -95,6 +95,9 @@ endif()
 if(TILESHADE_TSAN)
   target_compile_options(tileshade_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(tileshade_flags INTERFACE -fsanitize=thread)
+  # Compiled into every executable (an INTERFACE source): reports inside the uninstrumented LLVM
+  # libraries of the in-process compiler are suppressed, tileshade's own code stays checked.
+  target_sources(tileshade_flags INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/build_tools/tsan_llvm_suppressions.cpp>)
 endif()
 
 # ==== Layers, in dependency order ================================================================
