@@ -9,18 +9,9 @@
 #include <mutex>
 #include <thread>
 
+#include "build_tools/progress_line.h"
+
 namespace tileshade::build {
-
-namespace {
-
-std::string formatSeconds(double s) {
-  char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
-  return buf;
-}
-
-}  // namespace
 
 LocalBuildRun runLocalBuild(std::vector<BlobCompileRequest> requests, const std::string& cache_dir, int jobs,
                             bool terminal, std::ostream& log) {
@@ -49,11 +40,7 @@ LocalBuildRun runLocalBuild(std::vector<BlobCompileRequest> requests, const std:
     }
     if (r.ok() && r.up_to_date && run.finished < run.total) return;  // nothing to show
     const double e = elapsed();
-    std::string line = "[" + std::to_string(run.finished) + "/" + std::to_string(run.total) + "] ";
-    if (!run.failed.empty()) line += std::to_string(run.failed.size()) + " failed, ";
-    line += formatSeconds(e) + " elapsed";
-    if (run.finished < run.total)
-      line += ", ~" + formatSeconds(e / double(run.finished) * double(run.total - run.finished)) + " left";
+    const std::string line = progressLine(run.finished, run.total, run.failed.size(), e);
     const std::string what = req.stem() + (r.up_to_date ? " up to date" : r.record.cached ? " cached" : "");
     if (terminal) {
       log << "\r\033[K" << line << "  " << what << std::flush;

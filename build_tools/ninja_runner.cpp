@@ -6,19 +6,13 @@
 #include <cstdlib>
 
 #include "build_tools/process.h"
+#include "build_tools/progress_line.h"
 
 namespace tileshade::build {
 
 namespace {
 
 constexpr const char* kMarker = "@@ts ";
-
-std::string formatSeconds(double s) {
-  char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
-  return buf;
-}
 
 }  // namespace
 
@@ -35,11 +29,7 @@ NinjaRun runNinja(const std::string& ninja, const std::string& out_dir, int jobs
   };
   auto showStatus = [&] {
     const double e = elapsed();
-    std::string line = "[" + std::to_string(run.finished) + "/" + std::to_string(run.total) + "] ";
-    if (!run.failed.empty()) line += std::to_string(run.failed.size()) + " failed, ";
-    line += formatSeconds(e) + " elapsed";
-    if (run.finished > 0 && run.finished < run.total)
-      line += ", ~" + formatSeconds(e / double(run.finished) * double(run.total - run.finished)) + " left";
+    const std::string line = progressLine(run.finished, run.total, run.failed.size(), e);
     if (terminal) {
       log << "\r\033[K" << line << "  " << last_desc.substr(0, 60) << std::flush;
       status_shown = true;

@@ -43,24 +43,10 @@ struct Job {
   ts_KernelCounters counters{};
   ts_SubtileJob job{};
   uint32_t lights = 0;
-  explicit Job(PermutationKey key) : st(makeSyntheticSubtile(key, 0)) {
-    for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = st.planes[p].data();
-    job.row_stride = TS_TILE_SIZE;
-    job.options = TS_OPT_ALL;
-    for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
-      job.lights[t] = st.lights[t].data();
-      job.list[t] = st.lists[t].data();
-      job.count[t] = uint32_t(st.lights[t].size());
-      lights += job.count[t];
-    }
-    job.pass = TS_PASS_FIRST | TS_PASS_LAST;
-    job.planes = reinterpret_cast<const float(*)[4]>(st.planes4.data());
-    job.frame = &st.frame;
-    job.origin = &st.origin;
-    job.tables = &st.tables;
+  explicit Job(PermutationKey key) : st(makeSyntheticSubtile(key, 0)), job(syntheticSubtileJob(st)) {
+    for (int t = 0; t < TS_LIGHT_TYPES; ++t) lights += job.count[t];
     job.accum = accum.data();
     job.out_rgba = out.data();
-    job.out_stride = TS_TILE_SIZE;
     job.counters = &counters;
   }
 };

@@ -112,10 +112,7 @@ struct Guarded {
 
 }  // namespace
 
-KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& st) {
-  const size_t out_words = TS_TILE_SIZE * TS_SUBTILE_H * 4;
-  Guarded out(out_words * sizeof(uint16_t), 0xFF), accum(3 * TS_SUBTILE_PIXELS * sizeof(float), 0),
-      counters(sizeof(ts_KernelCounters), 0);
+ts_SubtileJob syntheticSubtileJob(const SyntheticSubtile& st) {
   ts_SubtileJob job{};
   for (int p = 0; p < TS_GBUFFER_PLANES; ++p) job.gbuffer[p] = st.planes[p].data();
   job.row_stride = TS_TILE_SIZE;
@@ -130,9 +127,17 @@ KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& st
   job.frame = &st.frame;
   job.origin = &st.origin;
   job.tables = &st.tables;
+  job.out_stride = TS_TILE_SIZE;
+  return job;
+}
+
+KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& st) {
+  const size_t out_words = TS_TILE_SIZE * TS_SUBTILE_H * 4;
+  Guarded out(out_words * sizeof(uint16_t), 0xFF), accum(3 * TS_SUBTILE_PIXELS * sizeof(float), 0),
+      counters(sizeof(ts_KernelCounters), 0);
+  ts_SubtileJob job = syntheticSubtileJob(st);
   job.accum = reinterpret_cast<float*>(accum.data());
   job.out_rgba = reinterpret_cast<uint16_t*>(out.data());
-  job.out_stride = TS_TILE_SIZE;
   job.counters = reinterpret_cast<ts_KernelCounters*>(counters.data());
   entry(&job);
   KernelRun run;

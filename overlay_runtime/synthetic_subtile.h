@@ -34,6 +34,10 @@ struct KernelRun {
   bool wrote_outside = false;
 };
 
+/// The job of one kernel call on the subtile (one pass: first and last, options TS_OPT_ALL),
+/// pointing into `subtile`; the caller sets accum, out_rgba and counters.
+ts_SubtileJob syntheticSubtileJob(const SyntheticSubtile& subtile);
+
 /// Calls `entry` once on the subtile (one pass: first and last), options TS_OPT_ALL.
 KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& subtile);
 
