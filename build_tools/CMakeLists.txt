@@ -43,6 +43,7 @@ add_library(ts_build_tool STATIC
   build_record.cpp
   build_report.cpp
   catalog_writer.cpp
+  compile_server.cpp
   direct_hash.cpp
   elf_verifier.cpp
   inprocess_compiler.cpp

@@ -13,6 +13,7 @@
 
 #include "build_tools/blob_object.h"
 #include "build_tools/build_record.h"
+#include "build_tools/compile_server.h"
 #include "build_tools/process.h"
 #include "master_shader/kernel_abi.h"
 #include "permutations/blob_format.h"
@@ -67,6 +68,30 @@ std::vector<std::string> inprocessCommand(std::vector<std::string> cmd) {
   return cmd;
 }
 
+/// Readies a library path: the module loaded and checked (inprocess), or this thread's compile
+/// server running and checked (server). Nothing to do for the driver.
+bool readyCompilePath(const Toolchain& tc, const BlobCompileRequest& req, CompilePath path, std::string* err) {
+  if (path == CompilePath::InProcess) return loadInprocessCompiler(tc, req.cache_dir, err);
+  if (path == CompilePath::Server) return threadCompileServer().start(tc, req.cache_dir, err);
+  return true;
+}
+
+/// One tool command line through a library path. False with *err empty: the tool failed (its
+/// text in *diagnostics); with *err set: the compile server died or hung (the key is refused,
+/// the next request gets a new server).
+bool runLibraryTool(CompilePath path, CompileServerOp op, const std::vector<std::string>& cmd, std::string* output,
+                    std::string* diagnostics, std::string* err) {
+  err->clear();
+  const std::vector<std::string> argv = op == CompileServerOp::Link ? cmd : inprocessCommand(cmd);
+  if (path == CompilePath::Server) return threadCompileServer().call(op, argv, output, diagnostics, err);
+  switch (op) {
+    case CompileServerOp::Preprocess: return inprocessPreprocess(argv, output, diagnostics);
+    case CompileServerOp::Compile: return inprocessCompile(argv, output, diagnostics);
+    case CompileServerOp::Link: return inprocessLink(argv, diagnostics);
+  }
+  return false;
+}
+
 bool printedAutoNote = false;
 std::mutex autoNoteMutex;
 
@@ -75,8 +100,9 @@ std::mutex autoNoteMutex;
 bool resolveCompilePath(const BlobCompileRequest& req, CompilePath* path, std::string* err) {
   if (!req.launcher.empty() || req.compile_path == CompilePath::Driver) return *path = CompilePath::Driver, true;
   std::string why = "no in-process compiler module";
-  if (!inprocessModulePath().empty()) return *path = CompilePath::InProcess, true;
-  if (req.compile_path == CompilePath::InProcess) {
+  if (!inprocessModulePath().empty())
+    return *path = req.compile_path == CompilePath::Server ? CompilePath::Server : CompilePath::InProcess, true;
+  if (req.compile_path == CompilePath::InProcess || req.compile_path == CompilePath::Server) {
     *err = why;
     return false;
   }
@@ -121,14 +147,13 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
                                std::string("-")})
     cmd.push_back(a);
   CompilePath path;
-  if (!resolveCompilePath(req, &path, &err) ||
-      (path == CompilePath::InProcess && !loadInprocessCompiler(tc, req.cache_dir, &err)))
+  if (!resolveCompilePath(req, &path, &err) || !readyCompilePath(tc, req, path, &err))
     return fail(result, req, BlobStage::Setup, err);
   std::string text;
-  if (path == CompilePath::InProcess) {
+  if (path != CompilePath::Driver) {
     std::string diagnostics;
-    if (!inprocessPreprocess(inprocessCommand(cmd), &text, &diagnostics))
-      return fail(result, req, BlobStage::Preprocess, "preprocessing failed", diagnostics);
+    if (!runLibraryTool(path, CompileServerOp::Preprocess, cmd, &text, &diagnostics, &err))
+      return fail(result, req, BlobStage::Preprocess, err.empty() ? "preprocessing failed" : err, diagnostics);
   } else {
     const ProcessResult pp = runProcess(cmd);
     if (pp.exit_code != 0)
@@ -191,18 +216,17 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
                     script = tmp + "/" + stem + ".ld";
   std::string err;
   CompilePath path;
-  if (!resolveCompilePath(req, &path, &err) ||
-      (path == CompilePath::InProcess && !loadInprocessCompiler(tc, req.cache_dir, &err))) {
+  if (!resolveCompilePath(req, &path, &err) || !readyCompilePath(tc, req, path, &err)) {
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
   const std::vector<std::string> compile = blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d");
   std::string bytes;
-  if (path == CompilePath::InProcess) {
+  if (path != CompilePath::Driver) {
     // The object is emitted into memory; lld reads its inputs from files, so it is written once.
     std::string diagnostics;
-    if (!inprocessCompile(inprocessCommand(compile), &bytes, &diagnostics)) {
-      fail(&r, req, BlobStage::Compile, "compilation failed", diagnostics);
+    if (!runLibraryTool(path, CompileServerOp::Compile, compile, &bytes, &diagnostics, &err)) {
+      fail(&r, req, BlobStage::Compile, err.empty() ? "compilation failed" : err, diagnostics);
       return r;
     }
     if (!writeBytesAtomically(obj, bytes, &err)) {
@@ -251,8 +275,13 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
                                          "--threads=1", "--no-mmap-output-file", "-T", script, obj, "-o", elf};
   std::string link_output;
   bool linked;
-  if (path == CompilePath::InProcess) {
-    linked = inprocessLink(link, &link_output);
+  if (path != CompilePath::Driver) {
+    std::string unused;
+    linked = runLibraryTool(path, CompileServerOp::Link, link, &unused, &link_output, &err);
+    if (!linked && !err.empty()) {
+      fail(&r, req, BlobStage::Link, err, link_output);
+      return r;
+    }
   } else {
     const ProcessResult ld = runProcess(link);
     linked = ld.exit_code == 0;

@@ -46,8 +46,9 @@ command_line::CommandSpec buildSpec(const std::string& program) {
            {"jobs", "N", "parallel compiles (default: all cores)", 'j'},
            {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS); implies --compile-path driver"},
            {"compile-path", "PATH", "auto (default: inprocess when its module is installed), inprocess (clang's and "
-                                    "lld's libraries on -j threads in this process) or driver (ninja, clang-19 and "
-                                    "ld.lld-19 processes per blob)"},
+                                    "lld's libraries on -j threads in this process), server (the same libraries in one "
+                                    "child process per thread: a compiler crash fails only its blob) or driver (ninja, "
+                                    "clang-19 and ld.lld-19 processes per blob)"},
            {"cache", "DIR", "content cache (default <out>/.cache)"},
            {"no-cache", "", "do not use the content cache"},
            {"trust-cache", "", "accept a cache directory or entries that group or others can write"},
@@ -111,8 +112,8 @@ bool readOptions(const command_line::Arguments& args, BuildOptions* o, std::stri
       !args.getInt("max-size", 1, 1LL << 32, 0, &o->max_size, err))
     return false;
   if (!parseCompilePath(args.get("compile-path", "auto"), &o->compile_path))
-    return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)", false;
-  if (args.has("launcher") && o->compile_path == CompilePath::InProcess)
+    return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess, server or driver)", false;
+  if (args.has("launcher") && (o->compile_path == CompilePath::InProcess || o->compile_path == CompilePath::Server))
     return *err = "--launcher runs a compiler command line: it needs --compile-path driver (or auto)", false;
   if (args.has("launcher")) o->compile_path = CompilePath::Driver;
   const std::string root = TILESHADE_SOURCE_DIR;
@@ -234,7 +235,7 @@ BlobsRun buildInProcess(const command_line::Arguments& args, const BuildOptions&
       req.cache_dir = o.cache;
       req.trust_cache = args.has("trust-cache");
       req.max_image_size = uint64_t(o.max_size);
-      req.compile_path = CompilePath::InProcess;
+      req.compile_path = o.compile_path == CompilePath::Server ? CompilePath::Server : CompilePath::InProcess;
       requests.push_back(req);
     }
   const LocalBuildRun run = runLocalBuild(requests, o.cache, int(o.jobs), isatty(2), std::cerr);
@@ -271,7 +272,7 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   Toolchain tc;
   if (!findToolchain(&tc, &err)) return fail(err);
   // auto: in process when the module is there (a launcher needs a command line: driver).
-  const bool in_process = o.compile_path == CompilePath::InProcess ||
+  const bool in_process = o.compile_path == CompilePath::InProcess || o.compile_path == CompilePath::Server ||
                           (o.compile_path == CompilePath::Auto && !inprocessModulePath().empty());
   std::vector<std::string> stems;
   std::map<std::string, fs::file_time_type> before;

@@ -1,11 +1,12 @@
 // build_tools/build_main.cpp — tileshade-build: the standalone permutation build tool (`build`,
-// `build-one`, `build-catalog`, `probe-blob`), separate from tileshade so tileshade can embed blobs it built.
+// `build-one`, `build-catalog`, `probe-blob`, `compile-server`), separate from tileshade so tileshade can embed blobs it built.
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "build_tools/blob_probe.h"
 #include "build_tools/build_command.h"
+#include "build_tools/compile_server.h"
 #include "build_tools/main_guard.h"
 
 namespace {
@@ -17,6 +18,7 @@ int dispatch(int argc, char** argv) {
   if (cmd == "build") return tileshade::build::runBuildCommand(rest, program);
   if (cmd == "build-one") return tileshade::build::runBuildOneCommand(rest, program);
   if (cmd == "probe-blob") return tileshade::build::runProbeBlobCommand(rest, program);
+  if (cmd == "compile-server") return tileshade::build::runCompileServerCommand(rest, program);
   if (cmd == "build-catalog") return tileshade::build::runBuildCatalogCommand(rest, program);
   std::ostream& o = cmd == "--help" || cmd == "-h" ? std::cout : std::cerr;
   o << "usage: tileshade-build build [options]      (tileshade-build build --help)\n"

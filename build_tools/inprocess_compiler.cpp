@@ -50,13 +50,6 @@ const InprocessApi* openModule(std::string* err) {
   return api;
 }
 
-/// The first line of `tool --version` (memoised), e.g. "Debian clang version 19.1.7 (3~deb12u1)".
-bool versionLine(const std::string& tool, const std::string& cache_dir, std::string* line, std::string* err) {
-  std::string identity;
-  if (!toolIdentity(tool, cache_dir, &identity, err)) return false;
-  *line = identity.substr(0, identity.find('\n'));
-  return true;
-}
 
 std::string fileIdentity(const std::string& path) {
   struct stat st {};
@@ -73,17 +66,25 @@ std::vector<const char*> cArgs(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+bool toolVersionLine(const std::string& tool, const std::string& cache_dir, std::string* line, std::string* err) {
+  std::string identity;
+  if (!toolIdentity(tool, cache_dir, &identity, err)) return false;
+  *line = identity.substr(0, identity.find('\n'));
+  return true;
+}
+
 const char* compilePathName(CompilePath p) {
   switch (p) {
     case CompilePath::Auto: return "auto";
     case CompilePath::Driver: return "driver";
     case CompilePath::InProcess: return "inprocess";
+    case CompilePath::Server: return "server";
   }
   return "?";
 }
 
 bool parseCompilePath(const std::string& name, CompilePath* out) {
-  for (CompilePath p : {CompilePath::Auto, CompilePath::Driver, CompilePath::InProcess})
+  for (CompilePath p : {CompilePath::Auto, CompilePath::Driver, CompilePath::InProcess, CompilePath::Server})
     if (name == compilePathName(p)) return *out = p, true;
   return false;
 }
@@ -159,8 +160,8 @@ bool sameCompilerVersions(const std::string& clang_binary_line, const std::strin
 
 bool loadInprocessCompiler(const Toolchain& tc, const std::string& cache_dir, std::string* err) {
   std::string lib_clang, lib_lld, clang_line, lld_line;
-  return inprocessLibraryVersions(&lib_clang, &lib_lld, err) && versionLine(tc.clang, cache_dir, &clang_line, err) &&
-         versionLine(tc.lld, cache_dir, &lld_line, err) &&
+  return inprocessLibraryVersions(&lib_clang, &lib_lld, err) && toolVersionLine(tc.clang, cache_dir, &clang_line, err) &&
+         toolVersionLine(tc.lld, cache_dir, &lld_line, err) &&
          sameCompilerVersions(clang_line, lld_line, lib_clang, lib_lld, err);
 }
 

@@ -11,8 +11,10 @@ namespace tileshade::build {
 
 /// How a blob is compiled: `driver` spawns clang-19 twice and ld.lld-19 once per blob (and is
 /// the only path a --launcher can wrap); `inprocess` runs the same command lines through the
-/// libraries; `auto` is inprocess when the module loads, else driver.
-enum class CompilePath : uint8_t { Auto, Driver, InProcess };
+/// libraries; `server` runs them through the same libraries in a persistent child process per
+/// builder thread (build_tools/compile_server.h: a compiler crash or hang kills only the child);
+/// `auto` is inprocess when the module loads, else driver.
+enum class CompilePath : uint8_t { Auto, Driver, InProcess, Server };
 const char* compilePathName(CompilePath p);
 bool parseCompilePath(const std::string& name, CompilePath* out);
 
@@ -38,6 +40,9 @@ bool inprocessLibraryVersions(std::string* clang, std::string* lld, std::string*
 /// The check of loadInprocessCompiler: the binaries' first --version lines against the libraries'.
 bool sameCompilerVersions(const std::string& clang_binary_line, const std::string& lld_binary_line,
                           const std::string& lib_clang, const std::string& lib_lld, std::string* err);
+
+/// The first line of `tool --version` (memoised in cache_dir), e.g. "Debian clang version 19.1.7 (3~deb12u1)".
+bool toolVersionLine(const std::string& tool, const std::string& cache_dir, std::string* line, std::string* err);
 
 /// The tool's command lines (argv[0] = the tool), run in the process. Diagnostics as the tool
 /// prints them. loadInprocessCompiler() must have returned true.

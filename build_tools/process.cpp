@@ -263,6 +263,14 @@ std::string selfExecutable() {
   return n > 0 ? std::string(buf, size_t(n)) : "";
 }
 
+std::string buildToolExecutable() {
+  const std::string self = selfExecutable();
+  const std::string dir = self.substr(0, self.rfind('/') + 1);
+  for (const std::string& c : {dir + "tileshade-build", dir + "../build_tools/tileshade-build"})
+    if (access(c.c_str(), X_OK) == 0) return c;
+  return self;
+}
+
 std::string shellQuote(const std::string& a) {
   if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
                                         "_-+=/.,:@%") == std::string::npos)

@@ -35,6 +35,12 @@ std::string findExecutable(const std::string& name, const std::vector<std::strin
 /// The path of the running executable (/proc/self/exe).
 std::string selfExecutable();
 
+/// tileshade-build, the small executable that answers probe-blob and compile-server: the one
+/// beside this executable (an installed bin/), else the build tree's (<dir>/../build_tools/),
+/// else this executable itself. It starts in about 10 ms, tileshade (which links libclang for
+/// the scan) in about 0.1 s: the difference is paid per probe.
+std::string buildToolExecutable();
+
 /// "a b 'c d'": argv as a shell-quoted command line (for messages and ninja files).
 std::string shellJoin(const std::vector<std::string>& argv);
 std::string shellQuote(const std::string& arg);

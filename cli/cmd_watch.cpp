@@ -175,8 +175,8 @@ bool watchedSource(const Arguments& args, std::string* source, std::string* err)
 /// The live-reload loop's settings; creates the cache folder (--cache, else the user's, else `work`'s).
 bool liveReloadConfig(const Arguments& args, const std::string& source, const std::string& work, const WatchLimits& l,
                       bool specular_sg, build::LiveReloadConfig* config, std::string* err) {
-  if (!build::parseCompilePath(args.get("compile-path", "driver"), &config->compile_path))
-    return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)", false;
+  if (!build::parseCompilePath(args.get("compile-path", "server"), &config->compile_path))
+    return *err = "unknown --compile-path '" + args.get("compile-path") + "' (server, driver, inprocess or auto)", false;
   config->source_dir = source;
   config->cache_dir = args.get("cache", defaultCacheDir());
   if (config->cache_dir.empty()) config->cache_dir = work + "/cache";
@@ -184,7 +184,7 @@ bool liveReloadConfig(const Arguments& args, const std::string& source, const st
   fs::create_directories(config->cache_dir, ec);
   if (ec) return *err = "cannot create cache folder " + config->cache_dir + ": " + ec.message(), false;
   config->work_dir = work + "/generations";
-  config->probe_command = {build::selfExecutable()};
+  config->probe_command = {build::buildToolExecutable()};
   config->probe_seconds = double(l.probe_seconds);
   config->max_keys = size_t(l.max_keys);
   config->specular_sg = specular_sg;
@@ -216,8 +216,10 @@ CommandSpec watchSpec() {
            {"interval", "MS", "milliseconds between frames when nothing changes (default 200; 0: back to back)"},
            {"probe-seconds", "S", "time limit of a blob's probe (default 2)"},
            {"rebuild-keys", "N", "rebuild only the N used keys of most screen area (default: all, then the embedded set)"},
-           {"compile-path", "PATH", "driver (default: clang-19 and ld.lld-19 processes per blob, so a crash of the compiler "
-                                    "is reported, never fatal), inprocess (clang's and lld's libraries in this process) or auto"},
+           {"compile-path", "PATH", "server (default: clang's and lld's libraries in one child process per builder, "
+                                    "so a crash or hang of the compiler refuses its key and is never fatal), driver "
+                                    "(clang-19 and ld.lld-19 processes per blob: as safe, slower), inprocess (the "
+                                    "libraries in this process: a compiler crash ends watch) or auto (inprocess)"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
            {"report", "F.html", "the HTML report of the visualisation (docs/visualisation.md), rewritten per generation"},

@@ -30,6 +30,7 @@ int runKeygen(const Argv& argv);
 int runBuildOne(const Argv& argv);      ///< hidden: the per-edge step ninja runs
 int runBuildCatalog(const Argv& argv);  ///< hidden: the final catalog step
 int runProbeBlob(const Argv& argv);     ///< hidden: the child `watch` probes a fresh blob in
+int runCompileServer(const Argv& argv); ///< hidden: the child of `--compile-path server`
 int runWatch(const Argv& argv);
 
 /// Options every scene-consuming command shares (--scene / --gbuffer / --lights, and the

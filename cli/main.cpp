@@ -56,6 +56,7 @@ int dispatch(int argc, char** argv) {
   if (name == "build-one") return tileshade::cli::runBuildOne(rest);  // hidden steps of `build`
   if (name == "build-catalog") return tileshade::cli::runBuildCatalog(rest);
   if (name == "probe-blob") return tileshade::cli::runProbeBlob(rest);
+  if (name == "compile-server") return tileshade::cli::runCompileServer(rest);
   std::cerr << "tileshade: unknown command '" << name << "'\n";
   printUsage(std::cerr);
   return 2;

@@ -190,6 +190,7 @@ add_executable(build_tests
   test_trust_cli.cpp
   test_source_fingerprint.cpp
   test_inprocess_build.cpp
+  test_compile_server.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"

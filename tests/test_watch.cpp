@@ -5,7 +5,36 @@
 // SIGINT leaves nothing behind.
 #include "tests/watch_helpers.h"
 
+#include <sys/prctl.h>
+
+#include <cstdio>
+
 namespace tileshade::test {
+
+namespace {
+/// Command lines of this process's children still running after up to `ms` milliseconds
+/// (children that ended meanwhile are reaped).
+std::vector<std::string> liveChildren(int ms) {
+  std::vector<std::string> live;
+  for (int waited = 0; waited <= ms; waited += 20) {
+    while (waitpid(-1, nullptr, WNOHANG) > 0) {
+    }
+    live.clear();
+    for (const auto& p : fs::directory_iterator("/proc")) {
+      const std::string stat = readText(p.path().string() + "/stat");
+      const size_t close = stat.rfind(')');
+      if (close == std::string::npos || close + 4 >= stat.size()) continue;
+      int ppid = 0;
+      char state = 0;
+      if (sscanf(stat.c_str() + close + 2, "%c %d", &state, &ppid) != 2) continue;
+      if (ppid == getpid() && state != 'Z') live.push_back(readText(p.path().string() + "/cmdline"));
+    }
+    if (live.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return live;
+}
+}  // namespace
 
 TEST_CASE("watch: an edit saved by rename lands as a new generation with the edited source's exact picture") {
   const std::string root = shaderCopy("watch-edit");
@@ -147,6 +176,9 @@ TEST_CASE("watch: a key whose kernel loops forever is refused by the probe while
 
 TEST_CASE("watch: SIGINT during a build exits cleanly, leaving no scratch folder and no child process") {
   const std::string root = shaderCopy("watch-sigint");
+  // Orphans of watch (its compile servers, probes) become this process's children, so that none
+  // can outlive it unseen.
+  REQUIRE(prctl(PR_SET_CHILD_SUBREAPER, 1) == 0);
   WatchProcess w;
   startWatch(&w, root, {"--rebuild-keys", "20"});
   waitForStats(w, 120, [](const nlohmann::json& j) { return j["watch"]["generation"] >= 1; });
@@ -165,6 +197,8 @@ TEST_CASE("watch: SIGINT during a build exits cleanly, leaving no scratch folder
     const std::string cmd = readText(p.path().string() + "/cmdline");
     CHECK(cmd.find(root + "/master_shader") == std::string::npos);
   }
+  // And no child of watch outlived it (a compile server ends with its builder thread).
+  CHECK(liveChildren(200).empty());
 }
 
 }  // namespace tileshade::test
