@@ -5,7 +5,7 @@
 # probed, the first frame rendered with it, and every key the frame uses rebuilt. Edit kinds:
 # a fragment every key includes (shading_constants.h: the point attenuation bias), one material's term (translucent ambient:
 # only keys with that material recompile), a comment only (0 compiles) and a revert (0 compiles).
-#   usage: [COMPILE_PATH=inprocess|driver] benchmarks/reload.sh [EDITS_PER_KIND] [WIDTH HEIGHT]   (default 3, 320 180)
+#   usage: [COMPILE_PATH=server|inprocess|driver] benchmarks/reload.sh [EDITS_PER_KIND] [WIDTH HEIGHT]   (default 3, 320 180)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 exe="${TILESHADE:-$root/build/cli/tileshade}"
