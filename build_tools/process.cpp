@@ -263,11 +263,18 @@ std::string selfExecutable() {
   return n > 0 ? std::string(buf, size_t(n)) : "";
 }
 
-std::string buildToolExecutable() {
-  const std::string self = selfExecutable();
+std::string buildToolExecutable() { return buildToolExecutableBeside(selfExecutable()); }
+
+std::string buildToolExecutableBeside(const std::string& self) {
   const std::string dir = self.substr(0, self.rfind('/') + 1);
-  for (const std::string& c : {dir + "tileshade-build", dir + "../build_tools/tileshade-build"})
-    if (access(c.c_str(), X_OK) == 0) return c;
+  // Code that runs kernels or compiles them is trusted like the catalog's folder: owned by this
+  // user (or root) and writable by no one else.
+  for (const std::string& c : {dir + "tileshade-build", dir + "../build_tools/tileshade-build"}) {
+    struct stat st{};
+    if (stat(c.c_str(), &st) == 0 && S_ISREG(st.st_mode) && access(c.c_str(), X_OK) == 0 &&
+        (st.st_uid == getuid() || st.st_uid == 0) && !(st.st_mode & (S_IWGRP | S_IWOTH)))
+      return c;
+  }
   return self;
 }
 

@@ -37,9 +37,11 @@ std::string selfExecutable();
 
 /// tileshade-build, the small executable that answers probe-blob and compile-server: the one
 /// beside this executable (an installed bin/), else the build tree's (<dir>/../build_tools/),
-/// else this executable itself. It starts in about 10 ms, tileshade (which links libclang for
+/// each only when owned by this user or root and writable by no one else; else this executable. It starts in about 10 ms, tileshade (which links libclang for
 /// the scan) in about 0.1 s: the difference is paid per probe.
 std::string buildToolExecutable();
+/// The same, for an executable at `self`.
+std::string buildToolExecutableBeside(const std::string& self);
 
 /// "a b 'c d'": argv as a shell-quoted command line (for messages and ninja files).
 std::string shellJoin(const std::vector<std::string>& argv);

@@ -11,6 +11,7 @@
 #include "build_tools/build_one.h"
 #include "build_tools/compile_server.h"
 #include "build_tools/inprocess_compiler.h"
+#include "build_tools/process.h"
 #include "tests/build_test_helpers.h"
 
 namespace tileshade::test {
@@ -147,6 +148,28 @@ TEST_CASE("a compile server command that cannot run is a start error naming how 
   CHECK(err.find("exited with status 7") != std::string::npos);
   CHECK(err.find("no such module") != std::string::npos);
   CHECK_FALSE(server.running());
+}
+
+TEST_CASE("the build tool beside an executable is used only when no one else can write it") {
+  const std::string dir = scratchDir("build-tool-beside");
+  const std::string self = dir + "/bin/tileshade", tool = dir + "/bin/tileshade-build";
+  fs::create_directories(dir + "/bin");
+  writeText(self, "#!/bin/sh\n");
+  fs::copy_file("/bin/true", tool, fs::copy_options::overwrite_existing);
+  fs::permissions(tool, fs::perms(0755));
+  CHECK(build::buildToolExecutableBeside(self) == tool);
+  fs::permissions(tool, fs::perms(0775));  // group-writable: anyone in the group could plant code
+  CHECK(build::buildToolExecutableBeside(self) == self);
+  fs::permissions(tool, fs::perms(0757));
+  CHECK(build::buildToolExecutableBeside(self) == self);
+  fs::permissions(tool, fs::perms(0755));
+  CHECK(build::buildToolExecutableBeside(self) == tool);
+  // The build tree's layout: <tree>/cli/tileshade and <tree>/build_tools/tileshade-build.
+  fs::create_directories(dir + "/tree/cli");
+  fs::create_directories(dir + "/tree/build_tools");
+  fs::copy_file("/bin/true", dir + "/tree/build_tools/tileshade-build");
+  fs::permissions(dir + "/tree/build_tools/tileshade-build", fs::perms(0755));
+  CHECK(build::buildToolExecutableBeside(dir + "/tree/cli/tileshade") == dir + "/tree/cli/../build_tools/tileshade-build");
 }
 
 TEST_CASE("compile-server run by hand without its socket says how it is started") {
