@@ -5,7 +5,10 @@
 # probed, the first frame rendered with it, and every key the frame uses rebuilt. Edit kinds:
 # a fragment every key includes (shading_constants.h: the point attenuation bias), one material's term (translucent ambient:
 # only keys with that material recompile), a comment only (0 compiles) and a revert (0 compiles).
-#   usage: [COMPILE_PATH=server|inprocess|driver] benchmarks/reload.sh [EDITS_PER_KIND] [WIDTH HEIGHT]   (default 3, 320 180)
+# watch runs at its default frame interval (200 ms; INTERVAL=MS to change it): a new generation
+# renders at once whatever the interval, so it does not delay the first frame, and frames of an
+# unchanged picture do not take the cores from the compiles.
+#   usage: [COMPILE_PATH=server|inprocess|driver] [INTERVAL=MS] benchmarks/reload.sh [EDITS_PER_KIND] [WIDTH HEIGHT]   (default 3, 320 180)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 exe="${TILESHADE:-$root/build/cli/tileshade}"
@@ -19,7 +22,7 @@ trap "exit 130" INT TERM
 cp -r "$root/master_shader" "$work/master_shader"
 consts="$work/master_shader/shading_constants.h"
 "$exe" watch --scene default --width "$width" --height "$height" --source "$work/master_shader" ${COMPILE_PATH:+--compile-path "$COMPILE_PATH"} \
-  --cache "$work/cache" --interval 20 --quiet --rebuild-keys 65536 --stats "$work/stats.json" >"$work/log" 2>&1 &
+  --cache "$work/cache" --interval "${INTERVAL:-200}" --quiet --rebuild-keys 65536 --stats "$work/stats.json" >"$work/log" 2>&1 &
 pid=$!
 done_count=0
 wait_reload() {  # waits for the next "reload N done" line
