@@ -59,14 +59,12 @@ static_assert(lightTypesMatchFeatures(),
               "light_types.def and features.def's LIGHT_TYPE rows disagree (ids dense from 0, one feature each)");
 
 constexpr uint32_t kMaterialBits = featureGroupBits(FeatureGroup::Material);
-constexpr uint32_t kLightTypeBits = featureGroupBits(FeatureGroup::LightType);
-constexpr uint32_t kLightStyleBits = featureGroupBits(FeatureGroup::LightStyle);
 }  // namespace
 
 const std::vector<FeatureInfo>& featureTable() {
   static const std::vector<FeatureInfo> table = {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) \
-  {Feature::Name, Bit, #Name, #Macro, Kind, GroupOrMode(Group).g, MaterialId, Weight, Desc},
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Live, Else, Desc) \
+  {Feature::Name, Bit, #Name, #Macro, Kind, GroupOrMode(Group).g, MaterialId, Weight, (Live).l, FeatureMask(Else).bits, Desc},
 #include "permutations/features.def"
   };
   return table;
@@ -99,18 +97,36 @@ PermutationKey uberKey(PermutationKey mode) {
   return PermutationKey{presenceBits() | (mode.bits & modeBits())};
 }
 
-static bool hasSpecularCode(uint32_t b) {
-  return (b & bit(Feature::SpecularLights)) && (b & bit(Feature::SpecularAlbedo));
+bool featureIsLive(const FeatureInfo& f, PermutationKey key) {
+  const FeatureLiveness& l = f.live;
+  if ((key.bits & l.all_of) != l.all_of) return false;
+  return !l.has_any_of_group || (key.bits & featureGroupBits(l.any_of_group)) != 0u;
 }
 
 PermutationKey canonicalize(PermutationKey key) {
   uint32_t b = key.bits & allFeatureBits();
-  if (!(b & kMaterialBits)) return PermutationKey{b & bit(Feature::Sky)};
-  if (!(b & kLightTypeBits)) b &= ~kLightStyleBits;
-  if (!hasSpecularCode(b)) {
-    if (b & bit(Feature::SpecularLights)) b |= bit(Feature::DiffuseOnlyLights);
-    b &= ~(bit(Feature::SpecularLights) | bit(Feature::SpecularAlbedo) | bit(Feature::SpecSg));
+  // Each round reads the whole key before changing it, so a pair that needs each other (specular
+  // lights and specular pixels) goes together; a round only drops bits or sets implied ones, and
+  // an Else bit is itself checked the next round: a few rounds reach the fixpoint.
+  for (int round = 0; round < kFeatureBits + 1; ++round) {
+    if (!(b & kMaterialBits)) return PermutationKey{b & bit(Feature::Sky)};
+    uint32_t drop = 0, set = 0;
+    for (const FeatureInfo& f : featureTable()) {
+      if (f.kind == FeatureKind::Retired) continue;
+      const uint32_t m = 1u << f.bit;
+      const bool live = featureIsLive(f, PermutationKey{b});
+      if ((b & m) && !live) {
+        drop |= m;
+        set |= f.else_bits;
+      } else if (!(b & m) && live && (b & f.live.implied_by)) {
+        set |= m;
+      }
+    }
+    const uint32_t next = (b & ~drop) | (set & ~drop);
+    if (next == b) break;
+    b = next;
   }
+  if (!(b & kMaterialBits)) return PermutationKey{b & bit(Feature::Sky)};
   return PermutationKey{b};
 }
 
@@ -119,9 +135,13 @@ bool isCanonical(PermutationKey key) { return canonicalize(key) == key; }
 bool canServe(PermutationKey built, PermutationKey needed) {
   const uint32_t p = presenceBits();
   if ((needed.bits & p) & ~(built.bits & p)) return false;
-  // Without specular code in the needed kernel the specular mode cannot change the output.
-  if (!hasSpecularCode(needed.bits)) return true;
-  return (built.bits & modeBits()) == (needed.bits & modeBits());
+  // A mode selects a formula only where its code is live in the needed kernel (without specular
+  // code the specular mode cannot change the output).
+  for (const FeatureInfo& f : featureTable())
+    if (f.kind == FeatureKind::Mode && featureIsLive(f, needed) &&
+        ((built.bits ^ needed.bits) & (1u << f.bit)))
+      return false;
+  return true;
 }
 
 std::string keyToNames(PermutationKey key) {
@@ -211,6 +231,10 @@ uint64_t featureTableHash(const std::vector<FeatureInfo>& rows) {
     mix(std::to_string(int(f.kind)));
     mix(std::to_string(int(f.group)));
     mix(std::to_string(f.material_id));
+    // The Live and Else columns decide which keys are canonical.
+    mix(std::to_string(f.live.all_of) + "/" + std::to_string(f.live.has_any_of_group) + "/" +
+        std::to_string(int(f.live.any_of_group)) + "/" + std::to_string(f.live.implied_by) + "/" +
+        std::to_string(f.else_bits));
   }
   return h;
 }

@@ -16,8 +16,18 @@ enum class FeatureGroup : uint8_t { Material, LightType, LightStyle, Surface, Mo
 
 /// One bit per row of permutations/features.def, numbered by its Bit column.
 enum class Feature : uint8_t {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) Name = Bit,
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Live, Else, Desc) Name = Bit,
 #include "permutations/features.def"
+};
+
+/// Where a feature's code can change a kernel's output (features.def's Live column): it is live in
+/// a key that holds every feature of all_of and, when any_of_group is set, some feature of that
+/// group; where it is live and the key holds a feature of implied_by, its code comes with that one.
+struct FeatureLiveness {
+  uint32_t all_of = 0;
+  bool has_any_of_group = false;
+  FeatureGroup any_of_group = FeatureGroup::Material;
+  uint32_t implied_by = 0;
 };
 
 struct FeatureInfo {
@@ -29,6 +39,8 @@ struct FeatureInfo {
   FeatureGroup group;
   int material_id;    ///< the G-buffer material id a Material row detects; -1 otherwise
   uint32_t weight;    ///< relative per-pixel cost of the feature's code (superset choice)
+  FeatureLiveness live;
+  uint32_t else_bits;  ///< where a dropped bit's lights fall back to (0: nowhere)
   const char* description;
 };
 
@@ -42,16 +54,52 @@ struct GroupOrMode {
   constexpr GroupOrMode(FeatureGroup x) : g(x) {}
   constexpr GroupOrMode(FeatureKind) : g(FeatureGroup::Mode) {}
 };
+// The Live and Else columns: feature names joined by '|', groups by name, NONE for no feature.
+struct FeatureMask {
+  uint32_t bits = 0;
+  constexpr FeatureMask() = default;
+  constexpr FeatureMask(Feature f) : bits(1u << unsigned(f)) {}
+  friend constexpr FeatureMask operator|(FeatureMask a, FeatureMask b) {
+    FeatureMask m;
+    m.bits = a.bits | b.bits;
+    return m;
+  }
+};
+constexpr FeatureMask operator|(Feature a, Feature b) { return FeatureMask(a) | FeatureMask(b); }
+inline constexpr FeatureMask NONE{};
+struct LiveBuilder {
+  FeatureLiveness l;
+  constexpr LiveBuilder withAllOf(FeatureMask m) const {
+    LiveBuilder b = *this;
+    b.l.all_of |= m.bits;
+    return b;
+  }
+  constexpr LiveBuilder withAnyOf(FeatureGroup g) const {
+    LiveBuilder b = *this;
+    b.l.has_any_of_group = true;
+    b.l.any_of_group = g;
+    return b;
+  }
+  constexpr LiveBuilder impliedByAnyOf(FeatureMask m) const {
+    LiveBuilder b = *this;
+    b.l.implied_by |= m.bits;
+    return b;
+  }
+};
+inline constexpr LiveBuilder ALWAYS{};
+using enum Feature;
 struct Row {
   int bit;
   FeatureKind kind;
   FeatureGroup group;
   int material_id;
   uint32_t weight;
+  FeatureLiveness live;
+  uint32_t else_bits;
 };
 inline constexpr Row kRows[] = {
-#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Desc) \
-  {Bit, Kind, GroupOrMode(Group).g, MaterialId, Weight},
+#define PERM_FEATURE(Name, Bit, Macro, Kind, Group, MaterialId, Weight, Live, Else, Desc) \
+  {Bit, Kind, GroupOrMode(Group).g, MaterialId, Weight, (Live).l, FeatureMask(Else).bits},
 #include "permutations/features.def"
 };
 constexpr int maxBit() {
@@ -121,17 +169,23 @@ uint32_t modeBits();
 /// The übershader for a mode key: every presence feature on, the modes of `mode`.
 PermutationKey uberKey(PermutationKey mode);
 
-/// Collapses features that cannot change the output (like Unreal's RemapPermutation):
-///  - no lights of any type -> no lighting-style features;
-///  - no specular lights or no specular pixels -> no specular code: SpecularLights and
-///    SpecularAlbedo off (every light then shades as diffuse-only), and the SpecSg mode off;
-///  - no material at all (all-sky) -> nothing but Sky.
+/// Whether feature f's code can change the output of the kernel of `key` (features.def's Live).
+bool featureIsLive(const FeatureInfo& f, PermutationKey key);
+
+/// Collapses features that cannot change the code (like Unreal's RemapPermutation), from the
+/// Live and Else columns of features.def, to a fixpoint:
+///  - a bit that is not live in the key is dropped, and its Else feature set instead (e.g. no
+///    lights: no light styles and no material code but emission; no specular pixels or no
+///    specular lights: no specular code, the SpecSg mode off, specular lights diffuse-only);
+///  - a live bit implied by another (its code comes with that feature's #if) is set (e.g.
+///    MatStandard beside MatEmissive, MatTranslucent or MatFoliage);
+///  - no material at all (an all-sky subtile) -> nothing but Sky.
 /// The runtime classifies, then canonicalises; the build tool builds canonical keys only.
 PermutationKey canonicalize(PermutationKey key);
 bool isCanonical(PermutationKey key);
 
 /// True when a kernel built for `built` computes exactly the output of `needed`'s kernel:
-/// modes equal and built's presences a superset of needed's.
+/// built's presences a superset of needed's, and every mode equal where it is live in needed.
 bool canServe(PermutationKey built, PermutationKey needed);
 
 /// "MatStandard|LightPoint|SpecularAlbedo" (table order); "none" for the empty key.
@@ -150,7 +204,7 @@ inline uint32_t keyIndex(PermutationKey key) {
   return key.bits & (kKeySpace - 1u);
 }
 
-/// FNV-1a hash of the table's rows (bit, name, macro, kind, group, material id): changes whenever
+/// FNV-1a hash of the table's rows (bit, name, macro, kind, group, material id, Live, Else): changes whenever
 /// the table's meaning does (the weights only steer superset choice and are left out).
 uint64_t featureTableHash();
 /// The same hash over any rows (featureTableHash() is this over featureTable()).

@@ -40,21 +40,33 @@ TEST_CASE("key rules: canonicalize is idempotent over the whole key space") {
   }
 }
 
-TEST_CASE("key rules: canonicalize only removes bits, except diffuse-only standing in for dropped specular lights") {
+TEST_CASE("key rules: canonicalize removes only dead bits and sets only diffuse-only and implied standard") {
+  // The rules written out here independently of features.def's Live column (master_shader's #if
+  // nesting): light styles and every material but emission need a light; specular code needs
+  // both specular lights and specular pixels, the sg mode needs specular code; dropped specular
+  // lights become diffuse-only; standard's kd code is the #if emissive, translucent and foliage
+  // open too; no material at all is an all-sky subtile.
   const uint32_t materials = featureGroupBits(FeatureGroup::Material);
   const uint32_t types = featureGroupBits(FeatureGroup::LightType);
   const uint32_t styles = featureGroupBits(FeatureGroup::LightStyle);
+  const uint32_t lit_materials = materials & ~bitOf(Feature::MatEmissive);
+  const uint32_t standard_too = bitOf(Feature::MatEmissive) | bitOf(Feature::MatTranslucent) | bitOf(Feature::MatFoliage);
   for (PermutationKey k : everyKey()) {
     const uint32_t c = canonicalize(k).bits;
     INFO(keyToNames(k) << " -> " << keyToNames(PermutationKey{c}));
     const uint32_t added = c & ~k.bits;
-    REQUIRE((added == 0u || (added == bitOf(Feature::DiffuseOnlyLights) && (k.bits & bitOf(Feature::SpecularLights)))));
-    if (!(k.bits & materials)) REQUIRE(c == (k.bits & bitOf(Feature::Sky)));  // all sky: nothing else runs
-    if (!(k.bits & types)) REQUIRE((c & styles) == 0u);                        // no lights: no light styles
-    const bool specular_code = (k.bits & bitOf(Feature::SpecularLights)) && (k.bits & bitOf(Feature::SpecularAlbedo));
-    if (!specular_code)
-      REQUIRE((c & (bitOf(Feature::SpecularLights) | bitOf(Feature::SpecularAlbedo) | bitOf(Feature::SpecSg))) == 0u);
-    if ((k.bits & materials) && (k.bits & types)) REQUIRE((c & (materials | types)) == (k.bits & (materials | types)));
+    const bool lit = (k.bits & types) != 0u;
+    const bool specular_code = lit && (k.bits & bitOf(Feature::SpecularLights)) && (k.bits & bitOf(Feature::SpecularAlbedo));
+    uint32_t expected = k.bits;
+    if (!lit) expected &= ~(styles | lit_materials);
+    if (!specular_code) {
+      if (expected & bitOf(Feature::SpecularLights)) expected |= bitOf(Feature::DiffuseOnlyLights);
+      expected &= ~(bitOf(Feature::SpecularLights) | bitOf(Feature::SpecularAlbedo) | bitOf(Feature::SpecSg));
+    }
+    if (lit && (k.bits & standard_too)) expected |= bitOf(Feature::MatStandard);
+    if (!(expected & materials)) expected &= bitOf(Feature::Sky);  // all sky: nothing else runs
+    REQUIRE(c == expected);
+    REQUIRE((added & ~(bitOf(Feature::DiffuseOnlyLights) | bitOf(Feature::MatStandard))) == 0u);
   }
 }
 
