@@ -38,6 +38,7 @@ add_library(ts_build_tool STATIC
   blob_object.cpp
   cache_authentication.cpp
   build_command.cpp
+  key_set_merge.cpp
   build_one.cpp
   build_outputs.cpp
   build_record.cpp

@@ -3,16 +3,19 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "build_tools/build_outputs.h"
 #include "build_tools/build_report.h"
 #include "build_tools/catalog_writer.h"
 #include "build_tools/key_selection.h"
+#include "build_tools/key_set_merge.h"
 #include "build_tools/local_build.h"
 #include "build_tools/ninja_runner.h"
 #include "build_tools/ninja_writer.h"
@@ -21,6 +24,7 @@
 #include "command_line/arguments.h"
 #include "permutations/blob_format.h"
 #include "permutations/trusted_files.h"
+#include "scene/atomic_file.h"
 
 namespace tileshade::build {
 
@@ -30,7 +34,7 @@ namespace {
 
 command_line::CommandSpec buildSpec(const std::string& program) {
   return {"build",
-          program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [options]",
+          program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [--max-keys N] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
           "de-duplicated; the übershader keys are always included) for every ISA, through ninja and\n"
           "the content cache. Writes <out>/<key>.<isa>.{bin,h,o}, <out>/catalog.json and a report.",
@@ -40,6 +44,10 @@ command_line::CommandSpec buildSpec(const std::string& program) {
             0, true},
            {"all", "", "every canonical key (refused above " + std::to_string(kDefaultMaxAllKeys) + " keys)"},
            {"max", "N", "raise the --all limit to N keys"},
+           {"max-keys", "N", "at most N keys per specular mode besides the übershader (1.." +
+                                 std::to_string(kMaxMergedKeys) + "): the rarest requested keys are merged into "
+                                 "the cheapest supersets (features.def weights x uses); <out>/key_map.json says "
+                                 "which key serves each requested one"},
            {"spec", "MODE", "specular modes to profile/enumerate/include: exact, sg or both (default)"},
            {"isa", "LIST", "comma-separated ISAs: " + isaNameList() + " (default: all)"},
            {"out", "DIR", "output directory (default build/permutations, or ./permutations-out)"},
@@ -97,7 +105,7 @@ bool parseIsas(const std::string& list, std::vector<KernelIsa>* out, std::string
 struct BuildOptions {
   std::vector<PermutationKey> modes;
   std::vector<KernelIsa> isas;
-  long long jobs = 0, max_all = 0, max_size = 0;
+  long long jobs = 0, max_all = 0, max_size = 0, max_keys = 0;  ///< max_keys 0: no merging
   std::string source, include, out, cache;
   CompilePath compile_path = CompilePath::Auto;
 };
@@ -108,8 +116,13 @@ bool readOptions(const command_line::Arguments& args, BuildOptions* o, std::stri
   const long long cores = std::max(1u, std::thread::hardware_concurrency());
   if (!args.getInt("jobs", 1, 4096, cores, &o->jobs, err) ||
       !args.getInt("max", 1, 1LL << 32, kDefaultMaxAllKeys, &o->max_all, err) ||
-      !args.getInt("max-size", 1, 1LL << 32, 0, &o->max_size, err))
+      !args.getInt("max-size", 1, 1LL << 32, 0, &o->max_size, err) ||
+      !args.getInt("max-keys", 1, kMaxMergedKeys, 0, &o->max_keys, err))
     return false;
+  if (args.has("max-keys") && args.has("all"))
+    return *err = "--max-keys merges the keys of --keys and --profile by how often they are used; --all has no "
+                  "uses to merge by",
+           false;
   if (!parseCompilePath(args.get("compile-path", "auto"), &o->compile_path))
     return *err = "unknown --compile-path '" + args.get("compile-path") + "' (auto, inprocess or driver)", false;
   if (args.has("launcher") && o->compile_path == CompilePath::InProcess)
@@ -128,14 +141,32 @@ bool readOptions(const command_line::Arguments& args, BuildOptions* o, std::stri
   return true;
 }
 
-/// Keys from --keys, --all and --profile, plus the übershaders. *profile_seconds: the profiling.
+/// The keys a mode's merge starts from: a key whose specular code runs belongs to its own mode, a
+/// key without specular code to every mode (to the mode it was profiled in, when it was).
+void addUses(const std::vector<PermutationKey>& modes, std::optional<PermutationKey> profiled_in, PermutationKey key,
+             uint64_t uses, std::vector<std::vector<KeyUse>>* per_mode, std::vector<PermutationKey>* unmerged) {
+  const PermutationKey k = canonicalize(key);
+  bool placed = false;
+  for (size_t m = 0; m < modes.size(); ++m) {
+    if (!canServe(uberKey(modes[m]), k) || (profiled_in && *profiled_in != modes[m])) continue;
+    (*per_mode)[m].push_back({k, uses});
+    placed = true;
+  }
+  if (!placed) unmerged->push_back(k);  // of a mode --spec does not build: kept as given
+}
+
+/// Keys from --keys, --all and --profile, plus the übershaders; merged to --max-keys per mode.
+/// *profile_seconds: the profiling; *merged: the merged sets (empty without --max-keys).
 bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, KeySelection* sel, double* profile_seconds,
-                std::string* err) {
+                std::vector<MergedKeySet>* merged, std::string* err) {
+  std::vector<std::vector<KeyUse>> per_mode(o.modes.size());
+  std::vector<PermutationKey> unmerged;
   for (const std::string& file : args.all("keys")) {
     std::vector<PermutationKey> keys;
     if (!readKeysFile(file, &keys, err)) return false;
     sel->from_file += keys.size();
     addKeys(sel, keys);
+    for (PermutationKey k : keys) addUses(o.modes, std::nullopt, k, 1, &per_mode, &unmerged);
   }
   if (args.has("all")) {
     const std::vector<PermutationKey> all = allCanonicalKeys(o.modes);
@@ -150,12 +181,27 @@ bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, KeyS
   }
   const auto tp = std::chrono::steady_clock::now();
   for (const std::string& scene : args.all("profile")) {
-    std::vector<PermutationKey> keys;
+    std::vector<ProfiledKey> keys;
     if (!profileSceneKeys(scene, o.modes, o.cache, &keys, err)) return false;
-    sel->from_profile += keys.size();
-    addKeys(sel, keys);
+    std::vector<PermutationKey> plain;  // each key once, whichever modes used it
+    for (const ProfiledKey& p : keys) {
+      if (std::find(plain.begin(), plain.end(), p.key) == plain.end()) plain.push_back(p.key);
+      addUses(o.modes, p.mode, p.key, p.subtiles, &per_mode, &unmerged);
+    }
+    sel->from_profile += plain.size();
+    addKeys(sel, plain);
   }
   *profile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+  if (o.max_keys > 0) {
+    KeySelection unmerged_selection = *sel;
+    finishSelection(&unmerged_selection, o.modes);
+    sel->before_merge = unmerged_selection.keys.size();
+    sel->keys = unmerged;
+    for (size_t m = 0; m < o.modes.size(); ++m) {
+      merged->push_back(mergeKeySet(per_mode[m], size_t(o.max_keys), o.modes[m]));
+      sel->keys.insert(sel->keys.end(), merged->back().keys.begin(), merged->back().keys.end());
+    }
+  }
   finishSelection(sel, o.modes);
   return true;
 }
@@ -260,8 +306,9 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   BuildOptions o;
   KeySelection sel;
   double profile_seconds = 0;
+  std::vector<MergedKeySet> merged;
   // Bad options, keys or scenes fail before the output directory is created.
-  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &err)) return fail(err);
+  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &merged, &err)) return fail(err);
   const std::string catalog_name = args.get("name", "permutations");
   // Both paths refuse what build.ninja could not hold (a control character in a path): the
   // in-process path writes the same depfiles.
@@ -316,6 +363,17 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   if (ok && (args.has("embed-cpp") || args.has("archive")) &&
       !writeEmbedding(o.out, summary.built, args.get("embed-cpp"), args.get("archive"), &err))
     return fail(err);
+  // key_map.json: which built key serves each requested one (a build without --max-keys removes
+  // an earlier build's map, which would not describe this catalog).
+  if (!merged.empty()) {
+    if (!writeBytesAtomically(o.out + "/key_map.json", keyMapJson(merged, size_t(o.max_keys)), &err)) return fail(err);
+    for (const MergedKeySet& m : merged)
+      std::cerr << program << " build: --max-keys " << o.max_keys << ", " << (m.mode.has(Feature::SpecSg) ? "sg" : "exact")
+                << ": " << m.map.size() << " requested keys -> " << m.keys.size()
+                << " built besides the übershader (" << o.out << "/key_map.json)\n";
+  } else {
+    fs::remove(o.out + "/key_map.json", ec);
+  }
   if (ok && args.has("sign")) {
     if (!signCatalog(o.out, args.get("sign"), &err)) return fail(err);
   } else {

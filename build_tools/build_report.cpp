@@ -56,7 +56,8 @@ std::string formatReport(const BuildSummary& s) {
   r += line("key space", std::to_string(keySpaceSize()), note);
   r += line("valid and canonical", std::to_string(canonicalKeySpaceSize()));
   r += line("requested", std::to_string(k.given), sources);
-  r += line("distinct canonical keys", std::to_string(k.keys.size()));
+  r += line("distinct canonical keys", std::to_string(k.before_merge ? k.before_merge : k.keys.size()));
+  if (k.before_merge) r += line("after --max-keys", std::to_string(k.keys.size()), "rare keys merged into supersets: key_map.json");
   std::string isas;
   for (KernelIsa i : s.isas) isas += (isas.empty() ? "" : ", ") + std::string(isaName(i));
   r += line("blobs (keys x ISAs)", std::to_string(k.keys.size() * s.isas.size()), isas);

@@ -36,6 +36,7 @@ struct KeySelection {
   std::vector<PermutationKey> keys;  ///< canonical, unique, ascending
   size_t given = 0;                  ///< keys as requested (all sources, before de-duplication)
   size_t from_file = 0, from_profile = 0, from_all = 0, uber = 0;
+  size_t before_merge = 0;           ///< --max-keys: distinct canonical keys before merging (0: none)
 };
 
 /// Adds keys (canonicalising them); call finish() once after the last add.

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "build_tools/build_record.h"
 #include "build_tools/process.h"
@@ -23,7 +25,7 @@ namespace {
 bool sceneHash(const std::string& scene, const std::vector<PermutationKey>& modes, uint64_t* hash,
                std::string* err) {
   ContentHash h;
-  h.add("tileshade profile 1").add(featureTableHash());
+  h.add("tileshade profile 2").add(featureTableHash());
   for (PermutationKey m : modes) h.add(uint64_t(m.bits));
   struct stat st;
   const std::string self = selfExecutable();
@@ -58,26 +60,41 @@ bool loadProfileScene(const std::string& scene, Scene* out, std::string* err) {
 
 }  // namespace
 
+namespace {
+
+/// The memo: "#keys 2", then one "KEY MODE SUBTILES" line per key (ids and a count).
+bool parseMemo(const std::string& text, std::vector<ProfiledKey>* out) {
+  if (text.rfind("#keys 2\n", 0) != 0) return false;
+  size_t start = 8;
+  std::string e;
+  while (start < text.size()) {
+    const size_t end = text.find('\n', start);
+    if (end == std::string::npos) return false;
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    const size_t s1 = line.find(' '), s2 = line.rfind(' ');
+    if (s1 == std::string::npos || s2 == s1) return false;
+    const auto k = parseKey(line.substr(0, s1), &e);
+    const auto m = parseKey(line.substr(s1 + 1, s2 - s1 - 1), &e);
+    char* stop = nullptr;
+    const unsigned long long n = std::strtoull(line.c_str() + s2 + 1, &stop, 10);
+    if (!k || !m || *stop != '\0') return false;
+    out->push_back({*m, *k, n});
+  }
+  return true;
+}
+
+}  // namespace
+
 bool profileSceneKeys(const std::string& scene, const std::vector<PermutationKey>& modes,
-                      const std::string& cache_dir, std::vector<PermutationKey>* keys, std::string* err) {
+                      const std::string& cache_dir, std::vector<ProfiledKey>* keys, std::string* err) {
   uint64_t hash = 0;
   if (!sceneHash(scene, modes, &hash, err)) return false;
   const std::string memo = cache_dir.empty() ? "" : cache_dir + "/profiles/" + hex16(hash) + ".keys";
   std::string text, e;
   if (!memo.empty() && readFileBytes(memo, 1 << 24, &text, &e)) {
-    std::vector<PermutationKey> got;
-    size_t start = 0;
-    bool good = text.rfind("#keys\n", 0) == 0;
-    start = 6;
-    while (good && start < text.size()) {
-      const size_t end = text.find('\n', start);
-      if (end == std::string::npos) break;
-      const auto k = parseKey(text.substr(start, end - start), &e);
-      if (!k) good = false;
-      else got.push_back(*k);
-      start = end + 1;
-    }
-    if (good) {
+    std::vector<ProfiledKey> got;
+    if (parseMemo(text, &got)) {
       keys->insert(keys->end(), got.begin(), got.end());
       return true;
     }
@@ -87,7 +104,7 @@ bool profileSceneKeys(const std::string& scene, const std::vector<PermutationKey
     *err = "profile scene '" + scene + "': " + *err;
     return false;
   }
-  std::vector<uint32_t> found;
+  std::vector<ProfiledKey> found;
   for (PermutationKey mode : modes) {
     RenderOptions o;  // RenderOptions{}: übershader mode, default culling and local store
     o.specular_sg = mode.has(Feature::SpecSg);
@@ -99,15 +116,15 @@ bool profileSceneKeys(const std::string& scene, const std::vector<PermutationKey
       *err = "profile scene '" + scene + "': " + *err;
       return false;
     }
+    std::map<uint32_t, uint64_t> counts;  // the runtime's keys are canonical; canonicalised again for old tables
     for (const auto& [bits, count] : stats.subtiles_per_key)
-      if (count > 0) found.push_back(canonicalize(PermutationKey{bits}).bits);
+      if (count > 0) counts[canonicalize(PermutationKey{bits}).bits] += count;
+    for (const auto& [bits, count] : counts) found.push_back({mode, PermutationKey{bits}, count});
   }
-  std::sort(found.begin(), found.end());
-  found.erase(std::unique(found.begin(), found.end()), found.end());
-  text = "#keys\n";
-  for (uint32_t b : found) {
-    keys->push_back(PermutationKey{b});
-    text += keyToId(PermutationKey{b}) + "\n";
+  text = "#keys 2\n";
+  for (const ProfiledKey& p : found) {
+    keys->push_back(p);
+    text += keyToId(p.key) + " " + keyToId(p.mode) + " " + std::to_string(p.subtiles) + "\n";
   }
   if (!memo.empty()) {
     std::error_code ec;

@@ -63,6 +63,7 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
   bench_scenes.cpp
+  bench_key_sets.cpp
   bench_baselines.cpp
   bench_feature_cost.cpp
   bench_scaling.cpp

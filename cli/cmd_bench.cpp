@@ -7,6 +7,7 @@
 
 #include "cli/bench_baselines.h"
 #include "cli/bench_feature_cost.h"
+#include "cli/bench_key_sets.h"
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
 #include "cli/bench_scaling.h"
@@ -122,6 +123,7 @@ int runBench(const Argv& argv) {
       "Baselines, interleaved: the static übershader (every feature everywhere, branch-free), the\n"
       "übershader, perm and a plain float C++ tiled-deferred peer; cost per feature per quad (cycles).\n"
       "--scaling: only the lights x resolution table (minutes; --frames defaults to 3 there).\n"
+      "--key-sets A,B,...: only catalogs side by side (keys, blobs, kernels, hit rate, frame time).\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
       0,
@@ -139,6 +141,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"scaling", "", "only the scaling table: lights 256..64k x 360p..4K (frame, culling share, ns per lit light-pixel)"});
   spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
+  spec.options.push_back({"key-sets", "A,B,...", "only the key-set table: 'embedded' and catalog directories (e.g. `build --max-keys N` outputs) side by side with uber: keys, blobs, kernels, hit rate, frame time"});
   spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
@@ -169,6 +172,13 @@ int runBench(const Argv& argv) {
     if (!runSceneComparison(args.get("compare-scenes"), recording_catalog, frames, &err)) return fail("bench", err);
     return 0;
   }
+  if (args.has("key-sets")) {
+    std::vector<KeySetRow> rows;
+    if (!loadKeySetRows(args.get("key-sets"), args.has("trust-catalog"), &rows, &err) ||
+        !runKeySetBench(scene, rows, frames, &err))
+      return fail("bench", err);
+    return 0;
+  }
   if (args.has("recording-only")) {
     if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
     return 0;
@@ -196,7 +206,7 @@ int runBench(const Argv& argv) {
   if (!args.has("perm-only")) {
     if (!runBaselineBench(scene, ref_f, recording_catalog, frames, &err)) return fail("bench", err);
     runFeatureCostBench(args.has("quick"));
-    std::printf("\nkey-set table for several `build --max-keys N`: not measured, `build` has no --max-keys option.\n");
+    std::printf("\nkey-set table for several `build --max-keys N`: `tileshade bench --key-sets DIR,...` (benchmarks/key_sets.sh).\n");
   }
   if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
   if (have != BenchCatalog::Loaded) {

@@ -190,6 +190,9 @@ add_executable(build_tests
   test_trust_cli.cpp
   test_source_fingerprint.cpp
   test_inprocess_build.cpp
+  test_canonical_code.cpp
+  test_key_set_merge.cpp
+  test_max_keys_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
