@@ -103,6 +103,7 @@ std::string keyMapJson(const std::vector<MergedKeySet>& sets, size_t max_keys) {
   for (const MergedKeySet& s : sets) {
     nlohmann::ordered_json m;
     m["mode"] = s.mode.has(Feature::SpecSg) ? "sg" : "exact";
+    m["uber"] = keyToId(uberKey(s.mode));
     m["requested"] = s.map.size();
     m["built"] = s.keys.size();
     m["added_cost"] = s.added_cost;
