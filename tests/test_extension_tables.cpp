@@ -72,7 +72,11 @@ TEST_CASE("tables: every material row of features.def is detected by its id and 
     const LightList lights = single(lightOfType(LightType::Point));
     const std::set<uint32_t> keys = recordedKeys(g, lights);
     REQUIRE(!keys.empty());
-    for (uint32_t k : keys) CHECK((k & material_bits) == (1u << f.bit));  // its own bit, no other material
+    // Its own bit and no other material but those the canonical form implies (MatStandard, whose
+    // code comes with translucent, foliage and emissive: features.def's Live column).
+    for (uint32_t k : keys)
+      CHECK((k & material_bits) == (canonicalize(PermutationKey{(k & ~material_bits) | (1u << f.bit)}).bits & material_bits));
+    for (uint32_t k : keys) CHECK(((k >> f.bit) & 1u) == 1u);
     checkClose(renderBoth(g, lights));  // kernel and reference agree (and perm equals uber)
   }
 }
@@ -117,7 +121,11 @@ TEST_CASE("tables: every ISA row parses by name and -march, frames its blobs, an
     CHECK(uberKernel(isa, true) != nullptr);
     // A blob header with this ISA parses back to it (the loader's ISA check knows the row).
     const std::string code(64, char(0xC3));  // ret
-    const std::string blob = makeBlob(PermutationKey{1}, isa, code, 0, 7);
+    PermutationKey key;  // a canonical key
+    key.set(Feature::MatStandard);
+    key.set(Feature::LightPoint);
+    key.set(Feature::DiffuseOnlyLights);
+    const std::string blob = makeBlob(key, isa, code, 0, 7);
     BlobInfo info;
     const uint8_t* body = nullptr;
     CHECK(parseBlob(reinterpret_cast<const uint8_t*>(blob.data()), blob.size(), 1u << 20, &info, &body) == BlobError::None);
