@@ -190,6 +190,7 @@ add_executable(build_tests
   test_trust_cli.cpp
   test_source_fingerprint.cpp
   test_inprocess_build.cpp
+  test_compile_server.cpp
   test_canonical_code.cpp
   test_key_set_merge.cpp
   test_max_keys_cli.cpp
