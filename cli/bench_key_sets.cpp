@@ -54,7 +54,7 @@ bool loadKeySetRows(const std::string& list, bool trust_permissions, std::vector
     } else {
       CatalogTrust trust;
       trust.trust_permissions = trust_permissions;
-      if (!c->addDirectory(item, err, trust)) return *err = "--key-sets: " + item + ": " + *err, false;
+      if (!c->addDirectory(item, err, trust)) return *err = "--key-sets: " + *err, false;  // *err names the directory
       if (!c->refusals().empty()) return *err = "--key-sets: " + item + ": " + c->refusalSummary(), false;
     }
     rows->push_back({item, c});

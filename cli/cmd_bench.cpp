@@ -164,6 +164,9 @@ int runBench(const Argv& argv) {
   const BenchCatalog have = loadBenchCatalog(args, &catalog, &catalog_label, &catalog_note);
   if (have == BenchCatalog::Error) return fail("bench", catalog_note);
   if (args.has("perm-only") && have != BenchCatalog::Loaded) return fail("bench", "--perm-only: " + catalog_note);
+  std::vector<KeySetRow> key_set_rows;  // loaded before anything is printed: a bad one is the only output
+  if (args.has("key-sets") && !loadKeySetRows(args.get("key-sets"), args.has("trust-catalog"), &key_set_rows, &err))
+    return fail("bench", err);
 
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
@@ -173,10 +176,7 @@ int runBench(const Argv& argv) {
     return 0;
   }
   if (args.has("key-sets")) {
-    std::vector<KeySetRow> rows;
-    if (!loadKeySetRows(args.get("key-sets"), args.has("trust-catalog"), &rows, &err) ||
-        !runKeySetBench(scene, rows, frames, &err))
-      return fail("bench", err);
+    if (!runKeySetBench(scene, key_set_rows, frames, &err)) return fail("bench", err);
     return 0;
   }
   if (args.has("recording-only")) {

@@ -51,6 +51,9 @@ check "compare refuses different sizes" bash -c "'$ts' export-scene --out '$work
 
 check "bench --scaling prints one row per cell within the caps" bash -c "'$ts' bench --scaling --scaling-max-pixels 230400 --scaling-max-lights 256 --frames 1 | grep -cE '^360p +256 ' | grep -qx 1"
 check "bench --scaling rejects a cap below 1" fails_cleanly "$work/none" "--scaling-max-lights" "$ts" bench --scaling --scaling-max-lights 0
+check "bench --key-sets prints the embedded set's row with no pixel differing from uber" bash -c \
+  "'$ts' bench --scene default --width 160 --height 96 --num-lights 64 --frames 1 --key-sets embedded | grep -E '^embedded ' | grep -qE ' 0\$'"
+check "bench --key-sets names a catalog it cannot read" fails_cleanly "$work/none" "$work/no-such-catalog" "$ts" bench --scene default --width 160 --height 96 --frames 1 --key-sets "embedded,$work/no-such-catalog"
 
 # tileshade scan: the master shader's PERM_* macros against the feature table.
 check "scan --help exits 0 and prints usage" bash -c "'$ts' scan --help | grep -q '^usage: tileshade scan'"
