@@ -59,6 +59,35 @@ static_assert(lightTypesMatchFeatures(),
               "light_types.def and features.def's LIGHT_TYPE rows disagree (ids dense from 0, one feature each)");
 
 constexpr uint32_t kMaterialBits = featureGroupBits(FeatureGroup::Material);
+
+// The Live and Else columns as bit masks, resolved at compile time: canonicalize() runs once per
+// subtile pass, so it reads these instead of the table.
+struct LiveRule {
+  uint32_t bit = 0, all_of = 0, any_of = 0, implied_by = 0, else_bits = 0;
+  bool needs_any = false;  ///< live only with some bit of any_of
+};
+constexpr size_t kRowCount = sizeof(kRows) / sizeof(kRows[0]);
+struct LiveRules {
+  LiveRule rule[kRowCount];
+  size_t count = 0;
+  uint32_t all_bits = 0;  ///< presence and mode bits (not retired)
+};
+constexpr LiveRules makeLiveRules() {
+  LiveRules rs;
+  for (const Row& r : kRows) {
+    if (r.kind == RETIRED) continue;
+    LiveRule& x = rs.rule[rs.count++];
+    x.bit = 1u << r.bit;
+    x.all_of = r.live.all_of;
+    x.needs_any = r.live.has_any_of_group;
+    x.any_of = r.live.has_any_of_group ? groupBits(r.live.any_of_group) : 0u;
+    x.implied_by = r.live.implied_by;
+    x.else_bits = r.else_bits;
+    rs.all_bits |= x.bit;
+  }
+  return rs;
+}
+constexpr LiveRules kLiveRules = makeLiveRules();
 }  // namespace
 
 const std::vector<FeatureInfo>& featureTable() {
@@ -104,22 +133,21 @@ bool featureIsLive(const FeatureInfo& f, PermutationKey key) {
 }
 
 PermutationKey canonicalize(PermutationKey key) {
-  uint32_t b = key.bits & allFeatureBits();
+  uint32_t b = key.bits & kLiveRules.all_bits;
   // Each round reads the whole key before changing it, so a pair that needs each other (specular
   // lights and specular pixels) goes together; a round only drops bits or sets implied ones, and
   // an Else bit is itself checked the next round: a few rounds reach the fixpoint.
   for (int round = 0; round < kFeatureBits + 1; ++round) {
     if (!(b & kMaterialBits)) return PermutationKey{b & bit(Feature::Sky)};
     uint32_t drop = 0, set = 0;
-    for (const FeatureInfo& f : featureTable()) {
-      if (f.kind == FeatureKind::Retired) continue;
-      const uint32_t m = 1u << f.bit;
-      const bool live = featureIsLive(f, PermutationKey{b});
-      if ((b & m) && !live) {
-        drop |= m;
-        set |= f.else_bits;
-      } else if (!(b & m) && live && (b & f.live.implied_by)) {
-        set |= m;
+    for (size_t i = 0; i < kLiveRules.count; ++i) {
+      const LiveRule& r = kLiveRules.rule[i];
+      const bool live = (b & r.all_of) == r.all_of && (!r.needs_any || (b & r.any_of));
+      if ((b & r.bit) && !live) {
+        drop |= r.bit;
+        set |= r.else_bits;
+      } else if (!(b & r.bit) && live && (b & r.implied_by)) {
+        set |= r.bit;
       }
     }
     const uint32_t next = (b & ~drop) | (set & ~drop);
