@@ -76,7 +76,7 @@ target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
 target_link_libraries(tileshade PRIVATE ts_args ts_api ts_bench_peer ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
-# default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the
+# default scene's keys merged by `build --max-keys 8` (permutations/default_scene_keys.txt), for both ISAs, so the
 # default `--mode perm` has specialised kernels without a --permutations directory.
 file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)
