@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "scene/worker_count.h"
 // The kernel is compiled with -ffp-contract=off (master_shader/CMakeLists.txt): so is its math here.
 #pragma clang fp contract(off)
 #include "master_shader/kernel_math.h"
@@ -46,7 +47,7 @@ struct Accuracy {
 // time, split over the cores.
 Accuracy exhaustive(uint32_t lo_bits, uint32_t hi_bits, const std::function<vf(vf)>& f, double (*want)(double),
                     double rel_floor) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned cores = unsigned(workerCount(0));
   std::vector<Accuracy> part(cores);
   std::vector<std::thread> threads;
   const uint64_t total = uint64_t(hi_bits) - lo_bits + 1;

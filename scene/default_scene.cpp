@@ -8,6 +8,7 @@
 
 #include "scene/camera.h"
 #include "scene/default_scene_internal.h"
+#include "scene/worker_count.h"
 
 namespace tileshade {
 
@@ -76,7 +77,7 @@ Scene makeDefaultScene(const DefaultSceneParams& params) {
   auto worker = [&] {
     for (int y = next.fetch_add(1); y < gb.height; y = next.fetch_add(1)) shadeRow(rows, y);
   };
-  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, std::max(1, gb.height));
+  const int threads = std::min(workerCount(0), std::max(1, gb.height));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

@@ -13,6 +13,7 @@
 #include "scene/flip_color.h"
 #include "scene/flip_internal.h"
 #include "scene/image_compare.h"
+#include "scene/worker_count.h"
 
 namespace tileshade {
 
@@ -246,9 +247,9 @@ double acesInverse(double t) {  // the root x >= 0 of (k0 - k3 t) x^2 + (k1 - k4
 }
 }  // namespace
 
-// Runs body(0 .. count-1) on up to hardware_concurrency threads (exposures are independent).
+// Runs body(0 .. count-1) on up to workerCount(0) threads (exposures are independent).
 static void forEachExposure(int count, const std::function<void(int)>& body) {
-  const int threads = std::max(1, std::min(count, int(std::thread::hardware_concurrency())));
+  const int threads = std::max(1, std::min(count, workerCount(0)));
   std::atomic<int> next{0};
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)

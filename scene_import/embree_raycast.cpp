@@ -10,6 +10,7 @@
 
 #include "master_shader/shading_constants.h"
 #include "scene/camera.h"
+#include "scene/worker_count.h"
 #include "scene_import/surface_encoding.h"
 
 namespace tileshade::import {
@@ -239,7 +240,7 @@ void ModelRaycaster::castView(const ViewCamera& view, GBuffer* out) const {
   auto worker = [&] {
     for (int y = next.fetch_add(1); y < gb.height; y = next.fetch_add(1)) shadeRow(y);
   };
-  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, std::max(1, gb.height));
+  const int threads = std::min(workerCount(0), std::max(1, gb.height));
   std::vector<std::thread> pool;
   for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
