@@ -47,6 +47,17 @@ bool Catalog::fromDirectory(const std::string& dir, const DirectoryTrust& trust,
 
 size_t Catalog::blobCount() const { return impl_->catalog->entries().size(); }
 
+std::vector<uint32_t> Catalog::keyBits(const std::string& isa) const {
+  std::vector<uint32_t> keys;
+  KernelIsa which;
+  if (!parseIsa(isa, &which)) return keys;
+  for (const CatalogEntry& e : impl_->catalog->entries())
+    if (e.info.isa == which) keys.push_back(e.info.key.bits);
+  return keys;
+}
+
+Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog) { return Catalog(wrap(std::move(catalog))); }
+
 std::string Catalog::refusalSummary() const {
   return impl_->catalog->refusals().empty() ? "" : impl_->catalog->refusalSummary();
 }

@@ -1,4 +1,5 @@
-// api/catalog_impl.h — what a public tileshade::api::Catalog holds: the runtime's validated catalog.
+// api/catalog_impl.h — what a public tileshade::api::Catalog holds (the runtime's validated catalog),
+// and the handle on a runtime catalog for in-tree tools (not installed).
 #pragma once
 #include <memory>
 
@@ -10,5 +11,9 @@ namespace tileshade::api {
 struct Catalog::Impl {
   std::shared_ptr<const tileshade::Catalog> catalog;  ///< never null
 };
+
+/// A public handle on a runtime catalog the project's own tools made (watch's live reload
+/// publishes each generation through it); `catalog` must not be null.
+Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog);
 
 }  // namespace tileshade::api

@@ -1,14 +1,17 @@
-// api/renderer.cpp — the public Renderer over the runtime's FrameRenderer: option mapping, view
-// checks, statistics.
+// api/renderer.cpp — the public Renderer over the runtime's FrameRenderer (and, in Reference
+// mode, the scalar reference shader): option mapping, view checks, statistics, recording.
 #include "tileshade/renderer.h"
 
 #include <atomic>
 
 #include "api/catalog_impl.h"
+#include "api/frame_recording_impl.h"
 #include "api/light_conversion.h"
 #include "api/renderer_internals.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/stats_json.h"
+#include "reference/reference_shader.h"
+#include "scene/worker_count.h"
 
 namespace tileshade::api {
 
@@ -99,24 +102,49 @@ RenderStatistics publicStatistics(const FrameStats& s) {
   r.overlay_misses = s.overlay.misses;
   r.overlay_evictions = s.overlay.evictions;
   r.overlay_bytes_loaded = s.overlay.bytes_loaded;
+  r.overlay_resident_substitutes = s.overlay.resident_substitutes;
+  r.catalog_generation = s.catalog_generation;
   return r;
+}
+
+/// The G-buffer planes as the reference shader reads them (one copy, rows packed).
+void copyGBuffer(const GBufferView& g, GBuffer* out) {
+  out->resize(g.width, g.height);
+  std::vector<uint32_t>* planes[5] = {&out->gb0, &out->gb1, &out->gb2, &out->gb3, &out->z};
+  const size_t stride = g.row_stride ? g.row_stride : size_t(g.width);
+  for (int p = 0; p < 5; ++p)
+    for (int y = 0; y < g.height; ++y)
+      std::copy_n(g.planes[p] + size_t(y) * stride, size_t(g.width), planes[p]->data() + size_t(y) * size_t(g.width));
+  out->camera = runtimeView(g).camera;
+  out->irradiance_scale = g.irradiance_scale;
 }
 
 }  // namespace
 
 struct Renderer::Impl {
-  std::unique_ptr<FrameRenderer> frames;
+  std::unique_ptr<FrameRenderer> frames;  ///< null in Reference mode
   RenderOptions options;                  ///< what `frames` was created with
   LightList lights;                       ///< reused every frame (no allocation once large enough)
   FrameStats last;                        ///< of the last successful frame
   bool rendered = false;
   std::atomic<uint64_t> next_generation{1};
+  std::unique_ptr<FrameRecorder> recorder;  ///< RendererOptions::record
+  FrameRecording recording;                 ///< the last frame's, copied from `recorder`
+  // Reference mode:
+  bool reference = false;
+  ReferenceOptions reference_options;
+  ReferenceStats reference_last;
+  GBuffer reference_gbuffer;  ///< the view's planes (reused)
+  HdrImage reference_image;
+
+  bool renderReference(const GBufferView& gbuffer, const OutputView& output, RenderStatistics* statistics,
+                       std::string* error);
 };
 
 bool RendererInternals::runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOptions* out,
                                        std::string* error) {
   RenderOptions& o = *out;
-  o.mode = in.kernels == KernelMode::Ubershader ? RenderMode::Uber : RenderMode::Perm;
+  o.mode = in.kernels == KernelMode::Permutations ? RenderMode::Perm : RenderMode::Uber;
   o.specular_sg = in.specular == Specular::SphericalGaussian;
   if (in.workers < 0 || in.workers > 256) {
     *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
@@ -153,23 +181,6 @@ std::shared_ptr<const tileshade::Catalog> RendererInternals::runtimeCatalog(cons
   return catalog.impl_->catalog;
 }
 
-std::unique_ptr<Renderer> RendererInternals::createRecording(const RendererOptions& options, const Catalog& catalog,
-                                                             FrameRecorder* recorder, std::string* error) {
-  RenderOptions o;
-  if (!runtimeOptions(options, catalog, &o, error)) return nullptr;
-  o.recorder = recorder;
-  if (o.mode == RenderMode::Perm && catalog.impl_->catalog->entries().empty()) {
-    *error = "the catalog holds no blobs (Catalog::embedded() of an executable without tileshade_add_permutations(), "
-             "or an empty directory): use KernelMode::Ubershader or give a catalog";
-    return nullptr;
-  }
-  auto impl = std::make_unique<Renderer::Impl>();
-  impl->frames = FrameRenderer::create(o, error);
-  if (!impl->frames) return nullptr;
-  impl->options = o;
-  return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
-}
-
 const FrameStats& RendererInternals::lastFrameStats(const Renderer& r) { return r.impl_->last; }
 const RenderOptions& RendererInternals::options(const Renderer& r) { return r.impl_->options; }
 
@@ -177,29 +188,115 @@ Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
 std::unique_ptr<Renderer> Renderer::create(const RendererOptions& options, const Catalog& catalog, std::string* error) {
-  return RendererInternals::createRecording(options, catalog, nullptr, error);
+  RenderOptions o;
+  if (!RendererInternals::runtimeOptions(options, catalog, &o, error)) return nullptr;
+  auto impl = std::make_unique<Renderer::Impl>();
+  if (options.kernels == KernelMode::Reference) {
+    if (options.record) {
+      *error = "record needs the tile pipeline (KernelMode::Permutations or Ubershader); the reference has no tiles";
+      return nullptr;
+    }
+    impl->reference = true;
+    impl->reference_options.specular = o.specular_sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact;
+    impl->reference_options.workers = o.workers;
+    impl->options = o;
+    return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+  }
+  if (options.record) {
+    const RecordingOptions& r = options.recording;
+    if (!(r.validate_rate > 0.0 && r.validate_rate <= 1.0)) {
+      *error = "recording.validate_rate must be in (0, 1] (got " + std::to_string(r.validate_rate) + ")";
+      return nullptr;
+    }
+    impl->recorder = std::make_unique<FrameRecorder>(
+        FrameRecorder::Options{r.pixel_lights, r.validate_culling, r.validate_rate});
+    o.recorder = impl->recorder.get();
+  }
+  if (o.mode == RenderMode::Perm && catalog.impl_->catalog->entries().empty()) {
+    *error = "the catalog holds no blobs (Catalog::embedded() of an executable without tileshade_add_permutations(), "
+             "or an empty directory): use KernelMode::Ubershader or give a catalog";
+    return nullptr;
+  }
+  impl->frames = FrameRenderer::create(o, error);
+  if (!impl->frames) return nullptr;
+  impl->options = o;
+  return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+}
+
+bool Renderer::Impl::renderReference(const GBufferView& gbuffer, const OutputView& output,
+                                     RenderStatistics* statistics, std::string* error) {
+  copyGBuffer(gbuffer, &reference_gbuffer);
+  ReferenceStats rs;
+  if (!tileshade::renderReference(reference_gbuffer, lights, reference_options, &reference_image, &rs, error))
+    return false;
+  const size_t stride = output.row_stride ? output.row_stride : size_t(output.width);
+  for (int y = 0; y < output.height; ++y)
+    std::copy_n(reference_image.rgba.data() + size_t(y) * size_t(output.width) * 4, size_t(output.width) * 4,
+                output.rgba + size_t(y) * stride * 4);
+  reference_last = rs;
+  rendered = true;
+  if (statistics) {
+    *statistics = RenderStatistics{};
+    statistics->frame_seconds = rs.seconds;
+    statistics->workers = workerCount(reference_options.workers);
+    statistics->lights_in_list = lights.lights.size();
+    statistics->lit_light_pixels = rs.lit_light_pixels;
+    statistics->sky_pixels = rs.sky_pixels;
+    statistics->unknown_material_pixels = rs.unknown_material_pixels;
+  }
+  return true;
 }
 
 bool Renderer::render(const GBufferView& gbuffer, std::span<const Light> lights, const OutputView& output,
                       RenderStatistics* statistics, std::string* error) {
   if (!checkGBuffer(gbuffer, error) || !checkOutput(output, gbuffer, error)) return false;
   if (!convertLights(lights, &impl_->lights, error)) return false;
+  if (impl_->reference) return impl_->renderReference(gbuffer, output, statistics, error);
   const HdrImageView out{output.rgba, output.width, output.height,
                          output.row_stride ? output.row_stride : size_t(output.width)};
   FrameStats fs;
   if (!impl_->frames->renderView(runtimeView(gbuffer), impl_->lights, out, &fs, error)) return false;
   impl_->last = std::move(fs);
   impl_->rendered = true;
+  if (impl_->recorder) {
+    if (!impl_->recording.impl_) impl_->recording.impl_ = std::make_unique<FrameRecording::Impl>();
+    copyRecording(*impl_->recorder, impl_->options.mode == RenderMode::Perm ? impl_->options.catalog : nullptr,
+                  impl_->last.isa, impl_->recording.impl_.get());
+  }
   if (statistics) *statistics = publicStatistics(impl_->last);
   return true;
 }
 
 std::string Renderer::statisticsJson() const {
-  return impl_->rendered ? frameStatsToJson(impl_->last).dump(2) : "{}";
+  if (!impl_->rendered) return "{}";
+  if (impl_->reference) {
+    const ReferenceStats& rs = impl_->reference_last;
+    const nlohmann::json j = {{"frame_seconds", rs.seconds},
+                              {"workers", workerCount(impl_->reference_options.workers)},
+                              {"work",
+                               {{"lit_light_pixels", rs.lit_light_pixels},
+                                {"sky_pixels", rs.sky_pixels},
+                                {"unknown_material_pixels", rs.unknown_material_pixels}}}};
+    return j.dump(2);
+  }
+  return frameStatsToJson(impl_->last).dump(2);
 }
 
+const FrameRecording& Renderer::recording() const { return impl_->recording; }
+
 bool Renderer::setCatalog(const Catalog& catalog, std::string* error) {
-  return impl_->frames->setCatalog(catalog.impl_->catalog, impl_->next_generation.fetch_add(1), error);
+  return setCatalog(catalog, impl_->next_generation.fetch_add(1), error);
+}
+
+bool Renderer::setCatalog(const Catalog& catalog, uint64_t generation, std::string* error) {
+  if (!impl_->frames) return *error = "setCatalog: a Reference renderer uses no catalog", false;
+  return impl_->frames->setCatalog(catalog.impl_->catalog, generation, error);
+}
+
+const char* Renderer::isa() const { return impl_->frames ? isaName(impl_->frames->options().isa) : ""; }
+
+std::vector<std::pair<uint32_t, uint64_t>> Renderer::subtilesPerKey() const {
+  return {impl_->last.subtiles_per_key.begin(), impl_->last.subtiles_per_key.end()};
 }
 
 }  // namespace tileshade::api

@@ -84,8 +84,8 @@ bool copySourceTree(const std::string& from, const std::string& to, std::string*
 
 }  // namespace
 
-LiveReload::LiveReload(LiveReloadConfig config, FrameRenderer* renderer)
-    : config_(std::move(config)), renderer_(renderer) {}
+LiveReload::LiveReload(LiveReloadConfig config, CatalogPublisher publish)
+    : config_(std::move(config)), publish_catalog_(std::move(publish)) {}
 
 LiveReload::~LiveReload() { stop(); }
 
@@ -197,7 +197,7 @@ void LiveReload::publish(std::shared_ptr<Catalog> catalog, bool reload_uber) {
       status_.last.published = since(reload_event_);
     }
   }
-  if (!renderer_->setCatalog(std::move(catalog), g, &err)) {
+  if (!publish_catalog_(std::move(catalog), g, &err)) {
     std::lock_guard<std::mutex> lock(mutex_);
     status_.last_error = "generation " + std::to_string(g) + " not published: " + err;
     return;

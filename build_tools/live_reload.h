@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,7 +20,6 @@
 #include "build_tools/inprocess_compiler.h"
 #include "build_tools/shader_watcher.h"
 #include "overlay_runtime/catalog.h"
-#include "overlay_runtime/frame_renderer.h"
 
 namespace tileshade::build {
 
@@ -61,17 +61,21 @@ struct LiveReloadStatus {
   bool busy = false;
 };
 
+/// Hands a catalog generation to the renderer (watch: tileshade::api::Renderer::setCatalog);
+/// false with *err when it was not taken.
+using CatalogPublisher = std::function<bool(std::shared_ptr<const Catalog> catalog, uint64_t generation, std::string* err)>;
+
 class LiveReload {
  public:
-  LiveReload(LiveReloadConfig config, FrameRenderer* renderer);
+  LiveReload(LiveReloadConfig config, CatalogPublisher publish);
   ~LiveReload();
   /// Scans and builds the übershader of the source as it is now and publishes generation 1
   /// (synchronously), then starts the watcher and the builder threads.
   bool start(std::string* err);
   /// Stops both threads (an in-flight compile or probe runs to its end first).
   void stop();
-  /// After every frame: which keys it used (and how much), and its generation.
-  void noteFrame(const FrameStats& stats);
+  /// After every frame: which keys it used (canonical bits, subtiles), and its generation.
+  void noteFrame(const std::vector<std::pair<uint32_t, uint64_t>>& subtiles_per_key, uint64_t catalog_generation);
   LiveReloadStatus status() const;
 
  private:
@@ -105,7 +109,7 @@ class LiveReload {
   std::vector<uint32_t> usedKeys() const;  ///< the keys to rebuild, most screen area first (under mutex_)
 
   LiveReloadConfig config_;
-  FrameRenderer* renderer_;
+  CatalogPublisher publish_catalog_;
   ShaderWatcher watcher_;
   std::thread watch_thread_;
   std::vector<std::thread> build_threads_;

@@ -16,16 +16,17 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
-void LiveReload::noteFrame(const FrameStats& stats) {
+void LiveReload::noteFrame(const std::vector<std::pair<uint32_t, uint64_t>>& subtiles_per_key,
+                           uint64_t catalog_generation) {
   std::lock_guard<std::mutex> lock(mutex_);
   usage_.clear();
-  for (const auto& [bits, count] : stats.subtiles_per_key)
+  for (const auto& [bits, count] : subtiles_per_key)
     if (PermutationKey{bits}.has(Feature::SpecSg) == config_.specular_sg) usage_[bits] = count;
-  if (status_.last.published >= 0 && status_.last.first_frame < 0 && stats.catalog_generation >= reload_generation_)
+  if (status_.last.published >= 0 && status_.last.first_frame < 0 && catalog_generation >= reload_generation_)
     status_.last.first_frame = since(reload_event_);
   // Done when a frame of this reload's generation (or later) finds every key it used rebuilt.
   const std::vector<uint32_t> used = usedKeys();
-  if (!keys_reported_ && !states_.empty() && status_.last.first_frame >= 0 && stats.catalog_generation >= generation_) {
+  if (!keys_reported_ && !states_.empty() && status_.last.first_frame >= 0 && catalog_generation >= generation_) {
     bool all = true;
     for (uint32_t bits : used) all = all && states_.back().done.count(bits);
     if (all) {

@@ -16,6 +16,7 @@ configure_file(report_page_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rep
 # tests read back exactly what the command writes.
 find_package(PNG REQUIRED)
 add_library(ts_debug_outputs STATIC
+  public_scene.cpp
   png_image.cpp
   flip_png.cpp
   debug_views.cpp
@@ -28,7 +29,7 @@ add_library(ts_debug_outputs STATIC
   frame_diff.cpp
 )
 target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene ts_svg_chart PNG::PNG)
+target_link_libraries(ts_debug_outputs PUBLIC ts_api ts_runtime ts_reference ts_scene ts_svg_chart PNG::PNG)
 
 # `tileshade error-report`: settings, interleaved measurement, Pareto front, report files (a
 # library so tests/test_error_report.cpp checks its figures against its own computation).

@@ -1,42 +1,23 @@
-// cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats. The
-// perm and uber frames are rendered by the public tileshade::api::Renderer, like any client's.
+// cli/cmd_render.cpp — `tileshade render`: shade a scene to an fp16 EXR, optionally with stats and
+// the recording's debug outputs. Every mode (perm, uber, reference) renders through the public
+// tileshade::api::Renderer, like any client's; its recording feeds the debug outputs.
 #include <algorithm>
-#include <chrono>
 #include <iostream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
-#include "api/light_conversion.h"
-#include "api/renderer_internals.h"
 #include "cli/commands.h"
 #include "cli/png_image.h"
+#include "cli/public_scene.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
-#include "reference/reference_shader.h"
 #include "scene/atomic_file.h"
 #include "scene/image_compare.h"
-#include "scene/worker_count.h"
+#include "tileshade/renderer.h"
 
 namespace tileshade::cli {
 
 namespace {
-
-/// The loaded scene's G-buffer as the public view (no copy).
-api::GBufferView publicView(const GBuffer& g) {
-  api::GBufferView v;
-  v.width = g.width;
-  v.height = g.height;
-  const std::vector<uint32_t>* planes[5] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
-  for (int p = 0; p < 5; ++p) v.planes[p] = planes[p]->data();
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) {
-      v.camera.world_to_camera[c * 4 + r] = g.camera.world_to_camera[c][r];
-      v.camera.world_to_ndc[c * 4 + r] = g.camera.world_to_ndc[c][r];
-    }
-  v.irradiance_scale = g.irradiance_scale;
-  return v;
-}
 
 CommandSpec renderSpec() {
   CommandSpec spec{
@@ -61,49 +42,31 @@ CommandSpec renderSpec() {
 
 /// One rendered frame and what `--stats` reports of it.
 struct RenderedFrame {
+  std::unique_ptr<api::Renderer> renderer;  ///< holds the frame's recording
   HdrImage image;
-  FrameStats stats;         ///< perm and uber
-  nlohmann::json stats_json;
-  double seconds = 0;       ///< the median of --repeat frames
+  api::RenderStatistics stats;  ///< of the last frame
+  nlohmann::json stats_json;    ///< api::Renderer::statisticsJson()
+  double seconds = 0;           ///< the median of --repeat frames
 };
 
-bool renderWithReference(const RenderSettings& settings, const Scene& scene, RenderedFrame* f, std::string* err) {
-  ReferenceOptions ro;
-  ro.specular = settings.runtime.specular_sg ? SpecularModel::SphericalGaussian : SpecularModel::Exact;
-  ro.workers = settings.runtime.workers;
-  ReferenceStats rs;
-  if (!renderReference(scene.gbuffer, scene.lights, ro, &f->image, &rs, err)) return false;
-  f->seconds = rs.seconds;
-  f->stats_json["frame_seconds"] = rs.seconds;
-  f->stats_json["workers"] = workerCount(ro.workers);
-  f->stats_json["work"] = {{"lit_light_pixels", rs.lit_light_pixels},
-                           {"sky_pixels", rs.sky_pixels},
-                           {"unknown_material_pixels", rs.unknown_material_pixels}};
-  return true;
-}
-
-/// perm and uber: `repeat` frames through the public renderer (recorded when `recorder` is set).
+/// `repeat` frames through the public renderer (every mode, the reference too).
 /// *setup_failed tells a renderer that could not be created from a frame that failed.
-bool renderWithApi(const RenderSettings& settings, const Scene& scene, FrameRecorder* recorder, long long repeat,
-                   RenderedFrame* f, bool* setup_failed, std::string* err) {
-  auto renderer = api::RendererInternals::createRecording(settings.options, settings.catalog, recorder, err);
-  *setup_failed = !renderer;
-  if (!renderer) return false;
-  std::vector<api::Light> lights;
-  lights.reserve(scene.lights.lights.size());
-  for (const Light& l : scene.lights.lights) lights.push_back(api::publicLight(l));
+bool renderWithApi(const RenderSettings& settings, const Scene& scene, long long repeat, RenderedFrame* f,
+                   bool* setup_failed, std::string* err) {
+  f->renderer = api::Renderer::create(settings.options, settings.catalog, err);
+  *setup_failed = !f->renderer;
+  if (!f->renderer) return false;
+  const std::vector<api::Light> lights = publicLights(scene.lights);
   f->image.resize(scene.gbuffer.width, scene.gbuffer.height);
   const api::OutputView output{f->image.rgba.data(), f->image.width, f->image.height, 0};
   std::vector<double> times;
   for (long long r = 0; r < repeat; ++r) {
-    api::RenderStatistics rs;
-    if (!renderer->render(publicView(scene.gbuffer), lights, output, &rs, err)) return false;
-    times.push_back(rs.frame_seconds);
+    if (!f->renderer->render(publicView(scene.gbuffer), lights, output, &f->stats, err)) return false;
+    times.push_back(f->stats.frame_seconds);
   }
   std::sort(times.begin(), times.end());
   f->seconds = times[times.size() / 2];
-  f->stats = api::RendererInternals::lastFrameStats(*renderer);
-  f->stats_json = nlohmann::json::parse(renderer->statisticsJson());
+  f->stats_json = nlohmann::json::parse(f->renderer->statisticsJson());
   return true;
 }
 
@@ -122,15 +85,6 @@ bool stagePreview(const std::string& path, const HdrImage& image, OutputTransact
   std::string perr;
   if (!encodePngRgba(r, &png, &perr)) return *err = path + ": " + perr, false;
   return outputs->stage(path, std::string(png.begin(), png.end()), err);
-}
-
-std::unique_ptr<FrameRecorder> makeRecorder(const DebugOutputRequest& debug) {
-  if (!debug.wantsRecorder()) return nullptr;
-  FrameRecorder::Options ro;
-  ro.pixel_lights = debug.wantsPixelLights();
-  ro.validate_culling = debug.validate;
-  ro.validate_rate = debug.validate_rate;
-  return std::make_unique<FrameRecorder>(ro);
 }
 
 }  // namespace
@@ -154,33 +108,30 @@ int runRender(const Argv& argv) {
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
-  const std::unique_ptr<FrameRecorder> recorder = makeRecorder(debug);
-  settings.runtime.recorder = recorder.get();
+  settings.options.record = debug.wantsRecorder();
+  settings.options.recording = debug.recordingOptions();
 
   RenderedFrame frame;
-  if (settings.reference) {
-    if (!renderWithReference(settings, scene, &frame, &err)) return fail("render", label + ": " + err);
-  } else {
-    long long repeat;
-    bool setup_failed = false;
-    if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
-    if (!renderWithApi(settings, scene, recorder.get(), repeat, &frame, &setup_failed, &err))
-      return fail("render", setup_failed ? err : label + ": " + err);
-  }
+  long long repeat;
+  bool setup_failed = false;
+  if (!args.getInt("repeat", 1, 100000, 1, &repeat, &err)) return fail("render", err);
+  if (!renderWithApi(settings, scene, repeat, &frame, &setup_failed, &err))
+    return fail("render", setup_failed ? err : label + ": " + err);
   const HdrImage& image = frame.image;
   nlohmann::json& stats_json = frame.stats_json;
-  const RecordedFrame recorded{&scene, &image, recorder.get(), &frame.stats, &settings.runtime, label,
+  const bool recorded_frame = settings.options.record;
+  const RecordedFrame recorded{&scene,       &image, &frame.renderer->recording(), &frame.stats, &stats_json, label,
                                settings.mode_name};
   uint64_t culling_errors = 0;
-  if (recorder && debug.validate) culling_errors = reportCullingValidation(*recorder, stdout);
-  if (recorder) stats_json["recording"] = recordingJson(recorded);
+  if (recorded_frame && debug.validate) culling_errors = reportCullingValidation(frame.renderer->recording(), stdout);
+  if (recorded_frame) stats_json["recording"] = recordingJson(recorded);
 
   // Outputs: every file is written to its own exclusive temporary first and all are renamed into
   // place only when all were written, so a failed render leaves every destination untouched.
   OutputTransaction outputs;
   if (args.has("stats")) {
     stats_json["mode"] = settings.mode_name;
-    stats_json["spec"] = settings.runtime.specular_sg ? "sg" : "exact";
+    stats_json["spec"] = settings.options.specular == api::Specular::SphericalGaussian ? "sg" : "exact";
     stats_json["scene"] = label;
     stats_json["width"] = image.width;
     stats_json["height"] = image.height;
@@ -189,8 +140,8 @@ int runRender(const Argv& argv) {
   }
   if (args.has("preview") && !stagePreview(args.get("preview"), image, &outputs, &err)) return fail("render", err);
   DebugOutputFiles debug_files;  // removes a --debug-png directory it created if the render fails
-  if (recorder && !stageDebugOutputs(debug, recorded, &outputs, &debug_files, &err)) return fail("render", err);
-  if (!outputs.stage(out, recorder ? outImageWriter(debug, recorded) : hdrExrWriter(image), &err) ||
+  if (recorded_frame && !stageDebugOutputs(debug, recorded, &outputs, &debug_files, &err)) return fail("render", err);
+  if (!outputs.stage(out, recorded_frame ? outImageWriter(debug, recorded) : hdrExrWriter(image), &err) ||
       !outputs.commitAll(&err))
     return fail("render", err);
   debug_files.keep();

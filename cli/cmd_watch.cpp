@@ -1,6 +1,7 @@
 // cli/cmd_watch.cpp — `tileshade watch`: renders continuously while the master shader is
 // edited; each change is scanned, rebuilt (übershader first), probed and published as a new
-// catalog generation (build_tools/live_reload.h). One status line per frame.
+// catalog generation (build_tools/live_reload.h) into the public tileshade::api::Renderer that
+// renders the frames. One status line per frame.
 #include <signal.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -14,18 +15,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/catalog_impl.h"
 #include "build_tools/live_reload.h"
 #include "build_tools/process.h"
 #include "cli/commands.h"
 #include "cli/debug_views.h"
+#include "cli/public_scene.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/render_settings.h"
 #include "cli/report_charts.h"
 #include "cli/report_data.h"
 #include "cli/report_html.h"
 #include "cli/watch_server.h"
-#include "overlay_runtime/stats_json.h"
 #include "scene/atomic_file.h"
+#include "tileshade/renderer.h"
 
 namespace tileshade::cli {
 namespace {
@@ -78,10 +81,9 @@ struct WatchOutputs {
   const Arguments& args;
   const Scene& scene;
   const std::string& label;
-  const RenderOptions& options;
-  const FrameRecorder* recorder;  ///< --report / --serve
+  const api::Renderer& renderer;  ///< records with --report / --serve
   const HdrImage& image;          ///< the last frame
-  const FrameStats& stats;        ///< ... and its statistics
+  const api::RenderStatistics& stats;  ///< ... and its statistics
   WatchServer& server;
 
   void write(const build::LiveReloadStatus& st, bool frame_too) const {
@@ -89,7 +91,7 @@ struct WatchOutputs {
     // The frame first: a reader that sees the stats of a generation finds its picture.
     if (frame_too && args.has("out") && !writeHdrExr(args.get("out"), image, &err)) std::cerr << "watch: " << err << "\n";
     if (args.has("stats")) {
-      nlohmann::json j = frameStatsToJson(stats);
+      nlohmann::json j = nlohmann::json::parse(renderer.statisticsJson());
       j["scene"] = label;
       j["watch"] = reloadJson(st);
       if (!writeBytesAtomically(args.get("stats"), j.dump(2) + "\n", &err)) std::cerr << "watch: " << err << "\n";
@@ -97,12 +99,14 @@ struct WatchOutputs {
   }
   /// A new generation's picture: the report file and the page's frame, views and report.
   void publishPicture() const {
-    if (!recorder) return;
+    const api::FrameRecording& recording = renderer.recording();
+    if (recording.empty()) return;
     std::string err;
-    const RecordedFrame recorded{&scene, &image, recorder, &stats, &options, label, "perm"};
+    const nlohmann::json stats_json = nlohmann::json::parse(renderer.statisticsJson());
+    const RecordedFrame recorded{&scene, &image, &recording, &stats, &stats_json, label, "perm"};
     std::string html;
     const nlohmann::json data = reportData(recorded);
-    if (!reportHtml(data, reportCharts(data, recorder->pixelLights()), &html, &err)) {
+    if (!reportHtml(data, reportCharts(data, recording.pixelLights()), &html, &err)) {
       std::cerr << "watch: report: " << err << "\n";
       html.clear();
     }
@@ -112,7 +116,7 @@ struct WatchOutputs {
     std::vector<uint8_t> frame_png;
     if (!encodePngRgba(tonemapped(image), &frame_png, &err)) std::cerr << "watch: " << err << "\n";
     std::vector<WatchServer::View> views;
-    for (ViewImage& v : renderViews(image, *recorder)) {
+    for (ViewImage& v : renderViews(image, recording)) {
       WatchServer::View view{v.name, v.legend, {}};
       if (encodePngRgba(v.image, &view.png, &err)) views.push_back(std::move(view));
     }
@@ -126,17 +130,17 @@ struct WatchOutputs {
     j["frame"] = frame;
     j["frame_ms"] = stats.frame_seconds * 1e3;
     j["busy"] = s.busy;
-    j["kernel_calls_permutation"] = stats.calls_permutation;
-    j["kernel_calls_uber"] = stats.calls_uber;
+    j["kernel_calls_permutation"] = stats.kernel_calls_permutation;
+    j["kernel_calls_uber"] = stats.kernel_calls_ubershader;
     server.setStatus(std::move(j));
   }
 };
 
-void printFrameLine(uint64_t frame, const FrameStats& fs, const build::LiveReloadStatus& st) {
+void printFrameLine(uint64_t frame, const api::RenderStatistics& fs, const build::LiveReloadStatus& st) {
   std::cerr << "watch: frame " << frame << " | gen " << fs.catalog_generation << " | keys " << st.rebuilt
             << " rebuilt, " << st.pending << " pending, " << st.refused << " refused | " << std::fixed
             << std::setprecision(1) << fs.frame_seconds * 1e3 << std::defaultfloat << " ms | perm "
-            << fs.calls_permutation << " uber " << fs.calls_uber << " | "
+            << fs.kernel_calls_permutation << " uber " << fs.kernel_calls_ubershader << " | "
             << (st.last_error.empty() ? "ok" : "error: " + oneLine(st.last_error)) << "\n";
 }
 
@@ -255,19 +259,16 @@ int runWatch(const Argv& argv) {
   } remove_work{work};
 
   build::LiveReloadConfig config;
-  if (!liveReloadConfig(args, source, work, limits, settings.runtime.specular_sg, &config, &err))
+  if (!liveReloadConfig(args, source, work, limits, settings.options.specular == api::Specular::SphericalGaussian,
+                        &config, &err))
     return fail("watch", err);
   std::string serve_host;
   int serve_port = 0;
   if (args.has("serve") && !parseServeAddress(args.get("serve"), args.has("serve-remote"), &serve_host, &serve_port, &err))
     return fail("watch", err);
   // --report and --serve record every frame (their views need it); off otherwise.
-  std::unique_ptr<FrameRecorder> recorder;
-  if (args.has("report") || args.has("serve")) {
-    recorder = std::make_unique<FrameRecorder>(FrameRecorder::Options{});
-    settings.runtime.recorder = recorder.get();
-  }
-  auto renderer = FrameRenderer::create(settings.runtime, &err);
+  settings.options.record = args.has("report") || args.has("serve");
+  const std::unique_ptr<api::Renderer> renderer = api::Renderer::create(settings.options, settings.catalog, &err);
   if (!renderer) return fail("watch", err);
   WatchServer server;
   if (args.has("serve")) {
@@ -275,31 +276,37 @@ int runWatch(const Argv& argv) {
     std::cerr << "watch: serving http://" << (serve_host.find(':') != std::string::npos ? "[" + serve_host + "]" : serve_host)
               << ":" << server.port() << "/\n";
   }
-  config.isa = renderer->options().isa;
-  for (const CatalogEntry& e : settings.runtime.catalog->entries())
-    if (e.info.isa == config.isa && e.info.key != uberKey(e.info.key)) config.background_keys.push_back(e.info.key);
+  if (!parseIsa(renderer->isa(), &config.isa)) return fail("watch", std::string("unknown ISA ") + renderer->isa());
+  for (uint32_t bits : settings.catalog.keyBits(renderer->isa()))
+    if (PermutationKey{bits} != uberKey(PermutationKey{bits})) config.background_keys.push_back(PermutationKey{bits});
 
   stopOnSignals();
 
-  build::LiveReload live(config, renderer.get());
+  // Each generation the live reload publishes is a public catalog handed to the renderer.
+  build::LiveReload live(config, [&renderer](std::shared_ptr<const Catalog> catalog, uint64_t generation, std::string* e) {
+    return renderer->setCatalog(api::publicCatalog(std::move(catalog)), generation, e);
+  });
   if (!live.start(&err)) return fail("watch", source + ": " + err);
   std::cerr << "watch: " << label << ", watching " << source << " (cache " << config.cache_dir << ", scratch "
             << work << ")\n";
 
   HdrImage image;
-  FrameStats fs_last;
+  image.resize(scene.gbuffer.width, scene.gbuffer.height);
+  const api::OutputView output{image.rgba.data(), image.width, image.height, 0};
+  const std::vector<api::Light> lights = publicLights(scene.lights);
+  api::RenderStatistics fs_last;
   uint64_t frame = 0, written_generation = ~uint64_t(0), reported_reloads = 0;
   std::string shown_error;
   std::string written_status;
-  const WatchOutputs outputs{args, scene, label, settings.runtime, recorder.get(), image, fs_last, server};
+  const WatchOutputs outputs{args, scene, label, *renderer, image, fs_last, server};
   build::LiveReloadStatus st;
   while (!g_stop) {
-    if (!renderer->render(scene.gbuffer, scene.lights, &image, &fs_last, &err)) {
+    if (!renderer->render(publicView(scene.gbuffer), lights, output, &fs_last, &err)) {
       live.stop();
       return fail("watch", label + ": " + err);
     }
     ++frame;
-    live.noteFrame(fs_last);
+    live.noteFrame(renderer->subtilesPerKey(), fs_last.catalog_generation);
     st = live.status();
     if (!args.has("quiet")) printFrameLine(frame, fs_last, st);
     if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)

@@ -23,7 +23,7 @@ struct Layer {
 
 uint8_t byteOf(uint32_t w, int i) { return uint8_t(w >> (8 * i)); }
 
-std::vector<Layer> buildLayers(const GBuffer& g, const FrameRecorder& rec) {
+std::vector<Layer> buildLayers(const GBuffer& g, const api::FrameRecording& rec) {
   const size_t n = g.pixelCount();
   std::vector<Layer> layers;
   layers.reserve(64);  // add() hands out references: no reallocation
@@ -65,18 +65,18 @@ std::vector<Layer> buildLayers(const GBuffer& g, const FrameRecorder& rec) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.index(x, y);
       int t = 0, s = 0;
-      FrameRecorder::locate(x, y, rec.tilesX(), &t, &s);
-      const SubtileRecord& r = rec.subtile(t, s);
-      const TileRecord& tr = rec.tile(t);
+      api::FrameRecording::locate(x, y, rec.tilesX(), &t, &s);
+      const api::SubtileRecord& r = rec.subtile(t, s);
+      const api::TileRecord& tr = rec.tile(t);
       key.u[i] = r.key;
       run.u[i] = r.passes ? r.run_key : 0;
       res.u[i] = uint32_t(r.resolution);
       tl.u[i] = tr.lights;
-      sl.u[i] = r.lights[kStageNormalCone];
+      sl.u[i] = r.lights[api::kStageNormalCone];
       if (pl) pl->u[i] = rec.pixelLights()[i];
       cost.f[i] = float(r.cull_ns) + float(r.shade_ns);
       tcost.f[i] = float(tr.end_ns - tr.start_ns);
-      miss.u[i] = r.cache == CacheEvent::Miss ? 1u : 0u;
+      miss.u[i] = r.cache == api::CacheEvent::Miss ? 1u : 0u;
       worker.u[i] = uint32_t(tr.worker);
       if (errors) errors->u[i] = r.culling_errors;
       const uint32_t w0 = g.gb0[i], w1 = g.gb1[i], w2 = g.gb2[i], w3 = g.gb3[i], z = g.z[i];
@@ -106,17 +106,7 @@ std::vector<Layer> buildLayers(const GBuffer& g, const FrameRecorder& rec) {
 
 }  // namespace
 
-std::vector<std::string> debugExrChannelNames(const FrameRecorder& rec) {
-  GBuffer g;
-  g.resize(1, 1);
-  std::vector<std::string> names = {"R", "G", "B", "A"};
-  FrameRecorder empty(rec.options());
-  empty.beginFrame(1, 1, 1, 1, 1);
-  for (const Layer& l : buildLayers(g, empty)) names.push_back(l.name);
-  return names;
-}
-
-FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& g, const FrameRecorder& rec) {
+FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& g, const api::FrameRecording& rec) {
   return [&beauty, &g, &rec](int fd, std::string* werr) {
     if (beauty.width != g.width || beauty.height != g.height || rec.width() != g.width || rec.height() != g.height ||
         beauty.rgba.size() != g.pixelCount() * 4) {
@@ -154,7 +144,7 @@ FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& g, const FrameR
   };
 }
 
-bool writeDebugExr(const std::string& path, const HdrImage& beauty, const GBuffer& g, const FrameRecorder& rec,
+bool writeDebugExr(const std::string& path, const HdrImage& beauty, const GBuffer& g, const api::FrameRecording& rec,
                    std::string* err) {
   return writeFileAtomically(path, debugExrWriter(beauty, g, rec), err);
 }

@@ -4,21 +4,18 @@
 #include <string>
 #include <vector>
 
-#include "overlay_runtime/frame_recording.h"
+#include "tileshade/frame_recording.h"
 #include "scene/atomic_file.h"
 #include "scene/gbuffer.h"
 #include "scene/hdr_image.h"
 
 namespace tileshade::cli {
 
-/// The channel names written (beauty first), in the order of docs/visualisation.md.
-std::vector<std::string> debugExrChannelNames(const FrameRecorder& rec);
-
 /// A FileWriter (scene/atomic_file.h) of R, G, B, A (HALF), debug.* (UINT or FLOAT) and gbuffer.*
 /// (FLOAT/UINT) channels, ZIP-compressed. The arguments must outlive the writer.
-FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& gbuffer, const FrameRecorder& rec);
+FileWriter debugExrWriter(const HdrImage& beauty, const GBuffer& gbuffer, const api::FrameRecording& rec);
 /// debugExrWriter() through an exclusive temporary renamed on success.
 bool writeDebugExr(const std::string& path, const HdrImage& beauty, const GBuffer& gbuffer,
-                   const FrameRecorder& rec, std::string* err);
+                   const api::FrameRecording& rec, std::string* err);
 
 }  // namespace tileshade::cli

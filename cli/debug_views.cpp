@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "master_shader/kernel_abi.h"
 #include "scene/image_compare.h"
 
 namespace tileshade::cli {
@@ -16,7 +17,7 @@ constexpr uint8_t kStops[][3] = {{0, 0, 4}, {40, 11, 84}, {101, 21, 110}, {159, 
                                  {212, 72, 66}, {245, 125, 21}, {250, 193, 39}, {252, 255, 164}};
 constexpr int kStopCount = int(sizeof(kStops) / sizeof(kStops[0]));
 
-void subtileRect(const FrameRecorder& rec, int t, int s, int* x0, int* y0, int* x1, int* y1) {
+void subtileRect(const api::FrameRecording& rec, int t, int s, int* x0, int* y0, int* x1, int* y1) {
   const int tx = t % rec.tilesX(), ty = t / rec.tilesX();
   *x0 = tx * int(TS_TILE_SIZE) + (s & 1) * int(TS_SUBTILE_W);
   *y0 = ty * int(TS_TILE_SIZE) + (s >> 1) * int(TS_SUBTILE_H);
@@ -62,9 +63,9 @@ int KeyPalette::indexOf(uint32_t key) const {
   return -1;
 }
 
-KeyPalette makeKeyPalette(const FrameRecorder& rec) {
+KeyPalette makeKeyPalette(const api::FrameRecording& rec) {
   std::map<uint32_t, uint64_t> counts;
-  for (const SubtileRecord& s : rec.subtiles())
+  for (const api::SubtileRecord& s : rec.subtiles())
     if (s.passes) ++counts[s.key];
   std::vector<std::pair<uint32_t, uint64_t>> order(counts.begin(), counts.end());
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
@@ -91,7 +92,7 @@ KeyPalette makeKeyPalette(const FrameRecorder& rec) {
   return p;
 }
 
-void resolutionColour(RecordedResolution r, uint8_t rgb[3]) {
+void resolutionColour(api::RecordedResolution r, uint8_t rgb[3]) {
   static const uint8_t kColours[5][3] = {{0, 0, 0}, {40, 200, 80}, {240, 200, 40}, {60, 170, 255}, {230, 40, 40}};
   const uint8_t* c = kColours[std::min<size_t>(size_t(r), 4)];
   rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
@@ -108,14 +109,14 @@ Rgba8Image tonemapped(const HdrImage& image) {
   return out;
 }
 
-std::vector<double> subtileValues(const FrameRecorder& rec, const std::string& view, double* max) {
+std::vector<double> subtileValues(const api::FrameRecording& rec, const std::string& view, double* max) {
   std::vector<double> v(rec.subtiles().size(), 0.0);
   *max = 0;
   for (size_t i = 0; i < v.size(); ++i) {
-    const SubtileRecord& s = rec.subtiles()[i];
-    const TileRecord& t = rec.tiles()[i / 8];
+    const api::SubtileRecord& s = rec.subtiles()[i];
+    const api::TileRecord& t = rec.tiles()[i / 8];
     if (view == "tile-lights") v[i] = t.lights;
-    else if (view == "subtile-lights") v[i] = s.lights[kStageNormalCone];
+    else if (view == "subtile-lights") v[i] = s.lights[api::kStageNormalCone];
     else if (view == "subtile-cost") v[i] = double(s.cull_ns) + double(s.shade_ns);
     else if (view == "tile-cost") v[i] = double(t.end_ns - t.start_ns);
     *max = std::max(*max, v[i]);
@@ -137,7 +138,7 @@ namespace {
 class ViewPainter {
  public:
   static constexpr int kStrip = 12;  // legend strip under each view
-  ViewPainter(const HdrImage& frame, const FrameRecorder& rec) : base_(tonemapped(frame)), rec_(rec) {}
+  ViewPainter(const HdrImage& frame, const api::FrameRecording& rec) : base_(tonemapped(frame)), rec_(rec) {}
 
   Rgba8Image canvas() const {
     Rgba8Image im;
@@ -171,14 +172,14 @@ class ViewPainter {
 
  private:
   Rgba8Image base_;
-  const FrameRecorder& rec_;
+  const api::FrameRecording& rec_;
 };
 
-ViewImage keyView(const ViewPainter& p, const FrameRecorder& rec) {
+ViewImage keyView(const ViewPainter& p, const api::FrameRecording& rec) {
   const KeyPalette palette = makeKeyPalette(rec);
   ViewImage v{"key", "a distinct colour per permutation key; strip: keys by use, most used first", p.canvas()};
   for (size_t i = 0; i < rec.subtiles().size(); ++i) {
-    const SubtileRecord& s = rec.subtiles()[i];
+    const api::SubtileRecord& s = rec.subtiles()[i];
     if (s.passes) p.fillSubtile(v.image, int(i), palette.colours[size_t(palette.indexOf(s.key))].data(), 0.75);
   }
   const int k = std::max<int>(1, int(palette.keys.size()));
@@ -188,10 +189,10 @@ ViewImage keyView(const ViewPainter& p, const FrameRecorder& rec) {
   return v;
 }
 
-ViewImage resolutionView(const ViewPainter& p, const FrameRecorder& rec) {
+ViewImage resolutionView(const ViewPainter& p, const api::FrameRecording& rec) {
   ViewImage v{"resolution_green-exact_yellow-superset_blue-resident_red-uber", "resolution kind", p.canvas()};
   for (size_t i = 0; i < rec.subtiles().size(); ++i) {
-    const SubtileRecord& s = rec.subtiles()[i];
+    const api::SubtileRecord& s = rec.subtiles()[i];
     uint8_t rgb[3];
     resolutionColour(s.resolution, rgb);
     if (s.passes) p.fillSubtile(v.image, int(i), rgb, 0.7);
@@ -199,7 +200,7 @@ ViewImage resolutionView(const ViewPainter& p, const FrameRecorder& rec) {
   return v;
 }
 
-ViewImage heatView(const ViewPainter& p, const FrameRecorder& rec, const char* heat) {
+ViewImage heatView(const ViewPainter& p, const api::FrameRecording& rec, const char* heat) {
   double max = 0;
   const std::vector<double> val = subtileValues(rec, heat, &max);
   const bool cost = std::string(heat).find("cost") != std::string::npos;
@@ -214,7 +215,7 @@ ViewImage heatView(const ViewPainter& p, const FrameRecorder& rec, const char* h
   return v;
 }
 
-ViewImage pixelLightsView(const ViewPainter& p, const FrameRecorder& rec) {
+ViewImage pixelLightsView(const ViewPainter& p, const api::FrameRecording& rec) {
   const uint16_t max = *std::max_element(rec.pixelLights().begin(), rec.pixelLights().end());
   ViewImage v{"pixel-lights_" + rangeName(max), "lights with a non-zero contribution per pixel", p.canvas()};
   for (int y = 0; y < rec.height(); ++y)
@@ -228,18 +229,18 @@ ViewImage pixelLightsView(const ViewPainter& p, const FrameRecorder& rec) {
   return v;
 }
 
-ViewImage overlayMissView(const ViewPainter& p, const FrameRecorder& rec) {
+ViewImage overlayMissView(const ViewPainter& p, const api::FrameRecording& rec) {
   ViewImage v{"overlay-misses_red-miss_magenta-too-large", "overlay cache misses", p.canvas()};
   const uint8_t red[3] = {255, 30, 30}, magenta[3] = {230, 0, 230};
   for (size_t i = 0; i < rec.subtiles().size(); ++i) {
-    const SubtileRecord& s = rec.subtiles()[i];
-    if (s.cache == CacheEvent::Miss) p.fillSubtile(v.image, int(i), red, 0.75);
-    if (s.cache == CacheEvent::TooLarge) p.fillSubtile(v.image, int(i), magenta, 0.75);
+    const api::SubtileRecord& s = rec.subtiles()[i];
+    if (s.cache == api::CacheEvent::Miss) p.fillSubtile(v.image, int(i), red, 0.75);
+    if (s.cache == api::CacheEvent::TooLarge) p.fillSubtile(v.image, int(i), magenta, 0.75);
   }
   return v;
 }
 
-ViewImage cullingErrorView(const ViewPainter& p, const FrameRecorder& rec) {
+ViewImage cullingErrorView(const ViewPainter& p, const api::FrameRecording& rec) {
   ViewImage v{"culling-errors_green-error", "subtiles where a culled light contributes (pure green)", p.canvas()};
   const uint8_t green[3] = {0, 255, 0};
   for (size_t i = 0; i < rec.subtiles().size(); ++i)
@@ -249,7 +250,7 @@ ViewImage cullingErrorView(const ViewPainter& p, const FrameRecorder& rec) {
 
 }  // namespace
 
-std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& rec) {
+std::vector<ViewImage> renderViews(const HdrImage& frame, const api::FrameRecording& rec) {
   const ViewPainter painter(frame, rec);
   std::vector<ViewImage> views;
   views.push_back(keyView(painter, rec));

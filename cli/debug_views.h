@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cli/png_image.h"
-#include "overlay_runtime/frame_recording.h"
+#include "tileshade/frame_recording.h"
 #include "scene/hdr_image.h"
 
 namespace tileshade::cli {
@@ -28,10 +28,10 @@ struct KeyPalette {
   std::vector<std::array<uint8_t, 3>> colours;
   int indexOf(uint32_t key) const;  ///< -1 when absent
 };
-KeyPalette makeKeyPalette(const FrameRecorder& rec);
+KeyPalette makeKeyPalette(const api::FrameRecording& rec);
 
-/// The resolution kinds' colours (index = RecordedResolution).
-void resolutionColour(RecordedResolution r, uint8_t rgb[3]);
+/// The resolution kinds' colours (index = api::RecordedResolution).
+void resolutionColour(api::RecordedResolution r, uint8_t rgb[3]);
 
 /// The frame tonemapped for display: x / (1 + x), sRGB (the compare tonemap); sky is black.
 Rgba8Image tonemapped(const HdrImage& image);
@@ -42,12 +42,12 @@ struct ViewImage {
   Rgba8Image image;
 };
 /// Every view as a picture (the frame blended under each overlay), for render --debug-png.
-std::vector<ViewImage> renderViews(const HdrImage& frame, const FrameRecorder& rec);
+std::vector<ViewImage> renderViews(const HdrImage& frame, const api::FrameRecording& rec);
 
 /// Per-subtile values of a heat view ("tile-lights", "subtile-lights", "tile-cost",
 /// "subtile-cost") and the top of its scale: the 99th percentile of the non-zero values, so one
 /// preempted tile or crowded subtile does not flatten the map. Per-pixel counts are
-/// FrameRecorder::pixelLights() (scaled to their maximum in the PNG view).
-std::vector<double> subtileValues(const FrameRecorder& rec, const std::string& view, double* max);
+/// api::FrameRecording::pixelLights() (scaled to their maximum in the PNG view).
+std::vector<double> subtileValues(const api::FrameRecording& rec, const std::string& view, double* max);
 
 }  // namespace tileshade::cli

@@ -10,17 +10,18 @@
 #include "cli/report_data.h"
 #include "cli/report_html.h"
 #include "cli/trace_json.h"
+#include "permutations/permutation_key.h"
 #include "scene/atomic_file.h"
 
 namespace tileshade::cli {
 
-uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out) {
-  const std::vector<CullingError> errors = rec.cullingErrors();
-  for (const CullingError& e : errors) {
+uint64_t reportCullingValidation(const api::FrameRecording& rec, std::FILE* out) {
+  const std::span<const api::CullingError> errors = rec.cullingErrors();
+  for (const api::CullingError& e : errors) {
     const int tx = e.tile % rec.tilesX(), ty = e.tile / rec.tilesX();
     std::fprintf(out,
                  "culling error: tile %d (%d,%d) subtile %d: light %u removed by the %s stage contributes %.9g at pixel (%d, %d)\n",
-                 e.tile, tx, ty, e.subtile, e.light, cullStageName(e.stage), double(e.value), e.pixel_x, e.pixel_y);
+                 e.tile, tx, ty, e.subtile, e.light, api::cullStageName(e.stage), double(e.value), e.pixel_x, e.pixel_y);
   }
   const uint64_t total = rec.cullingErrorTotal();
   if (total > errors.size())
@@ -32,15 +33,15 @@ uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out) {
 }
 
 nlohmann::json recordingJson(const RecordedFrame& f) {
-  const FrameRecorder& rec = *f.recorder;
+  const api::FrameRecording& rec = *f.recorder;
   nlohmann::json keys = nlohmann::json::array(), cost = nlohmann::json::array(), lights = nlohmann::json::array(),
                  res = nlohmann::json::array(), run = nlohmann::json::array();
-  for (const SubtileRecord& s : rec.subtiles()) {
+  for (const api::SubtileRecord& s : rec.subtiles()) {
     keys.push_back(s.passes ? keyToId(PermutationKey{s.key}) : "");
     run.push_back(s.passes ? keyToId(PermutationKey{s.run_key}) : "");
     cost.push_back(uint64_t(s.cull_ns) + s.shade_ns);
-    lights.push_back(s.lights[kStageNormalCone]);
-    res.push_back(resolutionName(s.resolution));
+    lights.push_back(s.lights[api::kStageNormalCone]);
+    res.push_back(api::resolutionName(s.resolution));
   }
   return {{"width", rec.width()}, {"height", rec.height()}, {"tiles_x", rec.tilesX()}, {"tiles_y", rec.tilesY()},
           {"subtile_order", "tile-major (row-major tiles), 8 subtiles per tile, 2 per row"},

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "overlay_runtime/frame_recording.h"
-#include "overlay_runtime/render_options.h"
+#include "tileshade/frame_recording.h"
+#include "tileshade/renderer.h"
 #include "scene/atomic_file.h"
 #include "scene/default_scene.h"
 #include "scene/hdr_image.h"
@@ -26,6 +26,8 @@ struct DebugOutputRequest {
     return !debug_exr.empty() || !trace.empty() || !report.empty() || !debug_png.empty() || debug_layers || validate || record;
   }
   bool wantsPixelLights() const { return !debug_exr.empty() || !report.empty() || !debug_png.empty() || debug_layers; }
+  /// What the renderer records besides the tile and subtile records (with wantsRecorder()).
+  api::RecordingOptions recordingOptions() const { return {wantsPixelLights(), validate, validate_rate}; }
   /// The files it names (--debug-png: the directory), for checkDistinctOutputs.
   std::vector<std::string> paths() const;
 };
@@ -35,19 +37,19 @@ std::vector<OptionSpec> debugOutputOptions();
 /// Parses the options and refuses what cannot work: any of them with --mode reference (no tiles).
 bool parseDebugOutputs(const Arguments& args, bool reference_mode, DebugOutputRequest* out, std::string* err);
 
-/// Everything the outputs describe.
+/// Everything the outputs describe: the scene, the frame, and what the public renderer said of it.
 struct RecordedFrame {
   const Scene* scene = nullptr;
   const HdrImage* image = nullptr;
-  const FrameRecorder* recorder = nullptr;
-  const FrameStats* stats = nullptr;
-  const RenderOptions* options = nullptr;
+  const api::FrameRecording* recorder = nullptr;  ///< api::Renderer::recording()
+  const api::RenderStatistics* stats = nullptr;
+  const nlohmann::json* stats_json = nullptr;     ///< api::Renderer::statisticsJson(), parsed
   std::string label, mode_name;
 };
 
 /// Prints --validate-culling's result (errors with tile, subtile, light and stage) to `out`;
 /// returns the error count.
-uint64_t reportCullingValidation(const FrameRecorder& rec, std::FILE* out);
+uint64_t reportCullingValidation(const api::FrameRecording& rec, std::FILE* out);
 
 /// The per-subtile records as the "recording" section of --stats.
 nlohmann::json recordingJson(const RecordedFrame& frame);

@@ -104,7 +104,7 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
     return false;
   }
   s->reference = s->mode_name == "reference";
-  o.kernels = api::KernelMode::Ubershader;
+  o.kernels = s->reference ? api::KernelMode::Reference : api::KernelMode::Ubershader;
   if (!parseChoice<api::Specular>(args, "spec", "exact",
                                   {{"exact", api::Specular::Exact}, {"sg", api::Specular::SphericalGaussian}},
                                   &o.specular, err))

@@ -88,7 +88,7 @@ std::string lightHistogram(const std::string& id, const std::string& title, cons
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::json& d, const std::vector<uint16_t>& pixel_lights) {
+std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::json& d, std::span<const uint16_t> pixel_lights) {
   std::vector<std::pair<std::string, std::string>> charts;
   charts.emplace_back("funnel", funnelChart(d));
   charts.emplace_back("keys", keyChart(d));

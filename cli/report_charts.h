@@ -1,6 +1,7 @@
 // cli/report_charts.h — the report's charts as inline SVG written here (not drawn by the page's script).
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,6 @@ namespace tileshade::cli {
 /// funnel, log bars), "keys" (key frequency: share of subtiles and of shading), "histograms" (lights
 /// per tile, per shaded subtile and, with per-pixel counts, per lit pixel), "cost" (tile cost
 /// histogram) and "timeline" (tiles per worker). `d` is reportData()'s document.
-std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::json& d, const std::vector<uint16_t>& pixel_lights);
+std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::json& d, std::span<const uint16_t> pixel_lights);
 
 }  // namespace tileshade::cli

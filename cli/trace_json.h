@@ -3,10 +3,10 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "overlay_runtime/frame_recording.h"
+#include "tileshade/frame_recording.h"
 
 namespace tileshade::cli {
 
-nlohmann::json frameTrace(const FrameRecorder& rec, const std::string& label);
+nlohmann::json frameTrace(const api::FrameRecording& rec, const std::string& label);
 
 }  // namespace tileshade::cli

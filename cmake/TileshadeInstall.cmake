@@ -8,7 +8,7 @@ include(CMakePackageConfigHelpers)
 set(TILESHADE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tileshade)
 # The static layers under the API, in link order; tileshade_flags and ts_kernel_abi carry nothing
 # outside this build but a sanitized build's link options.
-install(TARGETS ts_api ts_runtime ts_scene ts_permutations ts_uber_kernels ts_kernel_abi tileshade_flags
+install(TARGETS ts_api ts_runtime ts_reference ts_scene ts_permutations ts_uber_kernels ts_kernel_abi tileshade_flags
                 ts_api_build ts_build_tool ts_args tileshade-build
         EXPORT tileshadeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

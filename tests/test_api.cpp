@@ -7,59 +7,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/renderer_internals.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "scene/default_scene.h"
+#include "tests/support/public_views.h"
 #include "tileshade/tileshade.h"
 
 namespace api = tileshade::api;
+using tileshade::test::publicLights;
+using tileshade::test::publicView;
 
 namespace {
 
 const tileshade::Scene& smallScene() {
   static const tileshade::Scene scene = tileshade::makeDefaultScene({136, 72, 120, 7});
   return scene;
-}
-
-// The scene written field by field into the public types (independently of api/'s converters).
-api::GBufferView publicView(const tileshade::GBuffer& g) {
-  api::GBufferView v;
-  v.width = g.width;
-  v.height = g.height;
-  const std::vector<uint32_t>* planes[5] = {&g.gb0, &g.gb1, &g.gb2, &g.gb3, &g.z};
-  for (int p = 0; p < 5; ++p) v.planes[p] = planes[p]->data();
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) {
-      v.camera.world_to_camera[c * 4 + r] = g.camera.world_to_camera[c][r];
-      v.camera.world_to_ndc[c * 4 + r] = g.camera.world_to_ndc[c][r];
-    }
-  v.irradiance_scale = g.irradiance_scale;
-  return v;
-}
-
-std::vector<api::Light> publicLights(const tileshade::LightList& list) {
-  std::vector<api::Light> out;
-  for (const tileshade::Light& l : list.lights) {
-    api::Light p;
-    p.type = api::LightType(uint8_t(l.type));
-    for (int k = 0; k < 3; ++k) {
-      p.position[k] = l.position[k];
-      p.end[k] = l.end[k];
-      p.direction[k] = l.direction[k];
-      p.color[k] = l.color[k];
-    }
-    p.inner_angle_deg = l.inner_angle_deg;
-    p.outer_angle_deg = l.outer_angle_deg;
-    p.intensity = l.intensity;
-    p.radius = l.radius;
-    p.diffuse_only = l.diffuse_only;
-    p.num_clip_planes = l.num_clip_planes;
-    for (int i = 0; i < l.num_clip_planes; ++i)
-      for (int k = 0; k < 4; ++k) p.clip_planes[i][k] = l.clip_planes[i][k];
-    p.stencil_mask = l.stencil_mask;
-    out.push_back(p);
-  }
-  return out;
 }
 
 std::unique_ptr<api::Renderer> uberRenderer() {
@@ -232,9 +193,8 @@ SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
   api::RenderStatistics st;
   REQUIRE(r->render(publicView(scene.gbuffer), publicLights(scene.lights),
                     {pixels.data(), scene.gbuffer.width, scene.gbuffer.height, 0}, &st, &err));
-  const tileshade::FrameStats& s = api::RendererInternals::lastFrameStats(*r);
   return {st.kernel_calls_permutation, st.quads_shaded, st.overlay_misses, st.overlay_evictions, st.overlay_hits,
-          s.overlay.resident_substitutes};
+          st.overlay_resident_substitutes};
 }
 
 }  // namespace

@@ -12,8 +12,10 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 
+#include "api/catalog_impl.h"
 #include "cli/debug_exr.h"
 #include "cli/frame_diff.h"
+#include "cli/public_scene.h"
 #include "cli/render_debug_outputs.h"
 #include "cli/trace_json.h"
 #include "overlay_runtime/frame_recording.h"
@@ -52,6 +54,34 @@ Rendered render(const GBuffer& g, const LightList& lights, RenderOptions o) {
   REQUIRE(r);
   Rendered out;
   REQUIRE(r->render(g, lights, &out.image, &out.stats, &err));
+  return out;
+}
+
+/// A frame rendered and recorded through the public API, as `tileshade render` records it.
+struct PublicRecorded {
+  std::unique_ptr<api::Renderer> renderer;  ///< holds the recording
+  HdrImage image;
+  api::RenderStatistics stats;
+  nlohmann::json stats_json;
+  const api::FrameRecording& recording() const { return renderer->recording(); }
+};
+
+PublicRecorded renderRecorded(const GBuffer& g, const LightList& lights, api::KernelMode mode,
+                              const api::RecordingOptions& recording, int workers = 2) {
+  api::RendererOptions o;
+  o.kernels = mode;
+  o.workers = workers;
+  o.record = true;
+  o.recording = recording;
+  std::string err;
+  PublicRecorded out;
+  out.renderer = api::Renderer::create(o, api::publicCatalog(pipeline::embeddedKeySetCatalog()), &err);
+  INFO(err);
+  REQUIRE(out.renderer);
+  out.image.resize(g.width, g.height);
+  REQUIRE(out.renderer->render(cli::publicView(g), cli::publicLights(lights), {out.image.rgba.data(), g.width, g.height, 0},
+                               &out.stats, &err));
+  out.stats_json = nlohmann::json::parse(out.renderer->statisticsJson());
   return out;
 }
 
@@ -134,15 +164,12 @@ TEST_CASE("recording: per-subtile records add up to the frame's counters", "[rec
 
 TEST_CASE("debug EXR: debug.key histogram over subtiles equals the stats' subtiles per key", "[recording][exr]") {
   const Scene& s = smallDefaultScene();
-  FrameRecorder::Options ro;
+  api::RecordingOptions ro;
   ro.pixel_lights = true;
-  FrameRecorder rec(ro);
-  RenderOptions o = permOptions();
-  o.recorder = &rec;
-  const Rendered r = render(s.gbuffer, s.lights, o);
+  const PublicRecorded r = renderRecorded(s.gbuffer, s.lights, api::KernelMode::Permutations, ro);
   const std::string path = test::scratchDir("debug_exr_keys") + "/d.exr";
   std::string err;
-  REQUIRE(cli::writeDebugExr(path, r.image, s.gbuffer, rec, &err));
+  REQUIRE(cli::writeDebugExr(path, r.image, s.gbuffer, r.recording(), &err));
   int w = 0, h = 0;
   const std::vector<uint32_t> key = readChannel<uint32_t>(path, "debug.key", &w, &h);
   REQUIRE(w == s.gbuffer.width);
@@ -156,11 +183,12 @@ TEST_CASE("debug EXR: debug.key histogram over subtiles equals the stats' subtil
         for (int x = x0; x < std::min(w, x0 + int(TS_SUBTILE_W)); ++x) REQUIRE(key[size_t(y) * size_t(w) + size_t(x)] == k);
       if (k) ++histogram[k];  // 0: not shaded (all sky)
     }
-  for (const auto& [k, n] : r.stats.subtiles_per_key) {
+  const std::vector<std::pair<uint32_t, uint64_t>> per_key = r.renderer->subtilesPerKey();
+  for (const auto& [k, n] : per_key) {
     INFO("key " << keyToId(PermutationKey{k}));
     CHECK(histogram[k] == n);
   }
-  CHECK(histogram.size() == r.stats.subtiles_per_key.size());
+  CHECK(histogram.size() == per_key.size());
   for (const char* name : {"R", "debug.resolution", "debug.tileLights", "debug.subtileLights", "debug.pixelLights",
                            "debug.costNs", "debug.cacheMiss", "gbuffer.albedo.R", "gbuffer.normal.Z", "gbuffer.depth",
                            "gbuffer.material"}) {
@@ -191,17 +219,13 @@ TEST_CASE("debug EXR: debug.pixelLights equals a brute-force count with the doub
   clipped.clip_planes[0] = {1.0, 0.0, 0.0, -1.4};  // lit only where x >= 1.4
   lights.lights.push_back(clipped);
 
-  for (RenderMode mode : {RenderMode::Uber, RenderMode::Perm}) {
-    FrameRecorder::Options ro;
+  for (api::KernelMode mode : {api::KernelMode::Ubershader, api::KernelMode::Permutations}) {
+    api::RecordingOptions ro;
     ro.pixel_lights = true;
-    FrameRecorder rec(ro);
-    RenderOptions o = permOptions();
-    o.mode = mode;
-    o.recorder = &rec;
-    const Rendered r = render(g, lights, o);
+    const PublicRecorded r = renderRecorded(g, lights, mode, ro);
     const std::string path = test::scratchDir("debug_exr_pixels") + "/d.exr";
     std::string err;
-    REQUIRE(cli::writeDebugExr(path, r.image, g, rec, &err));
+    REQUIRE(cli::writeDebugExr(path, r.image, g, r.recording(), &err));
     int w = 0, h = 0;
     const std::vector<uint32_t> counts = readChannel<uint32_t>(path, "debug.pixelLights", &w, &h);
     ReferenceOptions ref;
@@ -226,13 +250,10 @@ TEST_CASE("debug EXR: debug.pixelLights equals a brute-force count with the doub
 
 TEST_CASE("trace: valid JSON with one slice per tile on per-worker tracks, phases inside their tile", "[recording][trace]") {
   const Scene& s = smallDefaultScene();
-  FrameRecorder rec;
-  RenderOptions o = permOptions();
-  o.recorder = &rec;
-  const Rendered r = render(s.gbuffer, s.lights, o);
+  const PublicRecorded r = renderRecorded(s.gbuffer, s.lights, api::KernelMode::Permutations, {});
   const std::string path = test::scratchDir("trace") + "/t.json";
   std::string err, text;
-  REQUIRE(writeBytesAtomically(path, cli::frameTrace(rec, "test").dump(), &err));
+  REQUIRE(writeBytesAtomically(path, cli::frameTrace(r.recording(), "test").dump(), &err));
   REQUIRE(readFileBytes(path, 64 << 20, &text, &err));
   const nlohmann::json j = nlohmann::json::parse(text);  // throws (fails the test) if invalid
   const int tiles = ((320 + 63) / 64) * ((200 + 63) / 64);
@@ -262,7 +283,6 @@ TEST_CASE("trace: valid JSON with one slice per tile on per-worker tracks, phase
     for (const auto& [tb, te] : tile_spans[e["tid"].get<int>()]) inside |= b >= tb - 1e-6 && end <= te + 1e-6;
     CHECK(inside);
   }
-  (void)r;
 }
 
 TEST_CASE("validate-culling: zero errors on the default scene, every removed light shaded", "[recording][validate]") {
@@ -315,14 +335,11 @@ TEST_CASE("frame diff: identical recordings change nothing, another light count 
   pb.num_lights = 200;  // fewer lights: fewer light types per subtile, other keys
   const Scene a = makeDefaultScene(pa), b = makeDefaultScene(pb);
   auto recorded = [](const Scene& s, nlohmann::json* out, std::vector<uint32_t>* keys) {
-    FrameRecorder rec;
-    RenderOptions o = permOptions();
-    o.workers = 1;  // one worker: a deterministic tile order, so the same overlay-cache decisions
-    o.recorder = &rec;
-    Rendered r = render(s.gbuffer, s.lights, o);
-    cli::RecordedFrame f{&s, &r.image, &rec, &r.stats, &o, "test", "perm"};
+    // One worker: a deterministic tile order, so the same overlay-cache decisions.
+    const PublicRecorded r = renderRecorded(s.gbuffer, s.lights, api::KernelMode::Permutations, {}, 1);
+    cli::RecordedFrame f{&s, &r.image, &r.recording(), &r.stats, &r.stats_json, "test", "perm"};
     (*out)["recording"] = cli::recordingJson(f);
-    for (const SubtileRecord& sr : rec.subtiles()) keys->push_back(sr.passes ? sr.key : 0u);
+    for (const api::SubtileRecord& sr : r.recording().subtiles()) keys->push_back(sr.passes ? sr.key : 0u);
   };
   nlohmann::json ja, ja2, jb;
   std::vector<uint32_t> ka, ka2, kb;

@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+namespace tileshade {
+class Catalog;  // the runtime's (overlay_runtime/catalog.h)
+}
+
 namespace tileshade::api {
 
 enum class Specular : uint8_t { Exact, SphericalGaussian };
@@ -39,6 +43,9 @@ class Catalog {
   static bool fromDirectory(const std::string& dir, const DirectoryTrust& trust, Catalog* out, std::string* error);
   /// Validated blobs (one per key and ISA).
   size_t blobCount() const;
+  /// The permutation key bits (docs/formats.md, "Permutation keys") of every blob for `isa`
+  /// ("avx2", "avx512"), the übershaders' included, in catalog order; empty for an unknown ISA.
+  std::vector<uint32_t> keyBits(const std::string& isa) const;
   /// One line per refused blob: "<file>: <reason>".
   std::vector<std::string> refusals() const;
   /// The refusals in one line (counts by kind and the first few files), for a warning; "" if none.
@@ -53,6 +60,7 @@ class Catalog {
  private:
   friend class Renderer;
   friend struct RendererInternals;
+  friend Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog);  // api/catalog_impl.h
   explicit Catalog(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
 };

@@ -13,8 +13,11 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tileshade/catalog.h"
+#include "tileshade/frame_recording.h"
 #include "tileshade/frame_views.h"
 #include "tileshade/light.h"
 
@@ -23,6 +26,9 @@ namespace tileshade::api {
 enum class KernelMode : uint8_t {
   Permutations,  ///< each subtile's specialised kernel from the catalog, through an overlay cache
   Ubershader,    ///< the übershader linked into the library on every subtile (same bits)
+  /// The scalar double-precision oracle (docs/shading.md): every pixel shaded from every light,
+  /// no tiles, no catalog. Only specular and workers apply; record must be false.
+  Reference,
 };
 /// Which culling stages run; each removes only lights whose contribution is exactly zero, so every
 /// level gives the same bits (fewer stages: slower, for measuring them).
@@ -60,6 +66,10 @@ struct RendererOptions {
   /// Permutations: serve a subtile with a resident superset kernel up to this much costlier
   /// instead of loading a cheaper one (-1..100; negative: off).
   float resident_slack = 0.25f;
+  /// Record every frame's tile and subtile decisions and costs (Renderer::recording()); the
+  /// image stays bit-identical. Off: the per-subtile path pays nothing for it.
+  bool record = false;
+  RecordingOptions recording;  ///< with record: the optional per-pixel and validation passes
 };
 
 /// What one frame did.
@@ -73,6 +83,11 @@ struct RenderStatistics {
   uint64_t kernel_calls = 0, kernel_calls_permutation = 0, kernel_calls_ubershader = 0;
   uint64_t distinct_keys = 0;  ///< distinct permutation keys among the frame's subtiles
   uint64_t overlay_hits = 0, overlay_misses = 0, overlay_evictions = 0, overlay_bytes_loaded = 0;
+  uint64_t overlay_resident_substitutes = 0;  ///< misses avoided by a resident superset within resident_slack
+  uint64_t sky_pixels = 0, unknown_material_pixels = 0;  ///< Reference mode only (else 0)
+  /// Permutations: the catalog generation the whole frame ran (setCatalog() numbers them; the
+  /// catalog create() was given is 0).
+  uint64_t catalog_generation = 0;
 };
 
 class Renderer {
@@ -95,10 +110,23 @@ class Renderer {
   /// mixes two). False with *error, nothing changed, when it lacks the übershader or in
   /// Ubershader mode.
   bool setCatalog(const Catalog& catalog, std::string* error);
+  /// setCatalog() with the caller's generation number (e.g. a live reload's, increasing), which
+  /// RenderStatistics::catalog_generation then reports for every frame that ran it.
+  bool setCatalog(const Catalog& catalog, uint64_t generation, std::string* error);
+  /// The kernel ISA the workers run ("avx2", "avx512"); "" in Reference mode.
+  const char* isa() const;
+  /// The last successful frame's canonical permutation keys (bits) and how many subtiles each
+  /// shaded, ascending by key; built on request like statisticsJson().
+  std::vector<std::pair<uint32_t, uint64_t>> subtilesPerKey() const;
   /// Every statistic of the last successful render() as the JSON document `tileshade render
   /// --stats` writes (docs/formats.md, "Frame statistics": timings, work counts, per-key counts,
   /// overlay cache); "{}" before the first frame. Built on request: render() does not pay for it.
+  /// Reference mode: {"frame_seconds", "workers", "work": {lit_light_pixels, sky_pixels,
+  /// unknown_material_pixels}}.
   std::string statisticsJson() const;
+  /// With RendererOptions::record: the last successful render()'s recording (empty() before the
+  /// first frame, and always without record). Valid until the next render().
+  const FrameRecording& recording() const;
 
  private:
   friend struct RendererInternals;  ///< the project's own tools (api/renderer_internals.h)
