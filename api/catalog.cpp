@@ -57,6 +57,7 @@ std::vector<uint32_t> Catalog::keyBits(const std::string& isa) const {
 }
 
 Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog) { return Catalog(wrap(std::move(catalog))); }
+std::shared_ptr<const tileshade::Catalog> runtimeCatalog(const Catalog& catalog) { return catalog.impl_->catalog; }
 
 std::string Catalog::refusalSummary() const {
   return impl_->catalog->refusals().empty() ? "" : impl_->catalog->refusalSummary();

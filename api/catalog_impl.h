@@ -15,5 +15,8 @@ struct Catalog::Impl {
 /// A public handle on a runtime catalog the project's own tools made (watch's live reload
 /// publishes each generation through it); `catalog` must not be null.
 Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog);
+/// The validated runtime catalog a public handle holds (never null): for the commands that
+/// measure the runtime's internal variants (bench, error-report; docs/embedding.md).
+std::shared_ptr<const tileshade::Catalog> runtimeCatalog(const Catalog& catalog);
 
 }  // namespace tileshade::api

@@ -7,7 +7,6 @@
 #include "api/catalog_impl.h"
 #include "api/frame_recording_impl.h"
 #include "api/light_conversion.h"
-#include "api/renderer_internals.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/stats_json.h"
 #include "reference/reference_shader.h"
@@ -141,8 +140,11 @@ struct Renderer::Impl {
                        std::string* error);
 };
 
-bool RendererInternals::runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOptions* out,
-                                       std::string* error) {
+namespace {
+
+/// The runtime options the public ones map to (with the catalog for Permutations); false with
+/// *error when one is out of range.
+bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOptions* out, std::string* error) {
   RenderOptions& o = *out;
   o.mode = in.kernels == KernelMode::Permutations ? RenderMode::Perm : RenderMode::Uber;
   o.specular_sg = in.specular == Specular::SphericalGaussian;
@@ -173,23 +175,18 @@ bool RendererInternals::runtimeOptions(const RendererOptions& in, const Catalog&
   o.eviction = in.eviction == Eviction::FlushAll ? EvictionPolicy::FlushAll : EvictionPolicy::Lru;
   o.group_by_key = in.group_by_key;
   o.resident_slack = in.resident_slack;
-  if (o.mode == RenderMode::Perm) o.catalog = catalog.impl_->catalog;
+  if (o.mode == RenderMode::Perm) o.catalog = runtimeCatalog(catalog);
   return true;
 }
 
-std::shared_ptr<const tileshade::Catalog> RendererInternals::runtimeCatalog(const Catalog& catalog) {
-  return catalog.impl_->catalog;
-}
-
-const FrameStats& RendererInternals::lastFrameStats(const Renderer& r) { return r.impl_->last; }
-const RenderOptions& RendererInternals::options(const Renderer& r) { return r.impl_->options; }
+}  // namespace
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
 std::unique_ptr<Renderer> Renderer::create(const RendererOptions& options, const Catalog& catalog, std::string* error) {
   RenderOptions o;
-  if (!RendererInternals::runtimeOptions(options, catalog, &o, error)) return nullptr;
+  if (!runtimeOptions(options, catalog, &o, error)) return nullptr;
   auto impl = std::make_unique<Renderer::Impl>();
   if (options.kernels == KernelMode::Reference) {
     if (options.record) {

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "api/renderer_internals.h"
+#include "api/catalog_impl.h"
 
 namespace tileshade::cli {
 
@@ -54,7 +54,7 @@ bool loadCatalog(const Arguments& args, const std::string& command, PermutationK
   api::Catalog catalog;
   const api::Specular specular = mode.has(Feature::SpecSg) ? api::Specular::SphericalGaussian : api::Specular::Exact;
   if (!loadCatalog(args, command, specular, &catalog, err)) return false;
-  *out = std::make_shared<Catalog>(*api::RendererInternals::runtimeCatalog(catalog));
+  *out = std::make_shared<Catalog>(*api::runtimeCatalog(catalog));
   return true;
 }
 

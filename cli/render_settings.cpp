@@ -2,11 +2,12 @@
 // local-store budget flags.
 #include "cli/render_settings.h"
 
-#include "api/renderer_internals.h"
-#include "cli/catalog_loading.h"
-
 #include <cstdlib>
 #include <sstream>
+
+#include "cli/catalog_loading.h"
+#include "permutations/kernel_isa.h"
+#include "permutations/local_store_plan.h"
 
 namespace tileshade::cli {
 
@@ -133,7 +134,7 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
   o.overlay_bytes = size_t(v);
   if (!args.getInt("tile-lights", 16, 65535, kDefaultTileLightCapacity, &v, err)) return false;
   o.tile_light_capacity = uint32_t(v);
-  return api::RendererInternals::runtimeOptions(o, s->catalog, &s->runtime, err);
+  return true;
 }
 
 }  // namespace tileshade::cli

@@ -1,11 +1,10 @@
 // cli/render_settings.h — the rendering flags of `render` and `watch`, parsed into the public
-// renderer's options and catalog (include/tileshade/), and the runtime options they map to.
+// renderer's options and catalog (include/tileshade/).
 #pragma once
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
-#include "overlay_runtime/render_options.h"
 #include "tileshade/catalog.h"
 #include "tileshade/renderer.h"
 
@@ -14,9 +13,8 @@ namespace tileshade::cli {
 struct RenderSettings {
   std::string mode_name = "uber";
   bool reference = false;
-  api::RendererOptions options;  ///< what `render` creates its api::Renderer with
+  api::RendererOptions options;  ///< what `render` and `watch` create their api::Renderer with
   api::Catalog catalog;          ///< --mode perm: the catalog the options name
-  RenderOptions runtime;         ///< the same as runtime options (`watch` drives the runtime renderer)
 };
 
 std::vector<OptionSpec> renderSettingOptions();

@@ -30,7 +30,7 @@ const std::map<std::string, Layer>& layers() {
       {"reference", {{"master_shader", "scene"}, {}}},
       {"scene_import", {{"master_shader", "scene"}, {}}},
       {"overlay_runtime", {{"master_shader", "permutations", "scene"}, {"tileshade/embedded_blobs.h"}}},
-      {"api", {{"master_shader", "permutations", "scene", "overlay_runtime", "tileshade"}, {}}},
+      {"api", {{"master_shader", "permutations", "scene", "reference", "overlay_runtime", "tileshade"}, {}}},
       {"command_line", {{}, {}}},
       {"build_tools",
        {{"master_shader", "permutations", "scene", "overlay_runtime", "command_line"}, {"tileshade/embedded_blobs.h"}}},

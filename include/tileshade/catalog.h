@@ -59,8 +59,9 @@ class Catalog {
 
  private:
   friend class Renderer;
-  friend struct RendererInternals;
-  friend Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog);  // api/catalog_impl.h
+  // The in-tree door between a handle and the runtime's catalog (api/catalog_impl.h, not installed).
+  friend Catalog publicCatalog(std::shared_ptr<const tileshade::Catalog> catalog);
+  friend std::shared_ptr<const tileshade::Catalog> runtimeCatalog(const Catalog& catalog);
   explicit Catalog(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
 };

@@ -4,9 +4,9 @@
 // Ownership: a Renderer owns its worker threads and local stores (created by create(), joined by
 // the destructor) and a reference to its catalog. It never keeps a pointer into a view or a light
 // list after render() returns.
-// Threads: render() and statistics are for one thread at a time per Renderer (calls from several
-// threads must be serialised by the caller); setCatalog() may be called from any thread at any
-// time. Separate Renderers are independent.
+// Threads: render(), the statistics, recording() and subtilesPerKey() are for one thread at a
+// time per Renderer (calls from several threads must be serialised by the caller); setCatalog()
+// may be called from any thread at any time. Separate Renderers are independent.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -129,7 +129,6 @@ class Renderer {
   const FrameRecording& recording() const;
 
  private:
-  friend struct RendererInternals;  ///< the project's own tools (api/renderer_internals.h)
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
