@@ -4,15 +4,16 @@
 #include "tileshade/catalog_build.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <filesystem>
-#include <mutex>
-#include <thread>
+#include <iostream>
+#include <set>
+#include <sstream>
 
-#include "build_tools/build_one.h"
 #include "build_tools/catalog_writer.h"
 #include "build_tools/key_selection.h"
+#include "build_tools/local_build.h"
+#include "permutations/blob_format.h"
 #include "permutations/trusted_files.h"
 #include "scene/worker_count.h"
 
@@ -76,6 +77,32 @@ bool prepareDirectories(const std::string& out, const std::string& cache, std::s
   return checkTrustedDirectory(cache, {"content cache", nullptr}, error);
 }
 
+/// Whether `stem` is "<keyId>.<isa>" as blobStem() writes it.
+bool isBlobStem(const std::string& stem) {
+  const size_t dot = stem.find('.');
+  if (dot == std::string::npos) return false;
+  std::string err;
+  const std::optional<PermutationKey> key = parseKey(stem.substr(0, dot), &err);
+  KernelIsa isa;
+  return key && parseIsa(stem.substr(dot + 1), &isa) && blobStem(*key, isa) == stem;
+}
+
+/// Removes the outputs of blobs an earlier build left in `out_dir` whose stem is not in `keep`
+/// (only files named <stem>.bin/.h/.o/.json/.d of a real blob stem); returns how many blobs.
+size_t removeStaleBlobs(const std::string& out_dir, const std::set<std::string>& keep) {
+  std::error_code ec;
+  std::vector<std::string> stale;
+  for (fs::directory_iterator it(out_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path p = it->path();
+    if (p.extension() != ".bin" || !it->is_regular_file(ec)) continue;
+    const std::string stem = p.stem().string();
+    if (!keep.count(stem) && isBlobStem(stem)) stale.push_back(stem);
+  }
+  for (const std::string& stem : stale)
+    for (const char* ext : {".bin", ".h", ".o", ".json", ".d"}) fs::remove(out_dir + "/" + stem + ext, ec);
+  return stale.size();
+}
+
 }  // namespace
 
 bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOptions& options, Catalog* out,
@@ -96,39 +123,32 @@ bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOption
   const std::string cache = options.use_cache ? absolute(options.cache_dir.empty() ? out_dir + "/.cache" : options.cache_dir) : "";
   if (!prepareDirectories(out_dir, cache, error)) return false;
 
-  struct Job {
-    PermutationKey key;
-    KernelIsa isa;
-  };
-  std::vector<Job> jobs;
+  // The same runner as `tileshade build --compile-path inprocess`: biggest keys first, the first
+  // compile of the process alone, outputs already of their blob kept, one progress line.
+  std::vector<build::BlobCompileRequest> requests;
+  std::vector<std::string> stems;
   for (PermutationKey k : selected)
-    for (KernelIsa isa : isas) jobs.push_back({k, isa});
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::vector<build::BlobRecord> records;
-  std::string first_error;
-  auto work = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
+    for (KernelIsa isa : isas) {
       build::BlobCompileRequest req;
-      req.key = jobs[i].key;
-      req.isa = jobs[i].isa;
+      req.key = k;
+      req.isa = isa;
       req.source = source;
       req.include_dir = root;
       req.out_dir = out_dir;
       req.cache_dir = cache;
-      const build::BuildOneResult r = build::buildOne(req, cache);
-      std::lock_guard<std::mutex> lock(mutex);
-      if (r.ok()) records.push_back(r.record);
-      else if (first_error.empty())
-        first_error = r.error + (r.compile.diagnostics.empty() ? "" : "\n" + r.compile.diagnostics.substr(0, 2000));
+      stems.push_back(req.stem());
+      requests.push_back(std::move(req));
     }
-  };
-  const size_t threads = std::min<size_t>(jobs.size(), size_t(workerCount(options.jobs)));
-  std::vector<std::thread> pool;
-  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (!first_error.empty()) return *error = first_error, false;
+  std::ostringstream quiet;
+  const build::LocalBuildRun run =
+      build::runLocalBuild(std::move(requests), cache, workerCount(options.jobs), false,
+                           options.progress ? static_cast<std::ostream&>(std::cerr) : quiet);
+  if (!run.failed.empty()) return *error = run.first_error, false;
+  std::vector<build::BlobRecord> records;
+  if (!build::readRecords(out_dir, stems, &records, error)) return false;
+  if (records.size() != stems.size())
+    return *error = out_dir + ": " + std::to_string(stems.size() - records.size()) + " blob record(s) missing after the build", false;
+  const size_t stale = removeStaleBlobs(out_dir, std::set<std::string>(stems.begin(), stems.end()));
   if (!build::writeCatalog(out_dir, options.catalog_name, records, error)) return false;
   build::removeCatalogSignature(out_dir);  // a signature of an earlier build would not match
   Catalog built;
@@ -137,6 +157,7 @@ bool buildCatalog(const std::vector<std::string>& keys, const CatalogBuildOption
     report->blobs = records.size();
     report->from_cache = size_t(std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }));
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report->stale_removed = stale;
   }
   *out = std::move(built);
   return true;

@@ -34,6 +34,8 @@ LocalBuildRun runLocalBuild(std::vector<BlobCompileRequest> requests, const std:
     status_shown = false;
     if (!r.ok()) {
       run.failed.push_back(req.stem());
+      if (run.first_error.empty())
+        run.first_error = r.error + (r.compile.diagnostics.empty() ? "" : "\n" + r.compile.diagnostics.substr(0, 2000));
       log << "FAILED: " << req.stem() << ": " << r.error << "\n";
       if (!r.compile.diagnostics.empty()) log << r.compile.diagnostics;
       if (!r.compile.diagnostics.empty() && r.compile.diagnostics.back() != '\n') log << "\n";

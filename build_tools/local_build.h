@@ -13,6 +13,7 @@ namespace tileshade::build {
 struct LocalBuildRun {
   size_t finished = 0, total = 0;
   std::vector<std::string> failed;  ///< stems that failed (their error and diagnostics went to the log)
+  std::string first_error;          ///< the first failure's error and the start of its diagnostics
   double seconds = 0;
 };
 

@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "overlay_runtime/frame_renderer.h"
+#include "permutations/permutation_key.h"
+#include "scene/atomic_file.h"
 #include "scene/default_scene.h"
 #include "tests/support/test_paths.h"
 #include "tileshade/catalog_build.h"
@@ -90,4 +92,34 @@ TEST_CASE("buildCatalog refuses an unknown feature name, naming it, and builds n
   CHECK(err.find("NoSuchFeature") != std::string::npos);
   CHECK(catalog.blobCount() == 0);
   CHECK(std::filesystem::is_empty(o.out_dir));
+}
+
+TEST_CASE("buildCatalog into a reused directory removes the blobs of an earlier, larger key list and no other file", "[api]") {
+  // Two keys the tree's embedded catalog was built from (in the content cache: nothing compiles).
+  const std::string a = "MatStandard|LightPoint|DiffuseOnlyLights|ClipPlanes";
+  const std::string b = "MatStandard|LightPoint|LightLine|DiffuseOnlyLights|ClipPlanes";
+  api::CatalogBuildOptions o = options("catalog_build_reuse");
+  api::Catalog first, second;
+  api::CatalogBuildReport report;
+  std::string err;
+  INFO(err);
+  REQUIRE(api::buildCatalog({a, b}, o, &first, &report, &err));
+  CHECK(first.blobCount() == 4);  // a, b and the two übershaders, one ISA
+  CHECK(report.stale_removed == 0);
+  namespace fs = std::filesystem;
+  std::string stem_b;  // b's blob file, found by its key's id
+  const std::optional<tileshade::PermutationKey> kb = tileshade::parseKey(b, &err);
+  REQUIRE(kb);
+  for (const auto& e : fs::directory_iterator(o.out_dir))
+    if (e.path().extension() == ".bin" && e.path().stem().string().rfind(tileshade::keyToId(*kb) + ".", 0) == 0)
+      stem_b = e.path().stem().string();
+  REQUIRE_FALSE(stem_b.empty());
+  REQUIRE(tileshade::writeBytesAtomically(o.out_dir + "/notes.bin.txt", "mine", &err));
+
+  REQUIRE(api::buildCatalog({a}, o, &second, &report, &err));
+  CHECK(second.blobCount() == 3);
+  CHECK(second.refusals().empty());  // b's blob is gone, not refused as unlisted
+  CHECK(report.stale_removed == 1);
+  for (const char* ext : {".bin", ".h", ".o", ".json"}) CHECK_FALSE(fs::exists(o.out_dir + "/" + stem_b + ext));
+  CHECK(fs::exists(o.out_dir + "/notes.bin.txt"));  // not a blob: untouched
 }

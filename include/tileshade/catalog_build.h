@@ -4,8 +4,11 @@
 // The blobs are compiled by the same steps as `tileshade build` (clang-19, ld.lld-19 and
 // llvm-objcopy-19 must be installed), one (key, ISA) at a time through the content cache, verified,
 // indexed in <out_dir>/catalog.json, and loaded back as a Catalog through every check
-// Catalog::fromDirectory() makes. Threads: buildCatalog() may be called from any thread; two calls
-// must not share an out_dir.
+// Catalog::fromDirectory() makes. An out_dir may be reused: blobs already built there for this
+// source are kept as they are, and the outputs of keys an earlier build had but this one does not
+// (<keyId>.<isa>.bin/.h/.o/.json/.d) are removed, so the catalog holds exactly this key list; no
+// other file is touched. Threads: buildCatalog() may be called from any thread; two calls must not
+// share an out_dir.
 #pragma once
 #include <string>
 #include <vector>
@@ -26,12 +29,14 @@ struct CatalogBuildOptions {
   std::string cache_dir;            ///< content cache; empty: <out_dir>/.cache
   bool use_cache = true;            ///< false: compile every blob
   int jobs = 0;                     ///< parallel compiles; 0: one per hardware thread
+  bool progress = false;            ///< print `tileshade build`'s progress line on stderr
   std::string catalog_name = "permutations";
 };
 
 struct CatalogBuildReport {
   size_t blobs = 0;       ///< blobs built (keys, übershaders included, x ISAs)
-  size_t from_cache = 0;  ///< of them, taken from the content cache
+  size_t from_cache = 0;  ///< of them, taken from the content cache when they were built
+  size_t stale_removed = 0;  ///< blobs of an earlier build in out_dir that this key list lacks, removed
   double seconds = 0;
 };
 
