@@ -152,6 +152,48 @@ void printReloadDone(const build::LiveReloadStatus& st) {
             << st.last.compiles << " compiles\n";
 }
 
+/// What the loop has shown and written so far, so that each message and file comes once per change.
+struct FrameReporting {
+  bool quiet = false;
+  uint64_t written_generation = ~uint64_t(0), reported_reloads = 0;
+  std::string shown_error, written_status;
+
+  /// After each frame: its status line, a new error in full, a finished reload's summary, the
+  /// files of a new generation (frame, stats, report, page) or of a changed reload status.
+  void afterFrame(uint64_t frame, const api::RenderStatistics& fs, const build::LiveReloadStatus& st,
+                  const WatchOutputs& outputs) {
+    if (!quiet) printFrameLine(frame, fs, st);
+    if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)
+      if (!st.last_error.empty()) std::cerr << "watch: error:\n" << st.last_error << "\n";
+      shown_error = st.last_error;
+    }
+    if (st.reloads > reported_reloads) {
+      reported_reloads = st.reloads;
+      printReloadDone(st);
+    }
+    // The frame when a generation lands; the stats also when the reload status changes.
+    const std::string status_key = std::to_string(st.reloads) + "/" + std::to_string(st.refused) + "/" + st.last_error;
+    if (fs.catalog_generation != written_generation) {
+      written_generation = fs.catalog_generation;
+      written_status = status_key;
+      outputs.write(st, true);
+      outputs.publishPicture();
+    } else if (status_key != written_status) {
+      written_status = status_key;
+      outputs.write(st, false);
+    }
+    outputs.serveStatus(st, frame);
+  }
+};
+
+/// Waits for the interval, or less when a generation after `generation` lands (the new code
+/// renders at once) or a signal stops the loop.
+void waitForNextFrame(const build::LiveReload& live, uint64_t generation, long long interval_ms) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(interval_ms);
+  while (!g_stop && std::chrono::steady_clock::now() < until && live.status().generation == generation)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
 struct WatchLimits {
   long long frames = 0, reloads = 0, interval_ms = 200, probe_seconds = 2, max_keys = 0;
 };
@@ -297,10 +339,10 @@ int runWatch(const Argv& argv) {
   const api::OutputView output{image.rgba.data(), image.width, image.height, 0};
   const std::vector<api::Light> lights = publicLights(scene.lights);
   api::RenderStatistics fs_last;
-  uint64_t frame = 0, written_generation = ~uint64_t(0), reported_reloads = 0;
-  std::string shown_error;
-  std::string written_status;
   const WatchOutputs outputs{args, scene, label, *renderer, image, fs_last, server};
+  FrameReporting reporting;
+  reporting.quiet = args.has("quiet");
+  uint64_t frame = 0;
   build::LiveReloadStatus st;
   while (!g_stop) {
     if (!renderer->render(publicView(scene.gbuffer), lights, output, &fs_last, &err)) {
@@ -310,33 +352,10 @@ int runWatch(const Argv& argv) {
     ++frame;
     live.noteFrame(renderer->subtilesPerKey(), fs_last.catalog_generation);
     st = live.status();
-    if (!args.has("quiet")) printFrameLine(frame, fs_last, st);
-    if (st.last_error != shown_error) {  // the whole message once (clang's file:line:col lines)
-      if (!st.last_error.empty()) std::cerr << "watch: error:\n" << st.last_error << "\n";
-      shown_error = st.last_error;
-    }
-    if (st.reloads > reported_reloads) {
-      reported_reloads = st.reloads;
-      printReloadDone(st);
-    }
-    // The frame when a generation lands; the stats also when the reload status changes.
-    const std::string status_key = std::to_string(st.reloads) + "/" + std::to_string(st.refused) + "/" + st.last_error;
-    if (fs_last.catalog_generation != written_generation) {
-      written_generation = fs_last.catalog_generation;
-      written_status = status_key;
-      outputs.write(st, true);
-      outputs.publishPicture();
-    } else if (status_key != written_status) {
-      written_status = status_key;
-      outputs.write(st, false);
-    }
-    outputs.serveStatus(st, frame);
+    reporting.afterFrame(frame, fs_last, st, outputs);
     if (limits.frames && frame >= uint64_t(limits.frames)) break;
     if (limits.reloads && st.reloads >= uint64_t(limits.reloads)) break;
-    // Wait for the interval, or less when a generation lands (the new code renders at once).
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(limits.interval_ms);
-    while (!g_stop && std::chrono::steady_clock::now() < until && live.status().generation == st.generation)
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    waitForNextFrame(live, st.generation, limits.interval_ms);
   }
   live.stop();
   server.stop();

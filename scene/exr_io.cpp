@@ -238,100 +238,112 @@ const ChannelInfo* ProbeResult::find(const std::string& name) const {
   return nullptr;
 }
 
-bool probeExrFile(const std::string& path, ProbeResult* out, std::string* what) {
+namespace {
+
+/// Opens `path` for reading after checking it is a non-empty regular file.
+std::FILE* openRegularFile(const std::string& path, int64_t* file_size, std::string* what) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) { *what = std::string("cannot open: ") + std::strerror(errno); return false; }
-  if (S_ISDIR(st.st_mode)) { *what = "is a directory, not a file"; return false; }
-  if (!S_ISREG(st.st_mode)) { *what = "not a regular file"; return false; }
-  const int64_t file_size = int64_t(st.st_size);
-  if (file_size == 0) { *what = "empty file (not an OpenEXR file)"; return false; }
+  if (::stat(path.c_str(), &st) != 0) { *what = std::string("cannot open: ") + std::strerror(errno); return nullptr; }
+  if (S_ISDIR(st.st_mode)) { *what = "is a directory, not a file"; return nullptr; }
+  if (!S_ISREG(st.st_mode)) { *what = "not a regular file"; return nullptr; }
+  *file_size = int64_t(st.st_size);
+  if (*file_size == 0) { *what = "empty file (not an OpenEXR file)"; return nullptr; }
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) { *what = std::string("cannot open: ") + std::strerror(errno); return false; }
-  struct Closer { std::FILE* f; ~Closer() { std::fclose(f); } } closer{f};
-  HeaderReader r(f, file_size);
-  uint32_t magic = 0, version = 0;
+  if (!f) *what = std::string("cannot open: ") + std::strerror(errno);
+  return f;
+}
+
+/// The magic number and the version field (2, known flags, no deep single part).
+bool readVersion(HeaderReader& r, uint32_t* version, std::string* what) {
+  uint32_t magic = 0;
   if (!r.u32(&magic) || magic != kMagic) { *what = "not an OpenEXR file (bad magic number)"; return false; }
-  if (!r.u32(&version)) { *what = "truncated OpenEXR file (no version field)"; return false; }
-  if ((version & 0xff) != 2) { *what = "unsupported OpenEXR version " + std::to_string(version & 0xff); return false; }
-  if (version & ~(kKnownFlags | 0xffu)) { *what = "unknown OpenEXR version flags"; return false; }
+  if (!r.u32(version)) { *what = "truncated OpenEXR file (no version field)"; return false; }
+  if ((*version & 0xff) != 2) { *what = "unsupported OpenEXR version " + std::to_string(*version & 0xff); return false; }
+  if (*version & ~(kKnownFlags | 0xffu)) { *what = "unknown OpenEXR version flags"; return false; }
+  if ((*version & kNonImageFlag) && !(*version & kMultiPartFlag)) {
+    *what = "deep data is not supported (flat images only)";
+    return false;
+  }
+  return true;
+}
+
+/// The header of a single-part flat image (a multipart file must hold exactly one part), with
+/// every attribute the reader needs; *tiled from the version flag or the part type.
+bool readSinglePartHeader(HeaderReader& r, uint32_t version, HeaderFields* h, int* parts, bool* tiled,
+                          std::string* what) {
   const bool multipart = version & kMultiPartFlag;
-  if ((version & kNonImageFlag) && !multipart) { *what = "deep data is not supported (flat images only)"; return false; }
   const size_t max_name = 255;  // lenient about the long-names flag; OpenEXR re-checks
-  HeaderFields h;
   bool empty = false;
-  if (!readHeader(r, max_name, &h, &empty, what)) return false;
+  if (!readHeader(r, max_name, h, &empty, what)) return false;
   if (empty) { *what = "header has no attributes"; return false; }
-  int parts = 1;
+  *parts = 1;
   if (multipart) {
     for (;;) {
       HeaderFields other;
       if (!readHeader(r, max_name, &other, &empty, what)) return false;
       if (empty) break;
-      ++parts;
+      ++*parts;
     }
   }
-  if (parts > 1) { *what = "multipart file with " + std::to_string(parts) + " parts (only single-part files are supported)"; return false; }
-  if (h.type == "deepscanline" || h.type == "deeptile") { *what = "deep data is not supported (part type " + printable(h.type) + ")"; return false; }
-  if (multipart && h.type != "scanlineimage" && h.type != "tiledimage") {
-    *what = h.type.empty() ? "part has no type attribute" : "unsupported part type '" + printable(h.type) + "'";
+  if (*parts > 1) { *what = "multipart file with " + std::to_string(*parts) + " parts (only single-part files are supported)"; return false; }
+  if (h->type == "deepscanline" || h->type == "deeptile") { *what = "deep data is not supported (part type " + printable(h->type) + ")"; return false; }
+  if (multipart && h->type != "scanlineimage" && h->type != "tiledimage") {
+    *what = h->type.empty() ? "part has no type attribute" : "unsupported part type '" + printable(h->type) + "'";
     return false;
   }
-  const bool tiled = multipart ? h.type == "tiledimage" : bool(version & kTiledFlag);
-  if (!h.have_channels) { *what = "header has no channel list"; return false; }
-  if (!h.have_compression) { *what = "header has no compression attribute"; return false; }
-  if (!h.have_window) { *what = "header has no dataWindow"; return false; }
-  if (tiled && !h.have_tiles) { *what = "tiled file without a tiles attribute"; return false; }
-  const int lpc = linesPerChunk(h.compression);
-  if (lpc == 0) { *what = "unknown compression method " + std::to_string(h.compression); return false; }
-  const int64_t w = int64_t(h.box[2]) - h.box[0] + 1, ht = int64_t(h.box[3]) - h.box[1] + 1;
-  if (w < 1 || ht < 1) { *what = "empty or inverted data window"; return false; }
-  if (w > kMaxDimension || ht > kMaxDimension || w * ht > kMaxPixels) {
-    *what = "image too large: " + std::to_string(w) + "x" + std::to_string(ht) + " (limit " +
-            std::to_string(kMaxDimension) + " per side and " + std::to_string(kMaxPixels) + " pixels)";
+  *tiled = multipart ? h->type == "tiledimage" : bool(version & kTiledFlag);
+  if (!h->have_channels) { *what = "header has no channel list"; return false; }
+  if (!h->have_compression) { *what = "header has no compression attribute"; return false; }
+  if (!h->have_window) { *what = "header has no dataWindow"; return false; }
+  if (*tiled && !h->have_tiles) { *what = "tiled file without a tiles attribute"; return false; }
+  return true;
+}
+
+/// The chunks of a w x ht image (tiles of every level, or scanline blocks) and the pixels of one.
+bool countChunks(const HeaderFields& h, bool tiled, int64_t w, int64_t ht, int64_t* chunks, int64_t* chunk_pixels,
+                 std::string* what) {
+  *chunks = 0;
+  if (!tiled) {
+    const int lpc = linesPerChunk(h.compression);
+    *chunks = (ht + lpc - 1) / lpc;
+    *chunk_pixels = w * lpc;
+    return true;
+  }
+  if (h.tile_x < 1 || h.tile_y < 1 || h.tile_x > uint32_t(kMaxTileSide) || h.tile_y > uint32_t(kMaxTileSide)) {
+    *what = "invalid tile size " + std::to_string(h.tile_x) + "x" + std::to_string(h.tile_y);
     return false;
   }
-  int64_t bytes_per_pixel = 0;
-  for (const ChannelInfo& c : h.channels) bytes_per_pixel += c.pixel_type == 1 ? 2 : 4;
-  int64_t chunks = 0, chunk_pixels = 0;
-  if (tiled) {
-    if (h.tile_x < 1 || h.tile_y < 1 || h.tile_x > uint32_t(kMaxTileSide) || h.tile_y > uint32_t(kMaxTileSide)) {
-      *what = "invalid tile size " + std::to_string(h.tile_x) + "x" + std::to_string(h.tile_y);
-      return false;
-    }
-    if (h.level_mode > 2 || h.rounding > 1) { *what = "invalid tile level mode"; return false; }
-    const bool up = h.rounding == 1;
-    const int64_t tx = h.tile_x, ty = h.tile_y;
-    auto tilesX = [&](int l) { return (levelSize(w, l, up) + tx - 1) / tx; };
-    auto tilesY = [&](int l) { return (levelSize(ht, l, up) + ty - 1) / ty; };
-    if (h.level_mode == 0) {
-      chunks = tilesX(0) * tilesY(0);
-    } else if (h.level_mode == 1) {
-      const int n = numLevels(std::max(w, ht), up);
-      for (int l = 0; l < n; ++l) chunks += tilesX(l) * tilesY(l);
-    } else {
-      int64_t sx = 0, sy = 0;
-      for (int l = 0; l < numLevels(w, up); ++l) sx += tilesX(l);
-      for (int l = 0; l < numLevels(ht, up); ++l) sy += tilesY(l);
-      chunks = sx * sy;
-    }
-    chunk_pixels = tx * ty;
-    // InputFile reads tiled files through a buffer of one full-width row of tiles.
-    if (w * ty > kMaxPixels) { *what = "tile rows too large for the image width"; return false; }
+  if (h.level_mode > 2 || h.rounding > 1) { *what = "invalid tile level mode"; return false; }
+  const bool up = h.rounding == 1;
+  const int64_t tx = h.tile_x, ty = h.tile_y;
+  auto tilesX = [&](int l) { return (levelSize(w, l, up) + tx - 1) / tx; };
+  auto tilesY = [&](int l) { return (levelSize(ht, l, up) + ty - 1) / ty; };
+  if (h.level_mode == 0) {
+    *chunks = tilesX(0) * tilesY(0);
+  } else if (h.level_mode == 1) {
+    const int n = numLevels(std::max(w, ht), up);
+    for (int l = 0; l < n; ++l) *chunks += tilesX(l) * tilesY(l);
   } else {
-    chunks = (ht + lpc - 1) / lpc;
-    chunk_pixels = w * lpc;
+    int64_t sx = 0, sy = 0;
+    for (int l = 0; l < numLevels(w, up); ++l) sx += tilesX(l);
+    for (int l = 0; l < numLevels(ht, up); ++l) sy += tilesY(l);
+    *chunks = sx * sy;
   }
-  if (bytes_per_pixel * chunk_pixels > kMaxChunkBytes) {
-    *what = "chunks too large (" + std::to_string(bytes_per_pixel * chunk_pixels) + " bytes each)";
-    return false;
-  }
+  *chunk_pixels = tx * ty;
+  // InputFile reads tiled files through a buffer of one full-width row of tiles.
+  if (w * ty > kMaxPixels) { *what = "tile rows too large for the image width"; return false; }
+  return true;
+}
+
+/// The smallest file this header can describe: the offset table, every chunk's own header (y, size;
+/// tiled: 4 tile coordinates, size), and for uncompressed data every sample of the first level.
+/// Checked before OpenEXR allocates a frame buffer for the whole image.
+bool checkFileHoldsChunks(const HeaderReader& r, const HeaderFields& h, bool tiled, int64_t w, int64_t ht,
+                          int64_t chunks, int64_t file_size, std::string* what) {
   if (chunks > r.remaining() / 8) {
     *what = "truncated file: the chunk offset table (" + std::to_string(chunks) + " entries) does not fit";
     return false;
   }
-  // The smallest file this header can describe: the offset table, every chunk's own header (y, size;
-  // tiled: 4 tile coordinates, size), and for uncompressed data every sample of the first level.
-  // Checked before OpenEXR allocates a frame buffer for the whole image.
   int64_t min_data = 0;
   if (h.compression == 0) {
     for (const ChannelInfo& c : h.channels)
@@ -344,6 +356,39 @@ bool probeExrFile(const std::string& path, ProbeResult* out, std::string* what) 
             std::to_string(file_size);
     return false;
   }
+  return true;
+}
+
+}  // namespace
+
+bool probeExrFile(const std::string& path, ProbeResult* out, std::string* what) {
+  int64_t file_size = 0;
+  std::FILE* f = openRegularFile(path, &file_size, what);
+  if (!f) return false;
+  struct Closer { std::FILE* f; ~Closer() { std::fclose(f); } } closer{f};
+  HeaderReader r(f, file_size);
+  uint32_t version = 0;
+  HeaderFields h;
+  int parts = 1;
+  bool tiled = false;
+  if (!readVersion(r, &version, what) || !readSinglePartHeader(r, version, &h, &parts, &tiled, what)) return false;
+  if (linesPerChunk(h.compression) == 0) { *what = "unknown compression method " + std::to_string(h.compression); return false; }
+  const int64_t w = int64_t(h.box[2]) - h.box[0] + 1, ht = int64_t(h.box[3]) - h.box[1] + 1;
+  if (w < 1 || ht < 1) { *what = "empty or inverted data window"; return false; }
+  if (w > kMaxDimension || ht > kMaxDimension || w * ht > kMaxPixels) {
+    *what = "image too large: " + std::to_string(w) + "x" + std::to_string(ht) + " (limit " +
+            std::to_string(kMaxDimension) + " per side and " + std::to_string(kMaxPixels) + " pixels)";
+    return false;
+  }
+  int64_t bytes_per_pixel = 0;
+  for (const ChannelInfo& c : h.channels) bytes_per_pixel += c.pixel_type == 1 ? 2 : 4;
+  int64_t chunks = 0, chunk_pixels = 0;
+  if (!countChunks(h, tiled, w, ht, &chunks, &chunk_pixels, what)) return false;
+  if (bytes_per_pixel * chunk_pixels > kMaxChunkBytes) {
+    *what = "chunks too large (" + std::to_string(bytes_per_pixel * chunk_pixels) + " bytes each)";
+    return false;
+  }
+  if (!checkFileHoldsChunks(r, h, tiled, w, ht, chunks, file_size, what)) return false;
   out->parts = parts;
   out->tiled = tiled;
   out->min_x = h.box[0];
