@@ -182,28 +182,115 @@ uint64_t cacheAddress(uint64_t source_hash, const std::vector<std::string>& laun
   return h.value();
 }
 
+namespace {
+
+/// The private work directory of one compile (req.keep_dir when set): created exclusively with an
+/// unpredictable name (mkdtemp), so nothing planted beforehand can receive the compiler's outputs.
+bool makeWorkDirectory(const BlobCompileRequest& req, std::string* tmp, BlobCompileResult* r) {
+  std::error_code ec;
+  *tmp = req.keep_dir;
+  if (!tmp->empty()) {
+    fs::create_directories(*tmp, ec);
+    return !ec || fail(r, req, BlobStage::Setup, "cannot create " + *tmp + ": " + ec.message());
+  }
+  std::string mkerr;
+  fs::create_directories(req.out_dir + "/.tmp", ec);
+  if (ec || !createTempDirectory(req.out_dir + "/.tmp", req.stem() + ".", tmp, &mkerr))
+    return fail(r, req, BlobStage::Setup, ec ? "cannot create " + req.out_dir + "/.tmp: " + ec.message() : mkerr);
+  return true;
+}
+
+/// Compiles the object into *bytes (and the file `obj`): in memory through clang's libraries
+/// (lld reads its inputs from files, so it is written once), or by a clang-19 process.
+bool compileObject(const Toolchain& tc, const BlobCompileRequest& req, CompilePath path, const std::string& tmp,
+                   const std::string& obj, std::string* bytes, BlobCompileResult* r) {
+  const std::vector<std::string> compile = blobCompileCommand(tc, req, obj, tmp + "/" + req.stem() + ".obj.d");
+  std::string err;
+  if (path != CompilePath::Driver) {
+    std::string diagnostics;
+    if (!runLibraryTool(path, CompileServerOp::Compile, compile, bytes, &diagnostics, &err))
+      return fail(r, req, BlobStage::Compile, err.empty() ? "compilation failed" : err, diagnostics);
+    if (!writeBytesAtomically(obj, *bytes, &err)) return fail(r, req, BlobStage::Setup, err);
+  } else {
+    const ProcessResult cc = runProcess(compile);
+    if (cc.exit_code != 0)
+      return fail(r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
+    *bytes = readAll(obj, &err);
+  }
+  return !bytes->empty() || fail(r, req, BlobStage::Compile, "no object: " + err);
+}
+
+/// Who compiled it: through a launcher (distcc) the object may come from another machine, whose
+/// compiler must be this one, or the blob would not match the übershader linked into the host.
+bool checkObjectCompiler(const Toolchain& tc, const BlobCompileRequest& req, const std::string& bytes,
+                         BlobCompileResult* r) {
+  std::string identity, producer, err;
+  if (!toolIdentity(tc.clang, req.cache_dir, &identity, &err)) return fail(r, req, BlobStage::Setup, err);
+  const std::string local = compilerProducerLine(identity);
+  if (!readObjectProducer(bytes, &producer) || producer.find(local) == std::string::npos)
+    return fail(r, req, BlobStage::Verify,
+                "the object was compiled by '" + (producer.empty() ? std::string("an unknown compiler") : producer) +
+                    "', not by this machine's '" + local + "' (a distcc host with another compiler?)");
+  return true;
+}
+
+/// Links `obj` into the flat image `elf` by the linker script `script`: lld's library, or ld.lld-19.
+bool linkFlatImage(const Toolchain& tc, const BlobCompileRequest& req, CompilePath path, const std::string& script,
+                   const std::string& obj, const std::string& elf, BlobCompileResult* r) {
+  std::string err;
+  if (!writeBytesAtomically(script, flatImageLinkerScript(), &err)) return fail(r, req, BlobStage::Setup, err);
+  // --no-mmap-output-file: lld writes the image from memory instead of an mmap'ed temporary file
+  // (fewer files to remove on a signal on the in-process path); the bytes are the same.
+  const std::vector<std::string> link = {tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
+                                         "--threads=1", "--no-mmap-output-file", "-T", script, obj, "-o", elf};
+  std::string link_output;
+  bool linked;
+  if (path != CompilePath::Driver) {
+    std::string unused;
+    linked = runLibraryTool(path, CompileServerOp::Link, link, &unused, &link_output, &err);
+    if (!linked && !err.empty()) return fail(r, req, BlobStage::Link, err, link_output);
+  } else {
+    const ProcessResult ld = runProcess(link);
+    linked = ld.exit_code == 0;
+    link_output = ld.out + ld.err;
+  }
+  return linked || fail(r, req, BlobStage::Link, "linking the flat image failed", link_output);
+}
+
+/// The linked image verified, its flat code extracted and wrapped as a blob, parsed back.
+void finishBlob(const BlobCompileRequest& req, const std::string& elf, uint64_t source_hash, BlobCompileResult* r) {
+  std::string err;
+  const std::string bytes = readAll(elf, &err);
+  const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
+  const VerifyReport v = verifyKernelImage(bytes, kBlobEntrySymbol, max_size);
+  if (!v.ok()) {
+    r->verify_failure = v.failure;
+    fail(r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
+    return;
+  }
+  std::string code;
+  if (!extractFlatImage(bytes, &code, &err) || code.size() != v.image_size) {
+    fail(r, req, BlobStage::Extract,
+         !err.empty() ? err
+                      : "flat image of " + std::to_string(code.size()) + " bytes, expected " +
+                            std::to_string(v.image_size));
+    return;
+  }
+  r->blob = makeBlob(req.key, req.isa, code, uint32_t(v.entry_offset), source_hash);
+  const uint8_t* parsed_code = nullptr;
+  const BlobError be = parseBlob(reinterpret_cast<const uint8_t*>(r->blob.data()), r->blob.size(),
+                                 uint32_t(max_size), &r->info, &parsed_code);
+  if (be != BlobError::None) fail(r, req, BlobStage::Extract, std::string("blob refused: ") + blobErrorText(be));
+}
+
+}  // namespace
+
 BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req, uint64_t source_hash) {
   const auto t0 = std::chrono::steady_clock::now();
   BlobCompileResult r;
   const std::string stem = req.stem();
-  // The work directory is created exclusively with an unpredictable name (mkdtemp), so nothing
-  // planted beforehand can receive the compiler's outputs.
-  std::string tmp = req.keep_dir;
-  std::error_code ec;
-  if (tmp.empty()) {
-    std::string mkerr;
-    fs::create_directories(req.out_dir + "/.tmp", ec);
-    if (ec || !createTempDirectory(req.out_dir + "/.tmp", stem + ".", &tmp, &mkerr)) {
-      fail(&r, req, BlobStage::Setup, ec ? "cannot create " + req.out_dir + "/.tmp: " + ec.message() : mkerr);
-      return r;
-    }
-  } else {
-    fs::create_directories(tmp, ec);
-    if (ec) {
-      fail(&r, req, BlobStage::Setup, "cannot create " + tmp + ": " + ec.message());
-      return r;
-    }
-  }
+  std::string tmp;
+  if (!makeWorkDirectory(req, &tmp, &r)) return r;
   struct Cleanup {
     std::string dir;
     ~Cleanup() {
@@ -220,98 +307,16 @@ BlobCompileResult compileBlob(const Toolchain& tc, const BlobCompileRequest& req
     fail(&r, req, BlobStage::Setup, err);
     return r;
   }
-  const std::vector<std::string> compile = blobCompileCommand(tc, req, obj, tmp + "/" + stem + ".obj.d");
   std::string bytes;
-  if (path != CompilePath::Driver) {
-    // The object is emitted into memory; lld reads its inputs from files, so it is written once.
-    std::string diagnostics;
-    if (!runLibraryTool(path, CompileServerOp::Compile, compile, &bytes, &diagnostics, &err)) {
-      fail(&r, req, BlobStage::Compile, err.empty() ? "compilation failed" : err, diagnostics);
-      return r;
-    }
-    if (!writeBytesAtomically(obj, bytes, &err)) {
-      fail(&r, req, BlobStage::Setup, err);
-      return r;
-    }
-  } else {
-    const ProcessResult cc = runProcess(compile);
-    if (cc.exit_code != 0) {
-      fail(&r, req, BlobStage::Compile, cc.started() ? "compilation failed" : cc.err, cc.out + cc.err);
-      return r;
-    }
-    bytes = readAll(obj, &err);
-  }
-  if (bytes.empty()) {
-    fail(&r, req, BlobStage::Compile, "no object: " + err);
-    return r;
-  }
-  // Who compiled it: through a launcher (distcc) the object may come from another machine, whose
-  // compiler must be this one, or the blob would not match the übershader linked into the host.
-  std::string identity, producer;
-  if (!toolIdentity(tc.clang, req.cache_dir, &identity, &err)) {
-    fail(&r, req, BlobStage::Setup, err);
-    return r;
-  }
-  const std::string local = compilerProducerLine(identity);
-  if (!readObjectProducer(bytes, &producer) || producer.find(local) == std::string::npos) {
-    fail(&r, req, BlobStage::Verify,
-         "the object was compiled by '" + (producer.empty() ? std::string("an unknown compiler") : producer) +
-             "', not by this machine's '" + local + "' (a distcc host with another compiler?)");
-    return r;
-  }
-  VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);
+  if (!compileObject(tc, req, path, tmp, obj, &bytes, &r) || !checkObjectCompiler(tc, req, bytes, &r)) return r;
+  const VerifyReport v = verifyKernelObject(bytes, kBlobEntrySymbol);
   if (!v.ok()) {
     r.verify_failure = v.failure;
     fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
     return r;
   }
-  if (!writeBytesAtomically(script, flatImageLinkerScript(), &err)) {
-    fail(&r, req, BlobStage::Setup, err);
-    return r;
-  }
-  // --no-mmap-output-file: lld writes the image from memory instead of an mmap'ed temporary file
-  // (fewer files to remove on a signal on the in-process path); the bytes are the same.
-  const std::vector<std::string> link = {tc.lld, "-pie", "--no-dynamic-linker", "--build-id=none", "-z", "norelro",
-                                         "--threads=1", "--no-mmap-output-file", "-T", script, obj, "-o", elf};
-  std::string link_output;
-  bool linked;
-  if (path != CompilePath::Driver) {
-    std::string unused;
-    linked = runLibraryTool(path, CompileServerOp::Link, link, &unused, &link_output, &err);
-    if (!linked && !err.empty()) {
-      fail(&r, req, BlobStage::Link, err, link_output);
-      return r;
-    }
-  } else {
-    const ProcessResult ld = runProcess(link);
-    linked = ld.exit_code == 0;
-    link_output = ld.out + ld.err;
-  }
-  if (!linked) {
-    fail(&r, req, BlobStage::Link, "linking the flat image failed", link_output);
-    return r;
-  }
-  bytes = readAll(elf, &err);
-  const uint64_t max_size = req.max_image_size ? req.max_image_size : defaultOverlayBytes();
-  v = verifyKernelImage(bytes, kBlobEntrySymbol, max_size);
-  if (!v.ok()) {
-    r.verify_failure = v.failure;
-    fail(&r, req, BlobStage::Verify, "refused (" + std::string(verifyFailureName(v.failure)) + "): " + v.reason);
-    return r;
-  }
-  std::string code;
-  if (!extractFlatImage(bytes, &code, &err) || code.size() != v.image_size) {
-    fail(&r, req, BlobStage::Extract,
-         !err.empty() ? err
-                      : "flat image of " + std::to_string(code.size()) + " bytes, expected " +
-                            std::to_string(v.image_size));
-    return r;
-  }
-  r.blob = makeBlob(req.key, req.isa, code, uint32_t(v.entry_offset), source_hash);
-  const uint8_t* parsed_code = nullptr;
-  const BlobError be = parseBlob(reinterpret_cast<const uint8_t*>(r.blob.data()), r.blob.size(),
-                                 uint32_t(max_size), &r.info, &parsed_code);
-  if (be != BlobError::None) fail(&r, req, BlobStage::Extract, std::string("blob refused: ") + blobErrorText(be));
+  if (!linkFlatImage(tc, req, path, script, obj, elf, &r)) return r;
+  finishBlob(req, elf, source_hash, &r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
