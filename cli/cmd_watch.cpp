@@ -237,6 +237,24 @@ bool liveReloadConfig(const Arguments& args, const std::string& source, const st
   return true;
 }
 
+/// --serve: the live page's server, started (its address on stderr).
+bool startServer(const std::string& host, int port, WatchServer* server, std::string* err) {
+  if (!server->start(host, port, err)) return false;
+  std::cerr << "watch: serving http://" << (host.find(':') != std::string::npos ? "[" + host + "]" : host) << ":"
+            << server->port() << "/\n";
+  return true;
+}
+
+/// The ISA the live reload builds for (the renderer's) and the catalog's other keys, rebuilt in
+/// the background after the used ones.
+bool rebuildTargets(const api::Renderer& renderer, const api::Catalog& catalog, build::LiveReloadConfig* config,
+                    std::string* err) {
+  if (!parseIsa(renderer.isa(), &config->isa)) return *err = std::string("unknown ISA ") + renderer.isa(), false;
+  for (uint32_t bits : catalog.keyBits(renderer.isa()))
+    if (PermutationKey{bits} != uberKey(PermutationKey{bits})) config->background_keys.push_back(PermutationKey{bits});
+  return true;
+}
+
 CommandSpec watchSpec() {
   CommandSpec spec{
       "watch",
@@ -315,14 +333,8 @@ int runWatch(const Argv& argv) {
   const std::unique_ptr<api::Renderer> renderer = api::Renderer::create(settings.options, settings.catalog, &err);
   if (!renderer) return fail("watch", err);
   WatchServer server;
-  if (args.has("serve")) {
-    if (!server.start(serve_host, serve_port, &err)) return fail("watch", err);
-    std::cerr << "watch: serving http://" << (serve_host.find(':') != std::string::npos ? "[" + serve_host + "]" : serve_host)
-              << ":" << server.port() << "/\n";
-  }
-  if (!parseIsa(renderer->isa(), &config.isa)) return fail("watch", std::string("unknown ISA ") + renderer->isa());
-  for (uint32_t bits : settings.catalog.keyBits(renderer->isa()))
-    if (PermutationKey{bits} != uberKey(PermutationKey{bits})) config.background_keys.push_back(PermutationKey{bits});
+  if (args.has("serve") && !startServer(serve_host, serve_port, &server, &err)) return fail("watch", err);
+  if (!rebuildTargets(*renderer, settings.catalog, &config, &err)) return fail("watch", err);
 
   stopOnSignals();
 
