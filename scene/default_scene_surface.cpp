@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "master_shader/shading_constants.h"
+#include "scene/ambient_sky.h"
 #include "scene/default_scene_internal.h"
 
 namespace tileshade::dscene {
@@ -376,7 +377,7 @@ PixelWords shadeHit(const ShadeContext& ctx, const Ray& ray, const Hit& hit) {
   const Ray up = makeRay(p + h.n * 2e-3, glm::normalize(h.n + glm::dvec3(0, 1.3, 0)));
   Hit occ;
   if (ctx.bvh->intersect(up, 1e-4, 8.0, &occ)) vis *= 0.3 + 0.7 * std::sqrt(occ.t / 8.0);
-  const glm::dvec3 sky(0.075, 0.095, 0.17), bounce(0.04, 0.03, 0.018);
+  const glm::dvec3 sky = ambientSky(), bounce(0.04, 0.03, 0.018);
   const glm::dvec3 E = sky * (0.15 + 0.85 * vis) + bounce * (0.5 - 0.5 * s.n.y);
   const double inv = 1.0 / ctx.irradiance_scale;
 

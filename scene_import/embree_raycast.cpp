@@ -9,6 +9,7 @@
 #include <embree3/rtcore.h>
 
 #include "master_shader/shading_constants.h"
+#include "scene/ambient_sky.h"
 #include "scene/camera.h"
 #include "scene/worker_count.h"
 #include "scene_import/surface_encoding.h"
@@ -187,7 +188,6 @@ struct ViewRays {
 /// normal-mapped, facing the eye), textured material, sky visibility, irradiance, depth.
 void shadeHit(const ModelRaycaster::Impl& I, const ViewRays& rays, RTCIntersectContext* ctx, const RTCRayHit& rh,
               const glm::dvec3& d, GBuffer& gb, size_t i) {
-  const glm::dvec3 kSky(0.075, 0.095, 0.17);
   const Triangle& tri = I.model->triangles[rh.hit.primID];
   const MappedMaterial& material = (*I.materials)[size_t(tri.material)];
   const double u = rh.hit.u, v = rh.hit.v, w = 1.0 - u - v;
@@ -234,7 +234,7 @@ void shadeHit(const ModelRaycaster::Impl& I, const ViewRays& rays, RTCIntersectC
   const glm::dvec3 up = glm::normalize(ng + glm::dvec3(0.0, 1.3, 0.0));
   if (occludedTowards(I.scene, ctx, o, up, I.diag)) vis *= 0.3;
   if (const Texture* ao = I.texture(m.occlusion_texture)) vis *= occlusionAt(ao->sample(uv, lodOf(*ao)).r, m.occlusion_strength);
-  const glm::dvec3 E = kSky * (0.15 + 0.85 * vis) / kImportIrradianceScale;
+  const glm::dvec3 E = ambientSky() * (0.15 + 0.85 * vis) / kImportIrradianceScale;
   const glm::dvec3 nb = ns * 0.5 + 0.5;
   gb.gb0[i] = unorm8(nb.x) | unorm8(nb.y) << 8 | unorm8(nb.z) << 16 | unorm8(m.smoothness) << 24;
   gb.gb1[i] = srgb8(albedo.r) | srgb8(albedo.g) << 8 | srgb8(albedo.b) << 16 | unorm8(m.specular) << 24;

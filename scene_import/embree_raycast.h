@@ -13,7 +13,8 @@
 namespace tileshade::import {
 
 /// Ambient constants of imported scenes (docs/scene_import.md): the GB3 irradiance is
-/// kAmbientSky * (0.15 + 0.85 * sky visibility), stored divided by kImportIrradianceScale.
+/// ambientSky() (scene/ambient_sky.h) * (0.15 + 0.85 * sky visibility), stored divided by
+/// kImportIrradianceScale.
 constexpr double kImportIrradianceScale = 0.25;
 
 /// The model in an Embree BVH, built once and cast from any number of views.
