@@ -93,26 +93,33 @@ std::string resolveTexturePath(const std::string& dir, const std::string& name) 
   return "";
 }
 
-bool loadObj(const std::string& path, Model* out, std::string* err) {
-  const std::string dir = fs::path(path).parent_path().string();
+namespace {
+
+/// tinyobjloader's parse of `path` (triangulated, MTL files searched beside it); its warning kept.
+bool parseObj(const std::string& path, const std::string& dir, tinyobj::ObjReader* reader, Model* out,
+              std::string* err) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
   config.mtl_search_path = dir;
   if (findNonFiniteVertex(path, err)) return false;
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    std::string e = reader.Error();
+  if (!reader->ParseFromFile(path, config)) {
+    std::string e = reader->Error();
     while (!e.empty() && (e.back() == '\n' || e.back() == '\r')) e.pop_back();
     *err = path + ": not a valid OBJ file: " + (e.empty() ? "parse failed" : e);
     return false;
   }
-  if (!reader.Warning().empty()) {
-    std::string w = reader.Warning();
+  if (!reader->Warning().empty()) {
+    std::string w = reader->Warning();
     while (!w.empty() && w.back() == '\n') w.pop_back();
     out->warnings.push_back(path + ": " + w.substr(0, 300));
   }
-  const tinyobj::attrib_t& a = reader.GetAttrib();
+  return true;
+}
+
+/// The OBJ's materials (without an mtllib: "<stem>.mtl" beside it, when present) into out.
+bool loadMaterials(const std::string& path, const std::string& dir, const tinyobj::ObjReader& reader, Model* out,
+                   std::string* err) {
   std::vector<tinyobj::material_t> materials = reader.GetMaterials();
   if (materials.empty()) {  // no mtllib: try "<stem>.mtl" beside the OBJ
     const fs::path sibling = fs::path(path).replace_extension(".mtl");
@@ -128,10 +135,62 @@ bool loadObj(const std::string& path, Model* out, std::string* err) {
     }
   }
   for (const tinyobj::material_t& mt : materials) out->materials.push_back(fromMtl(mt, dir, out));
+  return true;
+}
+
+/// "<path>: shape '<name>': face <f>", the start of a message about one face.
+std::string faceName(const std::string& path, const tinyobj::shape_t& shape, size_t f) {
+  return path + ": shape '" + shape.name + "': face " + std::to_string(f);
+}
+
+/// Corner k of face f from its indices, each checked against the attribute counts; missing
+/// normals and texture coordinates are zero.
+bool readCorner(const tinyobj::attrib_t& a, const tinyobj::index_t& idx, const std::string& path,
+                const tinyobj::shape_t& shape, size_t f, int k, Triangle* tri, std::string* err) {
+  auto where = [&] { return faceName(path, shape, f); };
+  const size_t nv = a.vertices.size() / 3, nn = a.normals.size() / 3, nt = a.texcoords.size() / 2;
+  if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= nv) {
+    *err = where() + ": vertex index " + std::to_string(idx.vertex_index + 1) + " out of range (" + std::to_string(nv) +
+           " vertices)";
+    return false;
+  }
+  if (idx.normal_index >= 0 && size_t(idx.normal_index) >= nn) {
+    *err = where() + ": normal index " + std::to_string(idx.normal_index + 1) + " out of range (" + std::to_string(nn) +
+           " normals)";
+    return false;
+  }
+  if (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= nt) {
+    *err = where() + ": texture coordinate index " + std::to_string(idx.texcoord_index + 1) + " out of range (" +
+           std::to_string(nt) + " coordinates)";
+    return false;
+  }
+  const size_t v = size_t(idx.vertex_index);
+  tri->p[k] = glm::vec3(a.vertices[3 * v], a.vertices[3 * v + 1], a.vertices[3 * v + 2]);
+  if (idx.normal_index >= 0) {
+    const size_t n = size_t(idx.normal_index);
+    tri->n[k] = glm::vec3(a.normals[3 * n], a.normals[3 * n + 1], a.normals[3 * n + 2]);
+  } else {
+    tri->n[k] = glm::vec3(0.0f);
+  }
+  if (idx.texcoord_index >= 0) {
+    const size_t t = size_t(idx.texcoord_index);
+    // OBJ's v runs up from the image's bottom row; textures store the top row first (as glTF).
+    tri->uv[k] = glm::vec2(a.texcoords[2 * t], 1.0f - a.texcoords[2 * t + 1]);
+  } else {
+    tri->uv[k] = glm::vec2(0.0f);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool loadObj(const std::string& path, Model* out, std::string* err) {
+  const std::string dir = fs::path(path).parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!parseObj(path, dir, &reader, out, err) || !loadMaterials(path, dir, reader, out, err)) return false;
+  const tinyobj::attrib_t& a = reader.GetAttrib();
   const int default_material = int(out->materials.size());
   bool used_default = false;
-
-  const size_t nv = a.vertices.size() / 3, nn = a.normals.size() / 3, nt = a.texcoords.size() / 2;
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const int group = int(out->material_groups.size());
     out->material_groups.push_back(shape.name);
@@ -140,47 +199,15 @@ bool loadObj(const std::string& path, Model* out, std::string* err) {
     for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
       const size_t count = mesh.num_face_vertices[f];
       if (count != 3 || offset + 3 > mesh.indices.size()) {
-        *err = path + ": shape '" + shape.name + "': face " + std::to_string(f) + " has " + std::to_string(count) +
-               " corners after triangulation";
+        *err = faceName(path, shape, f) + " has " + std::to_string(count) + " corners after triangulation";
         return false;
       }
       Triangle tri;
-      for (int k = 0; k < 3; ++k) {
-        const tinyobj::index_t& idx = mesh.indices[offset + size_t(k)];
-        if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= nv) {
-          *err = path + ": shape '" + shape.name + "': face " + std::to_string(f) + ": vertex index " +
-                 std::to_string(idx.vertex_index + 1) + " out of range (" + std::to_string(nv) + " vertices)";
-          return false;
-        }
-        if (idx.normal_index >= 0 && size_t(idx.normal_index) >= nn) {
-          *err = path + ": shape '" + shape.name + "': face " + std::to_string(f) + ": normal index " +
-                 std::to_string(idx.normal_index + 1) + " out of range (" + std::to_string(nn) + " normals)";
-          return false;
-        }
-        if (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= nt) {
-          *err = path + ": shape '" + shape.name + "': face " + std::to_string(f) + ": texture coordinate index " +
-                 std::to_string(idx.texcoord_index + 1) + " out of range (" + std::to_string(nt) + " coordinates)";
-          return false;
-        }
-        const size_t v = size_t(idx.vertex_index);
-        tri.p[k] = glm::vec3(a.vertices[3 * v], a.vertices[3 * v + 1], a.vertices[3 * v + 2]);
-        if (idx.normal_index >= 0) {
-          const size_t n = size_t(idx.normal_index);
-          tri.n[k] = glm::vec3(a.normals[3 * n], a.normals[3 * n + 1], a.normals[3 * n + 2]);
-        } else {
-          tri.n[k] = glm::vec3(0.0f);
-        }
-        if (idx.texcoord_index >= 0) {
-          const size_t t = size_t(idx.texcoord_index);
-          // OBJ's v runs up from the image's bottom row; textures store the top row first (as glTF).
-          tri.uv[k] = glm::vec2(a.texcoords[2 * t], 1.0f - a.texcoords[2 * t + 1]);
-        } else {
-          tri.uv[k] = glm::vec2(0.0f);
-        }
-      }
+      for (int k = 0; k < 3; ++k)
+        if (!readCorner(a, mesh.indices[offset + size_t(k)], path, shape, f, k, &tri, err)) return false;
       const int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
       if (mid >= int(out->materials.size())) {
-        *err = path + ": shape '" + shape.name + "': face " + std::to_string(f) + ": material index out of range";
+        *err = faceName(path, shape, f) + ": material index out of range";
         return false;
       }
       tri.material = mid >= 0 ? mid : default_material;
