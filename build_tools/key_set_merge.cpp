@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "overlay_runtime/catalog.h"
+#include "permutations/superset_rule.h"
 
 namespace tileshade::build {
 
@@ -36,15 +36,11 @@ bool better(const Candidate& c, uint64_t extra, PermutationKey merged) {
 
 PermutationKey servingKey(const std::vector<PermutationKey>& built, PermutationKey key, PermutationKey mode) {
   const PermutationKey uber = uberKey(mode);
-  if (key == uber || std::find(built.begin(), built.end(), key) != built.end()) return key;
-  const uint64_t uber_cost = cost(uber);
-  bool found = false;
-  PermutationKey best;
-  for (PermutationKey b : built) {  // ascending, so a tie keeps the lower key
-    if (!canServe(b, key) || cost(b) >= uber_cost) continue;
-    if (!found || cost(b) < cost(best)) best = b, found = true;
-  }
-  return found ? best : uber;
+  if (key == uber) return key;
+  SupersetChoice choice(key, cost(uber));  // the runtime's rule; ascending keys, so a tie keeps the lower
+  for (size_t i = 0; i < built.size(); ++i)
+    if (choice.offer(int(i), built[i], cost(built[i]))) break;
+  return choice.index() < 0 ? uber : built[size_t(choice.index())];
 }
 
 MergedKeySet mergeKeySet(const std::vector<KeyUse>& requested, size_t max_keys, PermutationKey mode) {

@@ -40,9 +40,9 @@ struct MergedKeySet {
 /// is canonicalize(a | b), which serves both (canServe). max_keys >= the key count changes nothing.
 MergedKeySet mergeKeySet(const std::vector<KeyUse>& requested, size_t max_keys, PermutationKey mode);
 
-/// The key the runtime resolves `key` to among `built` plus the übershader of `mode`
-/// (overlay_runtime/overlay_cache.cpp, resolveEntry): itself if built, else the cheapest built
-/// superset by estimatedKernelCost that is cheaper than the übershader, else the übershader.
+/// The key the runtime resolves `key` to among `built` plus the übershader of `mode`, by its own
+/// rule (permutations/superset_rule.h, which OverlayCache::resolveEntry calls too): itself if
+/// built, else the cheapest built superset cheaper than the übershader, else the übershader.
 PermutationKey servingKey(const std::vector<PermutationKey>& built, PermutationKey key, PermutationKey mode);
 
 /// The "key_map.json" text of a merged build: per mode, every requested key, its uses and the key

@@ -8,14 +8,6 @@
 
 namespace tileshade {
 
-uint32_t estimatedKernelCost(PermutationKey key) {
-  // features.def's Weight column: relative per-pixel work of the code each feature adds.
-  uint32_t c = 0;
-  for (const FeatureInfo& f : featureTable())
-    if (key.has(f.feature)) c += f.weight;
-  return c;
-}
-
 void Catalog::refuse(const std::string& source, const std::string& kind, const std::string& detail) {
   refusals_.push_back({source, detail.empty() ? kind : kind + ": " + detail, kind});
 }

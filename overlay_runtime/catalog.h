@@ -9,6 +9,7 @@
 
 #include "permutations/blob_format.h"
 #include "permutations/catalog_crypto.h"
+#include "permutations/superset_rule.h"
 
 namespace tileshade {
 
@@ -68,9 +69,5 @@ class Catalog {
   std::vector<CatalogEntry> entries_;
   std::vector<CatalogRefusal> refusals_;
 };
-
-/// The estimated cost of a kernel: its enabled presence features weighted by how much per-pixel
-/// work each adds (docs/overlay_runtime.md). Used only to rank supersets.
-uint32_t estimatedKernelCost(PermutationKey key);
 
 }  // namespace tileshade

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "overlay_runtime/elapsed_ns.h"
+#include "permutations/superset_rule.h"
 
 namespace tileshade {
 
@@ -74,28 +75,21 @@ bool OverlayCache::rebind(const Catalog* catalog, std::string* err) {
 
 int OverlayCache::resolveEntry(PermutationKey key, KernelResolution* kind) const {
   const auto& entries = catalog_->entries();
-  const uint32_t uber_cost = entries[size_t(uber_entry_)].cost;
-  int best = -1;
+  SupersetChoice choice(key, entries[size_t(uber_entry_)].cost);  // permutations/superset_rule.h
   for (size_t i = 0; i < entries.size(); ++i) {
     const CatalogEntry& e = entries[i];
-    if (e.info.isa != isa_) continue;
-    if (e.info.key == key) {
-      *kind = KernelResolution::Exact;
-      return int(i);
-    }
-    // A superset no cheaper than the pinned übershader (e.g. the other mode's übershader) is no
-    // better than it and would cost a load.
-    if (!canServe(e.info.key, key) || e.cost >= uber_cost) continue;
-    if (best < 0 || e.cost < entries[size_t(best)].cost ||
-        (e.cost == entries[size_t(best)].cost && e.info.code_size < entries[size_t(best)].info.code_size))
-      best = int(i);
+    if (e.info.isa == isa_ && choice.offer(int(i), e.info.key, e.cost, e.info.code_size)) break;
   }
-  if (best < 0 || best == uber_entry_) {
+  if (choice.exact()) {
+    *kind = KernelResolution::Exact;
+    return choice.index();
+  }
+  if (choice.index() < 0 || choice.index() == uber_entry_) {
     *kind = KernelResolution::Uber;
     return uber_entry_;
   }
   *kind = KernelResolution::Superset;
-  return best;
+  return choice.index();
 }
 
 bool OverlayCache::findGap(uint32_t size, uint32_t* offset) const {

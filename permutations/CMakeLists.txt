@@ -7,6 +7,7 @@ add_library(ts_permutations STATIC
   kernel_isa.cpp
   local_store_plan.cpp
   permutation_key.cpp
+  superset_rule.cpp
   trusted_files.cpp
 )
 find_library(SODIUM_LIBRARY sodium REQUIRED)

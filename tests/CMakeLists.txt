@@ -93,6 +93,7 @@ add_executable(overlay_tests
   test_overlay_stats.cpp
   test_key_parsing.cpp
   test_key_rules.cpp
+  test_superset_rule.cpp
   test_contracts.cpp
   test_content_hash.cpp
   test_local_store_plan.cpp

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "build_tools/key_set_merge.h"
-#include "overlay_runtime/catalog.h"
+#include "permutations/superset_rule.h"
 
 namespace tileshade::test {
 namespace {
