@@ -106,12 +106,13 @@ add_subdirectory(permutations)     # the feature table and permutation keys (sha
 add_subdirectory(scene)            # formats, built-in scene, image comparison
 add_subdirectory(reference)        # double-precision reference shader (the oracle)
 add_subdirectory(scene_import)     # OBJ / glTF models to G-buffers (Embree primary visibility)
+add_subdirectory(command_line)     # the one option parser of tileshade and tileshade-build
 add_subdirectory(overlay_runtime)  # workers, local stores, culling, classification, kernel dispatch
 add_subdirectory(api)              # the public C++ API of include/tileshade/ (tileshade::runtime)
-add_subdirectory(command_line)     # the one option parser of tileshade and tileshade-build
 add_subdirectory(build_tools)      # host tools of the permutation build (libclang source scanner)
 add_subdirectory(api_build)        # the public catalog build from a key list (tileshade::build)
-add_subdirectory(cli)              # the tileshade executable
+add_subdirectory(live_reload)      # the hot-reload loop of `watch`: builds (build_tools) and publishes (overlay_runtime)
+add_subdirectory(cli)              # the executables tileshade and tileshade-build
 
 include(cmake/TileshadeInstall.cmake)  # install rules and the find_package(tileshade) config
 

@@ -57,7 +57,7 @@ add_library(ts_build_tool STATIC
   source_fingerprint.cpp
   toolchain.cpp
 )
-target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_runtime ts_scene ts_args)
+target_link_libraries(ts_build_tool PUBLIC ts_permutations ts_scene ts_args)
 target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            TS_INPROCESS_MODULE_BUILD_PATH="$<TARGET_FILE:ts_inprocess_compiler>"
                            TS_INPROCESS_MODULE_INSTALL_DIR="../${CMAKE_INSTALL_LIBDIR}/tileshade"
@@ -65,13 +65,8 @@ target_compile_definitions(ts_build_tool PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_S
 target_link_libraries(ts_build_tool PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(ts_build_tool ts_inprocess_compiler)
 
-# ---- ts_live_reload: the hot-reload loop of `tileshade watch` (docs/hot_reload.md) ----
-add_library(ts_live_reload STATIC live_reload.cpp live_reload_keys.cpp shader_watcher.cpp)
-target_link_libraries(ts_live_reload PUBLIC ts_build_tool ts_source_scanner ts_runtime)
-
-# The standalone tool: tileshade itself embeds blobs built by it (tileshade_add_permutations).
-add_executable(tileshade-build build_main.cpp)
-target_link_libraries(tileshade-build PRIVATE ts_build_tool)
+# The standalone tool tileshade-build (tileshade itself embeds blobs built by it) is the executable
+# of cli/build_main.cpp: its `probe-blob` runs kernels (overlay_runtime/blob_probe_child.h).
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TileshadePermutations.cmake)
 

@@ -1,10 +1,13 @@
 // build_tools/blob_probe.h — the probe of a freshly built blob: it runs, in a CHILD process with a
 // time limit, against the übershader on synthetic subtiles of exactly its key's features, so a
 // kernel that crashes (SIGSEGV, SIGILL), hangs, writes outside its output or differs by one bit
-// is refused with a reason and never runs in the renderer.
+// is refused with a reason and never runs in the renderer. This is the parent's side (the verdict
+// on the child's exit); the child is overlay_runtime/blob_probe_child.h.
 #pragma once
 #include <string>
 #include <vector>
+
+#include "permutations/blob_probe_protocol.h"
 
 namespace tileshade::build {
 
@@ -26,15 +29,10 @@ struct ProbeVerdict {
   bool passed() const { return outcome == ProbeOutcome::Passed; }
 };
 
-/// Probe subtiles per blob (variants of makeSyntheticSubtile).
-constexpr unsigned kProbeSubtiles = 4;
-
 /// Runs `command... probe-blob --blob B --uber U` (command: the executable, and e.g. nothing
-/// else; both tileshade and tileshade-build answer probe-blob) and judges its exit.
+/// else; both tileshade and tileshade-build answer probe-blob) and judges its exit
+/// (permutations/blob_probe_protocol.h).
 ProbeVerdict probeBlob(const std::vector<std::string>& command, const std::string& blob_file,
                        const std::string& uber_file, double time_limit_seconds);
-
-/// The child: `probe-blob --blob B --uber U`. Exit 0 passed, 3 differs, 4 wrote outside, 5 refused.
-int runProbeBlobCommand(const std::vector<std::string>& argv, const std::string& program);
 
 }  // namespace tileshade::build

@@ -158,8 +158,8 @@ void addUses(const std::vector<PermutationKey>& modes, std::optional<Permutation
 
 /// Keys from --keys, --all and --profile, plus the übershaders; merged to --max-keys per mode.
 /// *profile_seconds: the profiling; *merged: the merged sets (empty without --max-keys).
-bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, KeySelection* sel, double* profile_seconds,
-                std::vector<MergedKeySet>* merged, std::string* err) {
+bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, const SceneKeyCounter& count_keys,
+                KeySelection* sel, double* profile_seconds, std::vector<MergedKeySet>* merged, std::string* err) {
   std::vector<std::vector<KeyUse>> per_mode(o.modes.size());
   std::vector<PermutationKey> unmerged;
   for (const std::string& file : args.all("keys")) {
@@ -183,7 +183,7 @@ bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, KeyS
   const auto tp = std::chrono::steady_clock::now();
   for (const std::string& scene : args.all("profile")) {
     std::vector<ProfiledKey> keys;
-    if (!profileSceneKeys(scene, o.modes, o.cache, &keys, err)) return false;
+    if (!profileSceneKeys(scene, o.modes, o.cache, count_keys, &keys, err)) return false;
     std::vector<PermutationKey> plain;  // each key once, whichever modes used it
     for (const ProfiledKey& p : keys) {
       if (std::find(plain.begin(), plain.end(), p.key) == plain.end()) plain.push_back(p.key);
@@ -294,7 +294,8 @@ BlobsRun buildInProcess(const command_line::Arguments& args, const BuildOptions&
 
 }  // namespace
 
-int runBuildCommand(const std::vector<std::string>& argv, const std::string& program) {
+int runBuildCommand(const std::vector<std::string>& argv, const std::string& program,
+                    const SceneKeyCounter& count_keys) {
   const auto t0 = std::chrono::steady_clock::now();
   const command_line::CommandSpec cmd = buildSpec(program);
   command_line::Arguments args;
@@ -309,7 +310,7 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   double profile_seconds = 0;
   std::vector<MergedKeySet> merged;
   // Bad options, keys or scenes fail before the output directory is created.
-  if (!readOptions(args, &o, &err) || !selectKeys(args, o, &sel, &profile_seconds, &merged, &err)) return fail(err);
+  if (!readOptions(args, &o, &err) || !selectKeys(args, o, count_keys, &sel, &profile_seconds, &merged, &err)) return fail(err);
   const std::string catalog_name = args.get("name", "permutations");
   // Both paths refuse what build.ninja could not hold (a control character in a path): the
   // in-process path writes the same depfiles.

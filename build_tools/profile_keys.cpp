@@ -1,4 +1,4 @@
-// build_tools/profile_keys.cpp — scene loading, classification through FrameRenderer, memo.
+// build_tools/profile_keys.cpp — scene loading and hashing, the memo; the counting is handed in.
 #include "build_tools/profile_keys.h"
 
 #include <sys/stat.h>
@@ -10,10 +10,11 @@
 
 #include "build_tools/build_record.h"
 #include "build_tools/process.h"
-#include "overlay_runtime/frame_renderer.h"
 #include "permutations/content_hash.h"
 #include "scene/atomic_file.h"
 #include "scene/default_scene.h"
+#include "scene/gbuffer.h"
+#include "scene/lights.h"
 
 namespace tileshade::build {
 
@@ -87,7 +88,8 @@ bool parseMemo(const std::string& text, std::vector<ProfiledKey>* out) {
 }  // namespace
 
 bool profileSceneKeys(const std::string& scene, const std::vector<PermutationKey>& modes,
-                      const std::string& cache_dir, std::vector<ProfiledKey>* keys, std::string* err) {
+                      const std::string& cache_dir, const SceneKeyCounter& count_keys,
+                      std::vector<ProfiledKey>* keys, std::string* err) {
   uint64_t hash = 0;
   if (!sceneHash(scene, modes, &hash, err)) return false;
   const std::string memo = cache_dir.empty() ? "" : cache_dir + "/profiles/" + hex16(hash) + ".keys";
@@ -106,18 +108,13 @@ bool profileSceneKeys(const std::string& scene, const std::vector<PermutationKey
   }
   std::vector<ProfiledKey> found;
   for (PermutationKey mode : modes) {
-    RenderOptions o;  // RenderOptions{}: übershader mode, default culling and local store
-    o.specular_sg = mode.has(Feature::SpecSg);
-    auto renderer = FrameRenderer::create(o, err);
-    if (!renderer) return false;
-    HdrImage image;
-    FrameStats stats;
-    if (!renderer->render(s.gbuffer, s.lights, &image, &stats, err)) {
+    std::map<uint32_t, uint64_t> per_key;
+    if (!count_keys(s, mode, &per_key, err)) {
       *err = "profile scene '" + scene + "': " + *err;
       return false;
     }
     std::map<uint32_t, uint64_t> counts;  // the runtime's keys are canonical; canonicalised again for old tables
-    for (const auto& [bits, count] : stats.subtiles_per_key)
+    for (const auto& [bits, count] : per_key)
       if (count > 0) counts[canonicalize(PermutationKey{bits}).bits] += count;
     for (const auto& [bits, count] : counts) found.push_back({mode, PermutationKey{bits}, count});
   }

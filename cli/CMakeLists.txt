@@ -1,4 +1,4 @@
-# cli/ — the tileshade executable: one file per subcommand.
+# cli/ — the executables: tileshade (one file per subcommand) and tileshade-build (build_main.cpp).
 # SVG charts (the HTML report's charts, `tileshade bench --plot`): a library so tests/test_svg_chart.cpp links it.
 add_library(ts_svg_chart STATIC svg_chart.cpp)
 target_link_libraries(ts_svg_chart PUBLIC tileshade_flags)
@@ -76,6 +76,12 @@ find_library(CPP_HTTPLIB NAMES cpp-httplib REQUIRED)
 target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
 target_link_libraries(tileshade PRIVATE ts_args ts_api ts_bench_peer ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The standalone build tool: the build commands (build_tools/) and the children it answers for
+# `watch`, probe-blob (overlay_runtime/blob_probe_child.h) and compile-server. Written where it
+# always was, <build>/build_tools/, which scripts and benchmarks name.
+add_executable(tileshade-build build_main.cpp)
+target_link_libraries(tileshade-build PRIVATE ts_build_tool ts_runtime)
+set_target_properties(tileshade-build PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/build_tools)
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
 # default scene's keys merged by `build --max-keys 8` (permutations/default_scene_keys.txt), for both ISAs, so the
 # default `--mode perm` has specialised kernels without a --permutations directory.

@@ -1,13 +1,15 @@
-// build_tools/build_main.cpp — tileshade-build: the standalone permutation build tool (`build`,
+// cli/build_main.cpp — tileshade-build: the standalone permutation build tool (`build`,
 // `build-one`, `build-catalog`, `probe-blob`, `compile-server`), separate from tileshade so tileshade can embed blobs it built.
+// It hands the build the runtime's scene key counter and answers the runtime's probe child.
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "build_tools/blob_probe.h"
 #include "build_tools/build_command.h"
 #include "build_tools/compile_server.h"
 #include "build_tools/main_guard.h"
+#include "overlay_runtime/blob_probe_child.h"
+#include "overlay_runtime/scene_key_counts.h"
 
 namespace {
 
@@ -15,9 +17,9 @@ int dispatch(int argc, char** argv) {
   const std::string program = "tileshade-build";
   const std::string cmd = argc > 1 ? argv[1] : "";
   const std::vector<std::string> rest(argv + (argc > 1 ? 2 : 1), argv + argc);
-  if (cmd == "build") return tileshade::build::runBuildCommand(rest, program);
+  if (cmd == "build") return tileshade::build::runBuildCommand(rest, program, tileshade::countSceneKeys);
   if (cmd == "build-one") return tileshade::build::runBuildOneCommand(rest, program);
-  if (cmd == "probe-blob") return tileshade::build::runProbeBlobCommand(rest, program);
+  if (cmd == "probe-blob") return tileshade::runProbeBlobCommand(rest, program);
   if (cmd == "compile-server") return tileshade::build::runCompileServerCommand(rest, program);
   if (cmd == "build-catalog") return tileshade::build::runBuildCatalogCommand(rest, program);
   std::ostream& o = cmd == "--help" || cmd == "-h" ? std::cout : std::cerr;

@@ -1,6 +1,6 @@
 // cli/cmd_watch.cpp — `tileshade watch`: renders continuously while the master shader is
 // edited; each change is scanned, rebuilt (übershader first), probed and published as a new
-// catalog generation (build_tools/live_reload.h) into the public tileshade::api::Renderer that
+// catalog generation (live_reload/live_reload.h) into the public tileshade::api::Renderer that
 // renders the frames. One status line per frame.
 #include <signal.h>
 #include <stdlib.h>
@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/catalog_impl.h"
-#include "build_tools/live_reload.h"
+#include "live_reload/live_reload.h"
 #include "build_tools/process.h"
 #include "cli/commands.h"
 #include "cli/debug_views.h"

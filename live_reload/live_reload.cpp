@@ -1,5 +1,5 @@
-// build_tools/live_reload.cpp — watching and scanning the sources, the übershader first, catalog generations (the key builders: live_reload_keys.cpp).
-#include "build_tools/live_reload.h"
+// live_reload/live_reload.cpp — watching and scanning the sources, the übershader first, catalog generations (the key builders: live_reload_keys.cpp).
+#include "live_reload/live_reload.h"
 
 #include <algorithm>
 #include <filesystem>

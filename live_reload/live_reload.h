@@ -1,4 +1,4 @@
-// build_tools/live_reload.h — the hot-reload loop behind `tileshade watch`: on a change of the
+// live_reload/live_reload.h — the hot-reload loop behind `tileshade watch`: on a change of the
 // master shader's include graph it re-scans (libclang), builds the übershader as a blob first
 // and publishes it at once (keys not yet rebuilt run on it: bit-exact), then rebuilds the keys
 // the last frames used, largest screen area first, probes each in a child process and publishes
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "build_tools/inprocess_compiler.h"
-#include "build_tools/shader_watcher.h"
+#include "live_reload/shader_watcher.h"
 #include "overlay_runtime/catalog.h"
 
 namespace tileshade::build {

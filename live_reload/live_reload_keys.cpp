@@ -1,4 +1,4 @@
-// build_tools/live_reload_keys.cpp — the background half of LiveReload: which keys the frames use
+// live_reload/live_reload_keys.cpp — the background half of LiveReload: which keys the frames use
 // (by screen area), the queue of keys to rebuild, and the builder threads that compile, probe and
 // publish them (live_reload.cpp: watching, scanning, the übershader and generations).
 #include <algorithm>
@@ -6,7 +6,7 @@
 
 #include "build_tools/blob_probe.h"
 #include "build_tools/build_one.h"
-#include "build_tools/live_reload.h"
+#include "live_reload/live_reload.h"
 
 namespace tileshade::build {
 

@@ -1,5 +1,5 @@
-// build_tools/shader_watcher.cpp — directory watches, event filtering, debouncing.
-#include "build_tools/shader_watcher.h"
+// live_reload/shader_watcher.cpp — directory watches, event filtering, debouncing.
+#include "live_reload/shader_watcher.h"
 
 #include <poll.h>
 #include <sys/inotify.h>

@@ -1,4 +1,4 @@
-// build_tools/shader_watcher.h — inotify on the directories of the master shader's include graph:
+// live_reload/shader_watcher.h — inotify on the directories of the master shader's include graph:
 // a save in place, a save by rename (write a temporary, rename it over the file), a delete or a
 // re-create of any graph file is a change; a burst of such events is one change (debounced).
 #pragma once

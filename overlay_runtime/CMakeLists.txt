@@ -1,6 +1,7 @@
 # overlay_runtime/ — the runtime: frame setup, workers and local stores, culling, classification,
 # kernel dispatch.
 add_library(ts_runtime STATIC
+  blob_probe_child.cpp
   cull_volume.cpp
   frame_recording.cpp
   frame_renderer.cpp
@@ -13,6 +14,7 @@ add_library(ts_runtime STATIC
   local_store.cpp
   overlay_cache.cpp
   normal_cone.cpp
+  scene_key_counts.cpp
   stats_json.cpp
   subtile_classifier.cpp
   subtile_scan.cpp
@@ -23,4 +25,4 @@ add_library(ts_runtime STATIC
   tile_worker.cpp
   uber_kernels.cpp
 )
-target_link_libraries(ts_runtime PUBLIC ts_scene ts_permutations ts_uber_kernels Threads::Threads)
+target_link_libraries(ts_runtime PUBLIC ts_scene ts_permutations ts_uber_kernels ts_args Threads::Threads)

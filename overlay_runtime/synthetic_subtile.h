@@ -1,7 +1,7 @@
 // overlay_runtime/synthetic_subtile.h — one subtile built to classify as exactly a given key (its
 // materials, specular presence, sky, light types, diffuse-only and specular lights, clip planes,
 // partial stencils), laid out as in a local store, and a direct kernel call on it. Used by the
-// blob probe (build_tools/blob_probe.h) and the per-key equivalence tests.
+// blob probe (overlay_runtime/blob_probe_child.h) and the per-key equivalence tests.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -21,7 +21,11 @@ struct Layer {
 
 // The one table of the layer order. Single-header exception:
 //   tileshade/embedded_blobs.h — the contract between generated code (build_tools) and the runtime.
-// command_line/ (the one option parser) is a layer of its own below both executables' commands.
+// command_line/ (the one option parser) is a leaf layer below every layer with a command.
+// build_tools/ and overlay_runtime/ are siblings: neither includes the other; what both need lives
+// in permutations/ (the superset rule, the probe protocol). What uses both is a layer above them:
+// live_reload/ (the watch loop), api_build/, cli/ (the executables; tileshade-build hands the build
+// the runtime's scene key counter and answers the runtime's probe child).
 const std::map<std::string, Layer>& layers() {
   static const std::map<std::string, Layer> table = {
       {"master_shader", {{}, {}}},
@@ -29,15 +33,17 @@ const std::map<std::string, Layer>& layers() {
       {"scene", {{"master_shader"}, {}}},
       {"reference", {{"master_shader", "scene"}, {}}},
       {"scene_import", {{"master_shader", "scene"}, {}}},
-      {"overlay_runtime", {{"master_shader", "permutations", "scene"}, {"tileshade/embedded_blobs.h"}}},
-      {"api", {{"master_shader", "permutations", "scene", "reference", "overlay_runtime", "tileshade"}, {}}},
       {"command_line", {{}, {}}},
-      {"build_tools",
-       {{"master_shader", "permutations", "scene", "overlay_runtime", "command_line"}, {"tileshade/embedded_blobs.h"}}},
+      {"overlay_runtime",
+       {{"master_shader", "permutations", "scene", "command_line"}, {"tileshade/embedded_blobs.h"}}},
+      {"api", {{"master_shader", "permutations", "scene", "reference", "overlay_runtime", "tileshade"}, {}}},
+      {"build_tools", {{"master_shader", "permutations", "scene", "command_line"}, {"tileshade/embedded_blobs.h"}}},
       {"api_build", {{"master_shader", "permutations", "scene", "overlay_runtime", "build_tools", "tileshade"}, {}}},
+      {"live_reload",
+       {{"master_shader", "permutations", "scene", "overlay_runtime", "build_tools", "command_line"}, {}}},
       {"cli",
        {{"master_shader", "permutations", "scene", "reference", "scene_import", "overlay_runtime", "api", "build_tools",
-         "api_build", "command_line", "tileshade"},
+         "api_build", "live_reload", "command_line", "tileshade"},
         {}}},
       {"include/tileshade", {{"tileshade"}, {}}},
   };
@@ -84,18 +90,20 @@ TEST_CASE("no layer includes a header of a layer above it or of a sibling", "[la
   CHECK(found.empty());
 }
 
-TEST_CASE("the layering check finds an include of a layer above", "[layers]") {
-  // A scratch tree of empty layers, three files each given an upward include.
+TEST_CASE("the layering check finds an include of a layer above or of a sibling", "[layers]") {
+  // A scratch tree of empty layers, four files each given an include it may not have.
   const fs::path root = tileshade::test::scratchDir("layering");
   for (const auto& [dir, layer] : layers()) fs::create_directories(root / dir);
   std::ofstream(root / "permutations" / "x.h") << "#include \"master_shader/kernel_abi.h\"\n#include \"overlay_runtime/catalog.h\"\n";
   std::ofstream(root / "overlay_runtime" / "y.cpp") << "#include \"build_tools/embedded_blobs.h\"\n";
   std::ofstream(root / "include/tileshade" / "z.h") << "#include \"scene/gbuffer.h\"\n";
+  std::ofstream(root / "build_tools" / "w.cpp") << "#include \"permutations/superset_rule.h\"\n#include \"overlay_runtime/catalog.h\"\n";
   std::vector<std::string> found = violations(root);
   std::sort(found.begin(), found.end());
   fs::remove_all(root);
-  REQUIRE(found.size() == 3);
-  CHECK(found[0] == "include/tileshade/z.h:1: includes scene/gbuffer.h");
-  CHECK(found[1] == "overlay_runtime/y.cpp:1: includes build_tools/embedded_blobs.h");
-  CHECK(found[2] == "permutations/x.h:2: includes overlay_runtime/catalog.h");
+  REQUIRE(found.size() == 4);
+  CHECK(found[0] == "build_tools/w.cpp:2: includes overlay_runtime/catalog.h");
+  CHECK(found[1] == "include/tileshade/z.h:1: includes scene/gbuffer.h");
+  CHECK(found[2] == "overlay_runtime/y.cpp:1: includes build_tools/embedded_blobs.h");
+  CHECK(found[3] == "permutations/x.h:2: includes overlay_runtime/catalog.h");
 }
