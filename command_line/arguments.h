@@ -1,5 +1,5 @@
 // command_line/arguments.h — the one declarative command-line parser of tileshade (cli/) and
-// tileshade-build (build_tools/): options, help layout, range checks, the parse-or-exit step.
+// tileshade-build (cli/build_main.cpp): options, help layout, range checks, the parse-or-exit step.
 #pragma once
 #include <map>
 #include <string>
