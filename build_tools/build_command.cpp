@@ -310,7 +310,8 @@ int runBuildCommand(const std::vector<std::string>& argv, const std::string& pro
   double profile_seconds = 0;
   std::vector<MergedKeySet> merged;
   // Bad options, keys or scenes fail before the output directory is created.
-  if (!readOptions(args, &o, &err) || !selectKeys(args, o, count_keys, &sel, &profile_seconds, &merged, &err)) return fail(err);
+  if (!readOptions(args, &o, &err) || !selectKeys(args, o, count_keys, &sel, &profile_seconds, &merged, &err))
+    return fail(err);
   const std::string catalog_name = args.get("name", "permutations");
   // Both paths refuse what build.ninja could not hold (a control character in a path): the
   // in-process path writes the same depfiles.

@@ -97,7 +97,8 @@ TEST_CASE("the layering check finds an include of a layer above or of a sibling"
   std::ofstream(root / "permutations" / "x.h") << "#include \"master_shader/kernel_abi.h\"\n#include \"overlay_runtime/catalog.h\"\n";
   std::ofstream(root / "overlay_runtime" / "y.cpp") << "#include \"build_tools/embedded_blobs.h\"\n";
   std::ofstream(root / "include/tileshade" / "z.h") << "#include \"scene/gbuffer.h\"\n";
-  std::ofstream(root / "build_tools" / "w.cpp") << "#include \"permutations/superset_rule.h\"\n#include \"overlay_runtime/catalog.h\"\n";
+  std::ofstream(root / "build_tools" / "w.cpp")
+      << "#include \"permutations/superset_rule.h\"\n#include \"overlay_runtime/catalog.h\"\n";
   std::vector<std::string> found = violations(root);
   std::sort(found.begin(), found.end());
   fs::remove_all(root);

@@ -15,8 +15,10 @@ PermutationKey keyOf(std::initializer_list<Feature> fs) {
 }
 
 const PermutationKey kNeeded = keyOf({Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights});
-const PermutationKey kWithSpot = keyOf({Feature::MatStandard, Feature::LightPoint, Feature::LightSpot, Feature::DiffuseOnlyLights});
-const PermutationKey kWithClip = keyOf({Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights, Feature::ClipPlanes});
+const PermutationKey kWithSpot =
+    keyOf({Feature::MatStandard, Feature::LightPoint, Feature::LightSpot, Feature::DiffuseOnlyLights});
+const PermutationKey kWithClip =
+    keyOf({Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights, Feature::ClipPlanes});
 const PermutationKey kWithBoth = keyOf({Feature::MatStandard, Feature::LightPoint, Feature::LightSpot,
                                         Feature::DiffuseOnlyLights, Feature::ClipPlanes});
 const PermutationKey kNoPoint = keyOf({Feature::MatStandard, Feature::LightSpot, Feature::DiffuseOnlyLights});
