@@ -40,6 +40,17 @@ std::vector<ReportSetting> errorReportSettings() {
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });
+  struct ConeBound {
+    double max_nl, p99, hdr_flip;
+  };
+  for (const ConeBound cone : {ConeBound{1e-2, 1.0, 1.0}, ConeBound{5e-2, 1.0, 1.0}, ConeBound{2e-1, 1.0, 1.0}}) {
+    const double c = cone.max_nl;
+    char name[64], what[128];
+    std::snprintf(name, sizeof name, "cone N.L %g", c);
+    std::snprintf(what, sizeof what, "normal-cone culling also drops lights with N.L <= %g over the whole subtile", c);
+    add(name, what, [c](RenderOptions& o) { o.normal_cone_max_nl = c; });
+    bound(cone.p99, cone.hdr_flip);
+  }
   add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt2; });
   bound(2e-3, 1e-3);

@@ -59,8 +59,26 @@ struct NormalCone {
 /// Accumulates decoded normals (GB0 bytes, as the kernel decodes them) into a cone.
 NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride, int width, int height);
 
-/// True only when N . L <= 0 for every normal of the cone and every light direction from the
-/// region (so Lambert, specular and every non-wrap material term are exactly zero).
-bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region);
+/// How conservative the back-facing test is: the extra angle added to cone + light spread
+/// (cos, sin), and the least sine of the total it accepts. The shipping test (max N.L 0) culls a
+/// light only when N . L <= 0 for every pair, with a 2e-3 rad margin for float; a threshold
+/// c > 0 (an approximation, `RenderOptions::normal_cone_max_nl`) also culls lights whose N . L is
+/// at most about c for every normal of the cone and every direction from the region.
+struct NormalConeTest {
+  float cos_margin = 1.0f, sin_margin = 0.0f;
+  float min_sin = 0.0f;  ///< shipping: the total angle must be positive; a threshold: > -1
+  /// The test for threshold c in [0, 1); c = 0 gives the shipping test bit for bit.
+  static NormalConeTest forMaxNL(double max_nl);
+};
+
+/// Shipping test: true only when N . L <= 0 for every normal of the cone and every light
+/// direction from the region (so Lambert, specular and every non-wrap material term are exactly
+/// zero). With a threshold: true when N . L <= c for every such pair (an approximation).
+bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region,
+                           const NormalConeTest& test);
+inline bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region) {
+  static const NormalConeTest shipping = NormalConeTest::forMaxNL(0.0);
+  return lightBehindNormalCone(light, cone, region, shipping);
+}
 
 }  // namespace tileshade

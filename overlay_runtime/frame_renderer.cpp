@@ -21,7 +21,8 @@ namespace {
 
 class ThreadedFrameRenderer final : public FrameRenderer {
  public:
-  ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map) : options_(options), map_(map) {}
+  ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map)
+      : options_(options), map_(map), cone_test_(NormalConeTest::forMaxNL(options.normal_cone_max_nl)) {}
 
   /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.
   bool start(std::string* err) {
@@ -89,6 +90,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
                         int((gbuffer.width + TS_TILE_SIZE - 1) / TS_TILE_SIZE),
                         int((gbuffer.height + TS_TILE_SIZE - 1) / TS_TILE_SIZE)};
     ctx_.lights_visible = setup.visibleLights();
+    ctx_.cone_test = cone_test_;
     if (options_.light_bins && options_.cull != CullMode::None) {
       bins_.build(setup, gbuffer.width, gbuffer.height);
       ctx_.bins = &bins_;
@@ -211,6 +213,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   std::vector<std::unique_ptr<TileWorker>> workers_;
   std::vector<std::thread> threads_;
   FrameContext ctx_;
+  NormalConeTest cone_test_;  ///< options_.normal_cone_max_nl, once
   TileLightBins bins_;  ///< per-frame light bins (storage reused across frames)
   std::atomic<int> next_tile_{0};
   int tile_count_ = 0;
@@ -245,6 +248,10 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const RenderOptions& option
   }
   if (o.static_uber && (o.mode != RenderMode::Uber || o.specular_sg)) {
     *err = "the static übershader exists for uber mode with exact specular only";
+    return nullptr;
+  }
+  if (!(o.normal_cone_max_nl >= 0.0 && o.normal_cone_max_nl < 1.0)) {
+    *err = "the normal-cone threshold (max N.L of a culled light) must be in [0, 1)";
     return nullptr;
   }
   if (o.kernel_math != KernelMath::Shipping && (o.mode != RenderMode::Uber || o.specular_sg || o.static_uber)) {

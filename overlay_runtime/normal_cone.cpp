@@ -67,10 +67,27 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
   return cone;
 }
 
+NormalConeTest NormalConeTest::forMaxNL(double max_nl) {
+  NormalConeTest t;
+  if (max_nl == 0.0) {  // shipping: exactly the constants the test always used
+    t.cos_margin = std::cos(kTestMarginRad);
+    t.sin_margin = std::sin(kTestMarginRad);
+    return t;
+  }
+  // N . L <= c for every pair iff angle(axis, D) >= 90 + alpha + beta - asin(c): the margin
+  // becomes kTestMarginRad - asin(c), which may be negative (the sum may then be below 0).
+  const float m = kTestMarginRad - float(std::asin(std::clamp(max_nl, 0.0, 0.999)));
+  t.cos_margin = std::cos(m);
+  t.sin_margin = std::sin(m);
+  t.min_sin = -1.0f;
+  return t;
+}
+
 // Every tile-to-light direction lies within beta = asin((rho + r_L + margin) / dist) of D, every
 // normal within alpha of the axis; N . L <= 0 for all pairs iff angle(axis, D) >= 90 + alpha + beta.
 // Angles are combined by the addition formulas (no trig calls); NaN anywhere returns false.
-bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region) {
+bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region,
+                           const NormalConeTest& test) {
   if (!cone.usable) return false;
   const bool line = light.type == TS_LIGHT_LINE;
   const glm::vec3 lc = line ? (light.seg_a + light.seg_b) * 0.5f : light.seg_a;
@@ -85,10 +102,11 @@ bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, cons
   const float cos_a = std::clamp(cone.cos_alpha, -1.0f, 1.0f);
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const float sin_ab = sin_a * cos_b + cos_a * sin_b, cos_ab = cos_a * cos_b - sin_a * sin_b;
-  static const float cm = std::cos(kTestMarginRad), sm = std::sin(kTestMarginRad);
+  const float cm = test.cos_margin, sm = test.sin_margin;
   const float sin_t = sin_ab * cm + cos_ab * sm, cos_t = cos_ab * cm - sin_ab * sm;
-  // cos_t > 0 with sin_t > 0: alpha + beta + margin < 90 degrees.
-  if (!(cos_t > 0.0f && sin_t > 0.0f)) return false;
+  // Shipping: cos_t > 0 with sin_t > 0, alpha + beta + margin < 90 degrees; a threshold lets the
+  // total be negative (then a light somewhat in front of the cone's plane is culled too).
+  if (!(cos_t > 0.0f && sin_t > test.min_sin)) return false;
   return glm::dot(cone.axis, d) <= -sin_t * dist;
 }
 

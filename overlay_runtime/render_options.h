@@ -41,6 +41,10 @@ struct RenderOptions {
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;
+  /// Normal-cone culling threshold (cull_volume.h, NormalConeTest): 0 = shipping (only lights with
+  /// N . L <= 0 at every pixel of the subtile are culled); c in (0, 1) also culls lights whose
+  /// N . L is at most c there (an approximation: their grazing light is lost).
+  double normal_cone_max_nl = 0.0;
   /// Math accuracy tier; not Shipping only with mode Uber and exact specular (FrameRenderer::create).
   KernelMath kernel_math = KernelMath::Shipping;
   KernelIsa isa = KernelIsa::Avx512;

@@ -11,8 +11,9 @@ namespace tileshade {
 
 /// The stage that removes `f` from subtile (sx, sy), or kCullStages when it is kept; for a kept
 /// light, *needs_planes / *needs_stencil say whether its kernel must still test them per pixel.
-inline int subtileCullStage(const FrameLight& f, CullMode cull, const uint32_t* const planes_in[TS_GBUFFER_PLANES],
-                            int sx, int sy, SubtileScan& sc, bool* needs_planes, bool* needs_stencil) {
+inline int subtileCullStage(const FrameLight& f, CullMode cull, const NormalConeTest& cone_test,
+                            const uint32_t* const planes_in[TS_GBUFFER_PLANES], int sx, int sy, SubtileScan& sc,
+                            bool* needs_planes, bool* needs_stencil) {
   if (cull >= CullMode::Subtile &&
       !(f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) && lightTouchesRegion(f, sc.bounds)))
     return kStageBounds;
@@ -28,7 +29,7 @@ inline int subtileCullStage(const FrameLight& f, CullMode cull, const uint32_t* 
       if (!sc.stencilAnyMatch(f.stencil_mask)) return kStageStencil;
       *needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
     }
-    if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds)) return kStageNormalCone;
+    if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test)) return kStageNormalCone;
   }
   return kCullStages;
 }

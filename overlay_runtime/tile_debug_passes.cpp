@@ -115,7 +115,7 @@ void TileWorker::validateCulling(const PreparedSubtile& p, const ts_SubtileJob& 
   }
   for (size_t i = p.begin; i < p.end; ++i) {
     bool needs_planes = false, needs_stencil = false;
-    const int stage = subtileCullStage(*tile_list_[i], opt.cull, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil);
+    const int stage = subtileCullStage(*tile_list_[i], opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil);
     if (stage != kCullStages) take(*tile_list_[i], uint8_t(stage));
   }
   if ((p.pass & TS_PASS_FIRST) && ctx_->all_lights)

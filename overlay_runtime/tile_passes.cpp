@@ -120,7 +120,7 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     for (; i < end && tile_list_[i]->type == t; ++i) {
       const FrameLight& f = *tile_list_[i];
       bool needs_planes = false, needs_stencil = false;
-      switch (subtileCullStage(f, opt.cull, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil)) {
+      switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil)) {
         case kStageBounds: continue;
         case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
         case kStageStencil: ++stats_.culled_by_stencil; continue;

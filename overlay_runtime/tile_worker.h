@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "overlay_runtime/cull_volume.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
@@ -27,6 +28,7 @@ struct FrameContext {
   const FrameSetup* all_lights = nullptr;     ///< --validate-culling: setup without the camera cull
   const std::vector<uint8_t>* visible = nullptr;  ///< --validate-culling: file index -> survived the camera cull
   const TileLightBins* bins = nullptr;  ///< RenderOptions::light_bins: each tile's candidate lights
+  NormalConeTest cone_test = NormalConeTest::forMaxNL(0.0);  ///< options->normal_cone_max_nl
 };
 
 class TileWorker {
