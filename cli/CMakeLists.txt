@@ -32,7 +32,8 @@ target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene t
 
 # `tileshade error-report`: settings, interleaved measurement, Pareto front, report files (a
 # library so tests/test_error_report.cpp checks its figures against its own computation).
-add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp error_report_scenes.cpp)
+add_library(ts_error_report STATIC error_report_measure.cpp error_report_output.cpp error_report_scenes.cpp
+  error_report_hard_cases.cpp error_report_summary.cpp)
 target_link_libraries(ts_error_report PUBLIC ts_debug_outputs ts_runtime ts_reference ts_scene)
 
 # The bench's peer row: plain float C++ tiled deferred shading compiled the way a user would

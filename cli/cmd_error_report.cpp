@@ -12,18 +12,20 @@ namespace tileshade::cli {
 int runErrorReport(const Argv& argv) {
   CommandSpec spec{
       "error-report",
-      "tileshade error-report --out DIR [--frames N] [--width W --height H] [--scene DIR ...] [--no-hard-cases]",
+      "tileshade error-report --out DIR [--frames N] [--width W --height H] [--scene DIR ...] [--no-hard-cases] [--hard-width W --hard-height H]",
       "Renders every approximation setting (SG vs exact specular, LUT vs computed unpacking, att-skip,\n"
-      "diffuse-fast, sky-skip, culling levels, attenuation cut-offs, and the shipping combinations)\n"
+      "diffuse-fast, sky-skip, culling levels, normal-cone thresholds, rsqrt steps, fast exp2/log2,\n"
+      "attenuation cut-offs, and the shipping combinations)\n"
       "on each scene, frames interleaved across settings, and measures each against the double-\n"
       "precision reference: median frame time with its spread, ns per lit light-pixel per core,\n"
       "max/p99 relative error, PSNR, LDR-FLIP, HDR-FLIP, the worst pixels (coordinates, material,\n"
       "key), and perm against uber (embedded catalog). Scenes: the built-in default scene, its hard\n"
-      "cases (seed 11 at 640x360 through its exported files, issue 11; the default scene 20 km from the\n"
-      "world origin), and every --scene DIR (e.g. an imported Sponza; an absent one is skipped with\n"
+      "cases at 640x360 or --hard-width x --hard-height (seed 11 through its exported files, issue 11; the default scene 20 km from the\n"
+      "world origin; SHADING_REFERENCE §5 scenes: grazing N.L, n = 2048 at the mirror direction, lights\n"
+      "on the surface, degenerate lights), and every --scene DIR (e.g. an imported Sponza; an absent one is skipped with\n"
       "a note). Writes DIR/index.html (inline SVG Pareto chart per scene, FLIP maps of the shipping\n"
       "and worst setting, tables), DIR/report.json, DIR/points.csv, DIR/<scene>_pareto.svg and the\n"
-      "FLIP map PNGs.",
+      "FLIP map PNGs; a summary gives each setting across the scenes (front everywhere, worst scene).",
       {{"out", "DIR", "output directory (created)"},
        {"frames", "N", "timed frames per setting, interleaved (default 5)"},
        {"width", "W", "default scene width (default 1280)"},
@@ -31,18 +33,21 @@ int runErrorReport(const Argv& argv) {
        {"num-lights", "N", "default scene light count (default 1024)"},
        {"scene", "DIR", "also measure DIR/gbuffer.exr + DIR/lights.json (repeatable)"},
        {"no-hard-cases", "", "only the default scene and the --scene directories"},
+       {"hard-width", "W", "hard-case width (default 640; the seed-11 scene of issue 11 is 640x360)"},
+       {"hard-height", "H", "hard-case height (default 360)"},
        {"no-perm-check", "", "skip the perm-vs-uber render of each setting"}},
       0,
       0};
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
   if (!args.has("out")) return fail("error-report", "--out DIR is required");
-  long long frames, w, h, n;
+  long long frames, w, h, n, hw, hh;
   std::string err;
   DefaultSceneParams p;
   if (!args.getInt("frames", 1, 1000, 5, &frames, &err) || !args.getInt("width", 16, 8192, p.width, &w, &err) ||
       !args.getInt("height", 16, 8192, p.height, &h, &err) ||
-      !args.getInt("num-lights", 0, 65536, p.num_lights, &n, &err))
+      !args.getInt("num-lights", 0, 65536, p.num_lights, &n, &err) ||
+      !args.getInt("hard-width", 16, 4096, 640, &hw, &err) || !args.getInt("hard-height", 16, 4096, 360, &hh, &err))
     return fail("error-report", err);
   std::vector<std::string> notes;
   std::vector<NamedScene> scenes;
@@ -52,7 +57,7 @@ int runErrorReport(const Argv& argv) {
   scenes.push_back({"default", "default scene " + std::to_string(w) + "x" + std::to_string(h), makeDefaultScene(p)});
   if (!args.has("no-hard-cases")) {
     std::vector<NamedScene> hard;
-    if (!errorReportHardCases(p, 640, 360, &hard, &err)) return fail("error-report", err);
+    if (!errorReportHardCases(p, int(hw), int(hh), &hard, &err)) return fail("error-report", err);
     for (NamedScene& ns : hard) scenes.push_back(std::move(ns));
   }
   for (const std::string& dir : args.all("scene")) {
@@ -113,6 +118,19 @@ int runErrorReport(const Argv& argv) {
     std::printf("(nr: not resolved; bound: the setting's documented error bound, docs/error_report.md; perm!=: pixels\n"
                 "where --mode perm differs from uber, -1 = not checked)\n");
     reports.push_back(std::move(r));
+  }
+  std::printf("\nacross the %zu scenes (front: on the Pareto front of every scene; worst: the largest over the scenes;\n"
+              "added: the largest HDR-FLIP mean it adds to the shipping setting's in the same scene)\n",
+              reports.size());
+  std::printf("%-16s %5s %9s %9s %-17s %10s %-17s %9s %9s %-17s %s\n", "setting", "front", "HDR-FLIP", "worst",
+              "(scene)", "added", "(scene)", "p99 rel", "worst", "(scene)", "over its bound in");
+  for (const SettingSummary& s : summarizeSettings(reports)) {
+    std::string over;
+    for (const std::string& o : s.over_bound_in) over += (over.empty() ? "" : ",") + o;
+    std::printf("%-16s %5s %9.2e %9.2e %-17s %+10.2e %-17s %9.2e %9.2e %-17s %s\n", s.setting.c_str(),
+                s.on_front_everywhere ? "yes" : "", s.default_hdr_flip, s.worst_hdr_flip, s.worst_hdr_flip_scene.c_str(),
+                s.worst_added_hdr_flip, s.worst_added_scene.c_str(), s.default_p99, s.worst_p99, s.worst_p99_scene.c_str(),
+                over.empty() ? "none" : over.c_str());
   }
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
   if (!writeErrorReport(args.get("out"), reports, notes, &err)) return fail("error-report", err);

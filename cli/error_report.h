@@ -26,8 +26,8 @@ struct ReportSetting {
   /// The documented error bound of the setting (docs/error_report.md, "Settings"), which every
   /// scene, hard cases included, must keep (tests `pareto: error-report bounds ...`):
   /// exact_bound: the shipping accuracy (every channel within 4e-3 relative or the per-pixel
-  /// light-vector rounding bound, reference/rounding_bound.h; p99 <= 1e-3); else p99 rel and
-  /// HDR-FLIP mean at most these.
+  /// light-vector rounding bound, reference/rounding_bound.h; p99 <= 1e-3); else p99 rel at most
+  /// p99_bound and HDR-FLIP mean at most hdr_flip_bound above the shipping setting's of the scene.
   bool exact_bound = true;
   double p99_bound = 1e-3;
   double hdr_flip_bound = 1.0;
@@ -89,16 +89,39 @@ struct NamedScene {
 };
 
 /// The hard cases (SHADING_REFERENCE §5, issue 11): "seed11", the built-in scene with seed 11
-/// through its export files (the EXR's float camera), and "far_origin", `base` 20 km from the world
-/// origin; each at most max_width x max_height (seed11: exactly that size, 640x360 is the issue's).
+/// through its export files (the EXR's float camera), "far_origin", `base` 20 km from the world
+/// origin, each at most max_width x max_height (seed11: exactly that size, 640x360 is the issue's),
+/// then the synthetic ones of errorReportSyntheticHardCases at max_width x max_height.
 bool errorReportHardCases(const DefaultSceneParams& base, int max_width, int max_height,
                           std::vector<NamedScene>* out, std::string* err);
+
+/// The synthetic §5 scenes at width x height: "grazing" (§5.2, §5.16), "max_specular" (§5.4, 5,
+/// 19), "lights_on_surface" (§5.1, 3, 15), "degenerate_lights" (§5.13, 14, 17).
+void errorReportSyntheticHardCases(int width, int height, std::vector<NamedScene>* out);
 
 /// Renders the scene's reference once, then every setting `frames` times interleaved (after one
 /// warm-up frame each), and computes each setting's errors, worst pixels and, with catalogs
 /// (perm_catalogs[0] exact, [1] sg specular; null = not checked), perm against uber.
 bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings, int frames,
                   const std::shared_ptr<const Catalog> perm_catalogs[2], SceneReport* out, std::string* err);
+
+/// One setting across every scene of a report (the summary of the page and the console).
+struct SettingSummary {
+  std::string setting;
+  int scenes = 0;                          ///< scenes that measured it
+  bool on_front_everywhere = true;         ///< on the Pareto front of every one of them
+  std::vector<std::string> over_bound_in;  ///< scenes where it exceeds its documented bound
+  double default_hdr_flip = 0, default_p99 = 0;  ///< on the first scene (the default one)
+  double worst_hdr_flip = 0, worst_p99 = 0;      ///< the largest over the scenes, and where
+  std::string worst_hdr_flip_scene, worst_p99_scene;
+  /// The largest HDR-FLIP mean the setting adds to the shipping one of the same scene (the
+  /// approximation's own error, without the float path's), and where.
+  double worst_added_hdr_flip = 0;
+  std::string worst_added_scene;
+};
+
+/// Per setting of the first scene (report order): its figures across all scenes.
+std::vector<SettingSummary> summarizeSettings(const std::vector<SceneReport>& scenes);
 
 /// Marks the points on the Pareto front of (median_ms, hdr_flip_mean): no other point is at least
 /// as fast and at least as accurate, and strictly better in one.

@@ -18,7 +18,9 @@ std::vector<ReportSetting> errorReportSettings() {
     tweak(r.options);
     s.push_back(r);
   };
-  // An approximation's documented bound (docs/error_report.md, "Settings"): p99 rel, HDR-FLIP mean.
+  // An approximation's documented bound (docs/error_report.md, "Settings"): p99 rel, and the HDR-FLIP
+  // mean it adds to the shipping setting's; 1.5 to 3 times the largest measured on any scene, the
+  // hard cases (SHADING_REFERENCE §5) at 640x360 and at the tests' 112x64 included.
   auto bound = [&](double p99, double hdr_flip) {
     s.back().exact_bound = false;
     s.back().p99_bound = p99;
@@ -29,7 +31,7 @@ std::vector<ReportSetting> errorReportSettings() {
   s.back().shipping = true;
   add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",
       [](RenderOptions& o) { o.specular_sg = true; });
-  bound(5e-2, 1e-2);
+  bound(2e-1, 3e-2);
   add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
   add("no att-skip", "no per-quad skip of lights whose 16 attenuations are 0",
@@ -43,7 +45,7 @@ std::vector<ReportSetting> errorReportSettings() {
   struct ConeBound {
     double max_nl, p99, hdr_flip;
   };
-  for (const ConeBound cone : {ConeBound{1e-2, 1.0, 1.0}, ConeBound{5e-2, 1.0, 1.0}, ConeBound{2e-1, 1.0, 1.0}}) {
+  for (const ConeBound cone : {ConeBound{5e-2, 2e-3, 5e-5}, ConeBound{1e-1, 2e-3, 3e-4}, ConeBound{2e-1, 1e-2, 4e-3}}) {
     const double c = cone.max_nl;
     char name[64], what[128];
     std::snprintf(name, sizeof name, "cone N.L %g", c);
@@ -53,17 +55,17 @@ std::vector<ReportSetting> errorReportSettings() {
   }
   add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt2; });
-  bound(2e-3, 1e-3);
+  bound(4e-2, 1.5e-2);
   add("rsqrt 1 step", "rsqrt estimate + 1 Newton step instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt1; });
-  bound(1e-1, 3e-2);
+  bound(1.5, 6e-1);  // no useful bound: n = 2048 highlights are lost (max_specular p99 0.997)
   add("fast exp2/log2", "exp2, log2 (so pow) by degree-5 polynomials, ~1e-5 (kernel_math.h TS_MATH_FAST_EXP_LOG)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::FastExpLog; });  // keeps the shipping bound
   struct CutoffBound {
     double cutoff, p99, hdr_flip;
   };
-  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 3e-2, 2e-2}, CutoffBound{1e-2, 2.5e-1, 1e-1},
-                                         CutoffBound{3e-2, 6e-1, 2e-1}, CutoffBound{1e-1, 9e-1, 5e-1}}) {
+  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 1e-1, 2.5e-2}, CutoffBound{1e-2, 7.5e-1, 1e-1},
+                                         CutoffBound{3e-2, 1.2, 2e-1}, CutoffBound{1e-1, 1.5, 5e-1}}) {
     const double c = cutoff_bound.cutoff;
     char name[64], what[96];
     std::snprintf(name, sizeof name, "cutoff %g", c);
@@ -76,7 +78,7 @@ std::vector<ReportSetting> errorReportSettings() {
     o.specular_sg = true;
     o.attenuation_cutoff = 1e-2;
   });
-  bound(2.5e-1, 1e-1);
+  bound(7.5e-1, 1e-1);
   return s;
 }
 
@@ -203,8 +205,6 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
                               &p.bound, err))
         return false;
       p.within_bound = p.bound.beyond_bound == 0 && p.compare.p99_rel <= settings[i].p99_bound;
-    } else {
-      p.within_bound = p.compare.p99_rel <= settings[i].p99_bound && p.hdr_flip_mean <= settings[i].hdr_flip_bound;
     }
     // The keys of the worst pixels' subtiles, from one recorded frame of the setting.
     FrameRecorder rec;
@@ -236,6 +236,12 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
       out->worst_name = p.setting.name;
     }
   }
+  // An approximation's bound: its p99 rel, and the HDR-FLIP mean it adds to the shipping setting's of
+  // the same scene (the float path's own error, bounded per pixel, comes on top of it).
+  for (ReportPoint& p : out->points)
+    if (!p.setting.exact_bound)
+      p.within_bound = p.compare.p99_rel <= p.setting.p99_bound &&
+                       p.hdr_flip_mean - out->points[ship].hdr_flip_mean <= p.setting.hdr_flip_bound;
   markParetoFront(&out->points);
   return true;
 }

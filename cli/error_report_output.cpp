@@ -188,16 +188,24 @@ bool writeErrorReport(const std::string& dir, const std::vector<SceneReport>& sc
   nlohmann::json j;
   j["notes"] = notes;
   j["pixels_per_degree"] = flipDefaultPixelsPerDegree();
-  // Settings on the front in every scene.
+  // Settings on the front in every scene, and each setting across the scenes.
+  const std::vector<SettingSummary> summary = summarizeSettings(scenes);
   std::vector<std::string> everywhere;
-  if (!scenes.empty())
-    for (const ReportPoint& p : scenes[0].points) {
-      bool all = true;
-      for (const SceneReport& s : scenes)
-        for (const ReportPoint& q : s.points)
-          if (q.setting.name == p.setting.name && !q.on_front) all = false;
-      if (all) everywhere.push_back(p.setting.name);
-    }
+  for (const SettingSummary& s : summary) {
+    if (s.on_front_everywhere) everywhere.push_back(s.setting);
+    j["summary"].push_back({{"setting", s.setting},
+                            {"scenes", s.scenes},
+                            {"on_front_everywhere", s.on_front_everywhere},
+                            {"over_bound_in", s.over_bound_in},
+                            {"default_hdr_flip_mean", s.default_hdr_flip},
+                            {"default_p99_rel", s.default_p99},
+                            {"worst_hdr_flip_mean", s.worst_hdr_flip},
+                            {"worst_hdr_flip_scene", s.worst_hdr_flip_scene},
+                            {"worst_p99_rel", s.worst_p99},
+                            {"worst_p99_scene", s.worst_p99_scene},
+                            {"worst_added_hdr_flip_mean", s.worst_added_hdr_flip},
+                            {"worst_added_scene", s.worst_added_scene}});
+  }
   j["on_front_in_every_scene"] = everywhere;
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tileshade error report</title>\n"
@@ -213,6 +221,21 @@ bool writeErrorReport(const std::string& dir, const std::vector<SceneReport>& sc
     for (const std::string& e : everywhere) s += (s.empty() ? "" : ", ") + e;
     return s;
   }()) << "</p>\n";
+  html << "<p>Every setting across the scenes: a setting fine on the default scene can explode on a hard case "
+          "(SHADING_REFERENCE §5); its worst scene shows it.</p>\n<table><tr><th>setting</th><th>front everywhere</th>"
+          "<th>over its bound in</th><th>HDR-FLIP default</th><th>HDR-FLIP worst (scene)</th>"
+          "<th>HDR-FLIP added to shipping, worst (scene)</th><th>p99 rel default</th><th>p99 rel worst (scene)</th></tr>\n";
+  for (const SettingSummary& s : summary) {
+    std::string over;
+    for (const std::string& o : s.over_bound_in) over += (over.empty() ? "" : ", ") + o;
+    html << "<tr" << (s.on_front_everywhere ? " class=\"front\"" : "") << "><td>" << escapeXml(s.setting) << "</td><td>"
+         << (s.on_front_everywhere ? "yes" : "") << "</td><td>" << (over.empty() ? std::string("none") : "<b>" + escapeXml(over) + "</b>")
+         << "</td><td>" << fmt("%.2e", s.default_hdr_flip) << "</td><td>" << fmt("%.2e", s.worst_hdr_flip) << " ("
+         << escapeXml(s.worst_hdr_flip_scene) << ")</td><td>" << fmt("%+.2e", s.worst_added_hdr_flip) << " ("
+         << escapeXml(s.worst_added_scene) << ")</td><td>" << fmt("%.2e", s.default_p99) << "</td><td>"
+         << fmt("%.2e", s.worst_p99) << " (" << escapeXml(s.worst_p99_scene) << ")</td></tr>\n";
+  }
+  html << "</table>\n";
   for (const std::string& n : notes) html << "<p>Note: " << escapeXml(n) << "</p>\n";
   OutputTransaction tx;
   for (const SceneReport& s : scenes) {

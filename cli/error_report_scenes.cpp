@@ -61,6 +61,7 @@ bool errorReportHardCases(const DefaultSceneParams& base, int max_width, int max
   far.height = std::min(base.height, max_height);
   out->push_back({"far_origin", "hard case: default scene 20 km from the world origin",
                   shiftedScene(makeDefaultScene(far), glm::dvec3(2.0e4, 0.0, 1.2e4))});
+  errorReportSyntheticHardCases(max_width, max_height, out);
   return true;
 }
 

@@ -1,4 +1,5 @@
 // tests/test_cull_cones.cpp — normal cones from GB0 bytes and the back-facing light test (cull_volume.h).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -169,4 +170,69 @@ TEST_CASE("lightBehindNormalCone culls a light behind a wall and keeps one in fr
   nan_margin.margin = nan;
   CHECK_FALSE(lightBehindNormalCone(nan_margin, cone, rb));
   CHECK_FALSE(lightBehindNormalCone(pointAt(c + glm::vec3(0, 0, -10)), NormalCone{}, rb));
+}
+
+TEST_CASE("normal-cone threshold c culls only lights with N.L <= c at every normal and region point, a superset of shipping", "[cull]") {
+  // c = 0 is the shipping test's constants exactly (the margin of the test, 2e-3 rad).
+  const NormalConeTest ship = NormalConeTest::forMaxNL(0.0);
+  CHECK(ship.cos_margin == std::cos(2e-3f));
+  CHECK(ship.sin_margin == std::sin(2e-3f));
+  CHECK(ship.min_sin == 0.0f);
+  const View v = makeView(false);
+  for (const double c : {0.05, 0.3}) {
+    const NormalConeTest loose = NormalConeTest::forMaxNL(c);
+    Rng rng(977);
+    int culled_ship = 0, culled_loose = 0, missing = 0, failures = 0;
+    double worst_nl = -1;
+    for (int si = 0; si < 160; ++si) {
+      const int tx = uniInt(rng, 0, kW / kSw - 1) * kSw, ty = uniInt(rng, 0, kH / kSh - 1) * kSh;
+      const double d = logUni(rng, 1.0, 150.0);
+      const Rect q{tx, ty, tx + kSw, ty + kSh, depthAt(v, d), depthAt(v, d * uni(rng, 1.0, 1.3))};
+      const std::array<glm::dvec3, 8> corners = exactCorners(v, q);
+      const glm::dvec3 mid = (corners[0] + corners[7]) * 0.5;
+      const NormalSet s = randomNormals(rng, si % 2, unitVec(rng));
+      const NormalCone cone = s.cone();
+      LightList list;
+      for (int i = 0; i < 60; ++i) {
+        const glm::dvec3 p = mid + v.rel.position + unitVec(rng) * logUni(rng, 0.05, 80.0);
+        const double R = logUni(rng, 0.1, 200.0);
+        list.lights.push_back(i % 2 ? test::makePointLight(p, {1, 1, 1}, 1, R)
+                                    : test::makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
+      }
+      FrameSetup fs;
+      std::string err;
+      REQUIRE(prepareFrame(v.g, list, &fs, &err, false));
+      const RegionBounds rb = bounds(v, q);
+      std::vector<glm::dvec3> points(corners.begin(), corners.end());
+      for (int i = 0; i < 16; ++i) points.push_back(position(v, randomSample(rng, q)));
+      for (const auto& per_type : fs.lights)
+        for (const FrameLight& f : per_type) {
+          const bool by_ship = lightBehindNormalCone(f, cone, rb, ship);
+          const bool by_loose = lightBehindNormalCone(f, cone, rb, loose);
+          culled_ship += by_ship;
+          culled_loose += by_loose;
+          missing += by_ship && !by_loose;
+          if (!by_loose) continue;
+          // N . L at every normal, region point and 9 points of the light (its ends included).
+          const Light& l = list.lights[f.file_index];
+          const glm::dvec3 a = l.type == LightType::Line ? glm::dvec3(f.seg_a) : l.position - fs.camera.position;
+          const glm::dvec3 b = l.type == LightType::Line ? glm::dvec3(f.seg_b) : a;
+          for (int k = 0; k <= 8; ++k) {
+            const glm::dvec3 x = a + (b - a) * (k / 8.0);
+            for (const glm::dvec3& n : s.normals)
+              for (const glm::dvec3& p : points) {
+                const double nl = glm::dot(n, glm::normalize(x - p));
+                worst_nl = std::max(worst_nl, nl);
+                failures += nl > c;
+              }
+          }
+        }
+    }
+    INFO("c " << c << ": culled " << culled_loose << " (shipping " << culled_ship << "), largest N.L of a culled light "
+              << worst_nl);
+    CHECK(failures == 0);
+    CHECK(missing == 0);
+    CHECK(culled_loose > culled_ship);
+    CHECK(worst_nl > 0.0);  // it does cull lights that light the region a little
+  }
 }

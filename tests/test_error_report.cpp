@@ -31,7 +31,8 @@ Scene smallScene() {
 std::vector<ReportSetting> someSettings() {
   std::vector<ReportSetting> all = errorReportSettings(), some;
   for (const ReportSetting& s : all)
-    if (s.name == "shipping" || s.name == "sg specular" || s.name == "cutoff 0.1") some.push_back(s);
+    if (s.name == "shipping" || s.name == "sg specular" || s.name == "cone N.L 0.2" || s.name == "cutoff 0.1")
+      some.push_back(s);
   return some;
 }
 
@@ -45,17 +46,14 @@ FloatImage renderWith(const Scene& s, const RenderOptions& o) {
   return toFloatImage(img);
 }
 
-}  // namespace
-
-TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures computed separately", "[error-report]") {
-  const Scene scene = smallScene();
-  const std::vector<ReportSetting> settings = someSettings();
-  REQUIRE(settings.size() == 3);
+// The report's figures of `settings` on `scene` against compare, FLIP and a worst-pixel search of
+// separately rendered images.
+SceneReport checkFiguresAgainstSeparate(const Scene& scene, const std::vector<ReportSetting>& settings) {
   const std::shared_ptr<const Catalog> no_catalogs[2];
   SceneReport rep;
   std::string err;
   REQUIRE(measureScene(scene, settings, 2, no_catalogs, &rep, &err));
-  REQUIRE(rep.points.size() == 3);
+  REQUIRE(rep.points.size() == settings.size());
   HdrImage reference;
   ReferenceStats rs;
   REQUIRE(renderReference(scene.gbuffer, scene.lights, ReferenceOptions{}, &reference, &rs, &err));
@@ -115,8 +113,27 @@ TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures 
     const double median = 0.5 * (p.frame_ms[0] + p.frame_ms[1]);
     CHECK(p.ns_per_lit_px_core == Approx(median * 1e6 * p.workers / double(p.lit_light_pixels)).epsilon(1e-12));
   }
+  return rep;
+}
+
+}  // namespace
+
+TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures computed separately", "[error-report]") {
+  const std::vector<ReportSetting> settings = someSettings();
+  REQUIRE(settings.size() == 4);
+  const SceneReport rep = checkFiguresAgainstSeparate(smallScene(), settings);
   // The shipping setting has the error of uber against the reference; the 10% cut-off is darker.
-  CHECK(rep.points[2].hdr_flip_mean > rep.points[0].hdr_flip_mean);
+  CHECK(rep.points[3].hdr_flip_mean > rep.points[0].hdr_flip_mean);
+}
+
+TEST_CASE("error-report figures on every synthetic hard case equal the ones computed separately", "[error-report]") {
+  std::vector<NamedScene> hard;
+  errorReportSyntheticHardCases(96, 64, &hard);
+  REQUIRE(hard.size() == 4);
+  for (const NamedScene& ns : hard) {
+    INFO(ns.name);
+    checkFiguresAgainstSeparate(ns.scene, someSettings());
+  }
 }
 
 namespace {
@@ -129,17 +146,19 @@ void checkDocumentedBounds(const NamedScene& ns) {
   std::string err;
   REQUIRE(measureScene(ns.scene, settings, 1, no_catalogs, &rep, &err));
   REQUIRE(rep.points.size() == settings.size());
+  REQUIRE(rep.points[0].setting.shipping);
+  const double shipping_flip = rep.points[0].hdr_flip_mean;
   for (const ReportPoint& pt : rep.points) {
     INFO(ns.name << ": " << pt.setting.name << ": p99 " << pt.compare.p99_rel << " (bound " << pt.setting.p99_bound
-                 << "), HDR-FLIP " << pt.hdr_flip_mean << " (bound " << pt.setting.hdr_flip_bound << "), "
-                 << pt.bound.beyond_bound << " px beyond the rounding bound");
+                 << "), HDR-FLIP " << pt.hdr_flip_mean << " (bound " << pt.setting.hdr_flip_bound << " + shipping "
+                 << shipping_flip << "), " << pt.bound.beyond_bound << " px beyond the rounding bound");
     CHECK(pt.compare.p99_rel <= pt.setting.p99_bound);
     CHECK(pt.compare.nan_b + pt.compare.inf_b == 0);
     if (pt.setting.exact_bound) {
       CHECK(pt.bound.pixels > 0);
       CHECK(pt.bound.beyond_bound == 0);
     } else {
-      CHECK(pt.hdr_flip_mean <= pt.setting.hdr_flip_bound);
+      CHECK(pt.hdr_flip_mean - shipping_flip <= pt.setting.hdr_flip_bound);
     }
     CHECK(pt.within_bound);
   }
@@ -175,6 +194,168 @@ TEST_CASE("error-report bounds: every setting keeps its documented error bound o
 
 TEST_CASE("error-report bounds: every setting keeps its documented error bound 20 km from the origin", "[error-report]") {
   checkDocumentedBounds(hardCase("far_origin"));
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound at grazing N.L (§5.2, §5.16)", "[error-report]") {
+  checkDocumentedBounds(hardCase("grazing"));
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound at n = 2048 on the mirror direction (§5.4, §5.5, §5.19)", "[error-report]") {
+  checkDocumentedBounds(hardCase("max_specular"));
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound with lights on the surface (§5.1, §5.3, §5.15)", "[error-report]") {
+  checkDocumentedBounds(hardCase("lights_on_surface"));
+}
+
+TEST_CASE("error-report bounds: every setting keeps its documented error bound with degenerate lights (§5.13, §5.14, §5.17)", "[error-report]") {
+  checkDocumentedBounds(hardCase("degenerate_lights"));
+}
+
+TEST_CASE("error-report hard cases: every §5 scene has lit geometry, lights of its kind and a finite reference", "[error-report]") {
+  std::vector<NamedScene> hard;
+  std::string err;
+  REQUIRE(errorReportHardCases(boundsSceneParams(), 112, 64, &hard, &err));
+  std::vector<std::string> names;
+  for (const NamedScene& ns : hard) names.push_back(ns.name);
+  CHECK(names == std::vector<std::string>{"seed11", "far_origin", "grazing", "max_specular", "lights_on_surface",
+                                          "degenerate_lights"});
+  for (const NamedScene& ns : hard) {
+    INFO(ns.name);
+    CHECK(ns.scene.gbuffer.width == (ns.name == "far_origin" ? 96 : 112));  // far_origin: the base scene's size
+    CHECK(ns.scene.gbuffer.height == 64);
+    size_t geometry = 0;
+    for (uint32_t z : ns.scene.gbuffer.z) geometry += z < kSkyThreshold;
+    CHECK(geometry > ns.scene.gbuffer.pixelCount() / 2);
+    CHECK(!ns.scene.lights.lights.empty());
+    HdrImage ref;
+    ReferenceStats rs;
+    REQUIRE(renderReference(ns.scene.gbuffer, ns.scene.lights, ReferenceOptions{}, &ref, &rs, &err));
+    const FloatImage f = toFloatImage(ref);
+    size_t lit = 0;
+    for (float v : f.rgba) {
+      REQUIRE(std::isfinite(v));
+      lit += v > 0.0f;
+    }
+    CHECK(lit > 0);
+  }
+  // Each synthetic case holds what its name says.
+  auto scene = [&](const std::string& n) -> const Scene& {
+    for (const NamedScene& ns : hard)
+      if (ns.name == n) return ns.scene;
+    FAIL("no scene " << n);
+    return hard[0].scene;
+  };
+  size_t full_smoothness = 0;
+  const GBuffer& ms = scene("max_specular").gbuffer;
+  for (size_t i = 0; i < ms.pixelCount(); ++i) full_smoothness += ms.z[i] < kSkyThreshold && (ms.gb0[i] >> 24) == 255;
+  CHECK(full_smoothness > 0);
+  bool zero_line = false, equal_cone = false;
+  for (const Light& l : scene("degenerate_lights").lights.lights) {
+    zero_line |= l.type == LightType::Line && l.position == l.end;
+    equal_cone |= l.type == LightType::Spot && l.inner_angle_deg == l.outer_angle_deg;
+  }
+  CHECK(zero_line);
+  CHECK(equal_cone);
+  // Grazing: every light within 4% of its radius of the floor (y = 0) or the wall (x = -4).
+  for (const Light& l : scene("grazing").lights.lights)
+    CHECK(std::min(std::fabs(l.position.y), std::fabs(l.position.x + 4.0)) <= 0.04 * l.radius + 1e-12);
+}
+
+TEST_CASE("normal-cone thresholds on the grazing hard case: larger ones cull more light pairs and lose more light", "[error-report]") {
+  std::vector<NamedScene> hard;
+  errorReportSyntheticHardCases(320, 180, &hard);  // smaller subtiles see too deep a floor for a usable cone
+  const Scene& g = hard[0].scene;
+  REQUIRE(hard[0].name == "grazing");
+  HdrImage reference;
+  ReferenceStats rs;
+  std::string err;
+  REQUIRE(renderReference(g.gbuffer, g.lights, ReferenceOptions{}, &reference, &rs, &err));
+  const FloatImage ref = toFloatImage(reference);
+  uint64_t last_culled = 0, last_lit = ~uint64_t(0);
+  double last_err = -1, last_sum = 1e300, shipping_err = 0, shipping_sum = 0;
+  for (const double c : {0.0, 0.05, 0.2}) {
+    INFO("max N.L " << c);
+    RenderOptions o;
+    o.normal_cone_max_nl = c;
+    auto r = FrameRenderer::create(o, &err);
+    REQUIRE(r);
+    HdrImage img;
+    FrameStats fs;
+    REQUIRE(r->render(g.gbuffer, g.lights, &img, &fs, &err));
+    const FloatImage f = toFloatImage(img);
+    // Light lost: the image's sum never grows when more lights are culled (every term is >= 0).
+    double sum = 0, abs_err = 0;
+    for (size_t i = 0; i < f.rgba.size(); i += 4)
+      for (int ch = 0; ch < 3; ++ch) {
+        sum += f.rgba[i + ch];
+        abs_err += std::fabs(double(f.rgba[i + ch]) - ref.rgba[i + ch]);
+      }
+    INFO("culled by the cone " << fs.culled_by_normal_cone << ", lit light-pixels " << fs.lit_light_pixels);
+    if (c > 0) {
+      CHECK(fs.culled_by_normal_cone > last_culled);
+      CHECK(fs.lit_light_pixels < last_lit);
+      // The grazing light of the first threshold's culled pairs can be below fp16's resolution.
+      CHECK(sum <= last_sum);
+      CHECK(abs_err >= last_err);
+    } else {
+      shipping_err = abs_err;
+      shipping_sum = sum;
+    }
+    if (c == 0.2) {
+      CHECK(sum < shipping_sum);
+      CHECK(abs_err > shipping_err);
+    }
+    last_culled = fs.culled_by_normal_cone;
+    last_lit = fs.lit_light_pixels;
+    last_sum = sum;
+    last_err = abs_err;
+  }
+  RenderOptions bad;
+  bad.normal_cone_max_nl = 1.0;
+  CHECK(FrameRenderer::create(bad, &err) == nullptr);
+  CHECK(err.find("normal-cone threshold") != std::string::npos);
+}
+
+TEST_CASE("error-report summary: front everywhere, bounds and the worst scene per setting from the points", "[error-report]") {
+  auto pt = [](const std::string& name, double flip, double p99, bool front, bool within) {
+    ReportPoint p;
+    p.setting.name = name;
+    p.setting.shipping = name == "shipping";
+    p.hdr_flip_mean = flip;
+    p.compare.p99_rel = p99;
+    p.on_front = front;
+    p.within_bound = within;
+    return p;
+  };
+  SceneReport a, b, c;
+  a.name = "default";
+  b.name = "grazing";
+  c.name = "max_specular";
+  a.points = {pt("shipping", 1e-5, 1e-3, true, true), pt("fast", 2e-5, 2e-3, true, true)};
+  b.points = {pt("shipping", 3e-5, 2e-3, true, true), pt("fast", 9e-2, 5e-1, true, false)};
+  c.points = {pt("shipping", 2e-5, 4e-3, true, true), pt("fast", 1e-4, 1e-1, false, true)};
+  const std::vector<SettingSummary> s = summarizeSettings({a, b, c});
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].setting == "shipping");
+  CHECK(s[0].scenes == 3);
+  CHECK(s[0].on_front_everywhere);
+  CHECK(s[0].over_bound_in.empty());
+  CHECK(s[0].worst_hdr_flip == 3e-5);
+  CHECK(s[0].worst_hdr_flip_scene == "grazing");
+  CHECK(s[0].worst_p99 == 4e-3);
+  CHECK(s[0].worst_p99_scene == "max_specular");
+  CHECK(s[0].worst_added_hdr_flip == 0.0);
+  CHECK(s[1].setting == "fast");
+  CHECK_FALSE(s[1].on_front_everywhere);
+  CHECK(s[1].over_bound_in == std::vector<std::string>{"grazing"});
+  CHECK(s[1].default_hdr_flip == 2e-5);
+  CHECK(s[1].default_p99 == 2e-3);
+  CHECK(s[1].worst_hdr_flip == 9e-2);
+  CHECK(s[1].worst_hdr_flip_scene == "grazing");
+  CHECK(s[1].worst_p99 == 5e-1);
+  CHECK(s[1].worst_added_hdr_flip == Approx(9e-2 - 3e-5).epsilon(1e-12));
+  CHECK(s[1].worst_added_scene == "grazing");
 }
 
 TEST_CASE("math tiers: rsqrt steps and fast exp2/log2 are separate kernels whose images differ from shipping", "[error-report]") {
