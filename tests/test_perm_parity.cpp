@@ -78,6 +78,19 @@ TEST_CASE("perm is bit-identical to uber at every cull level and with multi-pass
   CHECK(differingWords(renderWith(s.gbuffer, s.lights, permOptions(catalog, small)), uber) == 0);
 }
 
+TEST_CASE("perm is bit-identical to uber with a normal-cone threshold, which changes the image", "[perm]") {
+  const auto catalog = loadCatalog(partialCatalogDir());
+  const Scene& s = defaultScene(640, 360);
+  RenderOptions o;
+  o.normal_cone_max_nl = 0.2;
+  FrameStats loose, ship;
+  const HdrImage uber = renderWith(s.gbuffer, s.lights, o, &loose);
+  CHECK(differingWords(renderWith(s.gbuffer, s.lights, permOptions(catalog, o)), uber) == 0);
+  const HdrImage shipping = renderWith(s.gbuffer, s.lights, RenderOptions{}, &ship);
+  CHECK(differingWords(uber, shipping) > 0);
+  CHECK(loose.culled_by_normal_cone > ship.culled_by_normal_cone);
+}
+
 TEST_CASE("perm renders identically when the overlay area holds only the übershader", "[perm]") {
   const auto catalog = loadCatalog(partialCatalogDir());
   const int uber = catalog->find(uberKey(PermutationKey{}), testIsa());
