@@ -156,9 +156,11 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
     out->points.push_back(ReportPoint{});
     out->points.back().setting = s;
   }
-  // Interleaved: one warm-up round, then `frames` rounds of every setting in turn.
+  // Interleaved: one warm-up round, then `frames` rounds of every setting in turn, the order rotated
+  // by one each round so that no setting always runs first (or right after the same one).
   for (int round = -1; round < frames; ++round)
-    for (size_t i = 0; i < settings.size(); ++i) {
+    for (size_t k = 0; k < settings.size(); ++k) {
+      const size_t i = (k + size_t(round + 1)) % settings.size();
       FrameStats fs;
       if (!renderers[i]->render(scene.gbuffer, scene.lights, &images[i], &fs, err)) return false;
       if (round < 0) continue;
