@@ -16,6 +16,7 @@ configure_file(report_page_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rep
 # tests read back exactly what the command writes.
 find_package(PNG REQUIRED)
 add_library(ts_debug_outputs STATIC
+  public_scene.cpp
   png_image.cpp
   flip_png.cpp
   debug_views.cpp
@@ -28,7 +29,7 @@ add_library(ts_debug_outputs STATIC
   frame_diff.cpp
 )
 target_include_directories(ts_debug_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(ts_debug_outputs PUBLIC ts_runtime ts_reference ts_scene ts_svg_chart PNG::PNG)
+target_link_libraries(ts_debug_outputs PUBLIC ts_api ts_runtime ts_reference ts_scene ts_svg_chart PNG::PNG)
 
 # `tileshade error-report`: settings, interleaved measurement, Pareto front, report files (a
 # library so tests/test_error_report.cpp checks its figures against its own computation).
@@ -64,6 +65,7 @@ add_executable(tileshade
   bench_sweep.cpp
   bench_recording.cpp
   bench_scenes.cpp
+  bench_key_sets.cpp
   bench_baselines.cpp
   bench_feature_cost.cpp
   bench_scaling.cpp
@@ -76,7 +78,7 @@ target_link_libraries(tileshade PRIVATE ${CPP_HTTPLIB})
 target_link_libraries(tileshade PRIVATE ts_args ts_api ts_bench_peer ts_error_report ts_scene_import ts_runtime ts_reference ts_scene ts_source_scanner ts_build_tool ts_live_reload ts_svg_chart ts_debug_outputs)
 target_compile_definitions(tileshade PRIVATE TILESHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
-# default scene's most frequent keys (permutations/default_scene_keys.txt), for both ISAs, so the
+# default scene's keys merged by `build --max-keys 8` (permutations/default_scene_keys.txt), for both ISAs, so the
 # default `--mode perm` has specialised kernels without a --permutations directory.
 file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)

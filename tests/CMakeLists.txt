@@ -149,6 +149,7 @@ catch_discover_tests(layering_tests TEST_PREFIX "layers: " PROPERTIES TIMEOUT 60
 # The public API (include/tileshade/, api/).
 add_executable(api_tests
   test_api.cpp
+  test_api_modes.cpp
 )
 target_link_libraries(api_tests PRIVATE ts_api ts_test_main)
 # Catalog::embedded() of the option tests: the tileshade executable's keys (grouping and the resident
@@ -191,6 +192,9 @@ add_executable(build_tests
   test_source_fingerprint.cpp
   test_inprocess_build.cpp
   test_compile_server.cpp
+  test_canonical_code.cpp
+  test_key_set_merge.cpp
+  test_max_keys_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)
 target_compile_definitions(build_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FILE:tileshade-build>"
