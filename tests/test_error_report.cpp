@@ -128,7 +128,7 @@ TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures 
 
 TEST_CASE("error-report figures on every synthetic hard case equal the ones computed separately", "[error-report]") {
   std::vector<NamedScene> hard;
-  errorReportSyntheticHardCases(96, 64, &hard);
+  errorReportSyntheticHardCases(80, 48, &hard);  // small: under ASan too, each test stays well under 20 s
   REQUIRE(hard.size() == 4);
   for (const NamedScene& ns : hard) {
     INFO(ns.name);
