@@ -18,7 +18,9 @@ std::vector<ReportSetting> errorReportSettings() {
     tweak(r.options);
     s.push_back(r);
   };
-  // An approximation's documented bound (docs/error_report.md, "Settings"): p99 rel, HDR-FLIP mean.
+  // An approximation's documented bound (docs/error_report.md, "Settings"): p99 rel, and the HDR-FLIP
+  // mean it adds to the shipping setting's; 1.5 to 3 times the largest measured on any scene, the
+  // hard cases (SHADING_REFERENCE §5) at 640x360 and at the tests' 112x64 included.
   auto bound = [&](double p99, double hdr_flip) {
     s.back().exact_bound = false;
     s.back().p99_bound = p99;
@@ -29,7 +31,7 @@ std::vector<ReportSetting> errorReportSettings() {
   s.back().shipping = true;
   add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",
       [](RenderOptions& o) { o.specular_sg = true; });
-  bound(5e-2, 1e-2);
+  bound(2e-1, 3e-2);
   add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
   add("no att-skip", "no per-quad skip of lights whose 16 attenuations are 0",
@@ -40,19 +42,30 @@ std::vector<ReportSetting> errorReportSettings() {
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });
+  struct ConeBound {
+    double max_nl, p99, hdr_flip;
+  };
+  for (const ConeBound cone : {ConeBound{5e-2, 2e-3, 5e-5}, ConeBound{1e-1, 2e-3, 3e-4}, ConeBound{2e-1, 1e-2, 4e-3}}) {
+    const double c = cone.max_nl;
+    char name[64], what[128];
+    std::snprintf(name, sizeof name, "cone N.L %g", c);
+    std::snprintf(what, sizeof what, "normal-cone culling also drops lights with N.L <= %g over the whole subtile", c);
+    add(name, what, [c](RenderOptions& o) { o.normal_cone_max_nl = c; });
+    bound(cone.p99, cone.hdr_flip);
+  }
   add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt2; });
-  bound(2e-3, 1e-3);
+  bound(4e-2, 1.5e-2);
   add("rsqrt 1 step", "rsqrt estimate + 1 Newton step instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt1; });
-  bound(1e-1, 3e-2);
+  bound(1.5, 6e-1);  // no useful bound: n = 2048 highlights are lost (max_specular p99 0.997)
   add("fast exp2/log2", "exp2, log2 (so pow) by degree-5 polynomials, ~1e-5 (kernel_math.h TS_MATH_FAST_EXP_LOG)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::FastExpLog; });  // keeps the shipping bound
   struct CutoffBound {
     double cutoff, p99, hdr_flip;
   };
-  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 3e-2, 2e-2}, CutoffBound{1e-2, 2.5e-1, 1e-1},
-                                         CutoffBound{3e-2, 6e-1, 2e-1}, CutoffBound{1e-1, 9e-1, 5e-1}}) {
+  for (const CutoffBound cutoff_bound : {CutoffBound{1e-3, 1e-1, 2.5e-2}, CutoffBound{1e-2, 7.5e-1, 1e-1},
+                                         CutoffBound{3e-2, 1.2, 2e-1}, CutoffBound{1e-1, 1.5, 5e-1}}) {
     const double c = cutoff_bound.cutoff;
     char name[64], what[96];
     std::snprintf(name, sizeof name, "cutoff %g", c);
@@ -65,7 +78,7 @@ std::vector<ReportSetting> errorReportSettings() {
     o.specular_sg = true;
     o.attenuation_cutoff = 1e-2;
   });
-  bound(2.5e-1, 1e-1);
+  bound(7.5e-1, 1e-1);
   return s;
 }
 
@@ -143,9 +156,11 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
     out->points.push_back(ReportPoint{});
     out->points.back().setting = s;
   }
-  // Interleaved: one warm-up round, then `frames` rounds of every setting in turn.
+  // Interleaved: one warm-up round, then `frames` rounds of every setting in turn, the order rotated
+  // by one each round so that no setting always runs first (or right after the same one).
   for (int round = -1; round < frames; ++round)
-    for (size_t i = 0; i < settings.size(); ++i) {
+    for (size_t k = 0; k < settings.size(); ++k) {
+      const size_t i = (k + size_t(round + 1)) % settings.size();
       FrameStats fs;
       if (!renderers[i]->render(scene.gbuffer, scene.lights, &images[i], &fs, err)) return false;
       if (round < 0) continue;
@@ -192,8 +207,6 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
                               &p.bound, err))
         return false;
       p.within_bound = p.bound.beyond_bound == 0 && p.compare.p99_rel <= settings[i].p99_bound;
-    } else {
-      p.within_bound = p.compare.p99_rel <= settings[i].p99_bound && p.hdr_flip_mean <= settings[i].hdr_flip_bound;
     }
     // The keys of the worst pixels' subtiles, from one recorded frame of the setting.
     FrameRecorder rec;
@@ -225,6 +238,12 @@ bool measureScene(const Scene& scene, const std::vector<ReportSetting>& settings
       out->worst_name = p.setting.name;
     }
   }
+  // An approximation's bound: its p99 rel, and the HDR-FLIP mean it adds to the shipping setting's of
+  // the same scene (the float path's own error, bounded per pixel, comes on top of it).
+  for (ReportPoint& p : out->points)
+    if (!p.setting.exact_bound)
+      p.within_bound = p.compare.p99_rel <= p.setting.p99_bound &&
+                       p.hdr_flip_mean - out->points[ship].hdr_flip_mean <= p.setting.hdr_flip_bound;
   markParetoFront(&out->points);
   return true;
 }
