@@ -53,8 +53,9 @@ std::string encodeFrame(const std::vector<std::string>& strings) {
   return f;
 }
 
-/// Parses a whole frame from the front of buf: 1 done, 0 more bytes needed, -1 malformed.
-int decodeFrame(const std::string& buf, std::vector<std::string>* strings) {
+/// Parses a whole frame from the front of buf (its length into *used): 1 done, 0 more bytes
+/// needed, -1 malformed.
+int decodeFrame(const std::string& buf, std::vector<std::string>* strings, size_t* used) {
   size_t at = 0;
   uint32_t n = 0;
   if (buf.size() < sizeof n) return 0;
@@ -72,6 +73,7 @@ int decodeFrame(const std::string& buf, std::vector<std::string>* strings) {
     strings->emplace_back(buf.data() + at, size_t(len));
     at += size_t(len);
   }
+  *used = at;
   return 1;
 }
 
@@ -91,10 +93,11 @@ bool readFrameBlocking(int fd, std::vector<std::string>* frame) {
   static std::string buf;
   char chunk[65536];
   for (;;) {
-    const int d = decodeFrame(buf, frame);
+    size_t used = 0;
+    const int d = decodeFrame(buf, frame, &used);
     if (d < 0) return false;
     if (d > 0) {
-      buf.erase(0, encodeFrame(*frame).size());
+      buf.erase(0, used);
       return true;
     }
     const ssize_t n = recv(fd, chunk, sizeof chunk, 0);
@@ -172,7 +175,8 @@ bool CompileServer::receive(std::vector<std::string>* frame, double seconds, boo
   std::string buf;
   char chunk[65536];
   for (;;) {
-    const int d = decodeFrame(buf, frame);
+    size_t used = 0;  // one reply per request: nothing follows the frame
+    const int d = decodeFrame(buf, frame, &used);
     if (d != 0) return d > 0;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) return *timed_out = true, false;

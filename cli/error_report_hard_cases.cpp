@@ -5,6 +5,7 @@
 
 #include "cli/error_report.h"
 #include "scene/camera.h"
+#include "scene/light_builders.h"
 
 namespace tileshade::cli {
 
@@ -84,33 +85,6 @@ bool hitPlane(const Ray& ray, const glm::dvec3& p0, const glm::dvec3& n, double 
   return true;
 }
 
-Light pointLight(const glm::dvec3& p, const glm::dvec3& color, double intensity, double radius) {
-  Light l;
-  l.type = LightType::Point;
-  l.position = p;
-  l.color = color;
-  l.intensity = intensity;
-  l.radius = radius;
-  return l;
-}
-
-Light spotLight(const glm::dvec3& p, const glm::dvec3& dir, double inner, double outer, const glm::dvec3& color,
-                double intensity, double radius) {
-  Light l = pointLight(p, color, intensity, radius);
-  l.type = LightType::Spot;
-  l.direction = glm::normalize(dir);
-  l.inner_angle_deg = inner;
-  l.outer_angle_deg = outer;
-  return l;
-}
-
-Light lineLight(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& color, double intensity, double radius) {
-  Light l = pointLight(a, color, intensity, radius);
-  l.type = LightType::Line;
-  l.end = b;
-  return l;
-}
-
 glm::dvec3 warmOrCold(Numbers& r) { return {r.in(0.4, 1.0), r.in(0.4, 1.0), r.in(0.4, 1.0)}; }
 
 // §5.2 and §5.16: a floor and a wall seen at a grazing angle, every light hovering within a few
@@ -154,10 +128,10 @@ Scene grazingScene(int w, int h) {
                               : glm::dvec3(r.in(-4.0, 6.0), lift, r.in(-30.0, 3.0));
     const glm::dvec3 along = wall ? glm::dvec3(0, 0, 1) : glm::dvec3(std::cos(i * 1.3), 0, std::sin(i * 1.3));
     const glm::dvec3 color = warmOrCold(r);
-    if (kind == 0) s.lights.lights.push_back(pointLight(p, color, r.in(2.0, 8.0), R));
+    if (kind == 0) s.lights.lights.push_back(makePointLight(p, color, r.in(2.0, 8.0), R));
     else if (kind == 1)
-      s.lights.lights.push_back(spotLight(p, along + glm::dvec3(0, wall ? 0 : -0.02, 0), 20, 50, color, r.in(4, 12), R));
-    else s.lights.lights.push_back(lineLight(p - along * 0.8, p + along * 0.8, color, r.in(2.0, 6.0), R));
+      s.lights.lights.push_back(makeSpotLight(p, along + glm::dvec3(0, wall ? 0 : -0.02, 0), 20, 50, color, r.in(4, 12), R));
+    else s.lights.lights.push_back(makeLineLight(p - along * 0.8, p + along * 0.8, color, r.in(2.0, 6.0), R));
   }
   return s;
 }
@@ -196,9 +170,9 @@ Scene maxSpecularScene(int w, int h) {
       const bool bright = (gx + gy) % 17 == 0;
       const glm::dvec3 color = warmOrCold(r);
       if ((gx + gy) % 3 == 2)
-        s.lights.lights.push_back(lineLight(P + R * dist - glm::dvec3(0.3, 0, 0), P + R * dist + glm::dvec3(0.3, 0, 0),
+        s.lights.lights.push_back(makeLineLight(P + R * dist - glm::dvec3(0.3, 0, 0), P + R * dist + glm::dvec3(0.3, 0, 0),
                                             color, bright ? 2e3 : r.in(1.0, 10.0), 2.5 * dist));
-      else s.lights.lights.push_back(pointLight(P + R * dist, color, bright ? 2e3 : r.in(1.0, 10.0), 2.5 * dist));
+      else s.lights.lights.push_back(makePointLight(P + R * dist, color, bright ? 2e3 : r.in(1.0, 10.0), 2.5 * dist));
     }
   return s;
 }
@@ -234,17 +208,17 @@ Scene lightsOnSurfaceScene(int w, int h) {
     if (d >= (kSkyThreshold >> 8)) continue;
     const glm::dvec3 P = reconstructPosition(rel, x, y, w, h, d) + rel.position;
     const double lift = i < 8 ? 0.0 : r.in(1e-4, 1e-3);
-    s.lights.lights.push_back(pointLight(P + glm::dvec3(0, 0, lift), warmOrCold(r), r.in(0.2, 1.0), r.in(0.5, 1.5)));
+    s.lights.lights.push_back(makePointLight(P + glm::dvec3(0, 0, lift), warmOrCold(r), r.in(0.2, 1.0), r.in(0.5, 1.5)));
   }
   for (int i = 0; i < 24; ++i) {  // behind the wall, on the view ray through a point of it: L = -V
     const glm::dvec3 P(r.in(-3.0, 3.0), r.in(-2.0, 2.0), 0.0);
     const glm::dvec3 behind = P + glm::normalize(P - eye) * r.in(0.3, 1.5);
-    s.lights.lights.push_back(pointLight(behind, warmOrCold(r), r.in(1.0, 4.0), r.in(1.5, 3.0)));
+    s.lights.lights.push_back(makePointLight(behind, warmOrCold(r), r.in(1.0, 4.0), r.in(1.5, 3.0)));
   }
-  s.lights.lights.push_back(pointLight(eye, {1, 1, 1}, 2.0, 8.0));                             // at the eye
-  s.lights.lights.push_back(pointLight(eye + glm::dvec3(0, 0, -0.05), {1, 0.8, 0.6}, 2.0, 6.0));  // on the near plane
-  s.lights.lights.push_back(spotLight(eye + glm::dvec3(0, 0, 0.2), {0, 0, -1}, 10, 30, {1, 1, 1}, 8.0, 9.0));
-  s.lights.lights.push_back(lineLight(eye + glm::dvec3(-2, 0, 0.5), eye + glm::dvec3(2, 0, -0.5), {0.6, 0.8, 1}, 2.0, 6.0));
+  s.lights.lights.push_back(makePointLight(eye, {1, 1, 1}, 2.0, 8.0));                             // at the eye
+  s.lights.lights.push_back(makePointLight(eye + glm::dvec3(0, 0, -0.05), {1, 0.8, 0.6}, 2.0, 6.0));  // on the near plane
+  s.lights.lights.push_back(makeSpotLight(eye + glm::dvec3(0, 0, 0.2), {0, 0, -1}, 10, 30, {1, 1, 1}, 8.0, 9.0));
+  s.lights.lights.push_back(makeLineLight(eye + glm::dvec3(-2, 0, 0.5), eye + glm::dvec3(2, 0, -0.5), {0.6, 0.8, 1}, 2.0, 6.0));
   return s;
 }
 
@@ -275,12 +249,12 @@ Scene degenerateLightsScene(int w, int h) {
     for (int rep = 0; rep < 3; ++rep, ++k) {
       const glm::dvec3 p(-3.5 + 0.23 * k, r.in(-1.8, 1.8), r.in(0.4, 1.6));
       const glm::dvec3 dir(r.in(-0.4, 0.4), r.in(-0.4, 0.4), -1.0);
-      s.lights.lights.push_back(spotLight(p, dir, c[0], c[1], warmOrCold(r), r.in(3.0, 8.0), r.in(2.0, 5.0)));
+      s.lights.lights.push_back(makeSpotLight(p, dir, c[0], c[1], warmOrCold(r), r.in(3.0, 8.0), r.in(2.0, 5.0)));
     }
   for (int i = 0; i < 24; ++i) {  // zero-length, below the guard, and a few millimetres long
     const glm::dvec3 a(r.in(-3.5, 3.5), r.in(-2.0, 2.0), r.in(0.2, 1.2));
     const double len = i % 3 == 0 ? 0.0 : i % 3 == 1 ? 1e-7 : 3e-3;
-    s.lights.lights.push_back(lineLight(a, a + glm::dvec3(len, 0, 0), warmOrCold(r), r.in(1.0, 4.0), r.in(1.5, 4.0)));
+    s.lights.lights.push_back(makeLineLight(a, a + glm::dvec3(len, 0, 0), warmOrCold(r), r.in(1.0, 4.0), r.in(1.5, 4.0)));
   }
   CameraRelative rel;
   std::string ignored;
@@ -292,8 +266,8 @@ Scene degenerateLightsScene(int w, int h) {
         if (d >= (kSkyThreshold >> 8)) continue;
         const glm::dvec3 P = reconstructPosition(rel, x, y, w, h, d) + rel.position;
         const glm::dvec3 toward = glm::normalize(eye - P);
-        s.lights.lights.push_back(pointLight(P + 0.02 * toward, {1, 0.9, 0.8}, 1.0, 1.5));
-        s.lights.lights.push_back(pointLight(P + 0.999 * toward, {0.3, 0.6, 1}, 4.0, 1.0));
+        s.lights.lights.push_back(makePointLight(P + 0.02 * toward, {1, 0.9, 0.8}, 1.0, 1.5));
+        s.lights.lights.push_back(makePointLight(P + 0.999 * toward, {0.3, 0.6, 1}, 4.0, 1.0));
       }
   return s;
 }

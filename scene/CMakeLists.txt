@@ -6,6 +6,7 @@ add_library(ts_scene STATIC
   exr_io.cpp
   exr_util.cpp
   lights_json.cpp
+  light_builders.cpp
   printable_text.cpp
   hdr_image.cpp
   default_scene.cpp

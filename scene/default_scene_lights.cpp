@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "scene/default_scene_internal.h"
+#include "scene/light_builders.h"
 
 namespace tileshade::dscene {
 
@@ -12,23 +13,12 @@ enum Category { kLampSpot, kLampBulb, kWindow, kNeon, kString, kDecor, kRim, kFi
 constexpr double kShare[kCategories] = {0.045, 0.04, 0.27, 0.06, 0.22, 0.08, 0.03, 0.255};
 
 Light point(const glm::dvec3& p, const glm::dvec3& color, double intensity, double radius) {
-  Light l;
-  l.type = LightType::Point;
-  l.position = p;
-  l.color = color;
-  l.intensity = intensity;
-  l.radius = radius;
-  return l;
+  return makePointLight(p, color, intensity, radius);
 }
 
 Light spot(const glm::dvec3& p, const glm::dvec3& dir, double inner, double outer, const glm::dvec3& color,
            double intensity, double radius) {
-  Light l = point(p, color, intensity, radius);
-  l.type = LightType::Spot;
-  l.direction = glm::normalize(dir);
-  l.inner_angle_deg = std::min(inner, outer);
-  l.outer_angle_deg = outer;
-  return l;
+  return makeSpotLight(p, dir, std::min(inner, outer), outer, color, intensity, radius);
 }
 
 void addClip(Light* l, const glm::dvec4& plane) {

@@ -109,9 +109,9 @@ TEST_CASE("lightBehindNormalCone is true only when N.L <= 0 for every normal and
       const glm::dvec3 p = mid + v.rel.position + unitVec(rng) * logUni(rng, 0.05, 80.0);
       const double R = logUni(rng, 0.1, 200.0);
       const int t = i % 3;
-      list.lights.push_back(t == 0   ? test::makePointLight(p, {1, 1, 1}, 1, R)
-                            : t == 1 ? test::makeSpotLight(p, unitVec(rng), 10, 40, {1, 1, 1}, 1, R)
-                                     : test::makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
+      list.lights.push_back(t == 0   ? makePointLight(p, {1, 1, 1}, 1, R)
+                            : t == 1 ? makeSpotLight(p, unitVec(rng), 10, 40, {1, 1, 1}, 1, R)
+                                     : makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
     }
     FrameSetup fs;
     std::string err;
@@ -196,8 +196,8 @@ TEST_CASE("normal-cone threshold c culls only lights with N.L <= c at every norm
       for (int i = 0; i < 60; ++i) {
         const glm::dvec3 p = mid + v.rel.position + unitVec(rng) * logUni(rng, 0.05, 80.0);
         const double R = logUni(rng, 0.1, 200.0);
-        list.lights.push_back(i % 2 ? test::makePointLight(p, {1, 1, 1}, 1, R)
-                                    : test::makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
+        list.lights.push_back(i % 2 ? makePointLight(p, {1, 1, 1}, 1, R)
+                                    : makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
       }
       FrameSetup fs;
       std::string err;

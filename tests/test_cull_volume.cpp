@@ -232,7 +232,7 @@ TEST_CASE("clipPlaneCoverage classifications hold at every sample", "[cull]") {
     const double size = glm::length(c[7] - c[0]) + 1e-3;
     LightList list;
     for (int i = 0; i < 40; ++i) {
-      Light l = test::makePointLight(mid + v.rel.position, {1, 1, 1}, 1.0, 1.0);
+      Light l = makePointLight(mid + v.rel.position, {1, 1, 1}, 1.0, 1.0);
       l.num_clip_planes = uniInt(rng, 0, 4);
       for (int p = 0; p < l.num_clip_planes; ++p) {
         const glm::dvec3 n = unitVec(rng) * uni(rng, 0.5, 3.0);  // not unit: setup normalises
@@ -310,9 +310,9 @@ TEST_CASE("lightTouchesRegion culling efficiency over a frame (informational)", 
     const glm::dvec3 pos(uni(rng, -20, 20), uni(rng, 0.2, 6), uni(rng, -70, 8));
     const double R = logUni(rng, 1.0, 8.0);
     const int t = i % 3;
-    Light l = test::makePointLight(pos, {1, 1, 1}, 1.0, R);
-    if (t == 1) l = test::makeSpotLight(pos, tilt(rng, {0, -1, 0}, uni(rng, 0, 1.2)), 10.0, uni(rng, 15, 60), {1, 1, 1}, 1, R * 2);
-    if (t == 2) l = test::makeLineLight(pos, pos + unitVec(rng) * uni(rng, 0.5, 4.0), {1, 1, 1}, 1.0, R);
+    Light l = makePointLight(pos, {1, 1, 1}, 1.0, R);
+    if (t == 1) l = makeSpotLight(pos, tilt(rng, {0, -1, 0}, uni(rng, 0, 1.2)), 10.0, uni(rng, 15, 60), {1, 1, 1}, 1, R * 2);
+    if (t == 2) l = makeLineLight(pos, pos + unitVec(rng) * uni(rng, 0.5, 4.0), {1, 1, 1}, 1.0, R);
     list.lights.push_back(l);
   }
   FrameSetup fs;

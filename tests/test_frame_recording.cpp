@@ -211,10 +211,10 @@ TEST_CASE("debug EXR: debug.pixelLights equals a brute-force count with the doub
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> xy(-2.5, 2.5), height(0.2, 1.0), radius(0.6, 2.2);
   for (int i = 0; i < 14; ++i)
-    lights.lights.push_back(test::makePointLight({xy(rng), xy(rng), height(rng)}, {1.0, 0.9, 0.8}, 2.0, radius(rng)));
-  lights.lights.push_back(test::makeSpotLight({0.5, -0.5, 1.5}, {0.0, 0.0, -1.0}, 10.0, 30.0, {1, 1, 1}, 3.0, 3.0));
-  lights.lights.push_back(test::makeLineLight({-2.0, 1.0, 0.5}, {1.0, 1.5, 0.4}, {0.5, 0.7, 1.0}, 2.0, 1.0));
-  Light clipped = test::makePointLight({1.5, 1.5, 0.6}, {1, 1, 1}, 2.0, 1.8);
+    lights.lights.push_back(makePointLight({xy(rng), xy(rng), height(rng)}, {1.0, 0.9, 0.8}, 2.0, radius(rng)));
+  lights.lights.push_back(makeSpotLight({0.5, -0.5, 1.5}, {0.0, 0.0, -1.0}, 10.0, 30.0, {1, 1, 1}, 3.0, 3.0));
+  lights.lights.push_back(makeLineLight({-2.0, 1.0, 0.5}, {1.0, 1.5, 0.4}, {0.5, 0.7, 1.0}, 2.0, 1.0));
+  Light clipped = makePointLight({1.5, 1.5, 0.6}, {1, 1, 1}, 2.0, 1.8);
   clipped.num_clip_planes = 1;
   clipped.clip_planes[0] = {1.0, 0.0, 0.0, -1.4};  // lit only where x >= 1.4
   lights.lights.push_back(clipped);

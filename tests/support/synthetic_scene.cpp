@@ -137,34 +137,6 @@ glm::dvec3 pixelPositionWorld(const GBuffer& g, int x, int y) {
   return reconstructPosition(cam, x, y, g.width, g.height, g.z[g.index(x, y)] >> 8) + cam.position;
 }
 
-Light makePointLight(const glm::dvec3& position, const glm::dvec3& color, double intensity, double radius) {
-  Light l;
-  l.type = LightType::Point;
-  l.position = position;
-  l.color = color;
-  l.intensity = intensity;
-  l.radius = radius;
-  return l;
-}
-
-Light makeSpotLight(const glm::dvec3& position, const glm::dvec3& direction, double inner_deg,
-                    double outer_deg, const glm::dvec3& color, double intensity, double radius) {
-  Light l = makePointLight(position, color, intensity, radius);
-  l.type = LightType::Spot;
-  l.direction = glm::normalize(direction);
-  l.inner_angle_deg = inner_deg;
-  l.outer_angle_deg = outer_deg;
-  return l;
-}
-
-Light makeLineLight(const glm::dvec3& start, const glm::dvec3& end, const glm::dvec3& color,
-                    double intensity, double radius) {
-  Light l = makePointLight(start, color, intensity, radius);
-  l.type = LightType::Line;
-  l.end = end;
-  return l;
-}
-
 LightList single(const Light& light) {
   LightList list;
   list.lights.push_back(light);

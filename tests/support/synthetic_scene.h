@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/gbuffer.h"
+#include "scene/light_builders.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
 
@@ -105,11 +106,7 @@ glm::dvec3 pixelPositionRelative(const GBuffer& g, int x, int y);
 glm::dvec3 pixelPositionWorld(const GBuffer& g, int x, int y);
 
 // ---- Lights ---------------------------------------------------------------------------------------
-Light makePointLight(const glm::dvec3& position, const glm::dvec3& color, double intensity, double radius);
-Light makeSpotLight(const glm::dvec3& position, const glm::dvec3& direction, double inner_deg,
-                    double outer_deg, const glm::dvec3& color, double intensity, double radius);
-Light makeLineLight(const glm::dvec3& start, const glm::dvec3& end, const glm::dvec3& color,
-                    double intensity, double radius);
+// makePointLight, makeSpotLight, makeLineLight come from scene/light_builders.h.
 /// A light list of one light.
 LightList single(const Light& light);
 
