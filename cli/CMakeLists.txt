@@ -67,6 +67,7 @@ add_executable(tileshade
   bench_scenes.cpp
   bench_key_sets.cpp
   bench_baselines.cpp
+  bench_fixed_phases.cpp
   bench_feature_cost.cpp
   bench_scaling.cpp
   cmd_error_report.cpp

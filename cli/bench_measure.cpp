@@ -43,6 +43,7 @@ bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frame
         const uint64_t other = fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns + fs.dma_out_ns;
         r.other_ms.push_back(double(other) / 1e6);
         r.steady = fs;
+        r.measured.add(fs);
       }
     }
   }

@@ -24,6 +24,7 @@ struct BenchResult {
   std::vector<double> shade_ms, other_ms;  ///< per measured frame, summed over workers: shade
                                            ///< phase (kernels + overlay loads), all other phases
   FrameStats cold, steady;  ///< stats of the first and of the last frame
+  FrameStats measured;      ///< the measured frames' stats added (phase timers summed)
   HdrImage image;           ///< the last frame
   double medianMs() const;
   double medianShadeMs() const;

@@ -7,6 +7,7 @@
 
 #include "cli/bench_baselines.h"
 #include "cli/bench_feature_cost.h"
+#include "cli/bench_fixed_phases.h"
 #include "cli/bench_key_sets.h"
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
@@ -124,6 +125,7 @@ int runBench(const Argv& argv) {
       "übershader, perm and a plain float C++ tiled-deferred peer; cost per feature per quad (cycles).\n"
       "--scaling: only the lights x resolution table (minutes; --frames defaults to 3 there).\n"
       "--key-sets A,B,...: only catalogs side by side (keys, blobs, kernels, hit rate, frame time).\n"
+      "--fixed-phases: only the phase shares with each fixed-phase switch on and off.\n"
       "All figures come from this one run: the machine is shared, so compare ratios, not runs.",
       sceneOptions(),
       0,
@@ -142,6 +144,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
   spec.options.push_back({"key-sets", "A,B,...", "only the key-set table: 'embedded' and catalog directories (e.g. `build --max-keys N` outputs) side by side with uber: keys, blobs, kernels, hit rate, frame time"});
+  spec.options.push_back({"fixed-phases", "", "only the fixed-phase table: each phase's share of worker time with the batched subtile bounds on and off, interleaved (perm row with a catalog)"});
   spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
@@ -177,6 +180,10 @@ int runBench(const Argv& argv) {
   }
   if (args.has("key-sets")) {
     if (!runKeySetBench(scene, key_set_rows, frames, &err)) return fail("bench", err);
+    return 0;
+  }
+  if (args.has("fixed-phases")) {
+    if (!runFixedPhaseBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
     return 0;
   }
   if (args.has("recording-only")) {

@@ -7,6 +7,7 @@ add_library(ts_runtime STATIC
   frame_renderer.cpp
   frame_setup.cpp
   frame_stats.cpp
+  light_bounds_batch.cpp
   catalog.cpp
   catalog_directory.cpp
   catalog_embedded.cpp
@@ -25,4 +26,6 @@ add_library(ts_runtime STATIC
   tile_worker.cpp
   uber_kernels.cpp
 )
+# Its lanes must round as the scalar lightTouchesRegion does: no multiply-add contraction.
+set_source_files_properties(light_bounds_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(ts_runtime PUBLIC ts_scene ts_permutations ts_uber_kernels ts_args Threads::Threads)

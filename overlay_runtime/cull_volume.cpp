@@ -92,15 +92,38 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   }
   glm::dvec3 best = (lo + hi) * 0.5;
   double best_r2 = maxCornerDistance2(c, best);
-  double ta = 0.0, tb = 1.0;  // the max distance is convex along the segment: ternary search
-  for (int it = 0; it < 12; ++it) {  // any centre gives a valid sphere; this one is near-minimal
-    const double t1 = ta + (tb - ta) / 3.0, t2 = tb - (tb - ta) / 3.0;
-    if (maxCornerDistance2(c, glm::mix(near_c, far_c, t1)) < maxCornerDistance2(c, glm::mix(near_c, far_c, t2)))
-      tb = t2;
-    else
-      ta = t1;
+  // Along p(t) = near_c + t d, |c_k - p(t)|^2 = a_k + b_k t + |d|^2 t^2: the squared max distance
+  // is a common parabola plus the upper envelope of eight lines, convex in t: ternary search on
+  // that form (golden-section: one evaluation of 8 multiply-adds per step, no division). Any
+  // centre gives a valid sphere; this one is near-minimal.
+  const glm::dvec3 d = far_c - near_c;
+  const double d2 = glm::dot(d, d);
+  double a[8], b[8];
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 e = c[k] - near_c;
+    a[k] = glm::dot(e, e);
+    b[k] = -2.0 * glm::dot(e, d);
   }
-  const glm::dvec3 cand = glm::mix(near_c, far_c, 0.5 * (ta + tb));
+  auto envelope = [&](double t) {
+    double m = a[0] + b[0] * t;
+    for (int k = 1; k < 8; ++k) m = std::max(m, a[k] + b[k] * t);
+    return m + d2 * t * t;
+  };
+  constexpr double kGolden = 0.6180339887498949;  // (sqrt(5) - 1) / 2
+  double ta = 0.0, tb = 1.0, t1 = 1.0 - kGolden, t2 = kGolden;
+  double f1 = envelope(t1), f2 = envelope(t2);
+  for (int it = 0; it < 10; ++it) {  // the bracket shrinks to 0.618^10 < 1%
+    if (f1 < f2) {
+      tb = t2, t2 = t1, f2 = f1;
+      t1 = tb - kGolden * (tb - ta);
+      f1 = envelope(t1);
+    } else {
+      ta = t1, t1 = t2, f1 = f2;
+      t2 = ta + kGolden * (tb - ta);
+      f2 = envelope(t2);
+    }
+  }
+  const glm::dvec3 cand = near_c + d * (0.5 * (ta + tb));
   if (maxCornerDistance2(c, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
   rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));

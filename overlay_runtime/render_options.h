@@ -38,6 +38,10 @@ struct RenderOptions {
   /// Bin the frame's lights to tiles by screen rectangle once per frame (tile_light_bins.h), so a
   /// tile's cull reads only its bin instead of every visible light. Same lists, same bits.
   bool light_bins = true;
+  /// The tile (from its bin) and subtile bounds stages for eight lights at a time
+  /// (light_bounds_batch.h): the same decisions as the scalar lightTouchesRegion, so the same
+  /// lists and bits. Off: one light at a time.
+  bool batched_bounds = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

@@ -11,12 +11,17 @@ namespace tileshade {
 
 /// The stage that removes `f` from subtile (sx, sy), or kCullStages when it is kept; for a kept
 /// light, *needs_planes / *needs_stencil say whether its kernel must still test them per pixel.
+/// bounds_kept: the bounds stage's verdict when already known (LightBoundsBatch: 1 kept, 0
+/// removed), or -1 to test the rectangle and lightTouchesRegion here.
 inline int subtileCullStage(const FrameLight& f, CullMode cull, const NormalConeTest& cone_test,
                             const uint32_t* const planes_in[TS_GBUFFER_PLANES], int sx, int sy, SubtileScan& sc,
-                            bool* needs_planes, bool* needs_stencil) {
-  if (cull >= CullMode::Subtile &&
-      !(f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) && lightTouchesRegion(f, sc.bounds)))
-    return kStageBounds;
+                            bool* needs_planes, bool* needs_stencil, int bounds_kept = -1) {
+  if (cull >= CullMode::Subtile) {
+    const bool kept = bounds_kept >= 0 ? bounds_kept != 0
+                                       : f.overlapsRect(sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height) &&
+                                             lightTouchesRegion(f, sc.bounds);
+    if (!kept) return kStageBounds;
+  }
   *needs_planes = f.num_planes > 0;
   *needs_stencil = f.stencil_mask != 0;
   if (cull == CullMode::Full) {

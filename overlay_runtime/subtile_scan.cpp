@@ -1,6 +1,8 @@
 // overlay_runtime/subtile_scan.cpp — per-subtile pixel scan (see subtile_scan.h).
 #include "overlay_runtime/subtile_scan.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 
 #include "master_shader/shading_constants.h"
@@ -26,15 +28,23 @@ constexpr const uint32_t* kMaterialBitOfId = kMaterialBitTable.bit;
 bool SubtileScan::stencilAnyMatch(uint8_t mask) const { return (stencil_or & mask) != 0; }
 
 bool SubtileScan::stencilAllMatch(uint8_t mask) const {
-  if (!stencils_ready) {  // the set of stencil values, built on first use (masked lights are rare)
+  if (!stencils_ready) {  // the set of stencil values, built on first use (masked lights only)
     stencils_ready = true;
-    for (int y = 0; y < height; ++y)
+    // One byte per value, written without a branch or a read (sky pixels write the spare byte
+    // 256), then packed to bits: no chain of read-modify-writes through one word.
+    alignas(32) uint8_t seen[257] = {};
+    for (int y = 0; y < height; ++y) {
+      const uint32_t* row = stencil_plane + size_t(y) * TS_TILE_SIZE;
       for (int x = 0; x < width; ++x) {
-        const uint32_t zw = stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
-        if (zw >= kSkyThreshold) continue;
-        const uint32_t st = zw & 0xFFu;
-        stencils[st >> 6] |= uint64_t(1) << (st & 63);
+        const uint32_t zw = row[x];
+        seen[zw < kSkyThreshold ? (zw & 0xFFu) : 256u] = 1;
       }
+    }
+    for (int w = 0; w < 8; ++w) {  // 32 values per compare: their bytes' non-zero bits
+      const __m256i bytes = _mm256_load_si256(reinterpret_cast<const __m256i*>(seen + 32 * w));
+      const uint32_t bits = uint32_t(_mm256_movemask_epi8(_mm256_cmpgt_epi8(bytes, _mm256_setzero_si256())));
+      stencils[w >> 1] |= uint64_t(bits) << (32 * (w & 1));
+    }
   }
   for (int w = 0; w < 4; ++w)
     for (uint64_t bits = stencils[w]; bits; bits &= bits - 1) {

@@ -110,6 +110,13 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
   if (rec) culled_before[0] = stats_.culled_by_clip_planes, culled_before[1] = stats_.culled_by_stencil,
            culled_before[2] = stats_.culled_by_normal_cone;
   uint16_t* list = store_.list(s);
+  // The bounds stage of the whole run at once (eight lights per instruction), when enabled.
+  const bool batched = opt.batched_bounds && opt.cull >= CullMode::Subtile;
+  if (batched) {
+    bounds_kept_.resize(end - begin);
+    bounds_batch_.touches(sc.bounds, sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height, begin, end,
+                          bounds_kept_.data());
+  }
   SubtileLightSummary sum;
   uint32_t cursor = 0;
   uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
@@ -120,7 +127,9 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     for (; i < end && tile_list_[i]->type == t; ++i) {
       const FrameLight& f = *tile_list_[i];
       bool needs_planes = false, needs_stencil = false;
-      switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes, &needs_stencil)) {
+      const int bounds_kept = batched ? int(bounds_kept_[i - begin]) : -1;
+      switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes,
+                               &needs_stencil, bounds_kept)) {
         case kStageBounds: continue;
         case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
         case kStageStencil: ++stats_.culled_by_stencil; continue;

@@ -20,6 +20,8 @@ void TileWorker::beginFrame(const FrameContext& ctx) {
   tile_list_.reserve(total);
   chunk_ends_.clear();
   chunk_ends_.reserve(total + 1);
+  bounds_batch_.reserve(total);
+  bounds_kept_.reserve(total);
   std::fill(key_counts_.begin(), key_counts_.end(), 0);
   stats_ = FrameStats{};
   counters_ = ts_KernelCounters{};
@@ -101,11 +103,21 @@ void TileWorker::cullTile(const RegionBounds* bounds, int x0, int y0, int x1, in
 }
 
 // The same list from the tile's bin (every light in it passes the rectangle test): the exact
-// volume tests only, in the same order, 16 at a time with the next batch prefetched.
-void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile) {
+// volume tests only, in the same order, eight lanes at a time (batched_bounds) or 16 lights at a
+// time with the next batch prefetched.
+void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, int y0, int x1, int y1) {
   tile_list_.clear();
   const FrameLight* const* b = ctx_->bins->begin(tile);
   const FrameLight* const* e = ctx_->bins->end(tile);
+  if (ctx_->options->batched_bounds) {
+    const size_t n = size_t(e - b);
+    bounds_batch_.assign(b, n);
+    bounds_kept_.resize(n);
+    bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
+    for (size_t i = 0; i < n; ++i)
+      if (bounds_kept_[i]) tile_list_.push_back(b[i]);
+    return;
+  }
   for (const FrameLight* const* p = b; p < e; p += 16) {
     const FrameLight* const* q = std::min(e, p + 16);
     for (const FrameLight* const* k = q; k < std::min(e, q + 16); ++k) __builtin_prefetch(*k);
@@ -171,10 +183,11 @@ void TileWorker::renderTile(int index) {
       const int w = std::min(int(TS_TILE_SIZE), g.width - x0), h = std::min(int(TS_TILE_SIZE), g.height - y0);
       const RegionBounds tb = regionBounds(ctx_->setup->camera, g.width, g.height, x0, y0, x0 + w, y0 + h, zmin, zmax);
       if (ctx_->bins)
-        cullTileFromBin(tb, index);
+        cullTileFromBin(tb, index, x0, y0, x0 + w, y0 + h);
       else
         cullTile(&tb, x0, y0, x0 + w, y0 + h);
     }
+    if (opt.batched_bounds && opt.cull >= CullMode::Subtile) bounds_batch_.assign(tile_list_.data(), tile_list_.size());
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
     stats_.cull_tile_ns += nsSince(t0);

@@ -8,6 +8,7 @@
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
+#include "overlay_runtime/light_bounds_batch.h"
 #include "overlay_runtime/local_store.h"
 #include "overlay_runtime/render_options.h"
 #include "overlay_runtime/subtile_scan.h"
@@ -47,7 +48,7 @@ class TileWorker {
   void dmaIn(int x0, int y0);
   void dmaOut(int x0, int y0);
   void cullTile(const RegionBounds* bounds, int x0, int y0, int x1, int y1);
-  void cullTileFromBin(const RegionBounds& bounds, int tile);
+  void cullTileFromBin(const RegionBounds& bounds, int tile, int x0, int y0, int x1, int y1);
   void shadePasses(int tile_x0, int tile_y0);
   /// A subtile pass after culling and classification, ready to run.
   struct PreparedSubtile {
@@ -79,6 +80,8 @@ class TileWorker {
   SubtileScan scans_[8];
   std::vector<const FrameLight*> tile_list_;   // the tile's lights in frame order
   std::vector<size_t> chunk_ends_;             // end of each light pass in tile_list_
+  LightBoundsBatch bounds_batch_;              // the bin's, then tile_list_'s bounds-test inputs
+  std::vector<uint8_t> bounds_kept_;           // their verdicts (the bin's, or a pass's run)
   std::vector<uint64_t> key_counts_;           // subtiles per canonical key (indexed by bits)
   ts_KernelCounters counters_{};
   ts_TileOrigin origin_{};       // the current tile's position origin (kernel_abi.h)

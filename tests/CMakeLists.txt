@@ -50,6 +50,7 @@ catch_discover_tests(unit_tests PROPERTIES TIMEOUT 300)
 add_executable(cull_tests
   test_cull_volume.cpp
   test_cull_cones.cpp
+  test_light_bounds_batch.cpp
 )
 target_link_libraries(cull_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
@@ -78,6 +79,7 @@ add_executable(pipeline_tests
   test_clip_plane_scale.cpp
   test_extension_tables.cpp
   test_light_bins.cpp
+  test_tile_phase_switches.cpp
   embedded_key_set.cpp
 )
 # Every uber render of these tests is repeated in perm mode (pipeline_helpers.h renderUber).

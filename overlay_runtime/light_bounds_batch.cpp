@@ -1,0 +1,145 @@
+// overlay_runtime/light_bounds_batch.cpp — lightTouchesRegion's rectangle and sphere tests in AVX2
+// lanes, each operation the scalar code's own (compiled without FP contraction), in its order.
+#include "overlay_runtime/light_bounds_batch.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tileshade {
+
+namespace {
+
+using V = __m256;
+
+V add(V a, V b) { return _mm256_add_ps(a, b); }
+V sub(V a, V b) { return _mm256_sub_ps(a, b); }
+V mul(V a, V b) { return _mm256_mul_ps(a, b); }
+V splat(float f) { return _mm256_set1_ps(f); }
+// glm::max(x, y) is (x < y) ? y : x and std::max(x, y) the same; max_ps(a, b) is a > b ? a : b.
+V glmMax(V x, V y) { return _mm256_max_ps(y, x); }
+// glm::min(x, y) is (y < x) ? y : x; min_ps(a, b) is a < b ? a : b.
+V glmMin(V x, V y) { return _mm256_min_ps(y, x); }
+V absLanes(V v) { return _mm256_andnot_ps(splat(-0.0f), v); }
+// glm::dot of vec3: tmp = a * b; (tmp.x + tmp.y) + tmp.z.
+V dot3(V ax, V ay, V az, V bx, V by, V bz) { return add(add(mul(ax, bx), mul(ay, by)), mul(az, bz)); }
+V dot3(const glm::vec3& a, V bx, V by, V bz) { return dot3(splat(a.x), splat(a.y), splat(a.z), bx, by, bz); }
+
+// The separating-axis error scale of a region: separatedAlong's kmax (precomputed, or recomputed
+// exactly as separatedAlong does for a hand-made region).
+float cornerL1Max(const RegionBounds& r) {
+  float kmax = r.corner_l1_max;
+  if (!(kmax >= 0.0f) && !std::isnan(kmax)) {
+    auto l1 = [](const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+    kmax = l1(r.corners[0]);
+    for (int k = 1; k < 8; ++k) kmax = std::max(kmax, l1(r.corners[k]));
+  }
+  return kmax;
+}
+
+// cull_volume.cpp's sphereOutside(r, c, rad) in lanes: all ones where it returns true.
+V sphereOutsideLanes(const RegionBounds& r, float kmax, V cx, V cy, V cz, V rad) {
+  const V zero = _mm256_setzero_ps();
+  const V neg_rad = _mm256_xor_ps(rad, splat(-0.0f));
+  V out = zero;
+  for (const glm::vec4& p : r.planes)  // planeDist(p, c) < -rad
+    out = _mm256_or_ps(out, _mm256_cmp_ps(add(dot3(glm::vec3(p), cx, cy, cz), splat(p.w)), neg_rad, _CMP_LT_OQ));
+  // Arvo: d = max(max(aabb_min - c, c - aabb_max), 0); dot(d, d) > rad * rad.
+  const V dx = glmMax(glmMax(sub(splat(r.aabb_min.x), cx), sub(cx, splat(r.aabb_max.x))), zero);
+  const V dy = glmMax(glmMax(sub(splat(r.aabb_min.y), cy), sub(cy, splat(r.aabb_max.y))), zero);
+  const V dz = glmMax(glmMax(sub(splat(r.aabb_min.z), cz), sub(cz, splat(r.aabb_max.z))), zero);
+  out = _mm256_or_ps(out, _mm256_cmp_ps(dot3(dx, dy, dz, dx, dy, dz), mul(rad, rad), _CMP_GT_OQ));
+  // separatedAlong(r, n = c - clamp(c, aabb_min, aabb_max), a = b = c, rad).
+  const V nx = sub(cx, glmMin(glmMax(cx, splat(r.aabb_min.x)), splat(r.aabb_max.x)));
+  const V ny = sub(cy, glmMin(glmMax(cy, splat(r.aabb_min.y)), splat(r.aabb_max.y)));
+  const V nz = sub(cz, glmMin(glmMax(cz, splat(r.aabb_min.z)), splat(r.aabb_max.z)));
+  const V n2 = dot3(nx, ny, nz, nx, ny, nz);
+  V support = dot3(nx, ny, nz, splat(r.corners[0].x), splat(r.corners[0].y), splat(r.corners[0].z));
+  for (int k = 1; k < 8; ++k)
+    support = glmMax(support, dot3(nx, ny, nz, splat(r.corners[k].x), splat(r.corners[k].y), splat(r.corners[k].z)));
+  const V l1c = add(add(absLanes(cx), absLanes(cy)), absLanes(cz));
+  const V err = mul(splat(1e-6f), add(splat(kmax), l1c));  // std::max(l1(a), l1(b)) with a == b
+  const V gap = sub(dot3(nx, ny, nz, cx, cy, cz), support);  // std::min(n.a, n.b) with a == b
+  const V bound = mul(add(rad, err), _mm256_sqrt_ps(n2));
+  const V separated = _mm256_and_ps(_mm256_cmp_ps(n2, zero, _CMP_GT_OQ), _mm256_cmp_ps(gap, bound, _CMP_GT_OQ));
+  return _mm256_or_ps(out, separated);
+}
+
+}  // namespace
+
+void LightBoundsBatch::reserve(size_t n) {
+  for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->reserve(n + 8);
+  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->reserve(n + 8);
+}
+
+void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
+  lights_ = lights;
+  n_ = n;
+  // Every element below n + 8 is written: a load of 8 lanes from any index below n stays inside
+  // and reads defined values (the padding is kScalar, never read back).
+  const size_t padded = n + 8;
+  for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->resize(padded);
+  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->resize(padded);
+  for (size_t i = 0; i < padded; ++i) {
+    kind_[i] = kScalar;
+    cx_[i] = cy_[i] = cz_[i] = rad_[i] = 0.0f;
+    if (i >= n) {
+      rx0_[i] = ry0_[i] = rx1_[i] = ry1_[i] = 0;
+      continue;
+    }
+    const FrameLight& f = *lights[i];
+    rx0_[i] = f.rect_x0, ry0_[i] = f.rect_y0, rx1_[i] = f.rect_x1, ry1_[i] = f.rect_y1;
+    const bool finite = f.cull_inputs_finite >= 0 ? f.cull_inputs_finite == 1 : lightCullInputsFinite(f);
+    if (!finite) continue;  // lightTouchesRegion keeps it (kScalar asks it)
+    if (f.type == TS_LIGHT_POINT) {
+      kind_[i] = kDecidedInLanes;
+      cx_[i] = f.seg_a.x, cy_[i] = f.seg_a.y, cz_[i] = f.seg_a.z, rad_[i] = f.reach;
+    } else if (f.type == TS_LIGHT_SPOT) {
+      kind_[i] = kLanesThenScalar;
+      cx_[i] = f.sphere_center.x, cy_[i] = f.sphere_center.y, cz_[i] = f.sphere_center.z, rad_[i] = f.sphere_radius;
+    }
+  }
+}
+
+void LightBoundsBatch::touches(const RegionBounds& region, int x0, int y0, int x1, int y1, size_t begin, size_t end,
+                               uint8_t* keep) const {
+  // A region whose finiteness is unknown or false: lightTouchesRegion decides every light.
+  const bool lanes_valid = region.inputs_finite == 1;
+  const float kmax = cornerL1Max(region);
+  const __m256i ix0 = _mm256_set1_epi32(x0), iy0 = _mm256_set1_epi32(y0);
+  const __m256i ix1 = _mm256_set1_epi32(x1), iy1 = _mm256_set1_epi32(y1);
+  for (size_t i = begin; i < end; i += 8) {
+    auto load_i = [&](const std::vector<int32_t>& v) {
+      return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(v.data() + i));
+    };
+    // overlapsRect: rect_x0 < x1 && x0 < rect_x1 && rect_y0 < y1 && y0 < rect_y1.
+    const __m256i in_rect = _mm256_and_si256(
+        _mm256_and_si256(_mm256_cmpgt_epi32(ix1, load_i(rx0_)), _mm256_cmpgt_epi32(load_i(rx1_), ix0)),
+        _mm256_and_si256(_mm256_cmpgt_epi32(iy1, load_i(ry0_)), _mm256_cmpgt_epi32(load_i(ry1_), iy0)));
+    const unsigned rect_bits = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(in_rect)));
+    unsigned outside_bits = 0;
+    if (lanes_valid && rect_bits != 0)
+      outside_bits = unsigned(_mm256_movemask_ps(sphereOutsideLanes(region, kmax, _mm256_loadu_ps(cx_.data() + i),
+                                                                    _mm256_loadu_ps(cy_.data() + i),
+                                                                    _mm256_loadu_ps(cz_.data() + i),
+                                                                    _mm256_loadu_ps(rad_.data() + i))));
+    const size_t lanes = std::min<size_t>(8, end - i);
+    for (size_t j = 0; j < lanes; ++j) {
+      uint8_t k = 0;
+      if (rect_bits >> j & 1u) {
+        const int32_t kind = lanes_valid ? kind_[i + j] : kScalar;
+        const bool outside = outside_bits >> j & 1u;
+        if (kind == kDecidedInLanes)
+          k = !outside;
+        else if (kind == kLanesThenScalar)
+          k = !outside && lightTouchesRegion(*lights_[i + j], region);
+        else
+          k = lightTouchesRegion(*lights_[i + j], region);
+      }
+      keep[i + j - begin] = k;
+    }
+  }
+}
+
+}  // namespace tileshade

@@ -1,0 +1,45 @@
+// overlay_runtime/light_bounds_batch.h — the subtile bounds stage for a tile's lights eight at a
+// time: the screen-rectangle and sphere tests of lightTouchesRegion in AVX2 lanes, same decisions.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "overlay_runtime/cull_volume.h"
+#include "overlay_runtime/frame_setup.h"
+
+namespace tileshade {
+
+/// The inputs of the bounds stage for a tile's light list, as structure of arrays (built once
+/// per tile, tested once per subtile). For each light, `touches` gives exactly
+/// `f.overlapsRect(rect) && lightTouchesRegion(f, region)`:
+/// - point lights are decided in the lanes: the screen rectangle, then sphereOutside (region
+///   planes, Arvo, the closest-point axis), with the scalar code's operations in its order
+///   (no contraction, std::max / glm::max operand order), so each lane rounds as the scalar does;
+/// - spot lights: the lanes' sphere test may reject; a survivor goes to lightTouchesRegion for
+///   its cone;
+/// - lines, lights with a non-finite culling input, and every light of a non-finite region go
+///   to lightTouchesRegion.
+/// Test `cull: the batched bounds stage keeps exactly the lights lightTouchesRegion keeps`.
+class LightBoundsBatch {
+ public:
+  /// Takes the culling inputs of lights[0, n) (kept by pointer: they must outlive the batch).
+  void assign(const FrameLight* const* lights, size_t n);
+  /// Room for `n` lights, so assign() allocates nothing during a frame.
+  void reserve(size_t n);
+  /// keep[i - begin] = 1 when lights[i] passes the bounds stage of the region (pixel rectangle
+  /// [x0, x1) x [y0, y1)), else 0, for i in [begin, end).
+  void touches(const RegionBounds& region, int x0, int y0, int x1, int y1, size_t begin, size_t end,
+               uint8_t* keep) const;
+  size_t size() const { return n_; }
+
+ private:
+  enum Kind : int32_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
+  const FrameLight* const* lights_ = nullptr;
+  size_t n_ = 0;
+  // Padded to a multiple of 8: padding lanes are kScalar and never read back.
+  std::vector<float> cx_, cy_, cz_, rad_;
+  std::vector<int32_t> rx0_, ry0_, rx1_, ry1_, kind_;
+};
+
+}  // namespace tileshade

@@ -1,0 +1,217 @@
+// tests/test_light_bounds_batch.cpp — the fast forms of the subtile culling stages give the scalar
+// decisions: the batched bounds (lightTouchesRegion's, at random and where it flips) and the
+// stencil set (a brute-force pass's).
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/light_bounds_batch.h"
+#include "overlay_runtime/subtile_scan.h"
+#include "scene/gbuffer.h"
+#include "tests/cull_test_helpers.h"
+
+using namespace tileshade;
+using namespace tileshade::cull_test;
+
+namespace {
+
+uint8_t scalarKeeps(const FrameLight& f, const Rect& q, const RegionBounds& rb) {
+  return f.overlapsRect(q.x0, q.y0, q.x1, q.y1) && lightTouchesRegion(f, rb);
+}
+
+struct Agreement {
+  size_t compared = 0, kept = 0, disagreements = 0;
+  std::string first;
+};
+
+// Every light of `lights` in runs [begin, end) of several offsets (lanes that start mid-batch).
+void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, const RegionBounds& rb, Agreement* a) {
+  LightBoundsBatch batch;
+  batch.assign(lights.data(), lights.size());
+  const size_t n = lights.size();
+  for (size_t begin : {size_t(0), size_t(3), n / 2}) {
+    if (begin > n) continue;
+    std::vector<uint8_t> keep(n - begin, 2);
+    batch.touches(rb, q.x0, q.y0, q.x1, q.y1, begin, n, keep.data());
+    for (size_t i = begin; i < n; ++i) {
+      const uint8_t want = scalarKeeps(*lights[i], q, rb);
+      ++a->compared;
+      a->kept += want;
+      if (keep[i - begin] != want && a->disagreements++ == 0)
+        a->first = "light " + std::to_string(i) + " type " + std::to_string(lights[i]->type) + ": batch " +
+                   std::to_string(keep[i - begin]) + ", scalar " + std::to_string(want);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the batched bounds stage keeps exactly the lights lightTouchesRegion keeps", "[cull]") {
+  struct Case { bool ortho; glm::dvec3 eye, target; double fov, z_far; };
+  const Case cases[] = {{false, {3.0, 2.0, 10.0}, {0.0, 0.5, 0.0}, 60.0, kFar},
+                        {false, {-40.0, 7.0, 25.0}, {10.0, -3.0, -30.0}, 110.0, 5000.0},
+                        {true, {3.0, 2.0, 10.0}, {0.0, 0.5, 0.0}, 60.0, kFar}};
+  Agreement a;
+  Rng rng(2026);
+  for (const Case& c : cases) {
+    const View v = makeView(c.ortho, c.eye, c.target, c.fov, c.z_far);
+    for (int ri = 0; ri < 60; ++ri) {
+      const Rect q = randomRect(rng, v);
+      const std::array<glm::dvec3, 8> corners = exactCorners(v, q);
+      LightList list;
+      for (int i = 0; i < 203; ++i) {  // not a multiple of 8: a partial last batch
+        const glm::dvec3 anchor = uniInt(rng, 0, 1) ? corners[size_t(uniInt(rng, 0, 7))] : position(v, randomSample(rng, q));
+        list.lights.push_back(randomLight(rng, v, anchor));
+      }
+      FrameSetup fs;
+      std::string err;
+      REQUIRE(prepareFrame(v.g, list, &fs, &err, /*camera_cull=*/false));
+      std::vector<const FrameLight*> lights;
+      for (const auto& per_type : fs.lights)
+        for (const FrameLight& f : per_type) lights.push_back(&f);
+      const RegionBounds rb = regionBounds(fs.camera, kW, kH, q.x0, q.y0, q.x1, q.y1, q.zmin, q.zmax);
+      compareAll(lights, q, rb, &a);
+    }
+  }
+  INFO(a.first);
+  CHECK(a.disagreements == 0);
+  // Both outcomes are exercised in quantity.
+  CHECK(a.kept > a.compared / 10);
+  CHECK(a.compared - a.kept > a.compared / 10);
+}
+
+TEST_CASE("the batched bounds stage agrees with lightTouchesRegion at the radius where it flips", "[cull]") {
+  // Point lights, for which the lanes decide alone: find by bisection the float radius where the
+  // scalar test starts to keep the light, then compare the ulps around it, where a single
+  // rounding difference of the lanes would show.
+  const View v = makeView(false);
+  Rng rng(77);
+  Agreement a;
+  size_t flips = 0;
+  for (int ri = 0; ri < 80; ++ri) {
+    const Rect q = randomRect(rng, v);
+    const RegionBounds rb = regionBounds(v.rel, kW, kH, q.x0, q.y0, q.x1, q.y1, q.zmin, q.zmax);
+    std::vector<FrameLight> owned;
+    for (int li = 0; li < 16; ++li) {
+      FrameLight f;
+      f.type = TS_LIGHT_POINT;
+      const glm::vec3 dir = glm::vec3(unitVec(rng));
+      f.seg_a = f.seg_b = f.sphere_center = rb.center + dir * rb.radius * float(uni(rng, 1.05, 4.0));
+      f.cull_inputs_finite = 1;
+      f.rect_x0 = 0, f.rect_y0 = 0, f.rect_x1 = kW, f.rect_y1 = kH;
+      float lo = 0.0f, hi = 4.0f * rb.radius + glm::length(f.seg_a - rb.center);
+      auto keeps = [&](float r) {
+        f.reach = f.sphere_radius = r;
+        return lightTouchesRegion(f, rb);
+      };
+      if (keeps(lo) || !keeps(hi)) continue;
+      for (int it = 0; it < 200 && std::nextafter(lo, hi) < hi; ++it) {
+        const float mid = lo + (hi - lo) * 0.5f;
+        (keeps(mid) ? hi : lo) = mid;
+      }
+      ++flips;
+      float r = lo;
+      for (int k = 0; k < 4; ++k) r = std::nextafter(r, 0.0f);
+      for (int k = 0; k < 9; ++k, r = std::nextafter(r, 1e30f)) {
+        f.reach = f.sphere_radius = r;
+        owned.push_back(f);
+      }
+    }
+    std::vector<const FrameLight*> lights;
+    for (const FrameLight& f : owned) lights.push_back(&f);
+    compareAll(lights, q, rb, &a);
+  }
+  INFO(a.first);
+  CHECK(flips > 500);
+  CHECK(a.disagreements == 0);
+  CHECK(a.kept > a.compared / 4);
+  CHECK(a.compared - a.kept > a.compared / 4);
+}
+
+TEST_CASE("the batched bounds stage leaves non-finite lights and regions to lightTouchesRegion", "[cull]") {
+  const View v = makeView(false);
+  const Rect q{640, 320, 672, 336, depthAt(v, 5.0), depthAt(v, 8.0)};
+  RegionBounds rb = bounds(v, q);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::vector<FrameLight> owned;
+  for (const uint8_t type : {uint8_t(TS_LIGHT_POINT), uint8_t(TS_LIGHT_SPOT), uint8_t(TS_LIGHT_LINE)})
+    for (const glm::vec3 c : {glm::vec3(1e5f), glm::vec3(nan, 0, 0), glm::vec3(0, inf, 0), glm::vec3(3e38f, 3e38f, -3e38f),
+                              rb.center}) {
+      for (const int8_t finite_flag : {int8_t(-1), int8_t(0), int8_t(1)}) {
+        FrameLight f;
+        f.type = type;
+        f.seg_a = f.sphere_center = c;
+        f.seg_b = c + glm::vec3(1, 0, 0);
+        f.reach = f.sphere_radius = 1.0f;
+        f.spot_axis = glm::vec3(0, 0, 1);
+        f.spot_cos_outer = 0.9f, f.spot_sin_outer = std::sqrt(1.0f - 0.81f);
+        f.rect_x0 = 0, f.rect_y0 = 0, f.rect_x1 = kW, f.rect_y1 = kH;
+        // -1: computed per test; 0/1 as prepareFrame would set it (1 only when it is true).
+        f.cull_inputs_finite = finite_flag == 1 && !lightCullInputsFinite(f) ? int8_t(0) : finite_flag;
+        owned.push_back(f);
+      }
+    }
+  std::vector<const FrameLight*> lights;
+  for (const FrameLight& f : owned) lights.push_back(&f);
+  Agreement a;
+  compareAll(lights, q, rb, &a);
+  rb.inputs_finite = -1;  // a hand-made region
+  rb.corner_l1_max = -1.0f;
+  compareAll(lights, q, rb, &a);
+  rb.center.x = nan;  // a non-finite one
+  rb.inputs_finite = 0;
+  compareAll(lights, q, rb, &a);
+  INFO(a.first);
+  CHECK(a.disagreements == 0);
+  CHECK(a.kept > 0);
+}
+
+TEST_CASE("a subtile's stencil queries equal a brute-force pass over its live pixels", "[cull]") {
+  // The stencil stage's set of values (subtile_scan.cpp), on a local-store Z plane (stride 64)
+  // of random stencils with sky pixels and partial subtiles, against every mask.
+  Rng rng(5);
+  std::vector<uint32_t> z(size_t(TS_TILE_SIZE) * TS_TILE_SIZE);
+  size_t checked = 0, all_true = 0, all_false = 0;
+  for (int round = 0; round < 40; ++round) {
+    const int distinct = uniInt(rng, 1, round % 4 == 0 ? 200 : 4);
+    std::vector<uint32_t> values(static_cast<size_t>(distinct));
+    for (uint32_t& v : values) v = uint32_t(uniInt(rng, 0, 255));
+    for (uint32_t& w : z)
+      w = uniInt(rng, 0, 5) == 0 ? kSkyThreshold + uint32_t(uniInt(rng, 0, 255))
+                                 : (uint32_t(uniInt(rng, 0, 0xFFFF)) << 8) | values[size_t(uniInt(rng, 0, distinct - 1))];
+    SubtileScan sc;
+    sc.width = round % 3 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_W)) : int(TS_SUBTILE_W);
+    sc.height = round % 5 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_H)) : int(TS_SUBTILE_H);
+    sc.stencil_plane = z.data() + (round & 1) * TS_SUBTILE_W;
+    uint32_t st_or = 0;
+    for (int y = 0; y < sc.height; ++y)
+      for (int x = 0; x < sc.width; ++x) {
+        const uint32_t w = sc.stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
+        if (w < kSkyThreshold) st_or |= w & 0xFFu;
+      }
+    sc.stencil_or = uint8_t(st_or);
+    for (int mask = 1; mask < 256; ++mask) {
+      bool any = false, all = true;
+      for (int y = 0; y < sc.height; ++y)
+        for (int x = 0; x < sc.width; ++x) {
+          const uint32_t w = sc.stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
+          if (w >= kSkyThreshold) continue;
+          const bool match = (w & uint32_t(mask)) != 0;
+          any |= match;
+          all &= match;
+        }
+      INFO("round " << round << " mask " << mask);
+      REQUIRE(sc.stencilAnyMatch(uint8_t(mask)) == any);
+      if (any) REQUIRE(sc.stencilAllMatch(uint8_t(mask)) == all);  // the stage asks only then
+      ++checked;
+      all_true += any && all;
+      all_false += any && !all;
+    }
+  }
+  CHECK(all_true > checked / 20);
+  CHECK(all_false > checked / 20);
+}

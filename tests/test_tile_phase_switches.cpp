@@ -1,0 +1,54 @@
+// tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds)
+// render the same bits and the same light lists as the frame without them.
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/frame_renderer.h"
+#include "scene/default_scene.h"
+
+using namespace tileshade;
+
+namespace {
+
+struct Frame {
+  HdrImage image;
+  FrameStats stats;
+};
+
+Frame renderWith(const Scene& s, const RenderOptions& o) {
+  std::string err;
+  auto r = FrameRenderer::create(o, &err);
+  REQUIRE(r);
+  Frame f;
+  REQUIRE(r->render(s.gbuffer, s.lights, &f.image, &f.stats, &err));
+  return f;
+}
+
+void requireSameFrame(const Frame& a, const Frame& b) {
+  CHECK(a.image.rgba == b.image.rgba);
+  CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
+  CHECK(a.stats.subtile_light_refs == b.stats.subtile_light_refs);
+  CHECK(a.stats.culled_by_clip_planes == b.stats.culled_by_clip_planes);
+  CHECK(a.stats.culled_by_stencil == b.stats.culled_by_stencil);
+  CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
+  CHECK(a.stats.subtiles_per_key == b.stats.subtiles_per_key);
+}
+
+}  // namespace
+
+TEST_CASE("batched tile and subtile bounds render the same bits and light lists as one light at a time", "[pipeline]") {
+  // 213x147: partial tiles on both edges; 2048 lights of every type.
+  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 5});
+    for (const CullMode cull : {CullMode::Subtile, CullMode::Full}) {
+      RenderOptions on, off;
+      on.cull = off.cull = cull;
+      off.batched_bounds = false;
+      INFO(w << "x" << h << " cull " << int(cull));
+      const Frame a = renderWith(s, on), b = renderWith(s, off);
+      requireSameFrame(a, b);
+      CHECK(a.stats.subtile_light_refs < a.stats.tile_light_refs * 8);  // the stage really culls
+    }
+  }
+}
