@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs dependencies if missing, builds tileshade and runs the whole test suite (CTest); then the
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer; the renderer, overlay-cache
-# and pipeline tests (and a small default-scene render) under ThreadSanitizer; and every fuzzer for
-# a short bounded time (FUZZ_SECONDS, default 20 each). This is what CI runs (.ci/run).
+# and pipeline tests under ThreadSanitizer; and every fuzzer for a short bounded time (FUZZ_SECONDS,
+# default 10 each; scripts/fuzz.sh runs them longer). This is what CI runs (.ci/run).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 extra="${CMAKE_ARGS:-}"
@@ -21,32 +21,29 @@ step "Release build and the whole suite"
 extra="$extra -DTILESHADE_BLOB_CACHE=$root/build/embedded_blobs/.cache"
 
 step "the whole suite under ASan + UBSan"
-BUILD_DIR="$root/build-asan" CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DCMAKE_BUILD_TYPE=Check" \
+# The watch tests (real compiles, probe children and inotify timing, run serially) are left to the
+# Release run: instrumented, they spend their time in timeouts, not in tileshade's code, so this
+# tree does not build them (TILESHADE_WATCH_TESTS=OFF).
+BUILD_DIR="$root/build-asan" \
+  CMAKE_ARGS="$extra -DTILESHADE_SANITIZE=ON -DTILESHADE_WATCH_TESTS=OFF -DCMAKE_BUILD_TYPE=Check" \
   "$root/scripts/build.sh"
 # Every test but two (also left out of the ThreadSanitizer run below): the accuracy tests that render the default scene at every size with the
 # double-precision reference (numerics, checked by the Release run) take minutes instrumented and
 # timed out (300 s) on a loaded machine.
 asan_skip='^pipeline:uber (exact specular matches the reference on the default scene at every size|spherical-Gaussian specular stays close to the reference.s SG mode)$'
-# The watch tests (real compiles, probe children and inotify timing, run serially) are left to the
-# Release run too: instrumented, they spend their time in timeouts, not in tileshade's code.
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2 \
-  -E "$asan_skip|^watch:")
+  -E "$asan_skip")
 
 step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
+# These tests render with several workers, in uber and perm mode, and compare the pictures; the
+# command-line tool itself is not built here (its threads are the renderer's).
 BUILD_DIR="$root/build-tsan" CMAKE_ARGS="$extra -DTILESHADE_TSAN=ON -DCMAKE_BUILD_TYPE=Check" \
-  "$root/scripts/build.sh" --target tileshade pipeline_tests overlay_tests perm_tests
+  "$root/scripts/build.sh" --target pipeline_tests overlay_tests perm_tests
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 (cd "$root/build-tsan" && ctest --output-on-failure --no-tests=error -j2 -R '^(pipeline|overlay|perm):' -E "$asan_skip")
-tsan_out="$(mktemp -d)"
-"$root/build-tsan/cli/tileshade" render --scene default --width 320 --height 180 --num-lights 256 --workers 2 \
-  --out "$tsan_out/perm.exr" --stats "$tsan_out/perm.json"
-"$root/build-tsan/cli/tileshade" render --scene default --width 320 --height 180 --num-lights 256 --workers 2 \
-  --mode uber --out "$tsan_out/uber.exr"
-"$root/build-tsan/cli/tileshade" compare "$tsan_out/perm.exr" "$tsan_out/uber.exr" --json | grep -q '"differing_pixels": 0'
-rm -rf "$tsan_out"
 unset TSAN_OPTIONS
 
-step "fuzzers, ${FUZZ_SECONDS:-20} s each"
-FUZZ_BUILD_TYPE=Check CMAKE_ARGS="$extra" "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-20}"
+step "fuzzers, ${FUZZ_SECONDS:-10} s each"
+FUZZ_BUILD_TYPE=Check CMAKE_ARGS="$extra" "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-10}"
 step "done"

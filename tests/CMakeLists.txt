@@ -248,7 +248,11 @@ add_test(NAME "import: import-scene command line: exit codes, messages, no parti
 set_tests_properties("import: import-scene command line: exit codes, messages, no partial output, views"
                      PROPERTIES TIMEOUT 120)
 
-# `tileshade watch` end to end (real inotify, compiles, probe children, signals).
+# `tileshade watch` end to end (real inotify, compiles, probe children, signals). The sanitizer
+# tree of scripts/run_tests.sh leaves them out (TILESHADE_WATCH_TESTS=OFF): instrumented, they
+# spend their time in timeouts.
+option(TILESHADE_WATCH_TESTS "Build the watch tests" ON)
+if(TILESHADE_WATCH_TESTS)
 add_executable(watch_tests
   test_watch.cpp
   test_watch_live.cpp
@@ -258,3 +262,4 @@ target_compile_definitions(watch_tests PRIVATE TILESHADE_BUILD_TOOL="$<TARGET_FI
                                                TILESHADE_EXE="$<TARGET_FILE:tileshade>")
 add_dependencies(watch_tests tileshade tileshade-build)
 catch_discover_tests(watch_tests TEST_PREFIX "watch: " PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
