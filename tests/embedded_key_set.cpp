@@ -17,7 +17,7 @@ std::shared_ptr<const Catalog> embeddedKeySetCatalog() {
       REQUIRE(k);
       keys.push_back(*k);
     }
-    REQUIRE(keys.size() >= 10);
+    REQUIRE(keys.size() >= 4);  // a few supersets per specular mode (scripts/update_default_keys.sh)
     auto c = test::loadCatalog(test::buildCatalogDir("embedded_key_set_avx2", keys, KernelIsa::Avx2));
     if (cpuSupports(KernelIsa::Avx512))
       test::loadCatalog(test::buildCatalogDir("embedded_key_set_avx512", keys, KernelIsa::Avx512), c);

@@ -157,13 +157,16 @@ struct SwitchCounts {
   bool operator==(const SwitchCounts&) const = default;
 };
 
-// One worker (tiles in a fixed order, so overlay counts repeat) and an overlay area of a few kernels.
+// One worker (tiles in a fixed order, so overlay counts repeat) and an overlay area of a few kernels:
+// the default frame at 1280x720 resolves its subtiles to the embedded set's three kernels per mode
+// and the übershader; at 40,000 bytes both grouping and resident-superset substitution change the
+// overlay's counts of that frame (at 25,000 or 30,000 one of them does not).
 SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
-  static const tileshade::Scene scene = tileshade::makeDefaultScene({320, 180, 300, 7});
+  static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   tileshade::RenderOptions ro;
   ro.mode = tileshade::RenderMode::Perm;
   ro.workers = 1;
-  ro.overlay_bytes = 25000;
+  ro.overlay_bytes = 40000;
   auto catalog = std::make_shared<tileshade::Catalog>();
   catalog->addEmbedded();
   ro.catalog = catalog;
@@ -180,10 +183,10 @@ SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
 }
 
 SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
-  static const tileshade::Scene scene = tileshade::makeDefaultScene({320, 180, 300, 7});
+  static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   api::RendererOptions o;
   o.workers = 1;
-  o.overlay_bytes = 25000;
+  o.overlay_bytes = 40000;
   set(&o);
   std::string err;
   auto r = api::Renderer::create(o, api::Catalog::embedded(), &err);
