@@ -85,7 +85,7 @@ add_executable(tileshade-build build_main.cpp)
 target_link_libraries(tileshade-build PRIVATE ts_build_tool ts_runtime)
 set_target_properties(tileshade-build PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/build_tools)
 # Embedded catalog (include/tileshade/embedded_blobs.h): the übershaders of both specular modes plus the
-# default scene's keys merged by `build --max-keys 8` (permutations/default_scene_keys.txt), for both ISAs, so the
+# default scene's keys merged by `build --max-keys 3` (permutations/default_scene_keys.txt), for both ISAs, so the
 # default `--mode perm` has specialised kernels without a --permutations directory.
 file(STRINGS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt default_keys ENCODING UTF-8 REGEX "^[A-Za-z]")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/permutations/default_scene_keys.txt)

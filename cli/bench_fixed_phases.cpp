@@ -28,10 +28,11 @@ bool isFixedPhase(const PhaseColumn& p) { return p.field != &FrameStats::shade_n
 }  // namespace
 
 bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catalog, long long frames,
-                        std::string* err) {
+                        const KernelIsa* isa, std::string* err) {
   std::vector<BenchConfig> configs;
   auto add = [&](const char* name, auto tweak) {
     RenderOptions o;
+    if (isa) o.isa = *isa, o.isa_forced = true;
     tweak(o);
     configs.push_back({name, &scene, o, 0});
   };

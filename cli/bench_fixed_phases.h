@@ -10,7 +10,8 @@
 namespace tileshade::cli {
 
 /// Prints the table; catalog may be null (then no perm row). False only when a frame fails.
+/// isa: the kernels' ISA for every row (nullptr: the best this CPU runs).
 bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catalog, long long frames,
-                        std::string* err);
+                        const KernelIsa* isa, std::string* err);
 
 }  // namespace tileshade::cli

@@ -63,12 +63,14 @@ bool loadKeySetRows(const std::string& list, bool trust_permissions, std::vector
   return true;
 }
 
-bool runKeySetBench(const Scene& scene, const std::vector<KeySetRow>& rows, long long frames, std::string* err) {
+bool runKeySetBench(const Scene& scene, const std::vector<KeySetRow>& rows, long long frames, const KernelIsa* isa_choice,
+                    std::string* err) {
   std::vector<BenchConfig> configs;
   RenderOptions uber;
+  if (isa_choice) uber.isa = *isa_choice, uber.isa_forced = true;
   configs.push_back({"uber", &scene, uber, 0});
   for (const KeySetRow& r : rows) {
-    RenderOptions perm;
+    RenderOptions perm = uber;
     perm.mode = RenderMode::Perm;
     perm.catalog = r.catalog;
     configs.push_back({r.label, &scene, perm, 0});

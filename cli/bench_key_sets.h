@@ -22,6 +22,8 @@ struct KeySetRow {
 bool loadKeySetRows(const std::string& list, bool trust_permissions, std::vector<KeySetRow>* rows, std::string* err);
 
 /// Measures uber and every row interleaved (`frames` rounds after a cold frame) and prints the table.
-bool runKeySetBench(const Scene& scene, const std::vector<KeySetRow>& rows, long long frames, std::string* err);
+/// isa: the kernels' ISA for every row (nullptr: the best this CPU runs).
+bool runKeySetBench(const Scene& scene, const std::vector<KeySetRow>& rows, long long frames, const KernelIsa* isa,
+                    std::string* err);
 
 }  // namespace tileshade::cli

@@ -145,6 +145,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
   spec.options.push_back({"key-sets", "A,B,...", "only the key-set table: 'embedded' and catalog directories (e.g. `build --max-keys N` outputs) side by side with uber: keys, blobs, kernels, hit rate, frame time"});
   spec.options.push_back({"fixed-phases", "", "only the fixed-phase table: each phase's share of worker time with the batched subtile bounds on and off, interleaved (perm row with a catalog)"});
+  spec.options.push_back({"isa", "ISA", "--key-sets, --fixed-phases: kernel ISA of every row, " + isaNameList() + " (default: the best this CPU runs)"});
   spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
@@ -171,6 +172,12 @@ int runBench(const Argv& argv) {
   if (args.has("key-sets") && !loadKeySetRows(args.get("key-sets"), args.has("trust-catalog"), &key_set_rows, &err))
     return fail("bench", err);
 
+  KernelIsa isa_choice{};
+  if (args.has("isa") && !parseIsa(args.get("isa"), &isa_choice))
+    return fail("bench", "unknown --isa '" + args.get("isa") + "' (" + isaNameList() + ")");
+  if (args.has("isa") && !args.has("key-sets") && !args.has("fixed-phases"))
+    return fail("bench", "--isa applies to --key-sets and --fixed-phases only (the other tables have their ISA rows)");
+  const KernelIsa* isa = args.has("isa") ? &isa_choice : nullptr;
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
   const std::shared_ptr<const Catalog> recording_catalog = have == BenchCatalog::Loaded ? catalog : nullptr;
@@ -179,11 +186,11 @@ int runBench(const Argv& argv) {
     return 0;
   }
   if (args.has("key-sets")) {
-    if (!runKeySetBench(scene, key_set_rows, frames, &err)) return fail("bench", err);
+    if (!runKeySetBench(scene, key_set_rows, frames, isa, &err)) return fail("bench", err);
     return 0;
   }
   if (args.has("fixed-phases")) {
-    if (!runFixedPhaseBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
+    if (!runFixedPhaseBench(scene, recording_catalog, frames, isa, &err)) return fail("bench", err);
     return 0;
   }
   if (args.has("recording-only")) {

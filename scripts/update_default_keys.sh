@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates permutations/default_scene_keys.txt, the key set embedded in the tileshade executable:
 # the built-in default scene's profiled keys per specular mode, merged by
-# `tileshade-build build --max-keys N` (default 8) into N supersets per mode, so that the kernels a
-# default frame resolves to fit one worker's default overlay area (hit rate: benchmarks/key_sets.sh).
+# `tileshade-build build --max-keys N` (default 3) into N supersets per mode, so that the kernels a
+# default frame resolves to fit one worker's default overlay area on every ISA (avx2's blobs are
+# about twice avx512's; hit rate: benchmarks/key_sets.sh, `bench --key-sets --isa avx2`).
 #   usage: scripts/update_default_keys.sh [N]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 tool="$root/build/build_tools/tileshade-build"
-n="${1:-8}"
+n="${1:-3}"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 "$tool" build --profile default --spec both --max-keys "$n" --isa avx512 --out "$tmp/out" --cache "$tmp/cache" \
   -j 2 >"$tmp/log" 2>&1 || { cat "$tmp/log" >&2; exit 1; }
