@@ -26,6 +26,7 @@ add_library(ts_runtime STATIC
   tile_worker.cpp
   uber_kernels.cpp
 )
-# Its lanes must round as the scalar lightTouchesRegion does: no multiply-add contraction.
-set_source_files_properties(light_bounds_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The batch's lanes must round as the scalar lightTouchesRegion does: neither file contracts a
+# multiply and an add into one (a future a * b + c in cull_volume.cpp would otherwise fuse there alone).
+set_source_files_properties(light_bounds_batch.cpp cull_volume.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(ts_runtime PUBLIC ts_scene ts_permutations ts_uber_kernels ts_args Threads::Threads)

@@ -264,6 +264,11 @@ bool lightCullInputsFinite(const FrameLight& light) {
          finite(light.sphere_radius) && finite(light.margin);
 }
 
+bool spotConeTouchesRegion(const FrameLight& light, const RegionBounds& region) {
+  return !(light.spot_cos_outer > 0.0f && finite(light.spot_axis) && finite(light.spot_cos_outer) &&
+           finite(light.spot_sin_outer) && coneOutside(light, region));
+}
+
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region) {
   // The finiteness of each side is computed once when it was made (prepareFrame, regionBounds).
   const bool light_finite =
@@ -274,11 +279,7 @@ bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region) {
     case TS_LIGHT_POINT:
       return !sphereOutside(region, light.seg_a, light.reach);
     case TS_LIGHT_SPOT:
-      if (sphereOutside(region, light.sphere_center, light.sphere_radius)) return false;
-      if (light.spot_cos_outer > 0.0f && finite(light.spot_axis) && finite(light.spot_cos_outer) &&
-          finite(light.spot_sin_outer) && coneOutside(light, region))
-        return false;
-      return true;
+      return !sphereOutside(region, light.sphere_center, light.sphere_radius) && spotConeTouchesRegion(light, region);
     case TS_LIGHT_LINE:
       return !capsuleOutside(region, light.seg_a, light.seg_b, light.reach);
     default:

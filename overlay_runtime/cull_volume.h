@@ -37,6 +37,11 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
 /// region's corners (each one conservative on its own). NaN or Inf in any input keeps the light.
 bool lightTouchesRegion(const FrameLight& light, const RegionBounds& region);
 
+/// The rest of lightTouchesRegion for a spot light whose culling inputs and region are finite and
+/// whose bounding sphere the region does not exclude: false when its cone does (LightBoundsBatch
+/// calls it after the sphere test in its lanes).
+bool spotConeTouchesRegion(const FrameLight& light, const RegionBounds& region);
+
 /// Every float of the light's culling volumes (segment, sphere, reach, margin) is finite.
 bool lightCullInputsFinite(const FrameLight& light);
 

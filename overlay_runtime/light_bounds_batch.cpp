@@ -133,7 +133,7 @@ void LightBoundsBatch::touches(const RegionBounds& region, int x0, int y0, int x
         if (kind == kDecidedInLanes)
           k = !outside;
         else if (kind == kLanesThenScalar)
-          k = !outside && lightTouchesRegion(*lights_[i + j], region);
+          k = !outside && spotConeTouchesRegion(*lights_[i + j], region);
         else
           k = lightTouchesRegion(*lights_[i + j], region);
       }

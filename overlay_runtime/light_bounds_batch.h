@@ -16,8 +16,8 @@ namespace tileshade {
 /// - point lights are decided in the lanes: the screen rectangle, then sphereOutside (region
 ///   planes, Arvo, the closest-point axis), with the scalar code's operations in its order
 ///   (no contraction, std::max / glm::max operand order), so each lane rounds as the scalar does;
-/// - spot lights: the lanes' sphere test may reject; a survivor goes to lightTouchesRegion for
-///   its cone;
+/// - spot lights: the lanes' sphere test may reject; a survivor goes on to spotConeTouchesRegion
+///   (the cone tests of lightTouchesRegion);
 /// - lines, lights with a non-finite culling input, and every light of a non-finite region go
 ///   to lightTouchesRegion.
 /// Test `cull: the batched bounds stage keeps exactly the lights lightTouchesRegion keeps`.

@@ -33,7 +33,7 @@ BUILD_DIR="$root/build-asan" \
 asan_skip='^pipeline:uber (exact specular matches the reference on the default scene at every size|spherical-Gaussian specular stays close to the reference.s SG mode)$'
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --no-tests=error -j2 \
-  -E "$asan_skip")
+  -E "$asan_skip|^watch:")  # ^watch: as well, for a tree configured before the option existed
 
 step "ThreadSanitizer: renderer, overlay cache, pipeline and perm tests"
 # These tests render with several workers, in uber and perm mode, and compare the pictures; the

@@ -157,16 +157,21 @@ struct SwitchCounts {
   bool operator==(const SwitchCounts&) const = default;
 };
 
-// One worker (tiles in a fixed order, so overlay counts repeat) and an overlay area of a few kernels:
-// the default frame at 1280x720 resolves its subtiles to the embedded set's three kernels per mode
-// and the übershader; at 40,000 bytes both grouping and resident-superset substitution change the
-// overlay's counts of that frame (at 25,000 or 30,000 one of them does not).
+// One worker (tiles in a fixed order, so overlay counts repeat), the avx2 kernels (every host
+// runs them, so the counts do not depend on the CPU) and an overlay area of a few kernels: the
+// default frame at 1280x720 resolves its subtiles to the embedded set's three kernels per mode and
+// the übershader; at kSwitchOverlayBytes both grouping and resident-superset substitution change
+// the overlay's counts of that frame (a value found by trying: at 45,000-60,000 one of them does not).
+constexpr size_t kSwitchOverlayBytes = 70000;
+
 SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
   static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   tileshade::RenderOptions ro;
   ro.mode = tileshade::RenderMode::Perm;
   ro.workers = 1;
-  ro.overlay_bytes = 40000;
+  ro.isa = tileshade::KernelIsa::Avx2;
+  ro.isa_forced = true;
+  ro.overlay_bytes = kSwitchOverlayBytes;
   auto catalog = std::make_shared<tileshade::Catalog>();
   catalog->addEmbedded();
   ro.catalog = catalog;
@@ -186,7 +191,8 @@ SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
   static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   api::RendererOptions o;
   o.workers = 1;
-  o.overlay_bytes = 40000;
+  o.isa = "avx2";
+  o.overlay_bytes = kSwitchOverlayBytes;
   set(&o);
   std::string err;
   auto r = api::Renderer::create(o, api::Catalog::embedded(), &err);

@@ -33,11 +33,15 @@ void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, con
   LightBoundsBatch batch;
   batch.assign(lights.data(), lights.size());
   const size_t n = lights.size();
-  for (size_t begin : {size_t(0), size_t(3), n / 2}) {
-    if (begin > n) continue;
-    std::vector<uint8_t> keep(n - begin, 2);
-    batch.touches(rb, q.x0, q.y0, q.x1, q.y1, begin, n, keep.data());
-    for (size_t i = begin; i < n; ++i) {
+  for (auto [begin, end] : {std::pair{size_t(0), n}, std::pair{size_t(3), n}, std::pair{n / 2, n},
+                            std::pair{size_t(1), n > 5 ? n - 5 : n}, std::pair{n / 3, n / 3 + 9}}) {
+    end = std::min(end, n);
+    if (begin > end) continue;
+    std::vector<uint8_t> keep(end - begin + 8, 2);  // 8 guard bytes past the run must stay 2
+    batch.touches(rb, q.x0, q.y0, q.x1, q.y1, begin, end, keep.data());
+    for (size_t g = end - begin; g < keep.size(); ++g)
+      if (keep[g] != 2 && a->disagreements++ == 0) a->first = "wrote past the run's end";
+    for (size_t i = begin; i < end; ++i) {
       const uint8_t want = scalarKeeps(*lights[i], q, rb);
       ++a->compared;
       a->kept += want;
@@ -85,9 +89,10 @@ TEST_CASE("the batched bounds stage keeps exactly the lights lightTouchesRegion 
 }
 
 TEST_CASE("the batched bounds stage agrees with lightTouchesRegion at the radius where it flips", "[cull]") {
-  // Point lights, for which the lanes decide alone: find by bisection the float radius where the
-  // scalar test starts to keep the light, then compare the ulps around it, where a single
-  // rounding difference of the lanes would show.
+  // Point lights (the lanes decide alone) and spot lights (the lanes' sphere test, then the scalar
+  // cone; a spot with a half-angle of 90 degrees or more has no cone test): find by bisection the
+  // float radius where the scalar test starts to keep the light, then compare the ulps around it,
+  // where a single rounding difference of the lanes would show.
   const View v = makeView(false);
   Rng rng(77);
   Agreement a;
@@ -98,9 +103,11 @@ TEST_CASE("the batched bounds stage agrees with lightTouchesRegion at the radius
     std::vector<FrameLight> owned;
     for (int li = 0; li < 16; ++li) {
       FrameLight f;
-      f.type = TS_LIGHT_POINT;
+      f.type = li % 3 == 0 ? TS_LIGHT_POINT : TS_LIGHT_SPOT;
+      f.spot_cos_outer = li % 3 == 2 ? 0.8f : -1.0f, f.spot_sin_outer = li % 3 == 2 ? 0.6f : 0.0f;
       const glm::vec3 dir = glm::vec3(unitVec(rng));
       f.seg_a = f.seg_b = f.sphere_center = rb.center + dir * rb.radius * float(uni(rng, 1.05, 4.0));
+      f.spot_axis = glm::normalize(glm::vec3(unitVec(rng)) * 0.3f - dir);  // roughly towards the region
       f.cull_inputs_finite = 1;
       f.rect_x0 = 0, f.rect_y0 = 0, f.rect_x1 = kW, f.rect_y1 = kH;
       float lo = 0.0f, hi = 4.0f * rb.radius + glm::length(f.seg_a - rb.center);
@@ -132,32 +139,38 @@ TEST_CASE("the batched bounds stage agrees with lightTouchesRegion at the radius
   CHECK(a.compared - a.kept > a.compared / 4);
 }
 
-TEST_CASE("the batched bounds stage leaves non-finite lights and regions to lightTouchesRegion", "[cull]") {
+TEST_CASE("the batched bounds stage agrees with lightTouchesRegion on non-finite and overflowing inputs", "[cull]") {
   const View v = makeView(false);
   const Rect q{640, 320, 672, 336, depthAt(v, 5.0), depthAt(v, 8.0)};
   RegionBounds rb = bounds(v, q);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   std::vector<FrameLight> owned;
+  const glm::vec3 centres[] = {glm::vec3(1e5f), glm::vec3(nan, 0, 0), glm::vec3(0, inf, 0),
+                               glm::vec3(3e38f, 3e38f, -3e38f), glm::vec3(1e38f, -2e37f, 5e37f),
+                               glm::vec3(-1e30f, 1e30f, 1e29f), rb.center};
+  // Reaches whose square or sums overflow: Inf and NaN inside the plane, Arvo and axis tests.
+  const float reaches[] = {1.0f, 3e19f, 2e38f};
   for (const uint8_t type : {uint8_t(TS_LIGHT_POINT), uint8_t(TS_LIGHT_SPOT), uint8_t(TS_LIGHT_LINE)})
-    for (const glm::vec3 c : {glm::vec3(1e5f), glm::vec3(nan, 0, 0), glm::vec3(0, inf, 0), glm::vec3(3e38f, 3e38f, -3e38f),
-                              rb.center}) {
-      for (const int8_t finite_flag : {int8_t(-1), int8_t(0), int8_t(1)}) {
-        FrameLight f;
-        f.type = type;
-        f.seg_a = f.sphere_center = c;
-        f.seg_b = c + glm::vec3(1, 0, 0);
-        f.reach = f.sphere_radius = 1.0f;
-        f.spot_axis = glm::vec3(0, 0, 1);
-        f.spot_cos_outer = 0.9f, f.spot_sin_outer = std::sqrt(1.0f - 0.81f);
-        f.rect_x0 = 0, f.rect_y0 = 0, f.rect_x1 = kW, f.rect_y1 = kH;
-        // -1: computed per test; 0/1 as prepareFrame would set it (1 only when it is true).
-        f.cull_inputs_finite = finite_flag == 1 && !lightCullInputsFinite(f) ? int8_t(0) : finite_flag;
-        owned.push_back(f);
-      }
-    }
+    for (const glm::vec3& c : centres)
+      for (const float reach : reaches)
+        for (const int8_t finite_flag : {int8_t(-1), int8_t(0), int8_t(1)}) {
+          FrameLight f;
+          f.type = type;
+          f.seg_a = f.sphere_center = c;
+          f.seg_b = c + glm::vec3(1, 0, 0);
+          f.reach = f.sphere_radius = reach;
+          f.spot_axis = glm::vec3(0, 0, 1);
+          f.spot_cos_outer = 0.9f, f.spot_sin_outer = std::sqrt(1.0f - 0.81f);
+          f.rect_x0 = 0, f.rect_y0 = 0, f.rect_x1 = kW, f.rect_y1 = kH;
+          // -1: computed per test; 0/1 as prepareFrame would set it (1 only when it is true).
+          f.cull_inputs_finite = finite_flag == 1 && !lightCullInputsFinite(f) ? int8_t(0) : finite_flag;
+          owned.push_back(f);
+        }
   std::vector<const FrameLight*> lights;
   for (const FrameLight& f : owned) lights.push_back(&f);
   Agreement a;
+  compareAll(lights, q, rb, &a);
+  rb.corner_l1_max = -1.0f;  // finite, but its error scale left to be computed on each test
   compareAll(lights, q, rb, &a);
   rb.inputs_finite = -1;  // a hand-made region
   rb.corner_l1_max = -1.0f;
@@ -168,6 +181,7 @@ TEST_CASE("the batched bounds stage leaves non-finite lights and regions to ligh
   INFO(a.first);
   CHECK(a.disagreements == 0);
   CHECK(a.kept > 0);
+  CHECK(a.kept < a.compared);
 }
 
 TEST_CASE("a subtile's stencil queries equal a brute-force pass over its live pixels", "[cull]") {

@@ -41,14 +41,36 @@ TEST_CASE("batched tile and subtile bounds render the same bits and light lists 
   // 213x147: partial tiles on both edges; 2048 lights of every type.
   for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
     const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 5});
-    for (const CullMode cull : {CullMode::Subtile, CullMode::Full}) {
+    for (const CullMode cull : {CullMode::Tile, CullMode::Subtile, CullMode::Full}) {
       RenderOptions on, off;
       on.cull = off.cull = cull;
       off.batched_bounds = false;
       INFO(w << "x" << h << " cull " << int(cull));
       const Frame a = renderWith(s, on), b = renderWith(s, off);
       requireSameFrame(a, b);
-      CHECK(a.stats.subtile_light_refs < a.stats.tile_light_refs * 8);  // the stage really culls
+      if (cull != CullMode::Tile) CHECK(a.stats.subtile_light_refs < a.stats.tile_light_refs * 8);  // it culls
     }
+  }
+}
+
+TEST_CASE("batched bounds agree with one light at a time over multi-pass tiles and without light bins", "[pipeline]") {
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 2048, 9});
+  struct Variant {
+    const char* name;
+    void (*set)(RenderOptions&);
+  };
+  const Variant variants[] = {
+      {"tile light capacity 16 (a pass's run starts mid-list)", [](RenderOptions& o) { o.tile_light_capacity = 16; }},
+      {"no light bins (scalar tile cull, batched subtile stage)", [](RenderOptions& o) { o.light_bins = false; }},
+  };
+  for (const Variant& v : variants) {
+    RenderOptions on, off;
+    v.set(on);
+    v.set(off);
+    off.batched_bounds = false;
+    INFO(v.name);
+    const Frame a = renderWith(s, on), b = renderWith(s, off);
+    requireSameFrame(a, b);
+    if (on.tile_light_capacity == 16) CHECK(a.stats.tile_passes > a.stats.tiles);  // really multi-pass
   }
 }
