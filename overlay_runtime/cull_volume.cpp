@@ -93,9 +93,9 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   glm::dvec3 best = (lo + hi) * 0.5;
   double best_r2 = maxCornerDistance2(c, best);
   // Along p(t) = near_c + t d, |c_k - p(t)|^2 = a_k + b_k t + |d|^2 t^2: the squared max distance
-  // is a common parabola plus the upper envelope of eight lines, convex in t: ternary search on
-  // that form (golden-section: one evaluation of 8 multiply-adds per step, no division). Any
-  // centre gives a valid sphere; this one is near-minimal.
+  // is a common parabola plus the upper envelope of eight lines, convex in t, so a golden-section
+  // search on that form finds its minimum (one evaluation of 8 multiply-adds per step, no
+  // division). Any centre gives a valid sphere; this one is near-minimal.
   const glm::dvec3 d = far_c - near_c;
   const double d2 = glm::dot(d, d);
   double a[8], b[8];
