@@ -22,12 +22,24 @@ struct MaterialBitTable {
 };
 constexpr MaterialBitTable kMaterialBitTable;
 constexpr const uint32_t* kMaterialBitOfId = kMaterialBitTable.bit;
+// For each 8-bit mask, the set (256 bits) of stencil values v with v & mask == 0: a pixel with such
+// a value fails the mask, so every pixel matches iff the subtile's value set misses this set.
+struct StencilMissTable {
+  uint64_t bits[256][4];
+  constexpr StencilMissTable() : bits{} {
+    for (uint32_t mask = 0; mask < 256; ++mask)
+      for (uint32_t v = 0; v < 256; ++v)
+        if ((v & mask) == 0) bits[mask][v >> 6] |= uint64_t(1) << (v & 63);
+  }
+};
+constexpr StencilMissTable kStencilMiss;
 }  // namespace
 
 // Some pixel has stencil & mask != 0 iff the OR of all stencils does.
 bool SubtileScan::stencilAnyMatch(uint8_t mask) const { return (stencil_or & mask) != 0; }
 
 bool SubtileScan::stencilAllMatch(uint8_t mask) const {
+  if (stencil_and & mask) return true;  // a bit every live pixel has: all match (one value: exact)
   if (!stencils_ready) {  // the set of stencil values, built on first use (masked lights only)
     stencils_ready = true;
     // One byte per value, written without a branch or a read (sky pixels write the spare byte
@@ -46,12 +58,8 @@ bool SubtileScan::stencilAllMatch(uint8_t mask) const {
       stencils[w >> 1] |= uint64_t(bits) << (32 * (w & 1));
     }
   }
-  for (int w = 0; w < 4; ++w)
-    for (uint64_t bits = stencils[w]; bits; bits &= bits - 1) {
-      const int v = w * 64 + __builtin_ctzll(bits);
-      if (!(v & mask)) return false;
-    }
-  return true;
+  const uint64_t* miss = kStencilMiss.bits[mask];
+  return ((stencils[0] & miss[0]) | (stencils[1] & miss[1]) | (stencils[2] & miss[2]) | (stencils[3] & miss[3])) == 0;
 }
 
 
@@ -68,12 +76,10 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   const uint32_t* z = planes[TS_GBZ] + base;
   const uint32_t* gb1 = planes[TS_GB1] + base;
   const uint32_t* gb2 = planes[TS_GB2] + base;
-  const uint32_t* gb0 = planes[TS_GB0] + base;
   // Branch-free per row (the compiler vectorises the reductions): sky pixels contribute the
   // identity of every reduction. While features.def gives every material the id equal to its bit
   // (true today), the bit is a shift of the id; otherwise a 256-entry id -> bit table.
-  uint32_t zmin = 0xFFFFFFFFu, zmax = 0, mats = 0, spec = 0, unknown = 0, sky = 0, st_or = 0;
-  uint32_t n_lo[3] = {255, 255, 255}, n_hi[3] = {0, 0, 0};
+  uint32_t zmin = 0xFFFFFFFFu, zmax = 0, mats = 0, spec = 0, unknown = 0, sky = 0, st_or = 0, st_and = 0xFFu;
   for (int y = 0; y < s.height; ++y) {
     const size_t row = size_t(y) * TS_TILE_SIZE;
     for (int x = 0; x < s.width; ++x) {
@@ -94,12 +100,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
       unknown += (1u - known) & live;
       spec |= (((gb1[i] >> 24) != 0u) | (id == TS_MATERIAL_METALLIC)) & live;
       st_or |= zw & 0xFFu & live;
-      const uint32_t nw = gb0[i];
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t b = (nw >> (8 * c)) & 0xFFu;
-        n_lo[c] = std::min(n_lo[c], b | (~live & 0xFFu));
-        n_hi[c] = std::max(n_hi[c], b & live);
-      }
+      st_and &= (zw | ~live) & 0xFFu;
     }
   }
   s.any_sky |= sky != 0;
@@ -107,10 +108,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
   s.any_specular = spec != 0;
   s.unknown_material_pixels = unknown;
   s.stencil_or = uint8_t(st_or);
-  for (int c = 0; c < 3; ++c) {
-    s.normal_min[c] = uint8_t(n_lo[c]);
-    s.normal_max[c] = uint8_t(n_hi[c]);
-  }
+  s.stencil_and = uint8_t(st_and);
   s.stencil_plane = z;
   s.any_geometry = zmax >= zmin && zmin != 0xFFFFFFFFu;
   const uint32_t back_lit_bits = (1u << unsigned(Feature::MatSkin)) |
@@ -130,12 +128,26 @@ const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], i
                               SubtileScan* scan) {
   if (!scan->cone_ready) {
     scan->cone_ready = true;
-    bool narrow = true;
-    for (int c = 0; c < 3; ++c) narrow &= int(scan->normal_max[c]) - int(scan->normal_min[c]) <= kMaxConeByteRange;
-    if (scan->any_geometry && !scan->back_lit && narrow) {
+    if (scan->any_geometry && !scan->back_lit) {
       const size_t base = size_t(sy) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(sx) * TS_SUBTILE_W;
-      scan->cone = normalConeFromGB0(planes[TS_GB0] + base, planes[TS_GBZ] + base, int(TS_TILE_SIZE),
-                                     scan->width, scan->height);
+      const uint32_t* gb0 = planes[TS_GB0] + base;
+      const uint32_t* z = planes[TS_GBZ] + base;
+      // The normal bytes' ranges over the live pixels, only for a subtile whose cone is asked for
+      // (a separate pass: in the scan's loop its six accumulators spilled the others to the stack).
+      uint32_t n_lo[3] = {255, 255, 255}, n_hi[3] = {0, 0, 0};
+      for (int y = 0; y < scan->height; ++y)
+        for (int x = 0; x < scan->width; ++x) {
+          const size_t i = size_t(y) * TS_TILE_SIZE + size_t(x);
+          const uint32_t live = z[i] < kSkyThreshold ? 0xFFFFFFFFu : 0u;
+          for (int c = 0; c < 3; ++c) {
+            const uint32_t b = (gb0[i] >> (8 * c)) & 0xFFu;
+            n_lo[c] = std::min(n_lo[c], b | (~live & 0xFFu));
+            n_hi[c] = std::max(n_hi[c], b & live);
+          }
+        }
+      bool narrow = true;
+      for (int c = 0; c < 3; ++c) narrow &= int(n_hi[c]) - int(n_lo[c]) <= kMaxConeByteRange;
+      if (narrow) scan->cone = normalConeFromGB0(gb0, z, int(TS_TILE_SIZE), scan->width, scan->height);
     }
   }
   return scan->cone;

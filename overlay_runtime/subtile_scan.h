@@ -21,7 +21,7 @@ struct SubtileScan {
   mutable bool stencils_ready = false;
   const uint32_t* stencil_plane = nullptr;      ///< the subtile's Z words in the local store
   uint8_t stencil_or = 0;               ///< OR of those values
-  uint8_t normal_min[3] = {255, 255, 255}, normal_max[3] = {0, 0, 0};  ///< GB0 normal byte ranges
+  uint8_t stencil_and = 0;              ///< AND of those values (0xFF with no live pixel)
   NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
   bool cone_ready = false;
   RegionBounds bounds;         ///< valid when any_geometry
@@ -40,7 +40,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
 constexpr int kMaxConeByteRange = 96;
 
 /// The subtile's normal cone, computed on first call (never usable for back-lit materials, nor
-/// when the normal bytes spread more than kMaxConeByteRange).
+/// when the live pixels' normal bytes spread more than kMaxConeByteRange in some component).
 const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
                               SubtileScan* scan);
 

@@ -185,10 +185,12 @@ TEST_CASE("the batched bounds stage agrees with lightTouchesRegion on non-finite
 }
 
 TEST_CASE("a subtile's stencil queries equal a brute-force pass over its live pixels", "[cull]") {
-  // The stencil stage's set of values (subtile_scan.cpp), on a local-store Z plane (stride 64)
-  // of random stencils with sky pixels and partial subtiles, against every mask.
+  // The stencil stage (scanSubtile's OR and AND of the live stencils, the value set built on first
+  // use) on a local-store Z plane (stride 64) of random stencils with sky pixels and partial
+  // subtiles, against every mask.
   Rng rng(5);
-  std::vector<uint32_t> z(size_t(TS_TILE_SIZE) * TS_TILE_SIZE);
+  const View view = makeView(false);
+  std::vector<uint32_t> z(size_t(TS_TILE_SIZE) * TS_TILE_SIZE), zeros(z.size(), 0u);
   size_t checked = 0, all_true = 0, all_false = 0;
   for (int round = 0; round < 40; ++round) {
     const int distinct = uniInt(rng, 1, round % 4 == 0 ? 200 : 4);
@@ -197,30 +199,37 @@ TEST_CASE("a subtile's stencil queries equal a brute-force pass over its live pi
     for (uint32_t& w : z)
       w = uniInt(rng, 0, 5) == 0 ? kSkyThreshold + uint32_t(uniInt(rng, 0, 255))
                                  : (uint32_t(uniInt(rng, 0, 0xFFFF)) << 8) | values[size_t(uniInt(rng, 0, distinct - 1))];
-    SubtileScan sc;
-    sc.width = round % 3 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_W)) : int(TS_SUBTILE_W);
-    sc.height = round % 5 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_H)) : int(TS_SUBTILE_H);
-    sc.stencil_plane = z.data() + (round & 1) * TS_SUBTILE_W;
-    uint32_t st_or = 0;
-    for (int y = 0; y < sc.height; ++y)
-      for (int x = 0; x < sc.width; ++x) {
-        const uint32_t w = sc.stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
-        if (w < kSkyThreshold) st_or |= w & 0xFFu;
-      }
-    sc.stencil_or = uint8_t(st_or);
+    // The real scan of subtile (sx, 0) of a tile at the frame's origin, the frame cut so that the
+    // subtile is sometimes partial.
+    const int sx = round & 1;
+    const int w = round % 3 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_W)) : int(TS_SUBTILE_W);
+    const int h = round % 5 == 0 ? uniInt(rng, 1, int(TS_SUBTILE_H)) : int(TS_SUBTILE_H);
+    const uint32_t* planes[TS_GBUFFER_PLANES];
+    for (int p = 0; p < TS_GBUFFER_PLANES; ++p) planes[p] = zeros.data();
+    planes[TS_GBZ] = z.data();
+    SubtileScan scanned;
+    scanSubtile(planes, sx, 0, 0, 0, sx * int(TS_SUBTILE_W) + w, h, view.rel, &scanned);
+    REQUIRE(scanned.width == w);
+    REQUIRE(scanned.height == h);
+    SubtileScan slow = scanned;  // the same without the AND shortcut: the value set decides
+    slow.stencil_and = 0;
+    const SubtileScan& sc = scanned;
     for (int mask = 1; mask < 256; ++mask) {
       bool any = false, all = true;
       for (int y = 0; y < sc.height; ++y)
         for (int x = 0; x < sc.width; ++x) {
-          const uint32_t w = sc.stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
-          if (w >= kSkyThreshold) continue;
-          const bool match = (w & uint32_t(mask)) != 0;
+          const uint32_t word = sc.stencil_plane[size_t(y) * TS_TILE_SIZE + size_t(x)];
+          if (word >= kSkyThreshold) continue;
+          const bool match = (word & uint32_t(mask)) != 0;
           any |= match;
           all &= match;
         }
       INFO("round " << round << " mask " << mask);
       REQUIRE(sc.stencilAnyMatch(uint8_t(mask)) == any);
-      if (any) REQUIRE(sc.stencilAllMatch(uint8_t(mask)) == all);  // the stage asks only then
+      if (any) {  // the stage asks only then
+        REQUIRE(sc.stencilAllMatch(uint8_t(mask)) == all);
+        REQUIRE(slow.stencilAllMatch(uint8_t(mask)) == all);
+      }
       ++checked;
       all_true += any && all;
       all_false += any && !all;
