@@ -102,6 +102,23 @@ void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
   }
 }
 
+void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kept) {
+  size_t m = 0;
+  for (size_t i = 0; i < n_; ++i) {
+    if (!keep[i]) continue;
+    cx_[m] = cx_[i], cy_[m] = cy_[i], cz_[m] = cz_[i], rad_[m] = rad_[i];
+    rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], kind_[m] = kind_[i];
+    ++m;
+  }
+  for (size_t i = m; i < m + 8; ++i) {  // the padding again (kScalar, never read back)
+    cx_[i] = cy_[i] = cz_[i] = rad_[i] = 0.0f;
+    rx0_[i] = ry0_[i] = rx1_[i] = ry1_[i] = 0;
+    kind_[i] = kScalar;
+  }
+  lights_ = kept;
+  n_ = m;
+}
+
 void LightBoundsBatch::touches(const RegionBounds& region, int x0, int y0, int x1, int y1, size_t begin, size_t end,
                                uint8_t* keep) const {
   // A region whose finiteness is unknown or false: lightTouchesRegion decides every light.

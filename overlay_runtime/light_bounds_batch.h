@@ -25,6 +25,9 @@ class LightBoundsBatch {
  public:
   /// Takes the culling inputs of lights[0, n) (kept by pointer: they must outlive the batch).
   void assign(const FrameLight* const* lights, size_t n);
+  /// Keeps only the lights whose keep[i] is non-zero, in order, now held as kept[0, count): the
+  /// tile cull's survivors from the bin's batch, without reading their FrameLights again.
+  void compact(const uint8_t* keep, const FrameLight* const* kept);
   /// Room for `n` lights, so assign() allocates nothing during a frame.
   void reserve(size_t n);
   /// keep[i - begin] = 1 when lights[i] passes the bounds stage of the region (pixel rectangle

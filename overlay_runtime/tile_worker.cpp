@@ -116,6 +116,7 @@ void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, i
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
     for (size_t i = 0; i < n; ++i)
       if (bounds_kept_[i]) tile_list_.push_back(b[i]);
+    bounds_batch_.compact(bounds_kept_.data(), tile_list_.data());  // the subtile stage's batch
     return;
   }
   for (const FrameLight* const* p = b; p < e; p += 16) {
@@ -187,7 +188,9 @@ void TileWorker::renderTile(int index) {
       else
         cullTile(&tb, x0, y0, x0 + w, y0 + h);
     }
-    if (opt.batched_bounds && opt.cull >= CullMode::Subtile) bounds_batch_.assign(tile_list_.data(), tile_list_.size());
+    // The subtile stage's batch: the bin's, compacted by cullTileFromBin, or gathered here.
+    if (opt.batched_bounds && opt.cull >= CullMode::Subtile && !ctx_->bins)
+      bounds_batch_.assign(tile_list_.data(), tile_list_.size());
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
     stats_.cull_tile_ns += nsSince(t0);

@@ -68,15 +68,8 @@ TEST_CASE("strided G-buffer and output views give the packed frame and leave the
 
   // Each G-buffer row copied into a wider row (5 spare words of garbage); output rows 3 pixels wider.
   const size_t gstride = size_t(w) + 5, ostride = size_t(w) + 3;
-  api::GBufferView strided = publicView(s.gbuffer);
-  std::vector<uint32_t> planes[5];
-  for (int p = 0; p < 5; ++p) {
-    planes[p].assign(gstride * size_t(h), 0x5A5A5A5Au);
-    for (int y = 0; y < h; ++y)
-      std::memcpy(&planes[p][size_t(y) * gstride], strided.planes[p] + size_t(y) * size_t(w), size_t(w) * 4);
-    strided.planes[p] = planes[p].data();
-  }
-  strided.row_stride = gstride;
+  const auto strided_g = tileshade::test::withRowStride(publicView(s.gbuffer), gstride, 0x5A5A5A5Au);
+  const api::GBufferView& strided = strided_g.view;
   std::vector<uint16_t> out(ostride * size_t(h) * 4, 0x7777);
   REQUIRE(r->render(strided, lights, {out.data(), w, h, ostride}, nullptr, &err));
   for (int y = 0; y < h; ++y) {

@@ -84,15 +84,8 @@ TEST_CASE("a Reference renderer reads strided views and writes only inside the o
   auto r = create(o, api::Catalog());
   const std::vector<uint16_t> packed = renderFrame(*r);
   const size_t gstride = size_t(w) + 7, ostride = size_t(w) + 2;
-  api::GBufferView strided = publicView(s.gbuffer);
-  std::vector<uint32_t> planes[5];
-  for (int p = 0; p < 5; ++p) {
-    planes[p].assign(gstride * size_t(h), 0xFFFFFFFFu);
-    for (int y = 0; y < h; ++y)
-      std::memcpy(&planes[p][size_t(y) * gstride], strided.planes[p] + size_t(y) * size_t(w), size_t(w) * 4);
-    strided.planes[p] = planes[p].data();
-  }
-  strided.row_stride = gstride;
+  const auto strided_g = tileshade::test::withRowStride(publicView(s.gbuffer), gstride, 0xFFFFFFFFu);
+  const api::GBufferView& strided = strided_g.view;
   std::vector<uint16_t> out(ostride * size_t(h) * 4, 0x7777);
   std::string err;
   REQUIRE(r->render(strided, publicLights(s.lights), {out.data(), w, h, ostride}, nullptr, &err));

@@ -1,6 +1,7 @@
 // tests/support/public_views.h — a scene written field by field into the public API's types
 // (independently of api/'s and cli/'s converters), for the API tests.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "scene/default_scene.h"
@@ -25,6 +26,26 @@ inline api::GBufferView publicView(const tileshade::GBuffer& g) {
     }
   v.irradiance_scale = g.irradiance_scale;
   return v;
+}
+
+/// A packed view's planes copied into rows of `stride` words, the spare words set to `fill`: the
+/// same G-buffer with a row stride (view.planes point into planes).
+struct StridedGBuffer {
+  std::vector<uint32_t> planes[5];
+  api::GBufferView view;
+};
+inline StridedGBuffer withRowStride(const api::GBufferView& packed, size_t stride, uint32_t fill) {
+  StridedGBuffer s;
+  s.view = packed;
+  const size_t w = size_t(packed.width), h = size_t(packed.height);
+  for (int p = 0; p < 5; ++p) {
+    s.planes[p].assign(stride * h, fill);
+    for (size_t y = 0; y < h; ++y)
+      std::copy_n(packed.planes[p] + y * w, w, s.planes[p].data() + y * stride);
+    s.view.planes[p] = s.planes[p].data();
+  }
+  s.view.row_stride = stride;
+  return s;
 }
 
 inline std::vector<api::Light> publicLights(const tileshade::LightList& list) {
