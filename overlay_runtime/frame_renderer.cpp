@@ -82,7 +82,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       return false;
     }
     adoptPendingCatalog();
-    FrameSetup setup;
+    FrameSetup& setup = setup_;
     // --cull none also skips the camera-frustum cull.
     if (!prepareFrame(gbuffer, lights, &setup, err, options_.cull != CullMode::None, options_.attenuation_cutoff))
       return false;
@@ -215,6 +215,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   FrameContext ctx_;
   NormalConeTest cone_test_;  ///< options_.normal_cone_max_nl, once
   TileLightBins bins_;  ///< per-frame light bins (storage reused across frames)
+  FrameSetup setup_;     ///< this frame's lights and constants (light lists reused across frames)
   std::atomic<int> next_tile_{0};
   int tile_count_ = 0;
   std::mutex mutex_;

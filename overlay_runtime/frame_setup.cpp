@@ -72,13 +72,17 @@ void lightForTile(const FrameLight& f, const glm::dvec3& origin, ts_Light* k, fl
 }
 
 ts_UnpackTables makeUnpackTables() {
-  ts_UnpackTables t{};
-  for (int b = 0; b < 256; ++b) {
-    const double c = b / 255.0;
-    t.srgb[b] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-    t.spec_power[b] = float(std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * c));
-  }
-  return t;
+  // 512 pow/exp2 in double: made once per process, not once per frame.
+  static const ts_UnpackTables tables = [] {
+    ts_UnpackTables t{};
+    for (int b = 0; b < 256; ++b) {
+      const double c = b / 255.0;
+      t.srgb[b] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      t.spec_power[b] = float(std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * c));
+    }
+    return t;
+  }();
+  return tables;
 }
 
 static glm::vec3 toFloat(const glm::dvec3& v) { return glm::vec3(v); }
@@ -254,11 +258,19 @@ double attenuationCutoffRadius(double radius, double cutoff) {
 
 bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetup* out, std::string* err,
                   bool camera_cull, double attenuation_cutoff) {
-  FrameSetup s;
-  if (!makeCameraRelative(gbuffer.camera, &s.camera, err)) return false;
+  CameraRelative camera;
+  if (!makeCameraRelative(gbuffer.camera, &camera, err)) return false;
+  // From here on nothing fails: *out is overwritten field by field, and its light lists keep
+  // their capacity, so a renderer that passes the same FrameSetup every frame allocates (and
+  // page-faults in) nothing after the first frame.
+  FrameSetup& s = *out;
+  s.camera = camera;
   s.constants = makeFrameConstants(s.camera, gbuffer.width, gbuffer.height, gbuffer.irradiance_scale);
   s.tables = makeUnpackTables();
   s.lights_in_file = lights.lights.size();
+  s.lights_dropped_zero_radius = 0;
+  s.lights_outside_camera = 0;
+  for (auto& list : s.lights) list.clear();
   const RegionBounds screen = regionBounds(s.camera, gbuffer.width, gbuffer.height, 0, 0, gbuffer.width,
                                            gbuffer.height, 0, kMaxGeometryDepth24);
   const ViewBox view = viewBox(s.camera, gbuffer.width, gbuffer.height);
@@ -281,7 +293,6 @@ bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetu
     }
     s.lights[f.type].push_back(f);
   }
-  *out = std::move(s);
   return true;
 }
 

@@ -65,7 +65,9 @@ struct FrameSetup {
   }
 };
 
-/// Builds everything the tile pipeline needs for one frame. Fails only on an invalid camera.
+/// Builds everything the tile pipeline needs for one frame into *out, overwriting every field;
+/// *out's light lists keep their capacity (pass the same FrameSetup every frame and setup
+/// allocates nothing once warm). Fails only on an invalid camera, and then leaves *out untouched.
 /// camera_cull = false keeps lights outside the camera frustum too (for --cull none).
 /// attenuation_cutoff > 0 (an approximation, off by default) shades each light as if its radius
 /// were attenuationCutoffRadius(R, cutoff).

@@ -79,6 +79,7 @@ add_executable(pipeline_tests
   test_clip_plane_scale.cpp
   test_extension_tables.cpp
   test_light_bins.cpp
+  test_frame_setup_reuse.cpp
   test_tile_phase_switches.cpp
   embedded_key_set.cpp
 )
