@@ -49,7 +49,8 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
 
   std::printf("\nfixed phases (%d workers, %lld interleaved frames after a cold one; shares of the summed phase time)\n",
               res[0].steady.workers, frames);
-  std::printf("%-28s %9s %16s %8s %15s", "configuration", "median ms", "p25..p75 ms", "vs 1st", "ratio p25..p75");
+  std::printf("%-28s %9s %16s %8s %15s %8s", "configuration", "median ms", "p25..p75 ms", "vs 1st", "ratio p25..p75",
+              "setup ms");
   for (const PhaseColumn& p : kPhases) {
     std::string label(p.name);
     label = label.substr(0, label.size() - 3);  // drop "_ns"
@@ -70,15 +71,16 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
       total += double(r.measured.*p.field);
       if (isFixedPhase(p)) fixed += double(r.measured.*p.field);
     }
-    std::printf("%-28s %9.2f %7.2f..%-7.2f %7.2fx %6.2f..%-6.2f", configs[i].name.c_str(), s.median, s.p25, s.p75,
-                q.median, q.p25, q.p75);
+    std::printf("%-28s %9.2f %7.2f..%-7.2f %7.2fx %6.2f..%-6.2f %8.2f", configs[i].name.c_str(), s.median, s.p25,
+                s.p75, q.median, q.p25, q.p75, spreadOf(r.setup_ms).median);
     for (const PhaseColumn& p : kPhases)
       std::printf(" %10.1f%%", total > 0 ? 100.0 * double(r.measured.*p.field) / total : 0.0);
     std::printf(" %7.1f%% %8lld\n", total > 0 ? 100.0 * fixed / total : 0.0, differingPixels(res[0].image, r.image));
   }
   std::printf(
       "vs 1st: median of the per-round ratio first row's frame / this row's frame (< 1: slower than the\n"
-      "shipping row), with its quartiles. Phase columns: each phase timer (render_stats.def) summed over\n"
+      "shipping row), with its quartiles. setup ms: median of the frame's serial setup (prepareFrame, light\n"
+      "bins), before the workers start; not a phase. Phase columns: each phase timer (render_stats.def) summed over\n"
       "workers and frames, as a share of all of them; fixed: every phase but shading. px!=1st: pixels\n"
       "differing from the first row (expected 0).\n");
   return true;

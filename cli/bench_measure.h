@@ -21,6 +21,7 @@ struct BenchResult {
   std::string skipped;   ///< why the renderer could not be created (then nothing else is set)
   double cold_ms = 0;    ///< the first frame of a fresh renderer (empty overlay caches)
   std::vector<double> ms;  ///< the measured frames after it
+  std::vector<double> setup_ms;  ///< per measured frame: the serial setup before the workers start
   std::vector<double> shade_ms, other_ms;  ///< per measured frame, summed over workers: shade
                                            ///< phase (kernels + overlay loads), all other phases
   FrameStats cold, steady;  ///< stats of the first and of the last frame
