@@ -1,6 +1,7 @@
 // overlay_runtime/normal_cone.cpp — per-region normal cones and the back-facing light test (SHADING_REFERENCE 3.6).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "overlay_runtime/cull_volume.h"
 
@@ -44,21 +45,48 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
       ol[x] = zz[x] < kSkyThreshold ? 1.0f : 0.0f;
     }
   }
+  // The sums and the minimum in 8 lanes: a float sum in one chain does not vectorise (its order is
+  // fixed), and any axis is a valid cone axis, since cos_min is measured from the axis used. The
+  // minimum is exact in any order. Pixels past n (up to the next multiple of 8) have weight 0.
+  typedef float v8 __attribute__((vector_size(32)));
+  const int n8 = (n + 7) & ~7;
+  for (int k = n; k < n8; ++k) nx[k] = ny[k] = nz[k] = live[k] = 0.0f;
+  v8 vx = {}, vy = {}, vz = {}, vc = {};
+  for (int k = 0; k < n8; k += 8) {
+    v8 a, b, c, l;
+    std::memcpy(&a, nx + k, 32);
+    std::memcpy(&b, ny + k, 32);
+    std::memcpy(&c, nz + k, 32);
+    std::memcpy(&l, live + k, 32);
+    vx += a * l;
+    vy += b * l;
+    vz += c * l;
+    vc += l;
+  }
   float sx = 0.0f, sy = 0.0f, sz = 0.0f, count = 0.0f;
-  for (int k = 0; k < n; ++k) {
-    sx += nx[k] * live[k];
-    sy += ny[k] * live[k];
-    sz += nz[k] * live[k];
-    count += live[k];
+  for (int i = 0; i < 8; ++i) {
+    sx += vx[i];
+    sy += vy[i];
+    sz += vz[i];
+    count += vc[i];
   }
   const double len = std::sqrt(double(sx) * sx + double(sy) * sy + double(sz) * sz);
   if (count == 0.0f || !(len > 1e-6 * count)) return cone;
   const float ax = float(sx / len), ay = float(sy / len), az = float(sz / len);
-  float cos_min = 1.0f;
-  for (int k = 0; k < n; ++k) {
-    const float d = ax * nx[k] + ay * ny[k] + az * nz[k];
-    cos_min = std::min(cos_min, live[k] != 0.0f ? d : 1.0f);
+  const v8 bx = {ax, ax, ax, ax, ax, ax, ax, ax}, by = {ay, ay, ay, ay, ay, ay, ay, ay},
+           bz = {az, az, az, az, az, az, az, az}, one = {1, 1, 1, 1, 1, 1, 1, 1};
+  v8 vmin = one;
+  for (int k = 0; k < n8; k += 8) {
+    v8 a, b, c, l;
+    std::memcpy(&a, nx + k, 32);
+    std::memcpy(&b, ny + k, 32);
+    std::memcpy(&c, nz + k, 32);
+    std::memcpy(&l, live + k, 32);
+    const v8 d = bx * a + by * b + bz * c;
+    vmin = __builtin_elementwise_min(vmin, l != 0.0f ? d : one);
   }
+  float cos_min = 1.0f;
+  for (int i = 0; i < 8; ++i) cos_min = std::min(cos_min, vmin[i]);
   const double alpha = std::acos(std::clamp(double(cos_min), -1.0, 1.0)) + kConeMarginRad;
   if (!(alpha < kHalfPi)) return cone;
   cone.axis = glm::vec3(ax, ay, az);
