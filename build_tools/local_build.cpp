@@ -51,27 +51,27 @@ LocalBuildRun runLocalBuild(std::vector<BlobCompileRequest> requests, const std:
       log << line << "  " << what << "\n";
     }
   };
-  auto worker = [&] {
-    for (size_t i = next++; i < requests.size(); i = next++) {
-      requests[i].keep_current = true;
-      report(requests[i], buildOne(requests[i], cache_dir));
-    }
-  };
   // The first compile of the process runs alone: LLVM creates some of its statics on first use
   // (the statistics registry and its lock, option tables), and a second compiling thread must find
   // them made. ThreadSanitizer, which cannot see into the uninstrumented libLLVM, reported their
   // creation as a race. Requests served from the cache or up to date compile nothing and do not count.
-  for (size_t i = next; i < requests.size(); i = ++next) {
+  // It is taken from the back (the fewest features, the shortest compiles), so the other
+  // threads wait as little as possible; the threads then drain [next, end) from the front.
+  size_t end = requests.size();
+  while (end > 0) {
+    const size_t i = --end;
     requests[i].keep_current = true;
     const BuildOneResult r = buildOne(requests[i], cache_dir);
-    const bool compiled = !r.up_to_date && !r.record.cached;
     report(requests[i], r);
-    if (compiled) {
-      ++next;
-      break;
-    }
+    if (!r.up_to_date && !r.record.cached) break;
   }
-  const size_t threads = std::min(requests.size() - std::min(requests.size(), size_t(next)), size_t(std::max(1, jobs)));
+  auto worker = [&] {
+    for (size_t i = next++; i < end; i = next++) {
+      requests[i].keep_current = true;
+      report(requests[i], buildOne(requests[i], cache_dir));
+    }
+  };
+  const size_t threads = std::min(end, size_t(std::max(1, jobs)));
   std::vector<std::thread> pool;
   for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
