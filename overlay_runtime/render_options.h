@@ -42,6 +42,9 @@ struct RenderOptions {
   /// (light_bounds_batch.h): the same decisions as the scalar lightTouchesRegion, so the same
   /// lists and bits. Off: one light at a time.
   bool batched_bounds = true;
+  /// DMA out of full tile rows into a 16-byte aligned image with streaming (non-temporal)
+  /// stores: no read of the destination lines. The same bytes either way.
+  bool stream_output = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include <immintrin.h>
+
 #include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/subtile_classifier.h"
 
@@ -86,9 +88,22 @@ void TileWorker::dmaOut(int x0, int y0) {
   const int w = std::min(int(TS_TILE_SIZE), out.width - x0);
   const int h = std::min(int(TS_TILE_SIZE), out.height - y0);
   const uint16_t* src = store_.output();
-  for (int y = 0; y < h; ++y)
-    std::memcpy(out.rgba + (size_t(y0 + y) * out.row_stride + size_t(x0)) * 4, src + size_t(y) * TS_TILE_SIZE * 4,
-                size_t(w) * 8);
+  bool streamed = false;
+  for (int y = 0; y < h; ++y) {
+    uint16_t* dst = out.rgba + (size_t(y0 + y) * out.row_stride + size_t(x0)) * 4;
+    const uint16_t* row = src + size_t(y) * TS_TILE_SIZE * 4;
+    if (ctx_->options->stream_output && w == int(TS_TILE_SIZE) && (reinterpret_cast<uintptr_t>(dst) & 15u) == 0) {
+      // The frame's image is written once and not read here again: streaming stores skip the read
+      // of each destination line (write-allocate) and leave the caches to the G-buffer.
+      for (size_t i = 0; i < TS_TILE_SIZE * 8; i += 16)
+        _mm_stream_si128(reinterpret_cast<__m128i*>(reinterpret_cast<char*>(dst) + i),
+                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(reinterpret_cast<const char*>(row) + i)));
+      streamed = true;
+    } else {
+      std::memcpy(dst, row, size_t(w) * 8);
+    }
+  }
+  if (streamed) _mm_sfence();  // the tile's streamed lines are visible before the frame ends
 }
 
 // Frame lights -> tile list, in frame order, 16 at a time with the next batch prefetched (the

@@ -1,6 +1,7 @@
-// tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds)
-// render the same bits and the same light lists as the frame without them.
+// tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
+// streamed DMA out) render the same bits and the same light lists as the frame without them.
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -72,5 +73,41 @@ TEST_CASE("batched bounds agree with one light at a time over multi-pass tiles a
     const Frame a = renderWith(s, on), b = renderWith(s, off);
     requireSameFrame(a, b);
     if (on.tile_light_capacity == 16) CHECK(a.stats.tile_passes > a.stats.tiles);  // really multi-pass
+  }
+}
+
+TEST_CASE("streamed DMA out writes the bytes of cached copies into aligned, odd-width and unaligned images", "[pipeline]") {
+  // 320 wide: every full row of every tile starts 16-byte aligned (streamed); 213 wide: rows
+  // alternate between aligned and not, and the last tile column is partial (copied).
+  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 1024, 5});
+    RenderOptions streamed, cached;
+    cached.stream_output = false;
+    INFO(w << "x" << h);
+    const Frame a = renderWith(s, streamed), b = renderWith(s, cached);
+    CHECK(a.image.rgba == b.image.rgba);
+    // An image 8 bytes past an aligned address, rows 4 pixels wider than the frame: at 320 wide
+    // no tile row starts 16-byte aligned (every row is copied), at 213 every other one does; the
+    // margins past each row stay untouched.
+    const size_t stride = size_t(w) + 4;
+    std::vector<uint16_t> storage(4 + stride * size_t(h) * 4, 0xABCD);
+    const HdrImageView view{storage.data() + 4, w, h, stride};
+    std::string err;
+    auto r = FrameRenderer::create(streamed, &err);
+    REQUIRE(r);
+    FrameStats stats;
+    REQUIRE(r->renderView(s.gbuffer.view(), s.lights, view, &stats, &err));
+    size_t differing = 0, margin_touched = 0;
+    for (int y = 0; y < h; ++y)
+      for (size_t x = 0; x < stride; ++x)
+        for (int c = 0; c < 4; ++c) {
+          const uint16_t got = storage[4 + (size_t(y) * stride + x) * 4 + size_t(c)];
+          if (x >= size_t(w))
+            margin_touched += got != 0xABCD;
+          else
+            differing += got != a.image.rgba[(size_t(y) * size_t(w) + x) * 4 + size_t(c)];
+        }
+    CHECK(differing == 0);
+    CHECK(margin_touched == 0);
   }
 }
