@@ -3,7 +3,7 @@
 # (`--profile default`, both specular modes), by the compile paths side by side (`inprocess`:
 # clang's and lld's libraries on -j threads; `driver`: ninja + clang-19/ld.lld-19 processes; one
 # `server` row: the libraries in a compile-server child per thread):
-# cold for one ISA (interleaved), cold for both ISAs, no-op rebuilds, a rebuild after touching an
+# cold for one ISA (avx2 interleaved by path, then avx512 in process), cold for both ISAs, no-op rebuilds, a rebuild after touching an
 # include (content unchanged: cache hits), after a comment and after a real edit of an include.
 # Wall and CPU (user + sys) seconds per row. Works on a scratch copy of master_shader/, so the
 # tree is never touched.
@@ -57,6 +57,8 @@ run "cold, avx2, driver" --isa avx2 --out "$work/dr1" "${driver[@]}"
 run "cold, avx2, inprocess (again, interleaved)" --isa avx2 --out "$work/in2" "${inproc[@]}"
 run "cold, avx2, driver (again, interleaved)" --isa avx2 --out "$work/dr2" "${driver[@]}"
 run "cold, avx2, server (one compile-server child per -j thread)" --isa avx2 --out "$work/sv1" --compile-path server
+sizes
+run "cold, avx512, inprocess" --isa avx512 --out "$work/in512" "${inproc[@]}"
 sizes
 for f in "$work"/in1/*.bin; do  # the two paths built the same bytes
   cmp -s "$f" "$work/dr1/$(basename "$f")" || { echo "permutation_build.sh: $(basename "$f") differs between the paths" >&2; exit 1; }
