@@ -51,13 +51,14 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
   typedef float v8 __attribute__((vector_size(32)));
   const int n8 = (n + 7) & ~7;
   for (int k = n; k < n8; ++k) nx[k] = ny[k] = nz[k] = live[k] = 0.0f;
+  auto load8 = [](const float* p) {
+    v8 v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  };
   v8 vx = {}, vy = {}, vz = {}, vc = {};
   for (int k = 0; k < n8; k += 8) {
-    v8 a, b, c, l;
-    std::memcpy(&a, nx + k, 32);
-    std::memcpy(&b, ny + k, 32);
-    std::memcpy(&c, nz + k, 32);
-    std::memcpy(&l, live + k, 32);
+    const v8 a = load8(nx + k), b = load8(ny + k), c = load8(nz + k), l = load8(live + k);
     vx += a * l;
     vy += b * l;
     vz += c * l;
@@ -77,11 +78,7 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
            bz = {az, az, az, az, az, az, az, az}, one = {1, 1, 1, 1, 1, 1, 1, 1};
   v8 vmin = one;
   for (int k = 0; k < n8; k += 8) {
-    v8 a, b, c, l;
-    std::memcpy(&a, nx + k, 32);
-    std::memcpy(&b, ny + k, 32);
-    std::memcpy(&c, nz + k, 32);
-    std::memcpy(&l, live + k, 32);
+    const v8 a = load8(nx + k), b = load8(ny + k), c = load8(nz + k), l = load8(live + k);
     const v8 d = bx * a + by * b + bz * c;
     vmin = __builtin_elementwise_min(vmin, l != 0.0f ? d : one);
   }
