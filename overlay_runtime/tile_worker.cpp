@@ -70,8 +70,7 @@ void TileWorker::dmaIn(int x0, int y0) {
       if (y < h) {
         const uint32_t* src = g.planes[p] + size_t(y0 + y) * g.row_stride + size_t(x0);
         // A full row is a fixed-size copy the compiler inlines: no library call for each of the
-        // tile's 320 rows (DMA in -24% against the library call, docs/performance.md section 9;
-        // the same for dmaOut's 64 rows of 512 bytes bought nothing, so it keeps the call).
+        // tile's 320 rows (DMA in -24% against the library call, docs/performance.md section 9).
         if (w == int(TS_TILE_SIZE))
           std::memcpy(row, src, TS_TILE_SIZE * 4);
         else
