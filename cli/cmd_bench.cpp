@@ -144,7 +144,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});
   spec.options.push_back({"key-sets", "A,B,...", "only the key-set table: 'embedded' and catalog directories (e.g. `build --max-keys N` outputs) side by side with uber: keys, blobs, kernels, hit rate, frame time"});
-  spec.options.push_back({"fixed-phases", "", "only the fixed-phase table: each phase's share of worker time with the batched tile and subtile bounds on and off, interleaved (perm row with a catalog)"});
+  spec.options.push_back({"fixed-phases", "", "only the fixed-phase table: each phase's share of worker time and the serial setup, with each fixed-phase switch (batched bounds, streamed DMA out) on and off, interleaved (perm row with a catalog)"});
   spec.options.push_back({"isa", "ISA", "--key-sets, --fixed-phases: kernel ISA of every row, " + isaNameList() + " (default: the best this CPU runs)"});
   spec.options.push_back({"compare-scenes", "A,B,...", "only a side-by-side table of these scenes ('default' or import-scene directories), measured interleaved"});
   Arguments args;

@@ -1,5 +1,5 @@
-// overlay_runtime/light_bounds_batch.h — the subtile bounds stage for a tile's lights eight at a
-// time: the screen-rectangle and sphere tests of lightTouchesRegion in AVX2 lanes, same decisions.
+// overlay_runtime/light_bounds_batch.h — the tile (from its bin) and subtile bounds stages eight
+// lights at a time: lightTouchesRegion's rectangle and sphere tests in AVX2 lanes, same decisions.
 #pragma once
 #include <cstddef>
 #include <cstdint>

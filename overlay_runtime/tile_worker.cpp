@@ -137,7 +137,8 @@ void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, i
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
     for (size_t i = 0; i < n; ++i)
       if (bounds_kept_[i]) tile_list_.push_back(b[i]);
-    bounds_batch_.compact(bounds_kept_.data(), tile_list_.data());  // the subtile stage's batch
+    if (ctx_->options->cull >= CullMode::Subtile)  // the subtile stage's batch, when it runs
+      bounds_batch_.compact(bounds_kept_.data(), tile_list_.data());
     return;
   }
   for (const FrameLight* const* p = b; p < e; p += 16) {
