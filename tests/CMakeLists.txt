@@ -58,9 +58,19 @@ catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
 # The kernel: its math, its exactness against the übershader, its accuracy against the reference.
 add_executable(kernel_tests
   test_kernel_math.cpp
+  test_simd_paths.cpp
 )
 target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_reference)
 target_compile_options(kernel_tests PRIVATE -Wno-psabi)
+# simd.h's paths are chosen by the preprocessor: one probe object per kernel ISA, compiled as the
+# kernels are (their flags and -march), for test_simd_paths.cpp.
+foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
+  add_library(ts_simd_probe_${isa} OBJECT support/simd_probe.c)
+  target_compile_options(ts_simd_probe_${isa} PRIVATE ${TILESHADE_KERNEL_FLAGS} -march=${TILESHADE_ISA_MARCH_${isa}})
+  target_compile_definitions(ts_simd_probe_${isa} PRIVATE TS_PROBE_ISA=${isa})
+  target_include_directories(ts_simd_probe_${isa} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_sources(kernel_tests PRIVATE $<TARGET_OBJECTS:ts_simd_probe_${isa}>)
+endforeach()
 catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 
 # The bench's baseline rows (static übershader, float C++ peer) render the right image.
