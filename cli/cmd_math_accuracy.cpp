@@ -116,8 +116,9 @@ int runMathAccuracy(const Argv& argv) {
       "Measures the kernel's own math (master_shader/kernel_math.h) against double-precision libm:\n"
       "max error in ULPs of the float result, max relative error, and ns per call (16 lanes at a\n"
       "time on one core, best of 7). Exhaustive over every float of the stated range, which covers\n"
-      "the inputs the kernel uses; pow is sampled (two arguments). The rsqrt rows show the\n"
-      "kernel's estimate with 1, 2 and 3 (shipping) Newton steps; the 'fast' rows the degree-5\n"
+      "the inputs the kernel uses; pow is sampled (two arguments). ts_rsqrt_nonneg is the shipping\n"
+      "sqrt then divide; the Newton rows the bit-trick estimate with 3 (shipping until\n"
+      "docs/performance.md section 10), 2 and 1 steps (error-report's tiers); the 'fast' rows the degree-5\n"
       "exp2/log2 tier (TS_MATH_FAST_EXP_LOG, measured for speed and image error by error-report).",
       {},
       0,
@@ -139,6 +140,7 @@ int runMathAccuracy(const Argv& argv) {
       {"ts_log2", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2, log2d, 1e-30, 0.01f, 1},
       {"ts_log2", "(1, 2^24] every float", bitsOf(1.0f) + 1, bitsOf(16777216.0f), ts_log2, log2d, 1e-30, 1, 1000},
       {"ts_rsqrt_nonneg", "[1, 4) every float (= all normals)", bitsOf(1.0f), bitsOf(4.0f) - 1, ts_rsqrt_nonneg, rsqrtd, 0, 0.01f, 100},
+      {"rsqrt 3 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 3); }, rsqrtd, 0, 0.01f, 100},
       {"rsqrt 2 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 2); }, rsqrtd, 0, 0.01f, 100},
       {"rsqrt 1 Newton step", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 1); }, rsqrtd, 0, 0.01f, 100},
       {"exp2 fast (deg 5)", "[-126, -2^-20] every float", bitsOf(-std::ldexp(1.0f, -20)), bitsOf(-126.0f), ts_exp2_in_range_deg5, exp2d, 0, -30, 0},

@@ -53,10 +53,12 @@ std::vector<ReportSetting> errorReportSettings() {
     add(name, what, [c](RenderOptions& o) { o.normal_cone_max_nl = c; });
     bound(cone.p99, cone.hdr_flip);
   }
-  add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
+  add("rsqrt 3 steps", "rsqrt estimate + 3 Newton steps (shipping before sqrt + divide; kernel_math.h TS_MATH_RSQRT_STEPS)",
+      [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt3; });  // keeps the shipping bound
+  add("rsqrt 2 steps", "rsqrt estimate + 2 Newton steps instead of sqrt + divide (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt2; });
   bound(4e-2, 1.5e-2);
-  add("rsqrt 1 step", "rsqrt estimate + 1 Newton step instead of 3 (kernel_math.h TS_MATH_RSQRT_STEPS)",
+  add("rsqrt 1 step", "rsqrt estimate + 1 Newton step instead of sqrt + divide (kernel_math.h TS_MATH_RSQRT_STEPS)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::Rsqrt1; });
   bound(1.5, 6e-1);  // no useful bound: n = 2048 highlights are lost (max_specular p99 0.997)
   add("fast exp2/log2", "exp2, log2 (so pow) by degree-5 polynomials, ~1e-5 (kernel_math.h TS_MATH_FAST_EXP_LOG)",

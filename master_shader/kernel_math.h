@@ -10,11 +10,15 @@
 /* Accuracy tiers (compile-time, so the shipping kernel is unchanged when they are off; the
  * host-linked übershader variants of master_shader/CMakeLists.txt set them, `error-report` measures
  * them, `math-accuracy` tabulates them):
- *   TS_MATH_RSQRT_STEPS  Newton steps after the rsqrt estimate: 3 (shipping), 2 or 1;
+ *   TS_MATH_RSQRT_STEPS  0 (shipping): 1/sqrt(x) as a correctly rounded sqrt, then a correctly
+ *                        rounded division (both IEEE, so every ISA gives the same bits; the
+ *                        divider runs beside the FMA pipes); 3, 2 or 1: a bit-trick estimate and
+ *                        that many Newton steps (3 was shipping until docs/performance.md
+ *                        section 10);
  *   TS_MATH_FAST_EXP_LOG 1: exp2 and log2 (so pow) by degree-5 polynomials (~1e-5 relative)
  *                        instead of degree 7 and 9 (~1e-7). */
 #ifndef TS_MATH_RSQRT_STEPS
-#define TS_MATH_RSQRT_STEPS 3
+#define TS_MATH_RSQRT_STEPS 0
 #endif
 #ifndef TS_MATH_FAST_EXP_LOG
 #define TS_MATH_FAST_EXP_LOG 0
@@ -147,11 +151,21 @@ TS_INLINE vf ts_rsqrt_nonneg_steps(vf x, const int steps) {
   return y;
 }
 
-/* The kernel's rsqrt: TS_MATH_RSQRT_STEPS Newton steps (3 shipping). */
-TS_INLINE vf ts_rsqrt_nonneg(vf x) { return ts_rsqrt_nonneg_steps(x, TS_MATH_RSQRT_STEPS); }
+/* The kernel's 1/sqrt(x) for finite x >= 0, without special-value guards. Shipping
+ * (TS_MATH_RSQRT_STEPS 0): sqrt then divide, both correctly rounded (at most 1 ULP from 1/sqrt;
+ * `math-accuracy`); x = 0 gives +Inf, and callers select a fallback for tiny x (the light at the
+ * surface point) or mask the lane (a zero half vector), so its NaN products never reach a sum.
+ * 1-3: that many Newton steps on the estimate (the error-report's math tiers). */
+TS_INLINE vf ts_rsqrt_nonneg(vf x) {
+#if TS_MATH_RSQRT_STEPS == 0
+  return vsplat(1.0f) / __builtin_elementwise_sqrt(x);
+#else
+  return ts_rsqrt_nonneg_steps(x, TS_MATH_RSQRT_STEPS);
+#endif
+}
 
 /* 1/sqrt(x) with guards: x = 0 (or denormal) -> +Inf, x = +Inf -> 0, x < 0 / NaN -> NaN.
- * (A raw rsqrt(0) = Inf would make the Newton step produce NaN; rsqrt(Inf) = 0 likewise.) */
+ * (The Newton tiers need the guards: a raw rsqrt(0) = Inf makes the step produce NaN, rsqrt(Inf) = 0 likewise.) */
 TS_INLINE vf ts_rsqrt(vf x) {
   vf y = ts_rsqrt_nonneg(x);
   const vi tiny = ((vi)x & visplat(0x7F800000)) == visplat(0);

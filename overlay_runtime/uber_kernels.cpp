@@ -7,6 +7,7 @@ extern "C" {
   void ts_uber_exact_##name(const ts_SubtileJob*);                  \
   void ts_uber_sg_##name(const ts_SubtileJob*);                     \
   void ts_uber_static_##name(const ts_SubtileJob*);                 \
+  void ts_uber_exact_rsqrt3_##name(const ts_SubtileJob*);           \
   void ts_uber_exact_rsqrt2_##name(const ts_SubtileJob*);           \
   void ts_uber_exact_rsqrt1_##name(const ts_SubtileJob*);           \
   void ts_uber_exact_fastexplog_##name(const ts_SubtileJob*);
@@ -23,6 +24,7 @@ ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg, KernelMath math) {
   case KernelIsa::Enum:                                                \
     switch (math) {                                                    \
       case KernelMath::Shipping: return specular_sg ? ts_uber_sg_##name : ts_uber_exact_##name; \
+      case KernelMath::Rsqrt3: return ts_uber_exact_rsqrt3_##name;     \
       case KernelMath::Rsqrt2: return ts_uber_exact_rsqrt2_##name;     \
       case KernelMath::Rsqrt1: return ts_uber_exact_rsqrt1_##name;     \
       case KernelMath::FastExpLog: return ts_uber_exact_fastexplog_##name; \

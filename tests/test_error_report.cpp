@@ -11,6 +11,8 @@
 #include "cli/error_report.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/kernel_resolver.h"
+#include "permutations/kernel_isa.h"
 #include "reference/reference_shader.h"
 #include "tests/support/test_paths.h"
 
@@ -358,15 +360,26 @@ TEST_CASE("error-report summary: front everywhere, bounds and the worst scene pe
   CHECK(s[1].worst_added_scene == "grazing");
 }
 
-TEST_CASE("math tiers: rsqrt steps and fast exp2/log2 are separate kernels whose images differ from shipping", "[error-report]") {
+TEST_CASE("math tiers are separate kernels: rsqrt 2 or 1 steps and fast exp2/log2 change the image, 3 steps agrees within fp16", "[error-report]") {
   const Scene scene = smallScene();
   const FloatImage shipping = renderWith(scene, RenderOptions{});
-  for (KernelMath m : {KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog}) {
+  for (KernelMath m : {KernelMath::Rsqrt3, KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog}) {
     RenderOptions o;
     o.kernel_math = m;
     const FloatImage img = renderWith(scene, o);
     INFO("tier " << int(m));
-    CHECK(img.rgba != shipping.rgba);
+    const ts_KernelEntry tier = uberKernel(bestCpuIsa(), false, m);
+    CHECK(tier != nullptr);
+    CHECK(tier != uberKernel(bestCpuIsa(), false, KernelMath::Shipping));
+    if (m == KernelMath::Rsqrt3) {
+      // 3 Newton steps (1.9 ULP) and sqrt + divide (1.5 ULP) are closer than fp16 resolves: the
+      // two images agree within one fp16 step (not necessarily bit for bit).
+      REQUIRE(img.rgba.size() == shipping.rgba.size());
+      for (size_t i = 0; i < img.rgba.size(); ++i)
+        REQUIRE(std::fabs(img.rgba[i] - shipping.rgba[i]) <= std::ldexp(std::fabs(shipping.rgba[i]), -10) + 1e-7f);
+    } else {
+      CHECK(img.rgba != shipping.rgba);
+    }
     RenderOptions perm = o;
     perm.mode = RenderMode::Perm;
     std::string err;

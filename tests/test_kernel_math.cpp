@@ -86,13 +86,13 @@ TEST_CASE("kernel log2 special values: 0 -> -Inf, negative and NaN -> NaN, Inf -
   CHECK((std::isinf(y[6]) && y[6] < 0));  // denormals read as zero
 }
 
-TEST_CASE("kernel rsqrt is within 3e-7 of 1/sqrt after its Newton steps", "[kernel-math]") {
+TEST_CASE("kernel rsqrt (sqrt then divide) is within 1.5e-7 of 1/sqrt over the normal range", "[kernel-math]") {
   const std::vector<float> x = logSpaced(1e-37, 1e37, 200000);
   const auto y = applyLanes(x, ts_rsqrt);
   double worst = 0;
   for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, relErr(y[i], 1.0 / std::sqrt(double(x[i]))));
   INFO("worst relative error " << worst);
-  CHECK(worst < 3e-7);
+  CHECK(worst < 1.5e-7);
 }
 
 TEST_CASE("kernel rsqrt guards zero, Inf and negative inputs", "[kernel-math]") {
