@@ -103,7 +103,9 @@ TS_INLINE void vstore_quad_f(float* p, uint32_t stride, vf v) {
  * docs/performance.md section 10. */
 TS_INLINE vf vlookup(const float* table, vu idx) {
 #if defined(__AVX512F__)
-  vf t[16];
+  vf t[16]; /* the copy folds into 16 loads; were it ever a call to memcpy, the blob verifier
+             * (build_tools/elf_verifier.cpp: no undefined symbols) would fail the build. Loading
+             * through an unaligned may_alias pointer instead measured 5% slower per quad. */
   __builtin_memcpy(t, table, sizeof t);
   const vi i = (vi)idx;
   const vf r0 = __builtin_ia32_vpermi2varps512(t[0], i, t[1]);
