@@ -152,8 +152,8 @@ TS_INLINE vf ts_rsqrt_nonneg_steps(vf x, const int steps) {
 }
 
 /* The kernel's 1/sqrt(x) for finite x >= 0, without special-value guards. Shipping
- * (TS_MATH_RSQRT_STEPS 0): sqrt then divide, both correctly rounded (at most 1 ULP from 1/sqrt;
- * `math-accuracy`); x = 0 gives +Inf, and callers select a fallback for tiny x (the light at the
+ * (TS_MATH_RSQRT_STEPS 0): sqrt then divide, both correctly rounded (two roundings: 1.49 ULP at
+ * most over every float of [1, 4), `math-accuracy`); x = 0 gives +Inf, and callers select a fallback for tiny x (the light at the
  * surface point) or mask the lane (a zero half vector), so its NaN products never reach a sum.
  * 1-3: that many Newton steps on the estimate (the error-report's math tiers). */
 TS_INLINE vf ts_rsqrt_nonneg(vf x) {
