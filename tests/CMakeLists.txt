@@ -132,6 +132,7 @@ catch_discover_tests(perm_tests TEST_PREFIX "perm: " PROPERTIES TIMEOUT 600)
 # front, the files; and the accuracy sweep of uber against the reference (seeds, sizes, lines).
 add_executable(pareto_tests
   test_error_report.cpp
+  test_report_settings.cpp
   test_accuracy_sweep.cpp
 )
 target_link_libraries(pareto_tests PRIVATE ts_test_support ts_error_report)

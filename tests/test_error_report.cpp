@@ -11,9 +11,8 @@
 #include "cli/error_report.h"
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/frame_setup.h"
-#include "overlay_runtime/kernel_resolver.h"
-#include "permutations/kernel_isa.h"
 #include "reference/reference_shader.h"
+#include "tests/support/report_scene.h"
 #include "tests/support/test_paths.h"
 
 using namespace tileshade;
@@ -21,31 +20,12 @@ using namespace tileshade::cli;
 
 namespace {
 
-Scene smallScene() {
-  DefaultSceneParams p;
-  p.width = 96;
-  p.height = 64;
-  p.num_lights = 96;
-  p.seed = 3;
-  return makeDefaultScene(p);
-}
-
 std::vector<ReportSetting> someSettings() {
   std::vector<ReportSetting> all = errorReportSettings(), some;
   for (const ReportSetting& s : all)
     if (s.name == "shipping" || s.name == "sg specular" || s.name == "cone N.L 0.2" || s.name == "cutoff 0.1")
       some.push_back(s);
   return some;
-}
-
-FloatImage renderWith(const Scene& s, const RenderOptions& o) {
-  std::string err;
-  auto r = FrameRenderer::create(o, &err);
-  REQUIRE(r);
-  HdrImage img;
-  FrameStats fs;
-  REQUIRE(r->render(s.gbuffer, s.lights, &img, &fs, &err));
-  return toFloatImage(img);
 }
 
 // The report's figures of `settings` on `scene` against compare, FLIP and a worst-pixel search of
@@ -62,7 +42,7 @@ SceneReport checkFiguresAgainstSeparate(const Scene& scene, const std::vector<Re
   const FloatImage ref = toFloatImage(reference);
   for (const ReportPoint& p : rep.points) {
     INFO(p.setting.name);
-    const FloatImage test = renderWith(scene, p.setting.options);
+    const FloatImage test = test::renderToFloat(scene, p.setting.options);
     CompareResult c;
     REQUIRE(compareImages(ref, test, &c, &err));
     CHECK(p.compare.max_rel == c.max_rel);
@@ -123,7 +103,7 @@ SceneReport checkFiguresAgainstSeparate(const Scene& scene, const std::vector<Re
 TEST_CASE("error-report figures equal the compare, FLIP and worst-pixel figures computed separately", "[error-report]") {
   const std::vector<ReportSetting> settings = someSettings();
   REQUIRE(settings.size() == 4);
-  const SceneReport rep = checkFiguresAgainstSeparate(smallScene(), settings);
+  const SceneReport rep = checkFiguresAgainstSeparate(test::smallReportScene(), settings);
   // The shipping setting has the error of uber against the reference; the 10% cut-off is darker.
   CHECK(rep.points[3].hdr_flip_mean > rep.points[0].hdr_flip_mean);
 }
@@ -360,46 +340,6 @@ TEST_CASE("error-report summary: front everywhere, bounds and the worst scene pe
   CHECK(s[1].worst_added_scene == "grazing");
 }
 
-TEST_CASE("math tiers are separate kernels: rsqrt 2 or 1 steps and fast exp2/log2 change the image, 3 steps agrees within fp16", "[error-report]") {
-  const Scene scene = smallScene();
-  const FloatImage shipping = renderWith(scene, RenderOptions{});
-  for (KernelMath m : {KernelMath::Rsqrt3, KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog}) {
-    RenderOptions o;
-    o.kernel_math = m;
-    const FloatImage img = renderWith(scene, o);
-    INFO("tier " << int(m));
-    const ts_KernelEntry tier = uberKernel(bestCpuIsa(), false, m);
-    CHECK(tier != nullptr);
-    CHECK(tier != uberKernel(bestCpuIsa(), false, KernelMath::Shipping));
-    if (m == KernelMath::Rsqrt3) {
-      // 3 Newton steps (1.9 ULP) and sqrt + divide (1.5 ULP) are closer than fp16 resolves: the
-      // two images agree within one fp16 step (not necessarily bit for bit).
-      REQUIRE(img.rgba.size() == shipping.rgba.size());
-      for (size_t i = 0; i < img.rgba.size(); ++i)
-        REQUIRE(std::fabs(img.rgba[i] - shipping.rgba[i]) <= std::ldexp(std::fabs(shipping.rgba[i]), -10) + 1e-7f);
-    } else {
-      CHECK(img.rgba != shipping.rgba);
-    }
-    RenderOptions perm = o;
-    perm.mode = RenderMode::Perm;
-    std::string err;
-    CHECK(FrameRenderer::create(perm, &err) == nullptr);  // übershader only: refused, not silently shipping
-    CHECK(err.find("übershader") != std::string::npos);
-  }
-}
-
-TEST_CASE("attenuation cut-off radius: att(R') is the cut-off fraction of att(R/2), 0 gives R", "[error-report]") {
-  for (double R : {0.5, 2.0, 10.0})
-    for (double c : {1e-3, 1e-2, 0.1}) {
-      const double Rc = attenuationCutoffRadius(R, c);
-      const double att_at = 1.0 / (0.01 + Rc * Rc) - 1.0 / (0.01 + R * R);
-      const double at_half = 1.0 / (0.01 + R * R / 4.0) - 1.0 / (0.01 + R * R);
-      CHECK(att_at == Approx(c * at_half).epsilon(1e-9));
-      CHECK(Rc < R);
-    }
-  CHECK(attenuationCutoffRadius(3.0, 0.0) == 3.0);
-}
-
 TEST_CASE("Pareto front: a point is on it exactly when no other is as fast and as accurate and better in one", "[error-report]") {
   auto pt = [](double ms, double e) {
     ReportPoint p;
@@ -419,7 +359,7 @@ TEST_CASE("Pareto front: a point is on it exactly when no other is as fast and a
 }
 
 TEST_CASE("error-report files: JSON and CSV hold every point as measured, the SVG a circle per point", "[error-report]") {
-  const Scene scene = smallScene();
+  const Scene scene = test::smallReportScene();
   const std::shared_ptr<const Catalog> no_catalogs[2];
   SceneReport rep;
   std::string err;
