@@ -9,6 +9,7 @@
 #include "reference/reference_shader.h"
 #include "scene/default_scene.h"
 #include "scene/image_compare.h"
+#include "tests/support/render_frame.h"
 
 using namespace tileshade;
 
@@ -27,16 +28,6 @@ HdrImage reference(const Scene& s) {
   return img;
 }
 
-HdrImage renderWith(const Scene& s, const RenderOptions& o) {
-  std::string err;
-  auto r = FrameRenderer::create(o, &err);
-  REQUIRE(r);
-  HdrImage img;
-  FrameStats fs;
-  REQUIRE(r->render(s.gbuffer, s.lights, &img, &fs, &err));
-  return img;
-}
-
 CompareResult compareTo(const HdrImage& ref, const HdrImage& img) {
   CompareResult c;
   std::string err;
@@ -50,7 +41,7 @@ TEST_CASE("static übershader gives the übershader's bits and meets the accurac
   const Scene& s = smallScene();
   RenderOptions stat;
   stat.static_uber = true;
-  const HdrImage a = renderWith(s, stat), u = renderWith(s, RenderOptions{});
+  const HdrImage a = test::renderFrame(s, stat).image, u = test::renderFrame(s, RenderOptions{}).image;
   // Every term it evaluates beyond the übershader is an exact zero, so the sums are the same bits.
   CHECK(a.rgba == u.rgba);
   const CompareResult c = compareTo(reference(s), a);

@@ -12,6 +12,7 @@
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/frame_setup.h"
 #include "reference/reference_shader.h"
+#include "tests/support/render_frame.h"
 #include "tests/support/report_scene.h"
 #include "tests/support/test_paths.h"
 

@@ -9,6 +9,7 @@
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
 #include "permutations/kernel_isa.h"
+#include "tests/support/render_frame.h"
 #include "tests/support/report_scene.h"
 
 using namespace tileshade;

@@ -7,24 +7,14 @@
 
 #include "overlay_runtime/frame_renderer.h"
 #include "scene/default_scene.h"
+#include "tests/support/render_frame.h"
 
 using namespace tileshade;
 
 namespace {
 
-struct Frame {
-  HdrImage image;
-  FrameStats stats;
-};
-
-Frame renderWith(const Scene& s, const RenderOptions& o) {
-  std::string err;
-  auto r = FrameRenderer::create(o, &err);
-  REQUIRE(r);
-  Frame f;
-  REQUIRE(r->render(s.gbuffer, s.lights, &f.image, &f.stats, &err));
-  return f;
-}
+using Frame = test::RenderedFrame;
+using test::renderFrame;
 
 void requireSameFrame(const Frame& a, const Frame& b) {
   CHECK(a.image.rgba == b.image.rgba);
@@ -47,7 +37,7 @@ TEST_CASE("batched tile and subtile bounds render the same bits and light lists 
       on.cull = off.cull = cull;
       off.batched_bounds = false;
       INFO(w << "x" << h << " cull " << int(cull));
-      const Frame a = renderWith(s, on), b = renderWith(s, off);
+      const Frame a = renderFrame(s, on), b = renderFrame(s, off);
       requireSameFrame(a, b);
       if (cull != CullMode::Tile) CHECK(a.stats.subtile_light_refs < a.stats.tile_light_refs * 8);  // it culls
     }
@@ -70,7 +60,7 @@ TEST_CASE("batched bounds agree with one light at a time over multi-pass tiles a
     v.set(off);
     off.batched_bounds = false;
     INFO(v.name);
-    const Frame a = renderWith(s, on), b = renderWith(s, off);
+    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
     requireSameFrame(a, b);
     if (on.tile_light_capacity == 16) CHECK(a.stats.tile_passes > a.stats.tiles);  // really multi-pass
   }
@@ -84,7 +74,7 @@ TEST_CASE("streamed DMA out writes the bytes of cached copies into aligned, odd-
     RenderOptions streamed, cached;
     cached.stream_output = false;
     INFO(w << "x" << h);
-    const Frame a = renderWith(s, streamed), b = renderWith(s, cached);
+    const Frame a = renderFrame(s, streamed), b = renderFrame(s, cached);
     CHECK(a.image.rgba == b.image.rgba);
     // An image 8 bytes past an aligned address, rows 4 pixels wider than the frame: at 320 wide
     // no tile row starts 16-byte aligned (every row is copied), at 213 every other one does; the

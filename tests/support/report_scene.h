@@ -1,13 +1,7 @@
-// tests/support/report_scene.h — the small default scene the error-report tests shade, and one
-// frame of it rendered with given options, as floats.
+// tests/support/report_scene.h — the small default scene the error-report tests shade.
 #pragma once
-#include <catch2/catch.hpp>
 
-#include <string>
-
-#include "overlay_runtime/frame_renderer.h"
 #include "scene/default_scene.h"
-#include "scene/hdr_image.h"
 
 namespace tileshade::test {
 
@@ -19,17 +13,6 @@ inline Scene smallReportScene() {
   p.num_lights = 96;
   p.seed = 3;
   return makeDefaultScene(p);
-}
-
-/// One frame of `s` with options `o` (the renderer and the frame must succeed).
-inline FloatImage renderToFloat(const Scene& s, const RenderOptions& o) {
-  std::string err;
-  auto r = FrameRenderer::create(o, &err);
-  REQUIRE(r);
-  HdrImage img;
-  FrameStats fs;
-  REQUIRE(r->render(s.gbuffer, s.lights, &img, &fs, &err));
-  return toFloatImage(img);
 }
 
 }  // namespace tileshade::test
