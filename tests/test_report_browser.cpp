@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <png.h>
 
+#include "tests/support/chromium_home.h"
 #include "tests/support/test_paths.h"
 
 namespace {
@@ -37,11 +38,16 @@ int run(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-std::string chromium(const std::string& args, const std::string& log) {
-  return std::string("timeout 120 ") + kChromium +
-         " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions --disable-sync"
-         " --disable-background-networking --disable-component-update --enable-logging=stderr --v=0"
-         " --window-size=1800,1400 --hide-scrollbars --virtual-time-budget=8000 " + args + " 2>" + log;
+// Runs headless Chromium with ARGS (stderr to LOG, stdout to STDOUT_PATH when given) in its own
+// throw-away profile, so a run leaves nothing in the home directory or in /tmp.
+int runChromium(const std::string& args, const std::string& log, const std::string& stdout_path = "") {
+  const ::test::ChromiumHome home;
+  if (!home.ok()) return -1;
+  return run("TMPDIR='" + home.path() + "' timeout 120 " + kChromium + " --user-data-dir='" + home.path() + "'" +
+             " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions --disable-sync"
+             " --disable-background-networking --disable-component-update --enable-logging=stderr --v=0"
+             " --window-size=1800,1400 --hide-scrollbars --virtual-time-budget=8000 " + args + " 2>" + log +
+             (stdout_path.empty() ? "" : " > " + stdout_path));
 }
 
 struct Rgba {
@@ -95,7 +101,7 @@ TEST_CASE("report: loads in headless Chromium with no console error, no network 
   CHECK(html.find("href=\"http") == std::string::npos);
   CHECK(html.find("url(http") == std::string::npos);
   const std::string log = rep.dir + "/dom.log", dom_path = rep.dir + "/dom.html";
-  REQUIRE(run(chromium("--dump-dom file://" + rep.html, log) + " > " + dom_path) == 0);
+  REQUIRE(runChromium("--dump-dom file://" + rep.html, log, dom_path) == 0);
   const std::string dom = slurp(dom_path), console = slurp(log);
   INFO("chromium log:\n" << console);
   // The page's own status element: its script ran to the end, caught no error, loaded no resource.
@@ -131,7 +137,7 @@ TEST_CASE("report: a screenshot of the key view shows every frequent key's overl
   std::map<std::string, uint64_t> subtiles;
   for (const auto& k : rep.stats["permutations"]) subtiles[k["key"]] = k["subtile_passes"];
   const std::string shot = rep.dir + "/shot.png";
-  REQUIRE(run(chromium("--screenshot=" + shot + " 'file://" + rep.html + "#view=key&opacity=100&numbers=0'", rep.dir + "/shot.log")) == 0);
+  REQUIRE(runChromium("--screenshot=" + shot + " 'file://" + rep.html + "#view=key&opacity=100&numbers=0'", rep.dir + "/shot.log") == 0);
   const Rgba im = readPng(shot);
   std::map<uint32_t, uint64_t> seen;
   for (size_t i = 0; i + 3 < im.px.size(); i += 4) ++seen[uint32_t(im.px[i]) << 16 | uint32_t(im.px[i + 1]) << 8 | im.px[i + 2]];
@@ -148,7 +154,7 @@ TEST_CASE("report: a screenshot of the key view shows every frequent key's overl
   CHECK(checked >= 5);
   // The frame itself must not show the overlay colours without the overlay: view "none".
   const std::string plain = rep.dir + "/plain.png";
-  REQUIRE(run(chromium("--screenshot=" + plain + " 'file://" + rep.html + "#view=none'", rep.dir + "/plain.log")) == 0);
+  REQUIRE(runChromium("--screenshot=" + plain + " 'file://" + rep.html + "#view=none'", rep.dir + "/plain.log") == 0);
   const Rgba im2 = readPng(plain);
   std::set<uint32_t> plain_colours;
   for (size_t i = 0; i + 3 < im2.px.size(); i += 4) plain_colours.insert(uint32_t(im2.px[i]) << 16 | uint32_t(im2.px[i + 1]) << 8 | im2.px[i + 2]);
@@ -199,7 +205,7 @@ TEST_CASE("report: its charts are inline SVG written by the program and laid out
   // In the browser: each chart is in the DOM with the size it declares (the page reports
   // "id:width:height" for every svg.chart after layout).
   const std::string dom_path = rep.dir + "/charts_dom.html";
-  REQUIRE(run(chromium("--dump-dom file://" + rep.html, rep.dir + "/charts.log") + " > " + dom_path) == 0);
+  REQUIRE(runChromium("--dump-dom file://" + rep.html, rep.dir + "/charts.log", dom_path) == 0);
   const std::string dom = slurp(dom_path);
   std::smatch m;
   REQUIRE(std::regex_search(dom, m, std::regex("data-charts=\"([^\"]*)\"")));

@@ -2,14 +2,17 @@
 // same picture), an edit storm, a full cache disk, and the --serve page (real server on
 // loopback, real headless Chromium, its title read through the DevTools endpoint).
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/mount.h>
 #include <sys/socket.h>
 
 #include <httplib.h>
 
+#include <cstring>
 #include <regex>
 
+#include "tests/support/chromium_home.h"
 #include "tests/watch_helpers.h"
 
 namespace tileshade::test {
@@ -59,37 +62,47 @@ std::string httpGet(int port, const std::string& path) {
 
 /// Headless Chromium showing a page, with its DevTools endpoint on a loopback port.
 struct Browser {
+  ::test::ChromiumHome home;
   pid_t pid = -1;
   int devtools = 0;
-  Browser(const std::string& url, const std::string& profile) {
+  Browser(const std::string& url, const std::string& log) {
     LoopbackPort p;
     devtools = p.port;
     p.release();
+    // Everything is built before fork (the child of a threaded process only execs). The profile and
+    // Chromium's singleton socket (made under TMPDIR) live in a short private directory under /tmp,
+    // removed with this object; the log goes to LOG.
+    std::vector<std::string> argv = {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu",
+                                     "--no-first-run", "--disable-extensions", "--disable-sync",
+                                     "--disable-background-networking", "--disable-component-update",
+                                     "--remote-debugging-port=" + std::to_string(devtools),
+                                     "--user-data-dir=" + home.path(), url};
+    std::vector<std::string> env = {"TMPDIR=" + home.path()};
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "TMPDIR=", 7) != 0) env.push_back(*e);
+    std::vector<char*> a, envp;
+    for (std::string& s : argv) a.push_back(s.data());
+    a.push_back(nullptr);
+    for (std::string& s : env) envp.push_back(s.data());
+    envp.push_back(nullptr);
+    REQUIRE(home.ok());
     pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
-      FILE* f = freopen((profile + ".log").c_str(), "w", stderr);
-      (void)f;
-      dup2(2, 1);
-      std::vector<std::string> argv = {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu",
-                                       "--no-first-run", "--disable-extensions", "--disable-sync",
-                                       "--disable-background-networking", "--disable-component-update",
-                                       "--remote-debugging-port=" + std::to_string(devtools),
-                                       "--user-data-dir=" + profile, url};
-      std::vector<char*> a;
-      for (std::string& s : argv) a.push_back(s.data());
-      a.push_back(nullptr);
-      execv(a[0], a.data());
+      setpgid(0, 0);  // its own group: the destructor stops the browser and all its helpers
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      if (fd >= 0) dup2(fd, 2), dup2(fd, 1);
+      execve(a[0], a.data(), envp.data());
       _exit(127);
     }
   }
   ~Browser() {
     if (pid > 0) {
-      kill(pid, SIGTERM);
+      kill(-pid, SIGTERM);
       for (int i = 0; i < 100 && waitpid(pid, nullptr, WNOHANG) != pid; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, WNOHANG);
+      kill(-pid, SIGKILL);
+      waitpid(pid, nullptr, 0);  // reaped (or already), before `home` is removed
     }
   }
   /// The title of the page whose URL starts with `url` ("" until Chromium lists it).
@@ -248,7 +261,7 @@ TEST_CASE("watch: the live page in Chromium shows a new generation and picture, 
   const nlohmann::json first = nlohmann::json::parse(httpGet(port, "/status.json"));
   const std::string first_png = httpGet(port, "/frame.png");
   REQUIRE(first_png.size() > 8);
-  Browser browser(url, root + "/chromium-profile");
+  Browser browser(url, root + "/chromium.log");
   // The page got its state from the event stream (the title is written by its script).
   waitForTitle(browser, url, "generation [0-9]+ \\| picture [0-9]+ \\| ok", 90, w);
   const uint64_t g1 = first["generation"];
