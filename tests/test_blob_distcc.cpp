@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "tests/build_test_helpers.h"
+#include "tests/support/temp_dir.h"
 
 namespace tileshade::test {
 namespace {
@@ -102,9 +103,9 @@ TEST_CASE("distcc: blobs compiled by a local distccd equal a local build byte fo
   const std::string dir = scratchDir("build-distcc");
   // distccd drops root privileges (to user distcc/nobody): its log must be writable by anyone.
   // The log lives under /tmp: the clone's own path may not be traversable by that user.
-  char log_template[] = "/tmp/tileshade-distccd-XXXXXX";
-  REQUIRE(mkdtemp(log_template) != nullptr);
-  const std::string log_dir = log_template, log = log_dir + "/distccd.log";
+  const ::test::TempDir log_home("ts-distccd");  // removed when the test ends
+  REQUIRE(log_home.ok());
+  const std::string log_dir = log_home.path(), log = log_dir + "/distccd.log";
   std::filesystem::create_directories(dir + "/distcc-state");
   chmod(dir.c_str(), 0777);
   chmod(log_dir.c_str(), 0777);

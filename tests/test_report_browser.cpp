@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <png.h>
 
-#include "tests/support/chromium_home.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_paths.h"
 
 namespace {
@@ -41,7 +41,7 @@ int run(const std::string& cmd) {
 // Runs headless Chromium with ARGS (stderr to LOG, stdout to STDOUT_PATH when given) in its own
 // throw-away profile, so a run leaves nothing in the home directory or in /tmp.
 int runChromium(const std::string& args, const std::string& log, const std::string& stdout_path = "") {
-  const ::test::ChromiumHome home;
+  const ::test::TempDir home("ts-chromium");
   if (!home.ok()) return -1;
   return run("TMPDIR='" + home.path() + "' timeout 120 " + kChromium + " --user-data-dir='" + home.path() + "'" +
              " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions --disable-sync"

@@ -12,7 +12,7 @@
 #include <cstring>
 #include <regex>
 
-#include "tests/support/chromium_home.h"
+#include "tests/support/temp_dir.h"
 #include "tests/watch_helpers.h"
 
 namespace tileshade::test {
@@ -62,7 +62,7 @@ std::string httpGet(int port, const std::string& path) {
 
 /// Headless Chromium showing a page, with its DevTools endpoint on a loopback port.
 struct Browser {
-  ::test::ChromiumHome home;
+  ::test::TempDir home{"ts-chromium"};
   pid_t pid = -1;
   int devtools = 0;
   Browser(const std::string& url, const std::string& log) {
