@@ -160,6 +160,20 @@ bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOpt
     *error = "resident_slack must be in [-1, 100] (got " + std::to_string(in.resident_slack) + ")";
     return false;
   }
+  if (!(in.attenuation_cutoff >= 0.0 && in.attenuation_cutoff <= 1.0)) {
+    *error = "attenuation_cutoff must be in [0, 1] (got " + std::to_string(in.attenuation_cutoff) + ")";
+    return false;
+  }
+  if (!(in.normal_cone_max_nl >= 0.0 && in.normal_cone_max_nl < 1.0)) {
+    *error = "normal_cone_max_nl must be in [0, 1) (got " + std::to_string(in.normal_cone_max_nl) + ")";
+    return false;
+  }
+  if (in.kernels == KernelMode::Reference && (in.attenuation_cutoff != 0.0 || in.normal_cone_max_nl != 0.0)) {
+    *error = "attenuation_cutoff and normal_cone_max_nl approximate the tile pipeline; the reference stays exact";
+    return false;
+  }
+  o.attenuation_cutoff = in.attenuation_cutoff;
+  o.normal_cone_max_nl = in.normal_cone_max_nl;
   o.workers = in.workers;
   o.isa_forced = !in.isa.empty();
   if (o.isa_forced && !parseIsa(in.isa, &o.isa)) {

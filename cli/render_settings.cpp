@@ -1,7 +1,8 @@
-// cli/render_settings.cpp — parsing --mode, --spec, --workers, --cull, --disable, --isa and the
-// local-store budget flags.
+// cli/render_settings.cpp — parsing --mode, --spec, --workers, --cull, --disable, --isa, the
+// local-store budget flags and the measured approximations (--attenuation-cutoff, --cone-max-nl).
 #include "cli/render_settings.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -26,6 +27,8 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
       {"tile-lights", "N", "lights one tile pass holds in the local store (default 512)"},
+      {"attenuation-cutoff", "F", "approximation: end each light where its attenuation falls to F of its value at R/2 (0..1; default 0 = exact; error-report rows 'cutoff F')"},
+      {"cone-max-nl", "F", "approximation: also cull lights with N.L <= F over a whole subtile (0..1; default 0 = exact; rows 'cone N.L F')"},
   };
   const std::vector<OptionSpec> catalog = catalogOptions();
   o.insert(o.begin() + 1, catalog.begin(), catalog.end());
@@ -134,6 +137,13 @@ bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* 
   o.overlay_bytes = size_t(v);
   if (!args.getInt("tile-lights", 16, 65535, kDefaultTileLightCapacity, &v, err)) return false;
   o.tile_light_capacity = uint32_t(v);
+  if (!parseNumber(args, "attenuation-cutoff", 0.0, 1.0, "a number in [0, 1]", &o.attenuation_cutoff, err) ||
+      !parseNumber(args, "cone-max-nl", 0.0, std::nextafter(1.0, 0.0), "a number in [0, 1)", &o.normal_cone_max_nl, err))
+    return false;
+  if (s->reference && (o.attenuation_cutoff != 0.0 || o.normal_cone_max_nl != 0.0)) {
+    *err = "--attenuation-cutoff and --cone-max-nl approximate the tile pipeline; --mode reference stays exact";
+    return false;
+  }
   return true;
 }
 

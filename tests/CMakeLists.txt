@@ -164,6 +164,7 @@ catch_discover_tests(layering_tests TEST_PREFIX "layers: " PROPERTIES TIMEOUT 60
 # The public API (include/tileshade/, api/).
 add_executable(api_tests
   test_api.cpp
+  test_api_approximations.cpp
   test_api_modes.cpp
 )
 target_link_libraries(api_tests PRIVATE ts_api ts_test_main)

@@ -70,6 +70,14 @@ struct RendererOptions {
   /// image stays bit-identical. Off: the per-subtile path pays nothing for it.
   bool record = false;
   RecordingOptions recording;  ///< with record: the optional per-pixel and validation passes
+  /// Approximations, each measured for speed and error by `tileshade error-report`
+  /// (docs/error_report.md); 0 = exact (the default). Not for KernelMode::Reference, the oracle.
+  /// Attenuation cut-off in [0, 1]: each light shades and culls as if its radius ended where its
+  /// attenuation falls to this fraction of its value at half the radius.
+  double attenuation_cutoff = 0.0;
+  /// Normal-cone threshold in [0, 1): a subtile also culls the lights whose N . L is at most this
+  /// at every one of its pixels (their grazing light is lost).
+  double normal_cone_max_nl = 0.0;
 };
 
 /// What one frame did.
