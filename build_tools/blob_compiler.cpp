@@ -4,6 +4,7 @@
 // with the same command lines.
 #include "build_tools/blob_compiler.h"
 
+#include <string.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -78,18 +79,25 @@ bool readyCompilePath(const Toolchain& tc, const BlobCompileRequest& req, Compil
 
 /// One tool command line through a library path. False with *err empty: the tool failed (its
 /// text in *diagnostics); with *err set: the compile server died or hung (the key is refused,
-/// the next request gets a new server).
+/// the next request gets a new server), or the in-process compiler crashed (recovered; the next
+/// blobs resolve to the server).
 bool runLibraryTool(CompilePath path, CompileServerOp op, const std::vector<std::string>& cmd, std::string* output,
                     std::string* diagnostics, std::string* err) {
   err->clear();
   const std::vector<std::string> argv = op == CompileServerOp::Link ? cmd : inprocessCommand(cmd);
   if (path == CompilePath::Server) return threadCompileServer().call(op, argv, output, diagnostics, err);
+  const int crashed_before = inprocessCrashSignal();
+  bool ok = false;
   switch (op) {
-    case CompileServerOp::Preprocess: return inprocessPreprocess(argv, output, diagnostics);
-    case CompileServerOp::Compile: return inprocessCompile(argv, output, diagnostics);
-    case CompileServerOp::Link: return inprocessLink(argv, diagnostics);
+    case CompileServerOp::Preprocess: ok = inprocessPreprocess(argv, output, diagnostics); break;
+    case CompileServerOp::Compile: ok = inprocessCompile(argv, output, diagnostics); break;
+    case CompileServerOp::Link: ok = inprocessLink(argv, diagnostics); break;
   }
-  return false;
+  if (const int sig = inprocessCrashSignal(); !ok && sig != 0 && crashed_before == 0)
+    *err = (sig > 0 ? "clang crashed in this process (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")"
+                    : std::string("clang stopped on a fatal error in this process")) +
+           "; this process's later compiles run in compile-server children";
+  return ok;
 }
 
 bool printedAutoNote = false;
@@ -100,8 +108,11 @@ std::mutex autoNoteMutex;
 bool resolveCompilePath(const BlobCompileRequest& req, CompilePath* path, std::string* err) {
   if (!req.launcher.empty() || req.compile_path == CompilePath::Driver) return *path = CompilePath::Driver, true;
   std::string why = "no in-process compiler module";
-  if (!inprocessModulePath().empty())
-    return *path = req.compile_path == CompilePath::Server ? CompilePath::Server : CompilePath::InProcess, true;
+  if (!inprocessModulePath().empty()) {
+    // After a compiler crash recovered in this process, the same libraries serve from a child.
+    const bool server = req.compile_path == CompilePath::Server || inprocessCrashSignal() != 0;
+    return *path = server ? CompilePath::Server : CompilePath::InProcess, true;
+  }
   if (req.compile_path == CompilePath::InProcess || req.compile_path == CompilePath::Server) {
     *err = why;
     return false;

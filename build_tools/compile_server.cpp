@@ -333,6 +333,16 @@ int runCompileServerCommand(const std::vector<std::string>& argv, const std::str
     else if (op == "compile") ok = inprocessCompile(request, &output, &diagnostics);
     else if (op == "link") ok = inprocessLink(request, &diagnostics);
     else diagnostics = "unknown request '" + op + "'";
+    // A crash the library recovered from leaves its state unknown: this child ends as a crashing
+    // compiler would, and the parent reports it and starts a fresh one for the next blob.
+    if (const int sig = inprocessCrashSignal()) {
+      std::cerr << diagnostics;
+      if (sig > 0) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+      }
+      _exit(70);
+    }
     if (!sendAll(kServerFd, encodeFrame({ok ? "ok" : "failed", output, diagnostics}))) return 1;
   }
   return 0;

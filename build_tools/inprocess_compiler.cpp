@@ -180,4 +180,9 @@ bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostic
   return loaded.api->link(a.data(), int(a.size()), diagnostics);
 }
 
+int inprocessCrashSignal() {
+  std::lock_guard<std::mutex> lock(load_mutex);
+  return loaded.api ? loaded.api->crash_signal() : 0;
+}
+
 }  // namespace tileshade::build

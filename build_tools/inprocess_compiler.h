@@ -49,5 +49,9 @@ bool toolVersionLine(const std::string& tool, const std::string& cache_dir, std:
 bool inprocessPreprocess(const std::vector<std::string>& argv, std::string* text, std::string* diagnostics);
 bool inprocessCompile(const std::vector<std::string>& argv, std::string* object, std::string* diagnostics);
 bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostics);
+/// 0 while this process's in-process compiler never crashed; else the signal it crashed with (-1:
+/// a fatal error). That call failed with the crash in its diagnostics and the process went on; the
+/// compiler's state is unknown since, so compiles move to the compile server (resolveCompilePath).
+int inprocessCrashSignal();
 
 }  // namespace tileshade::build

@@ -1,11 +1,14 @@
 // tests/test_inprocess_build.cpp — the in-process compile path (clang's and lld's libraries in
 // this process) against the driver path (clang-19 and ld.lld-19 processes): the same blob bytes,
-// separate cache entries, clang's own diagnostics, the compiler identity check, no-op builds.
+// separate cache entries, clang's own diagnostics, the compiler identity check, no-op builds, a
+// compiler crash recovered.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <thread>
 
 #include "build_tools/build_one.h"
@@ -171,6 +174,38 @@ TEST_CASE("an in-process compile on a worker thread leaves the process's signal 
   }
   CHECK(stack_after.ss_sp == stack_before.ss_sp);
   CHECK(stack_after.ss_size == stack_before.ss_size);
+}
+
+TEST_CASE("a real compiler crash in process fails only its blob, naming the signal, and later blobs go to the compile server") {
+  // `#pragma clang __debug crash` makes clang itself trap (SIGILL), as an internal compiler error
+  // would; here only for the keys without Sky. Two of those, so that whichever compiles first
+  // crashes in this process and the other, compiled after it, crashes in a compile-server child.
+  const std::string root = shaderCopy("build-compiler-crash", "#if !PERM_SKY\n#pragma clang __debug crash\n#endif");
+  writeText(root + "/keys.txt", "MatStandard|LightPoint|DiffuseOnlyLights\nMatStandard|LightPoint\n"
+                                "MatStandard|LightPoint|DiffuseOnlyLights|Sky\n");
+  // What the recovered compile allocated is leaked by design (its state is unknown): under
+  // LeakSanitizer that would be reported at exit and change the tool's exit status.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string saved = asan ? asan : "";
+  setenv("ASAN_OPTIONS", (saved.empty() ? std::string("detect_leaks=0") : saved + ":detect_leaks=0").c_str(), 1);
+  const auto r = runBuildTool({"build", "--keys", root + "/keys.txt", "--isa", "avx512", "--spec", "exact", "--source",
+                               root + "/master_shader/master_shader.c", "--include", root, "--out", root + "/out",
+                               "--no-cache", "-j", "1", "--compile-path", "inprocess"});
+  asan ? setenv("ASAN_OPTIONS", saved.c_str(), 1) : unsetenv("ASAN_OPTIONS");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 1);  // the tool's own failure status, not death by SIGILL (132)
+  auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1)) ++n;
+    return n;
+  };
+  CHECK(count("clang crashed in this process (signal 4, ") == 1);
+  CHECK(count("died of signal 4 (SIGILL)") == 1);
+  CHECK(std::regex_search(r.err, std::regex("failed +2")));
+  CHECK_FALSE(fs::exists(root + "/out/k0241.avx512.bin"));
+  CHECK_FALSE(fs::exists(root + "/out/k0041.avx512.bin"));
+  CHECK(fs::exists(root + "/out/k4241.avx512.bin"));
+  CHECK(fs::exists(root + "/out/k7fff.avx512.bin"));
 }
 
 }  // namespace tileshade::test

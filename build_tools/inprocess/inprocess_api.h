@@ -8,7 +8,7 @@
 namespace tileshade::build {
 
 /// Bumped when the table below changes; the loader refuses a module of another version.
-constexpr uint32_t kInprocessApiVersion = 1;
+constexpr uint32_t kInprocessApiVersion = 2;
 
 /// Every function is thread-safe; `argv` is a whole clang (or ld.lld) command line whose argv[0]
 /// is the clang-19 binary's path (the driver finds its resource directory from it), exactly as
@@ -25,6 +25,11 @@ struct InprocessApi {
   bool (*compile)(const char* const* argv, int argc, std::string* object, std::string* diagnostics);
   /// Runs `ld.lld ...` (argv[0] ignored); serialised internally (lld is not re-entrant).
   bool (*link)(const char* const* argv, int argc, std::string* diagnostics);
+  /// 0 until preprocess or compile recovered from a compiler crash in this process (that call
+  /// returned false, its diagnostics ending in "clang crashed (signal N, ...)"); then that
+  /// signal, or -1 for a fatal error. The compiler's state is unknown after it: callers move on
+  /// to a fresh process (the compile server) and never call preprocess or compile here again.
+  int (*crash_signal)();
 };
 
 /// The module's one exported symbol.

@@ -12,11 +12,14 @@
 #include <clang/Frontend/Utils.h>
 #include <lld/Common/Driver.h>
 #include <llvm/ADT/SmallVector.h>
+#include <llvm/Support/CrashRecoveryContext.h>
 #include <llvm/Support/TargetSelect.h>
 #include <llvm/Support/raw_ostream.h>
 
 #include <signal.h>
+#include <string.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,6 +37,9 @@ std::string getLLDVersion();
 
 namespace tileshade::build {
 namespace {
+
+/// The signal of the first compiler crash this process recovered from (0: none).
+std::atomic<int> first_crash_signal{0};
 
 void initialiseTargets() {
   static std::once_flag once;
@@ -66,13 +72,42 @@ class PreprocessToString : public clang::PreprocessorFrontendAction {
 /// Nothing outlives the call: DisableFree (which the driver sets so a short-lived clang process
 /// skips freeing: the AST, the module, the TargetMachine) is turned off for the frontend and code
 /// generation.
+/// While any thread is in a frontend call, LLVM's crash-recovery signal handlers are installed
+/// (SIGSEGV, SIGILL, SIGFPE, SIGBUS, SIGABRT, SIGTRAP): a crash inside the compiler (an ICE, an
+/// assertion) or a fatal error unwinds to runFrontend instead of killing the host (tileshade-build,
+/// an embedder's buildCatalog). The last call out restores the host's own handlers, so between
+/// compiles its dispositions are its own; a crash on another thread meanwhile finds no recovery
+/// context there, and LLVM then restores those handlers and re-raises it.
+class CrashRecoveryWindow {
+ public:
+  CrashRecoveryWindow() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (users_++ == 0) llvm::CrashRecoveryContext::Enable();
+  }
+  ~CrashRecoveryWindow() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (--users_ == 0) llvm::CrashRecoveryContext::Disable();
+  }
+  CrashRecoveryWindow(const CrashRecoveryWindow&) = delete;
+  CrashRecoveryWindow& operator=(const CrashRecoveryWindow&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int users_ = 0;
+};
+
+/// Run inside a llvm::CrashRecoveryContext: when the compiler crashes, what it allocated is
+/// leaked and its state is unknown, so the caller stops using this process's compiler
+/// (inprocess_api.h, crash_signal).
 bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& action,
                  std::unique_ptr<llvm::raw_pwrite_stream> output, std::string* diagnostics) {
   initialiseTargets();
   std::string text;
   llvm::raw_string_ostream diag_os(text);
   bool ok = false;
-  {
+  const CrashRecoveryWindow window;
+  llvm::CrashRecoveryContext crc;
+  const bool finished = crc.RunSafely([&] {
     llvm::IntrusiveRefCntPtr<clang::DiagnosticOptions> driver_opts = new clang::DiagnosticOptions();
     driver_opts->ShowColors = false;
     clang::CreateInvocationOptions opts;
@@ -92,6 +127,16 @@ bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& actio
       if (output) ci.setOutputStream(std::move(output));
       ok = ci.ExecuteAction(action) && !ci.getDiagnostics().hasErrorOccurred();
     }
+  });
+  if (!finished) {
+    ok = false;
+    // RetCode: 128 + the signal for a crash; a fatal error's exit status otherwise.
+    const int sig = crc.RetCode > 128 ? crc.RetCode - 128 : 0;
+    int expected = 0;
+    first_crash_signal.compare_exchange_strong(expected, sig ? sig : -1);
+    diag_os << (sig ? "clang crashed (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")"
+                    : "clang stopped on a fatal error (exit status " + std::to_string(crc.RetCode) + ")")
+            << " in this process\n";
   }
   diag_os.flush();
   *diagnostics = text;
@@ -187,7 +232,9 @@ const char* lldVersion() {
   return v.c_str();
 }
 
-const InprocessApi kApi{kInprocessApiVersion, clangVersion, lldVersion, preprocess, compile, link};
+int crashSignal() { return first_crash_signal.load(); }
+
+const InprocessApi kApi{kInprocessApiVersion, clangVersion, lldVersion, preprocess, compile, link, crashSignal};
 
 }  // namespace
 }  // namespace tileshade::build
