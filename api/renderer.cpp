@@ -290,7 +290,11 @@ std::string Renderer::statisticsJson() const {
                                 {"unknown_material_pixels", rs.unknown_material_pixels}}}};
     return j.dump(2);
   }
-  return frameStatsToJson(impl_->last).dump(2);
+  nlohmann::json j = frameStatsToJson(impl_->last);
+  // The opt-in approximations this frame was rendered with (0: exact), so a stats file says so.
+  j["approximations"] = {{"attenuation_cutoff", impl_->options.attenuation_cutoff},
+                         {"normal_cone_max_nl", impl_->options.normal_cone_max_nl}};
+  return j.dump(2);
 }
 
 const FrameRecording& Renderer::recording() const { return impl_->recording; }

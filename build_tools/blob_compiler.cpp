@@ -79,21 +79,26 @@ bool readyCompilePath(const Toolchain& tc, const BlobCompileRequest& req, Compil
 
 /// One tool command line through a library path. False with *err empty: the tool failed (its
 /// text in *diagnostics); with *err set: the compile server died or hung (the key is refused,
-/// the next request gets a new server), or the in-process compiler crashed (recovered; the next
-/// blobs resolve to the server).
-bool runLibraryTool(CompilePath path, CompileServerOp op, const std::vector<std::string>& cmd, std::string* output,
-                    std::string* diagnostics, std::string* err) {
+/// the next request gets a new server), or this call's in-process compile crashed (recovered).
+/// Once any in-process compile of this process crashed, every call goes to this thread's compile
+/// server instead (started here if need be): the libraries' state in this process is unknown.
+bool runLibraryTool(const Toolchain& tc, const BlobCompileRequest& req, CompilePath path, CompileServerOp op,
+                    const std::vector<std::string>& cmd, std::string* output, std::string* diagnostics,
+                    std::string* err) {
   err->clear();
   const std::vector<std::string> argv = op == CompileServerOp::Link ? cmd : inprocessCommand(cmd);
+  if (path == CompilePath::InProcess && inprocessCrashSignal() != 0) {
+    if (!threadCompileServer().running() && !threadCompileServer().start(tc, req.cache_dir, err)) return false;
+    path = CompilePath::Server;
+  }
   if (path == CompilePath::Server) return threadCompileServer().call(op, argv, output, diagnostics, err);
-  const int crashed_before = inprocessCrashSignal();
   bool ok = false;
   switch (op) {
     case CompileServerOp::Preprocess: ok = inprocessPreprocess(argv, output, diagnostics); break;
     case CompileServerOp::Compile: ok = inprocessCompile(argv, output, diagnostics); break;
     case CompileServerOp::Link: ok = inprocessLink(argv, diagnostics); break;
   }
-  if (const int sig = inprocessCrashSignal(); !ok && sig != 0 && crashed_before == 0)
+  if (const int sig = op == CompileServerOp::Link ? 0 : inprocessLastCallCrash(); !ok && sig != 0)
     *err = (sig > 0 ? "clang crashed in this process (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")"
                     : std::string("clang stopped on a fatal error in this process")) +
            "; this process's later compiles run in compile-server children";
@@ -163,7 +168,7 @@ bool computeSourceHash(const Toolchain& tc, const BlobCompileRequest& req, const
   std::string text;
   if (path != CompilePath::Driver) {
     std::string diagnostics;
-    if (!runLibraryTool(path, CompileServerOp::Preprocess, cmd, &text, &diagnostics, &err))
+    if (!runLibraryTool(tc, req, path, CompileServerOp::Preprocess, cmd, &text, &diagnostics, &err))
       return fail(result, req, BlobStage::Preprocess, err.empty() ? "preprocessing failed" : err, diagnostics);
   } else {
     const ProcessResult pp = runProcess(cmd);
@@ -219,7 +224,7 @@ bool compileObject(const Toolchain& tc, const BlobCompileRequest& req, CompilePa
   std::string err;
   if (path != CompilePath::Driver) {
     std::string diagnostics;
-    if (!runLibraryTool(path, CompileServerOp::Compile, compile, bytes, &diagnostics, &err))
+    if (!runLibraryTool(tc, req, path, CompileServerOp::Compile, compile, bytes, &diagnostics, &err))
       return fail(r, req, BlobStage::Compile, err.empty() ? "compilation failed" : err, diagnostics);
     if (!writeBytesAtomically(obj, *bytes, &err)) return fail(r, req, BlobStage::Setup, err);
   } else {
@@ -258,7 +263,7 @@ bool linkFlatImage(const Toolchain& tc, const BlobCompileRequest& req, CompilePa
   bool linked;
   if (path != CompilePath::Driver) {
     std::string unused;
-    linked = runLibraryTool(path, CompileServerOp::Link, link, &unused, &link_output, &err);
+    linked = runLibraryTool(tc, req, path, CompileServerOp::Link, link, &unused, &link_output, &err);
     if (!linked && !err.empty()) return fail(r, req, BlobStage::Link, err, link_output);
   } else {
     const ProcessResult ld = runProcess(link);

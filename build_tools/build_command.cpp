@@ -54,8 +54,9 @@ command_line::CommandSpec buildSpec(const std::string& program) {
            {"jobs", "N", "parallel compiles (default: all cores)", 'j'},
            {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS); implies --compile-path driver"},
            {"compile-path", "PATH", "auto (default: inprocess when its module is installed), inprocess (clang's and "
-                                    "lld's libraries on -j threads in this process), server (the same libraries in one "
-                                    "child process per thread: a compiler crash fails only its blob) or driver (ninja, "
+                                    "lld's libraries on -j threads in this process; a compiler crash is recovered, fails its "
+                                    "blob and moves the rest to servers), server (the same libraries in one child "
+                                    "process per thread: a compiler crash fails only its blob) or driver (ninja, "
                                     "clang-19 and ld.lld-19 processes per blob)"},
            {"cache", "DIR", "content cache (default <out>/.cache)"},
            {"no-cache", "", "do not use the content cache"},

@@ -336,7 +336,11 @@ int runCompileServerCommand(const std::vector<std::string>& argv, const std::str
     // A crash the library recovered from leaves its state unknown: this child ends as a crashing
     // compiler would, and the parent reports it and starts a fresh one for the next blob.
     if (const int sig = inprocessCrashSignal()) {
-      std::cerr << diagnostics;
+      // The crash first: the parent quotes only the first lines of this child's stderr.
+      std::cerr << (sig > 0 ? "clang crashed in the compile server (signal " + std::to_string(sig) + ", " +
+                                  strsignal(sig) + ")\n"
+                            : std::string("clang stopped on a fatal error in the compile server\n"))
+                << diagnostics;
       if (sig > 0) {
         signal(sig, SIG_DFL);
         raise(sig);

@@ -185,4 +185,9 @@ int inprocessCrashSignal() {
   return loaded.api ? loaded.api->crash_signal() : 0;
 }
 
+int inprocessLastCallCrash() {
+  std::lock_guard<std::mutex> lock(load_mutex);
+  return loaded.api ? loaded.api->last_call_crash() : 0;
+}
+
 }  // namespace tileshade::build

@@ -53,5 +53,8 @@ bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostic
 /// a fatal error). That call failed with the crash in its diagnostics and the process went on; the
 /// compiler's state is unknown since, so compiles move to the compile server (resolveCompilePath).
 int inprocessCrashSignal();
+/// How the calling thread's last inprocessPreprocess or inprocessCompile ended: 0, the signal of
+/// the crash it recovered from, or -1 (a fatal error).
+int inprocessLastCallCrash();
 
 }  // namespace tileshade::build

@@ -132,8 +132,6 @@ int runRender(const Argv& argv) {
   if (args.has("stats")) {
     stats_json["mode"] = settings.mode_name;
     stats_json["spec"] = settings.options.specular == api::Specular::SphericalGaussian ? "sg" : "exact";
-    stats_json["approximations"] = {{"attenuation_cutoff", settings.options.attenuation_cutoff},
-                                    {"normal_cone_max_nl", settings.options.normal_cone_max_nl}};
     stats_json["scene"] = label;
     stats_json["width"] = image.width;
     stats_json["height"] = image.height;

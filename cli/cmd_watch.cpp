@@ -283,7 +283,8 @@ CommandSpec watchSpec() {
            {"compile-path", "PATH", "server (default: clang's and lld's libraries in one child process per builder, "
                                     "so a crash or hang of the compiler refuses its key and is never fatal), driver "
                                     "(clang-19 and ld.lld-19 processes per blob: as safe, slower), inprocess (the "
-                                    "libraries in this process: a compiler crash ends watch) or auto (inprocess)"},
+                                    "libraries in this process: a compiler crash is recovered and fails its key, but the compiler "
+                                    "runs, and leaks on a crash, in the renderer's address space) or auto (inprocess)"},
            {"out", "F.exr", "write the frame of every new generation (and the last one) here"},
            {"stats", "FILE", "write that frame's statistics and the reload status as JSON"},
            {"report", "F.html", "the HTML report of the visualisation (docs/visualisation.md), rewritten per generation"},

@@ -27,8 +27,8 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
       {"tile-lights", "N", "lights one tile pass holds in the local store (default 512)"},
-      {"attenuation-cutoff", "F", "approximation: end each light where its attenuation falls to F of its value at R/2 (0..1; default 0 = exact; error-report rows 'cutoff F')"},
-      {"cone-max-nl", "F", "approximation: also cull lights with N.L <= F over a whole subtile (0..1; default 0 = exact; rows 'cone N.L F')"},
+      {"attenuation-cutoff", "F", "approximation: end each light where its attenuation falls to F of its value at R/2 ([0, 1]; default 0 = exact; error-report rows 'cutoff F')"},
+      {"cone-max-nl", "F", "approximation: also cull lights with N.L <= F over a whole subtile ([0, 1); default 0 = exact; rows 'cone N.L F')"},
   };
   const std::vector<OptionSpec> catalog = catalogOptions();
   o.insert(o.begin() + 1, catalog.begin(), catalog.end());

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <regex>
 #include <thread>
+#include <vector>
 
 #include "build_tools/build_one.h"
 #include "build_tools/inprocess_compiler.h"
@@ -26,6 +27,20 @@ build::BuildOneResult buildBy(build::CompilePath path, const std::string& root, 
   req.compile_path = path;
   req.cache_dir = cache;
   return build::buildOne(req, cache);
+}
+
+/// `build` of ROOT's shader copy and keys.txt in process, one job, no cache. What a recovered
+/// compile allocated is leaked by design (its state is unknown): under LeakSanitizer that would be
+/// reported at exit and change the tool's exit status, so leak checking is off for this child.
+build::ProcessResult buildCrashing(const std::string& root) {
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string saved = asan ? asan : "";
+  setenv("ASAN_OPTIONS", (saved.empty() ? std::string("detect_leaks=0") : saved + ":detect_leaks=0").c_str(), 1);
+  const auto r = runBuildTool({"build", "--keys", root + "/keys.txt", "--isa", "avx512", "--spec", "exact", "--source",
+                               root + "/master_shader/master_shader.c", "--include", root, "--out", root + "/out",
+                               "--no-cache", "-j", "1", "--compile-path", "inprocess"});
+  asan ? setenv("ASAN_OPTIONS", saved.c_str(), 1) : unsetenv("ASAN_OPTIONS");
+  return r;
 }
 
 /// The first line of `tool --version`, from the binary itself.
@@ -151,29 +166,36 @@ TEST_CASE("build refuses --compile-path inprocess with a launcher, and an unknow
   CHECK_FALSE(fs::exists(out + "/b"));
 }
 
-TEST_CASE("an in-process compile on a worker thread leaves the process's signal handlers and that thread's signal stack alone") {
+TEST_CASE("in-process compiles on two worker threads at once leave the process's signal handlers and their threads' signal stacks alone") {
   // LLVM installs handlers (and a bigger alternate stack) the first time something asks it to
-  // remove a file on a signal; in `watch` that would take over SIGINT, under ASan it breaks the
-  // thread's exit. Checked on a fresh thread, as the -j builders and watch's builders are.
-  struct sigaction before[3], after[3];
-  const int signals[3] = {SIGINT, SIGTERM, SIGSEGV};
-  for (int i = 0; i < 3; ++i) sigaction(signals[i], nullptr, &before[i]);
+  // remove a file on a signal, and its crash recovery installs its own while a compile runs; in
+  // `watch` that would take over SIGINT, under ASan it breaks the thread's exit. Checked on fresh
+  // threads compiling and linking at the same time, as the -j builders and watch's builders do.
+  struct sigaction before[4], after[4];
+  const int signals[4] = {SIGINT, SIGTERM, SIGSEGV, SIGILL};
+  for (int i = 0; i < 4; ++i) sigaction(signals[i], nullptr, &before[i]);
   const std::string out = scratchDir("inproc-signals");
-  stack_t stack_before{}, stack_after{};
-  bool ok = false;
-  std::thread builder([&] {
-    sigaltstack(nullptr, &stack_before);
-    ok = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, out, smallKey(), KernelIsa::Avx2).ok();
-    sigaltstack(nullptr, &stack_after);
-  });
-  builder.join();
-  REQUIRE(ok);
-  for (int i = 0; i < 3; ++i) {
+  stack_t stack_before[2]{}, stack_after[2]{};
+  bool ok[2] = {false, false};
+  std::vector<std::thread> builders;
+  for (int t = 0; t < 2; ++t)
+    builders.emplace_back([&, t] {
+      sigaltstack(nullptr, &stack_before[t]);
+      ok[t] = buildBy(build::CompilePath::InProcess, TILESHADE_SOURCE_DIR, out + "/" + std::to_string(t), smallKey(),
+                      t == 0 ? KernelIsa::Avx2 : KernelIsa::Avx512).ok();
+      sigaltstack(nullptr, &stack_after[t]);
+    });
+  for (std::thread& b : builders) b.join();
+  REQUIRE(ok[0]);
+  REQUIRE(ok[1]);
+  for (int i = 0; i < 4; ++i) {
     sigaction(signals[i], nullptr, &after[i]);
     CHECK(reinterpret_cast<void*>(after[i].sa_handler) == reinterpret_cast<void*>(before[i].sa_handler));
   }
-  CHECK(stack_after.ss_sp == stack_before.ss_sp);
-  CHECK(stack_after.ss_size == stack_before.ss_size);
+  for (int t = 0; t < 2; ++t) {
+    CHECK(stack_after[t].ss_sp == stack_before[t].ss_sp);
+    CHECK(stack_after[t].ss_size == stack_before[t].ss_size);
+  }
 }
 
 TEST_CASE("a real compiler crash in process fails only its blob, naming the signal, and later blobs go to the compile server") {
@@ -183,15 +205,7 @@ TEST_CASE("a real compiler crash in process fails only its blob, naming the sign
   const std::string root = shaderCopy("build-compiler-crash", "#if !PERM_SKY\n#pragma clang __debug crash\n#endif");
   writeText(root + "/keys.txt", "MatStandard|LightPoint|DiffuseOnlyLights\nMatStandard|LightPoint\n"
                                 "MatStandard|LightPoint|DiffuseOnlyLights|Sky\n");
-  // What the recovered compile allocated is leaked by design (its state is unknown): under
-  // LeakSanitizer that would be reported at exit and change the tool's exit status.
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  const std::string saved = asan ? asan : "";
-  setenv("ASAN_OPTIONS", (saved.empty() ? std::string("detect_leaks=0") : saved + ":detect_leaks=0").c_str(), 1);
-  const auto r = runBuildTool({"build", "--keys", root + "/keys.txt", "--isa", "avx512", "--spec", "exact", "--source",
-                               root + "/master_shader/master_shader.c", "--include", root, "--out", root + "/out",
-                               "--no-cache", "-j", "1", "--compile-path", "inprocess"});
-  asan ? setenv("ASAN_OPTIONS", saved.c_str(), 1) : unsetenv("ASAN_OPTIONS");
+  const auto r = buildCrashing(root);
   INFO(r.out << r.err);
   CHECK(r.exit_code == 1);  // the tool's own failure status, not death by SIGILL (132)
   auto count = [&](const std::string& what) {
@@ -204,6 +218,22 @@ TEST_CASE("a real compiler crash in process fails only its blob, naming the sign
   CHECK(std::regex_search(r.err, std::regex("failed +2")));
   CHECK_FALSE(fs::exists(root + "/out/k0241.avx512.bin"));
   CHECK_FALSE(fs::exists(root + "/out/k0041.avx512.bin"));
+  CHECK(fs::exists(root + "/out/k4241.avx512.bin"));
+  CHECK(fs::exists(root + "/out/k7fff.avx512.bin"));
+}
+
+TEST_CASE("an LLVM fatal error in an in-process compile fails only its blob with the reason, and the tool goes on") {
+  // clang's `#pragma clang __debug llvm_fatal_error` calls llvm::report_fatal_error, which would
+  // exit() the process; only the key without Sky reaches it.
+  const std::string root = shaderCopy("build-fatal-error", "#if !PERM_SKY\n#pragma clang __debug llvm_fatal_error\n#endif");
+  writeText(root + "/keys.txt", "MatStandard|LightPoint|DiffuseOnlyLights\nMatStandard|LightPoint|DiffuseOnlyLights|Sky\n");
+  const auto r = buildCrashing(root);
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("k0241 (MatStandard|LightPoint|DiffuseOnlyLights) for avx512: clang stopped on a fatal error in "
+                   "this process") != std::string::npos);
+  CHECK(r.err.find("#pragma clang __debug llvm_fatal_error") != std::string::npos);  // the reason, from LLVM
+  CHECK(std::regex_search(r.err, std::regex("failed +1")));
   CHECK(fs::exists(root + "/out/k4241.avx512.bin"));
   CHECK(fs::exists(root + "/out/k7fff.avx512.bin"));
 }

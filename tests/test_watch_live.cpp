@@ -88,6 +88,7 @@ struct Browser {
     REQUIRE(home.ok());
     pid = fork();
     REQUIRE(pid >= 0);
+    if (pid > 0) setpgid(pid, pid);  // in both, so the group exists before either side goes on
     if (pid == 0) {
       setpgid(0, 0);  // its own group: the destructor stops the browser and all its helpers
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);

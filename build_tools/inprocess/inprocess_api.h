@@ -30,6 +30,9 @@ struct InprocessApi {
   /// signal, or -1 for a fatal error. The compiler's state is unknown after it: callers move on
   /// to a fresh process (the compile server) and never call preprocess or compile here again.
   int (*crash_signal)();
+  /// How the calling thread's last preprocess or compile ended: 0 (no crash), the signal of the
+  /// crash it recovered from, or -1 (a fatal error).
+  int (*last_call_crash)();
 };
 
 /// The module's one exported symbol.

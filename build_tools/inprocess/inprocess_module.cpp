@@ -13,11 +13,13 @@
 #include <lld/Common/Driver.h>
 #include <llvm/ADT/SmallVector.h>
 #include <llvm/Support/CrashRecoveryContext.h>
+#include <llvm/Support/ErrorHandling.h>
 #include <llvm/Support/TargetSelect.h>
 #include <llvm/Support/raw_ostream.h>
 
 #include <signal.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <memory>
@@ -38,12 +40,32 @@ std::string getLLDVersion();
 namespace tileshade::build {
 namespace {
 
-/// The signal of the first compiler crash this process recovered from (0: none).
+constexpr int kFatalErrorExitCode = 70;  // as clang's cc1 exits on one (EX_SOFTWARE)
+
+/// The signal of the first compiler crash this process recovered from (0: none; -1: a fatal error).
 std::atomic<int> first_crash_signal{0};
+/// What the calling thread's last preprocess or compile ended with: 0, a signal, or -1.
+thread_local int last_call_crash = 0;
+/// The reason of a fatal error recovered on this thread (llvm::report_fatal_error's text).
+thread_local std::string fatal_reason;
+
+/// LLVM's fatal errors (report_fatal_error: a backend that cannot select an instruction, a bad
+/// option) would exit() the host. Inside a compile they unwind to its recovery context like a
+/// crash; anywhere else the message is printed as LLVM's default does and the process ends.
+void fatalErrorHandler(void*, const char* reason, bool) {
+  if (llvm::CrashRecoveryContext* crc = llvm::CrashRecoveryContext::GetCurrent()) {
+    fatal_reason = reason ? reason : "";
+    crc->HandleExit(kFatalErrorExitCode);
+  }
+  const std::string line = std::string("LLVM ERROR: ") + (reason ? reason : "") + "\n";
+  ssize_t written = ::write(2, line.data(), line.size());
+  (void)written;
+}
 
 void initialiseTargets() {
   static std::once_flag once;
   std::call_once(once, [] {
+    llvm::install_fatal_error_handler(fatalErrorHandler, nullptr);
     llvm::InitializeAllTargetInfos();
     llvm::InitializeAllTargets();
     llvm::InitializeAllTargetMCs();
@@ -68,10 +90,6 @@ class PreprocessToString : public clang::PreprocessorFrontendAction {
   std::string* out_;
 };
 
-/// The driver's job for argv as a CompilerInvocation, then `action` on a fresh CompilerInstance.
-/// Nothing outlives the call: DisableFree (which the driver sets so a short-lived clang process
-/// skips freeing: the AST, the module, the TargetMachine) is turned off for the frontend and code
-/// generation.
 /// While any thread is in a frontend call, LLVM's crash-recovery signal handlers are installed
 /// (SIGSEGV, SIGILL, SIGFPE, SIGBUS, SIGABRT, SIGTRAP): a crash inside the compiler (an ICE, an
 /// assertion) or a fatal error unwinds to runFrontend instead of killing the host (tileshade-build,
@@ -96,7 +114,11 @@ class CrashRecoveryWindow {
   static inline int users_ = 0;
 };
 
-/// Run inside a llvm::CrashRecoveryContext: when the compiler crashes, what it allocated is
+/// The driver's job for argv as a CompilerInvocation, then `action` on a fresh CompilerInstance.
+/// Nothing outlives the call: DisableFree (which the driver sets so a short-lived clang process
+/// skips freeing: the AST, the module, the TargetMachine) is turned off for the frontend and code
+/// generation.
+/// It runs inside a llvm::CrashRecoveryContext: when the compiler crashes, what it allocated is
 /// leaked and its state is unknown, so the caller stops using this process's compiler
 /// (inprocess_api.h, crash_signal).
 bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& action,
@@ -128,15 +150,18 @@ bool runFrontend(const char* const* argv, int argc, clang::FrontendAction& actio
       ok = ci.ExecuteAction(action) && !ci.getDiagnostics().hasErrorOccurred();
     }
   });
+  last_call_crash = 0;
   if (!finished) {
     ok = false;
-    // RetCode: 128 + the signal for a crash; a fatal error's exit status otherwise.
+    // RetCode: 128 + the signal for a crash; kFatalErrorExitCode for a fatal error.
     const int sig = crc.RetCode > 128 ? crc.RetCode - 128 : 0;
+    last_call_crash = sig ? sig : -1;
     int expected = 0;
-    first_crash_signal.compare_exchange_strong(expected, sig ? sig : -1);
+    first_crash_signal.compare_exchange_strong(expected, last_call_crash);
     diag_os << (sig ? "clang crashed (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")"
-                    : "clang stopped on a fatal error (exit status " + std::to_string(crc.RetCode) + ")")
+                    : "clang stopped on a fatal error (" + fatal_reason + ")")
             << " in this process\n";
+    fatal_reason.clear();
   }
   diag_os.flush();
   *diagnostics = text;
@@ -212,6 +237,10 @@ bool link(const char* const* argv, int argc, std::string* diagnostics) {
   llvm::raw_string_ostream out_os(out), err_os(err);
   lld::Result r;
   {
+    // Opened first, so that no compile's Enable or Disable lands between the guard's save and
+    // its restore (the guard would then put back the other state): the guard saves the crash
+    // handlers and restores them, and the window's end gives the host its own again.
+    const CrashRecoveryWindow window;
     SignalStateGuard keep_signals;
     r = lld::lldMain(args, out_os, err_os, {{lld::Gnu, &lld::elf::link}});
   }
@@ -233,8 +262,10 @@ const char* lldVersion() {
 }
 
 int crashSignal() { return first_crash_signal.load(); }
+int lastCallCrash() { return last_call_crash; }
 
-const InprocessApi kApi{kInprocessApiVersion, clangVersion, lldVersion, preprocess, compile, link, crashSignal};
+const InprocessApi kApi{kInprocessApiVersion, clangVersion, lldVersion, preprocess, compile, link,
+                        crashSignal,          lastCallCrash};
 
 }  // namespace
 }  // namespace tileshade::build
