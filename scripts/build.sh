@@ -4,7 +4,11 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
-exec 9>/tmp/tileshade-build.lock
+# The lock lives in the user's own directory, not at a fixed name in world-writable /tmp (which
+# another user could pre-create, or point elsewhere); opened for append, so it never truncates.
+lock_dir="${XDG_RUNTIME_DIR:-${HOME:-/tmp}/.cache}"
+mkdir -p "$lock_dir"
+exec 9>>"$lock_dir/tileshade-build.lock"
 if ! flock -n 9; then  # another build runs: wait, and say how long (CI timings include it)
   waited_from=$(date +%s)
   flock 9
