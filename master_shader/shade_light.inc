@@ -88,6 +88,8 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   /* Diffuse factor by material (docs/shading.md section 4). */
   const vf nl = vdot3(s->nx, s->ny, s->nz, lx, ly, lz);
   const vf sat_nl = vsaturate(nl);
+  (void)sat_nl; /* unread in keys with neither a diffuse material nor specular (e.g. metallic and
+                   skin without specular lights); -Werror would refuse to compile them */
 #if PERM_MAT_STANDARD || PERM_MAT_EMISSIVE || PERM_MAT_TRANSLUCENT || PERM_MAT_FOLIAGE
   vf kd = sat_nl; /* standard, emissive, and the base of translucent and foliage */
 #else

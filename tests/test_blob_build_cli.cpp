@@ -1,5 +1,6 @@
 // tests/test_blob_build_cli.cpp — `tileshade-build build` end to end: key de-duplication,
-// compile errors, the --all limit, bad input, compile_commands.json and embedded blobs.
+// compile errors, every small key compiling, the --all limit, bad input, compile_commands.json and
+// embedded blobs.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "tileshade/embedded_blobs.h"
 #include "build_tools/key_selection.h"
 #include "permutations/blob_format.h"
+#include "permutations/permutation_key.h"
 #include "tests/build_test_helpers.h"
 
 namespace tileshade::test {
@@ -70,6 +72,30 @@ TEST_CASE("a compile error in one key reports clang's file:line:col and the key 
   CHECK(fs::exists(root + "/out/k7fff.avx512.bin"));
   const auto catalog = nlohmann::json::parse(readText(root + "/out/catalog.json"));
   CHECK(catalog["blobs"].size() == 2);
+}
+
+TEST_CASE("every key of at most three features compiles: no feature combination leaves the shader refused by -Werror") {
+  // 41 of these 150 canonical keys (k0000, MatMetallic|MatSkin|LightPoint, ...) once failed on an
+  // unread variable, so their subtiles could only ever run the übershader.
+  std::vector<uint32_t> bits;  // each presence feature's bit, from the feature table
+  for (uint32_t b = 0; b < 32; ++b)
+    if (presenceBits() >> b & 1u) bits.push_back(1u << b);
+  std::string keys;
+  for (size_t a = 0; a < bits.size(); ++a)
+    for (size_t b = a; b < bits.size(); ++b)
+      for (size_t c = b; c < bits.size(); ++c) {
+        char line[16];
+        std::snprintf(line, sizeof line, "k%04x\n", bits[a] | bits[b] | bits[c]);
+        keys += line;
+      }
+  const std::string dir = scratchDir("build-small-keys");
+  writeText(dir + "/keys.txt", "k0000\n" + keys);
+  const auto r = runBuildTool({"build", "--keys", dir + "/keys.txt", "--isa", "avx512", "--spec", "exact", "--out",
+                               dir + "/out", "--cache", sharedBlobCache(), "-j", "2"});
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(std::regex_search(r.err, std::regex("failed +0")));
+  CHECK(countOf(r.err, "FAILED") == 0);
 }
 
 TEST_CASE("build --all above the limit is refused with the number of keys it would build") {
