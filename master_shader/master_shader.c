@@ -39,8 +39,7 @@
 __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob* job) {
   const uint32_t stride = job->row_stride;
   uint64_t quads_shaded = 0, quads_sky = 0;
-  QuadStats st = {0, 0, visplat(0)};
-  uint64_t lit_pixels = 0;
+  QuadStats st = {0, 0, 0};
   for (uint32_t q = 0; q < TS_QUADS_PER_SUBTILE; ++q) {
     const uint32_t qx = q & 7u, qy = q >> 3;
     const uint32_t off = qy * 4u * stride + qx * 4u;
@@ -75,8 +74,6 @@ __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob*
 #if PERM_LIGHT_LINE
     TS_SHADE_LIST(TS_LIGHT_LINE);
 #endif
-    lit_pixels += (uint64_t)(uint32_t)__builtin_reduce_add(st.lit);
-    st.lit = visplat(0);
     if (job->pass & TS_PASS_LAST) {
       store_quad(job, qx, qy, r, g, b, sky);
     } else {
@@ -91,5 +88,5 @@ __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob*
   c->quads_sky_skipped += quads_sky;
   c->light_quads_tested += st.tested;
   c->light_quads_att_skipped += st.att_skipped;
-  c->lit_light_pixels += lit_pixels;
+  c->lit_light_pixels += st.lit;
 }

@@ -5,7 +5,7 @@
 
 typedef struct QuadStats {
   uint64_t tested, att_skipped;
-  vi lit;  /* per-lane count of lit (light, pixel) pairs in the current quad */
+  uint64_t lit; /* lit (light, pixel) pairs */
 } QuadStats;
 
 TS_INLINE vf smoothstep_v(vf e0, vf inv_width, vf x) {
@@ -71,10 +71,15 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   /* Unit light vector; at the surface point (d2 = 0) L := N. */
   const vf inv_d = ts_rsqrt_nonneg(d2); /* d2 finite, >= 0; d2 ~ 0 selects L = N below */
   const vi at_surface = d2 < vsplat((float)TS_MIN_LIGHT_DIST2);
-  const vf lx = vsel(at_surface, s->nx, lvx * inv_d);
-  const vf ly = vsel(at_surface, s->ny, lvy * inv_d);
-  const vf lz = vsel(at_surface, s->nz, lvz * inv_d);
+  /* The unit vector itself only where a term needs it (spot cone, translucency, specular): the
+   * diffuse path reads N . L alone (below), and LLVM does not sink these multiplies into the
+   * branches by itself. */
+#define TS_UNIT_LIGHT_VECTOR()                        \
+  const vf lx = vsel(at_surface, s->nx, lvx * inv_d); \
+  const vf ly = vsel(at_surface, s->ny, lvy * inv_d); \
+  const vf lz = vsel(at_surface, s->nz, lvz * inv_d)
   if (type == TS_LIGHT_SPOT) {
+    TS_UNIT_LIGHT_VECTOR();
     const vf cd = -vdot3(vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2]), lx, ly, lz);
     const vf shape = vsaturate(vfma(cd, vsplat(L->spot_scale), vsplat(L->spot_offset)));
     att = att * (shape * shape);
@@ -83,10 +88,13 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
       return;
     }
   }
-  st->lit = st->lit - (vi)(att > vsplat(0.0f)); /* a true lane is -1 */
+  st->lit += vcount((vi)(att > vsplat(0.0f)));
 
   /* Diffuse factor by material (docs/shading.md section 4). */
-  const vf nl = vdot3(s->nx, s->ny, s->nz, lx, ly, lz);
+  /* N . L as (N . lv) / |lv|: the dot product runs beside the square root and the division
+   * instead of after them (a shorter dependency chain per light; docs/performance.md section 11).
+   * At the surface point L = N, so N . L = N . N there, as before. */
+  const vf nl = vsel(at_surface, s->nn, vdot3(s->nx, s->ny, s->nz, lvx, lvy, lvz) * inv_d);
   const vf sat_nl = vsaturate(nl);
   (void)sat_nl; /* unread in keys with neither a diffuse material nor specular (e.g. metallic and
                    skin without specular lights); -Werror would refuse to compile them */
@@ -96,20 +104,25 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   vf kd = vsplat(0.0f); /* only metallic and skin pixels: metals have no diffuse, skin is below */
 #endif
 #if PERM_MAT_METALLIC
-  kd = vsel(s->is_metal, vsplat(0.0f), kd);
+  if (s->any_metal) kd = vsel(s->is_metal, vsplat(0.0f), kd);
 #endif
 #if PERM_MAT_FOLIAGE
   if (s->any_fol) kd = vsel(s->is_fol, vfma(s->m, vsaturate(-nl), sat_nl), kd);
 #endif
 #if PERM_MAT_TRANSLUCENT
   if (s->any_trans) {
+    TS_UNIT_LIGHT_VECTOR();
     const vf vl = vdot3(s->vx, s->vy, s->vz, lx, ly, lz);
     const vf y = vsaturate(-vfma(vsplat((float)TS_TRANSLUCENT_DISTORTION), s->vn, vl));
     const vf y2 = y * y;
     kd = vsel(s->is_trans, vfma(vfma(y2, y2, vsplat((float)TS_TRANSLUCENT_AMBIENT)), s->m, sat_nl), kd);
   }
 #endif
-  vf dr = s->ar * kd, dg = s->ag * kd, db = s->ab * kd;
+  /* Attenuation enters once, through the diffuse weight (and the specular weight ks below), so
+   * each channel ends in one multiply-add with the light's colour: 7 operations per light-quad
+   * instead of 9 (docs/performance.md section 11). */
+  const vf katt = kd * att;
+  vf dr = s->ar * katt, dg = s->ag * katt, db = s->ab * katt;
 #if PERM_MAT_SKIN
   if (s->any_skin) {
     const vf q = vsaturate((nl + s->skin_w) * s->skin_inv);
@@ -117,9 +130,9 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf inv_w = vsplat((float)(1.0 / TS_SKIN_SCATTER_WIDTH));
     const vf scatter = smoothstep_v(vsplat(0.0f), inv_w, q) *
                        smoothstep_v(vsplat((float)(2.0 * TS_SKIN_SCATTER_WIDTH)), -inv_w, q);
-    dr = vsel(s->is_skin, vfma(s->ar, ks, vsplat((float)TS_SKIN_SCATTER_R) * scatter), dr);
-    dg = vsel(s->is_skin, vfma(s->ag, ks, vsplat((float)TS_SKIN_SCATTER_G) * scatter), dg);
-    db = vsel(s->is_skin, vfma(s->ab, ks, vsplat((float)TS_SKIN_SCATTER_B) * scatter), db);
+    dr = vsel(s->is_skin, vfma(s->ar, ks, vsplat((float)TS_SKIN_SCATTER_R) * scatter) * att, dr);
+    dg = vsel(s->is_skin, vfma(s->ag, ks, vsplat((float)TS_SKIN_SCATTER_G) * scatter) * att, dg);
+    db = vsel(s->is_skin, vfma(s->ab, ks, vsplat((float)TS_SKIN_SCATTER_B) * scatter) * att, db);
   }
 #endif
 
@@ -130,6 +143,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #endif
   /* No lane facing the light: every specular term is exactly 0 (it carries saturate(N . L)). */
   if (!TS_SPECIALISE || (spec_light && s->any_spec && vany(nl > vsplat(0.0f)))) {
+    TS_UNIT_LIGHT_VECTOR();
     const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
     const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);
     const vf inv_h = ts_rsqrt_nonneg(h2); /* h2 ~ 0 is masked off by `on` below */
@@ -143,7 +157,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #else
     const vf lobe = ts_pow_unit(x, s->spec_power);
 #endif
-    const vf ks = s->spec_norm * lobe * sat_nl;
+    const vf ks = s->spec_norm * lobe * sat_nl * att;
 #if TS_SPECIALISE
     const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
 #else /* TS_STATIC_UBER evaluates diffuse-only lights too: their specular is masked off */
@@ -165,7 +179,8 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     }
   }
 #endif
-  *acc_r = vfma(dr, vsplat(L->color[0]) * att, *acc_r);
-  *acc_g = vfma(dg, vsplat(L->color[1]) * att, *acc_g);
-  *acc_b = vfma(db, vsplat(L->color[2]) * att, *acc_b);
+  *acc_r = vfma(dr, vsplat(L->color[0]), *acc_r);
+  *acc_g = vfma(dg, vsplat(L->color[1]), *acc_g);
+  *acc_b = vfma(db, vsplat(L->color[2]), *acc_b);
 }
+#undef TS_UNIT_LIGHT_VECTOR

@@ -63,6 +63,23 @@ TS_INLINE int vall(vi m) {
 #endif
 }
 
+/* The number of true lanes of a lane mask (each lane 0 or -1), counted in a general-purpose
+ * register: a mask register (AVX-512) or the sign bits (AVX2), then popcount, so no vector
+ * operation is spent on it (the kernel's lit light-pixel counter, once per light-quad). */
+TS_INLINE uint32_t vcount(vi m) {
+#if defined(__AVX512F__)
+  return (uint32_t)__builtin_popcount(__builtin_ia32_cmpd512_mask(m, visplat(0), 4 /* NE */, (unsigned short)0xFFFF));
+#elif defined(__AVX2__)
+  typedef float vf8 __attribute__((vector_size(32)));
+  const vf8 lo = (vf8)__builtin_shufflevector(m, m, 0, 1, 2, 3, 4, 5, 6, 7);
+  const vf8 hi = (vf8)__builtin_shufflevector(m, m, 8, 9, 10, 11, 12, 13, 14, 15);
+  return (uint32_t)__builtin_popcount((unsigned)__builtin_ia32_movmskps256(lo) |
+                                      ((unsigned)__builtin_ia32_movmskps256(hi) << 8));
+#else
+  return (uint32_t)-__builtin_reduce_add(m);
+#endif
+}
+
 TS_INLINE vf vu2f(vu x) { return __builtin_convertvector((vi)x, vf); } /* x < 2^31 */
 
 /* Loads a 4x4 block of 32-bit words (rows `stride` words apart) into lanes 4*row + col. */

@@ -5,6 +5,7 @@ typedef struct Surface {
   vf vx, vy, vz;          /* unit view vector (towards the eye) */
   vf nx, ny, nz;          /* unit normal */
   vf vn;                  /* V . N */
+  vf nn;                  /* N . N (the N . L of a light at the surface point, where L = N) */
   vf ar, ag, ab;          /* linear diffuse albedo */
   vf f0r, f0g, f0b;       /* Fresnel base: albedo for metals, specular albedo otherwise */
   vf m;                   /* material parameter */
@@ -80,6 +81,7 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   s->ny = vsel(ok, ny * inv_n, s->vy);
   s->nz = vsel(ok, nz * inv_n, s->vz);
   s->vn = vdot3(s->vx, s->vy, s->vz, s->nx, s->ny, s->nz);
+  s->nn = vdot3(s->nx, s->ny, s->nz, s->nx, s->ny, s->nz);
 
   /* Albedo, specular albedo, smoothness, material parameter. */
   const vf inv_255 = vsplat(1.0f / 255.0f);
