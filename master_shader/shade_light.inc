@@ -68,7 +68,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     return;
   }
 
-  /* Unit light vector; at the surface point (d2 = 0) L := N. */
+  /* 1 / |lv|; at the surface point (d2 < TS_MIN_LIGHT_DIST2) L := N. */
   const vf inv_d = ts_rsqrt_nonneg(d2); /* d2 finite, >= 0; d2 ~ 0 selects L = N below */
   const vi at_surface = d2 < vsplat((float)TS_MIN_LIGHT_DIST2);
   /* The unit vector itself only where a term needs it (spot cone, translucency, specular): the
@@ -118,9 +118,10 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     kd = vsel(s->is_trans, vfma(vfma(y2, y2, vsplat((float)TS_TRANSLUCENT_AMBIENT)), s->m, sat_nl), kd);
   }
 #endif
-  /* Attenuation enters once, through the diffuse weight (and the specular weight ks below), so
-   * each channel ends in one multiply-add with the light's colour: 7 operations per light-quad
-   * instead of 9 (docs/performance.md section 11). */
+  /* The attenuation enters through the weights (the diffuse kd * att here; the skin terms and the
+   * specular ks below carry their own * att), so each channel ends in one multiply-add with the
+   * light's colour: 7 operations per diffuse light-quad instead of 9 (docs/performance.md
+   * section 11). */
   const vf katt = kd * att;
   vf dr = s->ar * katt, dg = s->ag * katt, db = s->ab * katt;
 #if PERM_MAT_SKIN

@@ -63,12 +63,13 @@ TS_INLINE int vall(vi m) {
 #endif
 }
 
-/* The number of true lanes of a lane mask (each lane 0 or -1), counted in a general-purpose
- * register: a mask register (AVX-512) or the sign bits (AVX2), then popcount, so no vector
- * operation is spent on it (the kernel's lit light-pixel counter, once per light-quad). */
+/* The number of lanes whose sign bit is set (the true lanes of a compare, whose lanes are 0 or -1),
+ * counted in a general-purpose register: a mask register (AVX-512) or two movmskps (AVX2), then
+ * popcount; every path counts the same lanes for any input. The kernel's lit light-pixel counter,
+ * once per light-quad, instead of a vector subtract on the FP pipes (AVX-512). */
 TS_INLINE uint32_t vcount(vi m) {
 #if defined(__AVX512F__)
-  return (uint32_t)__builtin_popcount(__builtin_ia32_cmpd512_mask(m, visplat(0), 4 /* NE */, (unsigned short)0xFFFF));
+  return (uint32_t)__builtin_popcount(__builtin_ia32_cmpd512_mask(m, visplat(0), 1 /* LT */, (unsigned short)0xFFFF));
 #elif defined(__AVX2__)
   typedef float vf8 __attribute__((vector_size(32)));
   const vf8 lo = (vf8)__builtin_shufflevector(m, m, 0, 1, 2, 3, 4, 5, 6, 7);
@@ -76,7 +77,7 @@ TS_INLINE uint32_t vcount(vi m) {
   return (uint32_t)__builtin_popcount((unsigned)__builtin_ia32_movmskps256(lo) |
                                       ((unsigned)__builtin_ia32_movmskps256(hi) << 8));
 #else
-  return (uint32_t)-__builtin_reduce_add(m);
+  return (uint32_t)-__builtin_reduce_add(m >> 31);
 #endif
 }
 

@@ -1,7 +1,7 @@
 // tests/test_simd_paths.cpp — simd.h's per-ISA paths, through probes compiled with each kernel
 // ISA's -march (tests/support/simd_probe.c): the table lookup (the kernel's sRGB and
-// specular-power tables) returns table[idx] bit for bit, and vany / vall decide as the plain
-// per-lane definition does, for every index, lane and lane pattern tried.
+// specular-power tables) returns table[idx] bit for bit, and vany / vall / vcount decide as the
+// plain per-lane definition does, for every index, lane and lane pattern tried.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -14,7 +14,8 @@
 #define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc)                               \
   extern "C" void ts_simd_probe_lookup_##name(const float* table, const uint32_t* idx, float* out); \
   extern "C" int ts_simd_probe_any_##name(const int32_t* lanes);                                     \
-  extern "C" int ts_simd_probe_all_##name(const int32_t* lanes);
+  extern "C" int ts_simd_probe_all_##name(const int32_t* lanes);                                     \
+  extern "C" uint32_t ts_simd_probe_count_##name(const int32_t* lanes);
 #include "permutations/kernel_isas.def"
 
 namespace {
@@ -24,11 +25,13 @@ struct IsaProbe {
   void (*lookup)(const float*, const uint32_t*, float*);
   int (*any)(const int32_t*);
   int (*all)(const int32_t*);
+  uint32_t (*count)(const int32_t*);
 };
 
 const IsaProbe kProbes[] = {
 #define KERNEL_ISA(Enum, name, Id, March, CpuCheck, Preference, Desc) \
-  {tileshade::KernelIsa::Enum, ts_simd_probe_lookup_##name, ts_simd_probe_any_##name, ts_simd_probe_all_##name},
+  {tileshade::KernelIsa::Enum, ts_simd_probe_lookup_##name, ts_simd_probe_any_##name, ts_simd_probe_all_##name, \
+   ts_simd_probe_count_##name},
 #include "permutations/kernel_isas.def"
 };
 
@@ -90,7 +93,7 @@ TEST_CASE("the kernel's table lookup returns table[idx] bit for bit for every in
   }
 }
 
-TEST_CASE("vany and vall decide as their per-lane definitions on each ISA, for masks and for other lane values",
+TEST_CASE("vany, vall and vcount decide as their per-lane definitions on each ISA, for masks and for other lane values",
           "[kernel-math]") {
   const std::vector<IsaProbe> probes = runnableProbes();
   REQUIRE(!probes.empty());
@@ -125,13 +128,16 @@ TEST_CASE("vany and vall decide as their per-lane definitions on each ISA, for m
     for (size_t i = 0; i < patterns.size(); ++i) {
       const std::vector<int32_t>& v = patterns[i];
       bool any = false, all = true;
+      uint32_t negative = 0;  // vcount's definition: the lanes whose sign bit is set
       for (int32_t x : v) {
         any = any || x != 0;
         all = all && x == -1;
+        negative += x < 0;
       }
       INFO("pattern " << i);
       REQUIRE((p.any(v.data()) != 0) == any);
       REQUIRE((p.all(v.data()) != 0) == all);
+      REQUIRE(p.count(v.data()) == negative);
     }
   }
 }
