@@ -114,9 +114,9 @@ bool resolveCompilePath(const BlobCompileRequest& req, CompilePath* path, std::s
   if (!req.launcher.empty() || req.compile_path == CompilePath::Driver) return *path = CompilePath::Driver, true;
   std::string why = "no in-process compiler module";
   if (!inprocessModulePath().empty()) {
-    // After a compiler crash recovered in this process, the same libraries serve from a child.
-    const bool server = req.compile_path == CompilePath::Server || inprocessCrashSignal() != 0;
-    return *path = server ? CompilePath::Server : CompilePath::InProcess, true;
+    // (After a compiler crash recovered in this process, runLibraryTool sends every call of an
+    // in-process path to a compile-server child, whichever blob or thread it comes from.)
+    return *path = req.compile_path == CompilePath::Server ? CompilePath::Server : CompilePath::InProcess, true;
   }
   if (req.compile_path == CompilePath::InProcess || req.compile_path == CompilePath::Server) {
     *err = why;

@@ -51,7 +51,7 @@ bool inprocessCompile(const std::vector<std::string>& argv, std::string* object,
 bool inprocessLink(const std::vector<std::string>& argv, std::string* diagnostics);
 /// 0 while this process's in-process compiler never crashed; else the signal it crashed with (-1:
 /// a fatal error). That call failed with the crash in its diagnostics and the process went on; the
-/// compiler's state is unknown since, so compiles move to the compile server (resolveCompilePath).
+/// compiler's state is unknown since, so compiles move to the compile server (runLibraryTool, blob_compiler.cpp).
 int inprocessCrashSignal();
 /// How the calling thread's last inprocessPreprocess or inprocessCompile ended: 0, the signal of
 /// the crash it recovered from, or -1 (a fatal error).
