@@ -41,8 +41,7 @@ bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frame
         r.ms.push_back(fs.frame_seconds * 1e3);
         r.setup_ms.push_back(fs.setup_seconds * 1e3);
         r.shade_ms.push_back(double(fs.shade_ns) / 1e6);
-        const uint64_t other = fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns + fs.dma_out_ns;
-        r.other_ms.push_back(double(other) / 1e6);
+        r.other_ms.push_back(double(fs.fixedPhaseNs()) / 1e6);
         r.steady = fs;
         r.measured.add(fs);
       }

@@ -46,8 +46,8 @@ bool runScalingBench(long long frames, long long max_pixels, long long max_light
       }
       const Spread s = spreadOf(ms);
       const double cull = double(sum.cull_tile_ns + sum.cull_subtile_ns);
-      const double fixed = cull + double(sum.dma_in_ns + sum.dma_out_ns + sum.scan_ns);
-      const double phases = fixed + double(sum.shade_ns);
+      const double fixed = double(sum.fixedPhaseNs());
+      const double phases = double(sum.phaseNs());
       const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
       const double tiles = double(std::max<uint64_t>(1, fs.tiles - fs.tiles_all_sky));
       const double subtiles = double(std::max<uint64_t>(1, fs.subtiles));
@@ -61,8 +61,9 @@ bool runScalingBench(long long frames, long long max_pixels, long long max_light
       std::fflush(stdout);
     }
   }
-  std::printf("cull %%: tile + subtile culling of the summed phase time; fixed %%: culling + DMA in/out + scan;\n"
-              "ns/lp/c: median frame x workers per lit light-pixel; shade ns: kernel time per lit light-pixel;\n"
+  std::printf("cull %%: tile + subtile culling of the summed phase time; fixed %%: every phase but shading\n"
+              "(culling, DMA in/out, scan, the light copy); ns/lp/c: median frame x workers per lit light-pixel;\n"
+              "shade ns: kernel time per lit light-pixel;\n"
               "tile lts / sub lts: mean lights per non-sky tile / per shaded subtile after culling; no-bins ms:\n"
               "the same cell without the per-frame light bins (RenderOptions::light_bins off), interleaved.\n");
   return true;

@@ -65,7 +65,7 @@ bool runSceneComparison(const std::string& list, std::shared_ptr<const Catalog> 
       continue;
     }
     const FrameStats& fs = u.steady;
-    const double phases = double(fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns + fs.shade_ns + fs.dma_out_ns);
+    const double phases = double(fs.phaseNs());
     const double cull = phases > 0 ? 100.0 * double(fs.cull_tile_ns + fs.cull_subtile_ns) / phases : 0;
     const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
     char perm_ms[16] = "-", hit[16] = "-";

@@ -84,8 +84,7 @@ bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage&
     }
     const double ms = benchMedian(times) * 1e3;
     if (row.name == "uber") uber_ms = ms;
-    const double phases = double(fs.dma_in_ns + fs.scan_ns + fs.cull_tile_ns + fs.cull_subtile_ns +
-                                 fs.shade_ns + fs.dma_out_ns);
+    const double phases = double(fs.phaseNs());
     const double cull_share = phases > 0 ? 100.0 * double(fs.cull_tile_ns + fs.cull_subtile_ns) / phases : 0;
     const int workers = fs.workers;
     const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));

@@ -2,6 +2,7 @@
 // frame's lights in camera-relative float with conservative culling volumes.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,35 +19,48 @@ namespace tileshade {
 /// One light of the frame as the runtime holds it: the kernel record plus culling volumes.
 /// All culling volumes are camera-relative and already inflated by `margin`, so a test that
 /// rejects the volume proves the kernel's float attenuation is exactly zero there.
-struct FrameLight {
+/// Laid out by use, one 64-byte line per group: the first line holds everything the tile and
+/// subtile bounds stages and the subtile loop read for a light they reject (type, flags, rectangle,
+/// spheres), so rejecting a light touches one line; the local-store copy and the cone tests read
+/// the next two, the clip planes the last two.
+struct alignas(64) FrameLight {
+  // Line 0: the bounds stages.
   uint8_t type = TS_LIGHT_POINT;  ///< TS_LIGHT_*
-  uint32_t file_index = 0;        ///< index in the lights file
-  ts_Light kernel{};              ///< plane_base is assigned per tile when copied to a local store
-  glm::dvec3 position_d{0.0};     ///< kernel.pos in double: rebased on each tile's origin when copied
-  std::array<double, 4> plane_offset_d{};  ///< planes[i].w in double (rebased likewise)
-  int num_planes = 0;
-  std::array<glm::vec4, 4> planes{};  ///< camera-relative clip planes (a, b, c, d)
-  bool diffuse_only = false;
-  uint8_t stencil_mask = 0;
-
-  glm::vec3 sphere_center{0.0f};  ///< bounding sphere of the lit region (every type)
-  float sphere_radius = 0.0f;
-  glm::vec3 seg_a{0.0f}, seg_b{0.0f};  ///< line: the segment; point/spot: both = position
-  float reach = 0.0f;                  ///< influence radius R + margin (capsule/sphere radius)
-  glm::vec3 spot_axis{0.0f, 0.0f, -1.0f};
-  float spot_cos_outer = -1.0f, spot_sin_outer = 0.0f;  ///< cone half-angle (outer)
-  float margin = 0.0f;
-  /// Whether every culling input above is finite (cull_volume.h, lightCullInputsFinite): set by
+  /// Whether every culling input below is finite (cull_volume.h, lightCullInputsFinite): set by
   /// prepareFrame once per frame; -1 (a light made by hand) = checked on every test.
   int8_t cull_inputs_finite = -1;
+  bool diffuse_only = false;
+  uint8_t stencil_mask = 0;
+  int num_planes = 0;
   /// Conservative screen rectangle [x0, x1) x [y0, y1) in pixels: the projection of the bounding
   /// sphere's box (the whole screen when that box reaches behind the camera). A tile or subtile
   /// outside it cannot receive the light: a cheap integer test before the exact ones.
   int rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0;
+  glm::vec3 seg_a{0.0f};               ///< line: the segment's start; point/spot: the position
+  float reach = 0.0f;                  ///< influence radius R + margin (capsule/sphere radius)
+  glm::vec3 sphere_center{0.0f};       ///< bounding sphere of the lit region (every type)
+  float sphere_radius = 0.0f;
+  float margin = 0.0f;
+  uint32_t file_index = 0;  ///< index in the lights file
+  // Line 1: the kernel's record, copied into the local store for every light the tile keeps.
+  ts_Light kernel{};  ///< plane_base is assigned per tile when copied to a local store
+  // Line 2: the copy's position in double; lines and spot cones for the subtile stages.
+  glm::dvec3 position_d{0.0};  ///< kernel.pos in double: rebased on each tile's origin when copied
+  glm::vec3 seg_b{0.0f};       ///< line: the segment's end; point/spot: = seg_a
+  glm::vec3 spot_axis{0.0f, 0.0f, -1.0f};
+  float spot_cos_outer = -1.0f, spot_sin_outer = 0.0f;  ///< cone half-angle (outer)
+  // Lines 3-4: the camera-relative clip planes (a, b, c, d) and their offsets in double.
+  alignas(64) std::array<glm::vec4, 4> planes{};
+  std::array<double, 4> plane_offset_d{};  ///< planes[i].w in double (rebased on each tile's origin)
   bool overlapsRect(int x0, int y0, int x1, int y1) const {
     return rect_x0 < x1 && x0 < rect_x1 && rect_y0 < y1 && y0 < rect_y1;
   }
 };
+static_assert(offsetof(FrameLight, file_index) + sizeof(uint32_t) <= 64, "the bounds stages' fields fit one line");
+static_assert(offsetof(FrameLight, kernel) == 64 && offsetof(FrameLight, position_d) == 128 &&
+                  offsetof(FrameLight, spot_sin_outer) + sizeof(float) <= 192 &&
+                  offsetof(FrameLight, planes) == 192 && offsetof(FrameLight, plane_offset_d) == 256,
+              "one group per line");
 
 struct FrameSetup {
   CameraRelative camera;

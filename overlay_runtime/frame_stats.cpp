@@ -14,4 +14,12 @@ void FrameStats::add(const FrameStats& o) {
   for (const auto& [k, v] : o.subtiles_per_key) subtiles_per_key[k] += v;
 }
 
+uint64_t FrameStats::phaseNs() const {
+  uint64_t ns = 0;
+#define RENDER_COUNTER(Name, Desc)
+#define RENDER_TIMER(Name, Desc) ns += Name;
+#include "overlay_runtime/render_stats.def"
+  return ns;
+}
+
 }  // namespace tileshade

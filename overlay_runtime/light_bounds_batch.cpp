@@ -88,6 +88,7 @@ void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
       rx0_[i] = ry0_[i] = rx1_[i] = ry1_[i] = 0;
       continue;
     }
+    if (i + 8 < n) __builtin_prefetch(lights[i + 8]);  // a bin's lights are scattered: line 0, eight ahead
     const FrameLight& f = *lights[i];
     rx0_[i] = f.rect_x0, ry0_[i] = f.rect_y0, rx1_[i] = f.rect_x1, ry1_[i] = f.rect_y1;
     const bool finite = f.cull_inputs_finite >= 0 ? f.cull_inputs_finite == 1 : lightCullInputsFinite(f);

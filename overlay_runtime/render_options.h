@@ -45,6 +45,11 @@ struct RenderOptions {
   /// DMA out of full tile rows into a 16-byte aligned image with streaming (non-temporal)
   /// stores: no read of the destination lines. The same bytes either way.
   bool stream_output = true;
+  /// A tile with more lights than one pass holds: each subtile's kept lights are copied into the
+  /// local store on their own, in frame order, in as few passes as they fit (usually one), instead
+  /// of every pass of the tile's list being copied and shaded for each subtile. The same sums in
+  /// the same order, so the same bits. Off: each subtile runs every pass of the tile's list.
+  bool subtile_passes = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;
@@ -91,6 +96,10 @@ struct FrameStats {
   OverlayStats overlay;                            ///< --mode perm: totals over workers
   std::vector<OverlayStats> overlay_per_worker;
   void add(const FrameStats& o);
+  /// Every phase timer of render_stats.def summed (worker time inside the phases).
+  uint64_t phaseNs() const;
+  /// Every phase but shading: the fixed phases (DMA in and out, scan, culling, the light copy).
+  uint64_t fixedPhaseNs() const { return phaseNs() - shade_ns; }
 };
 
 }  // namespace tileshade

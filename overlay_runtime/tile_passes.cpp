@@ -34,16 +34,27 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
     begin = end;
   } while (begin < n);
   stats_.tile_passes += chunk_ends_.size();
+  // Where each type's run ends (the list is sorted by type): found once per tile by binary
+  // search, so the subtile loop can pass over a light its bounds stage removed unread.
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t)
+    type_end_[t] = size_t(std::partition_point(tile_list_.begin(), tile_list_.end(),
+                                               [t](const FrameLight* f) { return f->type <= t; }) -
+                          tile_list_.begin());
 
   size_t loaded = SIZE_MAX;
   auto load = [&](size_t c) {
     if (loaded == c) return;
     loaded = c;
+    const auto t0 = Clock::now();
     const size_t b = c == 0 ? 0 : chunk_ends_[c - 1], e = chunk_ends_[c];
     ts_Light* lights = store_.lights();
     float(*planes)[4] = store_.planes();
     uint32_t used = 0;
     for (size_t i = b; i < e; ++i) {
+      if (i + 8 < e) {  // the two lines the copy reads (FrameLight's lines 1 and 2), eight lights ahead
+        __builtin_prefetch(&tile_list_[i + 8]->kernel);
+        __builtin_prefetch(&tile_list_[i + 8]->position_d);
+      }
       const FrameLight& f = *tile_list_[i];
       ts_Light& k = lights[i - b];
       // Rebased on the tile's origin in double: the kernel's positions are relative to it.
@@ -51,6 +62,7 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
       k.plane_base = used;
       used += uint32_t(f.num_planes);
     }
+    stats_.light_dma_ns += nsSince(t0);
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
   // by key, so one loaded permutation serves every subtile of its kind before the next is needed.
@@ -71,6 +83,10 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
     for (int i = 0; i < count; ++i) executeSubtilePass(prepared[i]);
     return;
   }
+  if (chunk_ends_.size() > 1 && ctx_->options->subtile_passes) {
+    shadeSubtilePasses();
+    return;
+  }
   for (int s = 0; s < 8; ++s) {
     if (!scans_[s].any_geometry) {
       clearSubtileOutput(s);
@@ -81,6 +97,63 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
       const uint32_t pass = (c == 0 ? TS_PASS_FIRST : 0u) | (c + 1 == chunk_ends_.size() ? TS_PASS_LAST : 0u);
       runSubtilePass(s, c == 0 ? 0 : chunk_ends_[c - 1], chunk_ends_[c], pass);
     }
+  }
+}
+
+// Each subtile culls the whole tile list, then its kept lights (in frame order) are copied into
+// the local store in runs that fit: the kernel adds the same lights in the same order as the
+// tile's passes would, so the sums are the same; the key is the whole subtile's (a superset of
+// each run's features, which gives the same bits).
+void TileWorker::shadeSubtilePasses() {
+  const LocalStoreMap& map = store_.map();
+  gathered_.resize(tile_list_.size());
+  for (int s = 0; s < 8; ++s) {
+    if (!scans_[s].any_geometry) {
+      clearSubtileOutput(s);
+      continue;
+    }
+    PreparedSubtile whole;
+    prepareSubtilePass(s, 0, tile_list_.size(), TS_PASS_FIRST | TS_PASS_LAST, &whole, gathered_.data());
+    const size_t kept = size_t(whole.count[0]) + whole.count[1] + whole.count[2];
+    size_t b = 0;
+    do {  // at least one run: a subtile that keeps no light still gets its ambient pass
+      size_t e = b;
+      uint32_t planes_used = 0;
+      while (e < kept && e - b < map.light_capacity &&
+             planes_used + uint32_t(tile_list_[gathered_[e]]->num_planes) <= map.plane_capacity)
+        planes_used += uint32_t(tile_list_[gathered_[e++]]->num_planes);
+      if (e == b && b < kept) ++e;  // a single light always fits (4 planes <= capacity)
+      const auto t0 = Clock::now();
+      PreparedSubtile run = whole;
+      run.pass = (b == 0 ? TS_PASS_FIRST : 0u) | (e == kept ? TS_PASS_LAST : 0u);
+      // The tile-list range this pass culled (--validate-culling re-checks its removed lights):
+      // the whole list on the first run, nothing after.
+      run.begin = b == 0 ? 0 : tile_list_.size();
+      run.end = tile_list_.size();
+      for (int t = 0; t < TS_LIGHT_TYPES; ++t) run.count[t] = 0;
+      for (size_t j = b; j < e; ++j) ++run.count[tile_list_[gathered_[j]]->type];
+      for (int t = 0; t < TS_LIGHT_TYPES; ++t)
+        run.type_first[t] = run.list_first[t] = t == 0 ? 0u : run.type_first[t - 1] + run.count[t - 1];
+      ts_Light* lights = store_.lights();
+      float(*planes)[4] = store_.planes();
+      uint16_t* list = store_.list(s);
+      uint32_t used = 0;
+      for (size_t j = b; j < e; ++j) {
+        if (j + 8 < e) {  // the copy's two lines, eight lights ahead (scattered in memory)
+          __builtin_prefetch(&tile_list_[gathered_[j + 8]]->kernel);
+          __builtin_prefetch(&tile_list_[gathered_[j + 8]]->position_d);
+        }
+        const FrameLight& f = *tile_list_[gathered_[j]];
+        ts_Light& k = lights[j - b];
+        lightForTile(f, origin_d_, &k, planes + used);
+        k.plane_base = used;
+        used += uint32_t(f.num_planes);
+        list[j - b] = uint16_t(j - b - run.type_first[f.type]);  // every light of the run is kept
+      }
+      stats_.light_dma_ns += nsSince(t0);
+      executeSubtilePass(run);
+      b = e;
+    } while (b < kept);
   }
 }
 
@@ -96,7 +169,8 @@ void TileWorker::runSubtilePass(int s, size_t begin, size_t end, uint32_t pass) 
   executeSubtilePass(prepared);
 }
 
-void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out) {
+void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out,
+                                    uint32_t* gathered) {
   const RenderOptions& opt = *ctx_->options;
   SubtileScan& sc = scans_[s];
   auto t0 = Clock::now();
@@ -124,19 +198,23 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
   for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
     type_first[t] = uint32_t(i - begin);
     list_first[t] = cursor;
-    for (; i < end && tile_list_[i]->type == t; ++i) {
+    const size_t type_end = std::clamp(type_end_[t], begin, end);
+    for (; i < type_end; ++i) {
+      if (batched && !bounds_kept_[i - begin]) continue;  // removed by the bounds stage (unread)
       const FrameLight& f = *tile_list_[i];
       bool needs_planes = false, needs_stencil = false;
-      const int bounds_kept = batched ? int(bounds_kept_[i - begin]) : -1;
       switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes,
-                               &needs_stencil, bounds_kept)) {
+                               &needs_stencil, batched ? 1 : -1)) {
         case kStageBounds: continue;
         case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
         case kStageStencil: ++stats_.culled_by_stencil; continue;
         case kStageNormalCone: ++stats_.culled_by_normal_cone; continue;
         default: break;
       }
-      list[cursor++] = uint16_t(i - begin - type_first[t]);
+      if (gathered)
+        gathered[cursor++] = uint32_t(i);
+      else
+        list[cursor++] = uint16_t(i - begin - type_first[t]);
       ++sum.count[t];
       sum.diffuse_only |= f.diffuse_only;
       sum.specular |= !f.diffuse_only;

@@ -136,7 +136,13 @@ void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, i
     bounds_kept_.resize(n);
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
     for (size_t i = 0; i < n; ++i)
-      if (bounds_kept_[i]) tile_list_.push_back(b[i]);
+      if (bounds_kept_[i]) {
+        tile_list_.push_back(b[i]);
+        // The two lines the local-store copy reads next (FrameLight's lines 1 and 2), from memory
+        // now: a bin's lights are scattered and the copy, eight ahead, is too short a distance.
+        __builtin_prefetch(&b[i]->kernel);
+        __builtin_prefetch(&b[i]->position_d);
+      }
     if (ctx_->options->cull >= CullMode::Subtile)  // the subtile stage's batch, when it runs
       bounds_batch_.compact(bounds_kept_.data(), tile_list_.data());
     return;

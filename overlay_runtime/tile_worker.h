@@ -54,13 +54,20 @@ class TileWorker {
   struct PreparedSubtile {
     int subtile = 0;
     uint32_t pass = 0;
-    size_t begin = 0, end = 0;  ///< the pass's run of tile_list_
+    size_t begin = 0, end = 0;  ///< the run of tile_list_ this pass culled
     PermutationKey key;
     uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
     uint32_t count[TS_LIGHT_TYPES] = {0, 0, 0};
   };
   void runSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass);
-  void prepareSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out);
+  /// Culls tile_list_[begin, end) for the subtile and classifies it. The kept lights' indices go
+  /// to the subtile's list in the local store, relative to the run (the run is loaded), or, with
+  /// `gathered`, to gathered[0, kept) as indices of tile_list_.
+  void prepareSubtilePass(int subtile, size_t begin, size_t end, uint32_t pass, PreparedSubtile* out,
+                          uint32_t* gathered = nullptr);
+  /// RenderOptions::subtile_passes: shades a multi-pass tile subtile by subtile, copying only each
+  /// subtile's kept lights into the local store.
+  void shadeSubtilePasses();
   void executeSubtilePass(const PreparedSubtile& prepared);
   void clearSubtileOutput(int subtile);
   // Recording (only with a FrameRecorder; tile_debug_passes.cpp).
@@ -80,8 +87,10 @@ class TileWorker {
   SubtileScan scans_[8];
   std::vector<const FrameLight*> tile_list_;   // the tile's lights in frame order
   std::vector<size_t> chunk_ends_;             // end of each light pass in tile_list_
+  size_t type_end_[TS_LIGHT_TYPES] = {0, 0, 0};  // end of each light type's run in tile_list_
   LightBoundsBatch bounds_batch_;              // the bin's, then tile_list_'s bounds-test inputs
   std::vector<uint8_t> bounds_kept_;           // their verdicts (the bin's, or a pass's run)
+  std::vector<uint32_t> gathered_;             // a subtile's kept lights (tile_list_ indices)
   std::vector<uint64_t> key_counts_;           // subtiles per canonical key (indexed by bits)
   ts_KernelCounters counters_{};
   ts_TileOrigin origin_{};       // the current tile's position origin (kernel_abi.h)

@@ -1,5 +1,5 @@
 // tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out) render the same bits and the same light lists as the frame without them.
+// streamed DMA out, subtile passes) render the same bits and light lists as the frame without them.
 #include <string>
 #include <vector>
 
@@ -100,4 +100,32 @@ TEST_CASE("streamed DMA out writes the bytes of cached copies into aligned, odd-
     CHECK(differing == 0);
     CHECK(margin_touched == 0);
   }
+}
+
+TEST_CASE("subtile passes of multi-pass tiles render the bits and light lists of the tile's passes", "[pipeline]") {
+  // 2048 lights of every type (clip planes and stencil masks among them) in tiles of up to a few
+  // hundred lights: capacity 16 splits both the tile lists and many subtiles' own lists, 100 only
+  // the tile lists; every cull level.
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 2048, 9});
+  for (const uint32_t capacity : {16u, 100u})
+    for (const CullMode cull : {CullMode::Tile, CullMode::Subtile, CullMode::Full}) {
+      RenderOptions on, off;
+      on.tile_light_capacity = off.tile_light_capacity = capacity;
+      on.cull = off.cull = cull;
+      off.subtile_passes = false;
+      INFO("capacity " << capacity << " cull " << int(cull));
+      const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+      CHECK(a.image.rgba == b.image.rgba);
+      CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
+      CHECK(a.stats.subtile_light_refs == b.stats.subtile_light_refs);
+      CHECK(a.stats.light_quads_tested == b.stats.light_quads_tested);
+      CHECK(a.stats.lit_light_pixels == b.stats.lit_light_pixels);
+      REQUIRE(b.stats.tile_passes > b.stats.tiles);  // really multi-pass tiles
+      // A subtile that culls shades its own lights in fewer kernel calls than one per tile pass;
+      // without the subtile stage it keeps the whole list, and its runs are the tile's passes.
+      if (cull == CullMode::Tile)
+        CHECK(a.stats.kernel_calls == b.stats.kernel_calls);
+      else
+        CHECK(a.stats.kernel_calls < b.stats.kernel_calls);
+    }
 }

@@ -161,15 +161,16 @@ TEST_CASE("watch: a shader file that cannot be read is reported, rendering goes 
 
 TEST_CASE("watch: a key whose kernel loops forever is refused by the probe while its subtiles stay on the übershader") {
   const std::string root = shaderCopy("watch-hang");
-  // Every key without spot lights hangs; the übershader (all features) does not.
+  // Every key without the skin material hangs (most of the scene's keys: skin is rare); the
+  // übershader (all features) does not.
   replaceIn(root + "/master_shader/master_shader.c", "  const uint32_t stride = job->row_stride;\n",
-            "  const uint32_t stride = job->row_stride;\n#if !PERM_LIGHT_SPOT\n  for (;;) __asm__ volatile(\"\");\n#endif\n");
+            "  const uint32_t stride = job->row_stride;\n#if !PERM_MAT_SKIN\n  for (;;) __asm__ volatile(\"\");\n#endif\n");
   WatchProcess w;
   startWatch(&w, root, {"--probe-seconds", "1", "--rebuild-keys", "6"});
   const nlohmann::json j = waitForStats(w, 240, [](const nlohmann::json& s) { return s["watch"]["keys_refused"] >= 1; });
   const std::string err = j["watch"]["last_error"];
   CHECK(err.find("timed-out") != std::string::npos);
-  CHECK(err.find("LightSpot") == std::string::npos);  // the refused key has no spot lights
+  CHECK(err.find("MatSkin") == std::string::npos);  // the refused key has no skin
   kill(w.pid, SIGINT);
   CHECK(w.wait(60) == 0);
 }
