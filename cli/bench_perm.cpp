@@ -184,7 +184,7 @@ void printPermVsUber(const PermBenchInput& in, const PermConfigs& pc, const std:
     printErrorRow(pc.configs[5].name, res[5], res[4], variant_ref_f, true);
   }
   std::printf("vs uber / shade x: speed-up of the median frame / of the median shade phase (kernels + overlay\n"
-              "loads, summed over workers) against the uber row above it; other ms: DMA, scan and culling\n"
+              "loads, summed over workers) against the uber row above it; other ms: DMA, scan, culling and the light copy\n"
               "phases summed over workers (the same work in both modes).\n");
   std::printf("diffuse variant: the scene with every GB1 specular albedo byte 0 and metallic (material 1) made\n"
               "standard (0): %.1f%% of shaded subtile passes need no specular code (scene: %.1f%%). Its rows are\n"

@@ -19,10 +19,10 @@ namespace tileshade {
 /// One light of the frame as the runtime holds it: the kernel record plus culling volumes.
 /// All culling volumes are camera-relative and already inflated by `margin`, so a test that
 /// rejects the volume proves the kernel's float attenuation is exactly zero there.
-/// Laid out by use, one 64-byte line per group: the first line holds everything the tile and
-/// subtile bounds stages and the subtile loop read for a light they reject (type, flags, rectangle,
-/// spheres), so rejecting a light touches one line; the local-store copy and the cone tests read
-/// the next two, the clip planes the last two.
+/// Laid out by use, one 64-byte line per group: the first line holds what the tile and subtile
+/// bounds stages read of a point light (type, flags, rectangle, spheres), so rejecting one touches
+/// one line; a line light's capsule and a spot's cone also read line 2, the local-store copy lines
+/// 1-2, the clip planes lines 3-4.
 struct alignas(64) FrameLight {
   // Line 0: the bounds stages.
   uint8_t type = TS_LIGHT_POINT;  ///< TS_LIGHT_*

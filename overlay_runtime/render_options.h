@@ -85,6 +85,7 @@ struct FrameStats {
   int workers = 0;
   KernelIsa isa = KernelIsa::Avx2;
   size_t lights_in_file = 0, lights_visible = 0;
+  /// The most lights a tile's cull kept, and a subtile's (all its lights, over every pass).
   uint64_t max_tile_lights = 0, max_subtile_lights = 0;
   uint64_t catalog_generation = 0;  ///< --mode perm: the catalog generation the whole frame ran
   uint64_t calls_permutation = 0;   ///< kernel calls served by a permutation (exact or superset)

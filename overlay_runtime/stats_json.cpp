@@ -25,9 +25,8 @@ nlohmann::json frameStatsToJson(const FrameStats& s) {
   work["max_tile_lights"] = s.max_tile_lights;
   work["max_subtile_lights"] = s.max_subtile_lights;
   const uint64_t shaded_tiles = s.tiles - s.tiles_all_sky;
-  const uint64_t shaded_subtiles = s.subtiles - s.subtiles_all_sky;
   work["mean_tile_lights"] = shaded_tiles ? double(s.tile_light_refs) / double(shaded_tiles) : 0.0;
-  work["mean_subtile_lights"] = shaded_subtiles ? double(s.subtile_light_refs) / double(s.kernel_calls ? s.kernel_calls : 1) : 0.0;
+  work["mean_subtile_lights"] = s.subtiles ? double(s.subtile_light_refs) / double(s.subtiles) : 0.0;  // per shaded subtile
   j["work"] = work;
   j["phase_ns_summed_over_workers"] = phases;
   nlohmann::json keys = nlohmann::json::array();

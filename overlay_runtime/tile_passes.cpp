@@ -114,7 +114,8 @@ void TileWorker::shadeSubtilePasses() {
     }
     PreparedSubtile whole;
     prepareSubtilePass(s, 0, tile_list_.size(), TS_PASS_FIRST | TS_PASS_LAST, &whole, gathered_.data());
-    const size_t kept = size_t(whole.count[0]) + whole.count[1] + whole.count[2];
+    size_t kept = 0;
+    for (int t = 0; t < TS_LIGHT_TYPES; ++t) kept += whole.count[t];
     size_t b = 0;
     do {  // at least one run: a subtile that keeps no light still gets its ambient pass
       size_t e = b;

@@ -287,10 +287,15 @@ TEST_CASE("trace: valid JSON with one slice per tile on per-worker tracks, phase
 
 TEST_CASE("validate-culling: zero errors on the default scene, every removed light shaded", "[recording][validate]") {
   const Scene& s = smallDefaultScene();
+  // Capacity 16: multi-pass tiles, whose subtiles shade their kept lights in several runs; each
+  // removed light must still be validated once per subtile, not once per run.
+  const uint32_t capacity = GENERATE(uint32_t(kDefaultTileLightCapacity), 16u);
+  INFO("tile light capacity " << capacity);
   FrameRecorder::Options ro;
   ro.validate_culling = true;
   FrameRecorder rec(ro);
   RenderOptions o = permOptions();
+  o.tile_light_capacity = capacity;
   o.recorder = &rec;
   const Rendered r = render(s.gbuffer, s.lights, o);
   CHECK(rec.cullingErrorTotal() == 0);

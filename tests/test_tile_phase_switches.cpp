@@ -118,9 +118,16 @@ TEST_CASE("subtile passes of multi-pass tiles render the bits and light lists of
       CHECK(a.image.rgba == b.image.rgba);
       CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
       CHECK(a.stats.subtile_light_refs == b.stats.subtile_light_refs);
+      CHECK(a.stats.culled_by_clip_planes == b.stats.culled_by_clip_planes);
+      CHECK(a.stats.culled_by_stencil == b.stats.culled_by_stencil);
+      CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
+      CHECK(a.stats.subtiles == b.stats.subtiles);
       CHECK(a.stats.light_quads_tested == b.stats.light_quads_tested);
       CHECK(a.stats.lit_light_pixels == b.stats.lit_light_pixels);
       REQUIRE(b.stats.tile_passes > b.stats.tiles);  // really multi-pass tiles
+      // At capacity 16 some subtiles keep more lights than one run holds: runs after the first
+      // (no TS_PASS_FIRST, their own type offsets) are exercised too.
+      if (capacity == 16 && cull != CullMode::Tile) CHECK(a.stats.kernel_calls > a.stats.subtiles);
       // A subtile that culls shades its own lights in fewer kernel calls than one per tile pass;
       // without the subtile stage it keeps the whole list, and its runs are the tile's passes.
       if (cull == CullMode::Tile)
@@ -128,4 +135,20 @@ TEST_CASE("subtile passes of multi-pass tiles render the bits and light lists of
       else
         CHECK(a.stats.kernel_calls < b.stats.kernel_calls);
     }
+}
+
+TEST_CASE("the light copy into the local store is a timed phase, counted among the fixed phases", "[pipeline]") {
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 1024, 5});
+  for (const bool subtile_passes : {true, false}) {
+    RenderOptions o;
+    o.tile_light_capacity = 16;  // multi-pass tiles: both ways of copying run
+    o.subtile_passes = subtile_passes;
+    const Frame f = renderFrame(s, o);
+    INFO("subtile passes " << subtile_passes);
+    CHECK(f.stats.light_dma_ns > 0);
+    const FrameStats& t = f.stats;
+    CHECK(t.phaseNs() == t.dma_in_ns + t.scan_ns + t.cull_tile_ns + t.light_dma_ns + t.cull_subtile_ns + t.shade_ns +
+                             t.dma_out_ns);
+    CHECK(t.fixedPhaseNs() == t.phaseNs() - t.shade_ns);
+  }
 }
