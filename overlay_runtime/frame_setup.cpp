@@ -133,12 +133,13 @@ static bool clipSegment(glm::dvec3* a, glm::dvec3* b, const ViewBox& box, double
 
 enum class Conversion { Ok, ZeroRadius, OutsideView };
 
-// Converts one file light; fails when it can never contribute (R = 0, or a line light that cannot
-// reach the view volume).
+// Converts one file light into *out (a default-constructed FrameLight, written in place); fails
+// when it can never contribute (R = 0, or a line light that cannot reach the view volume), leaving
+// *out to be discarded.
 static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3& cam, const ViewBox& view,
                                double attenuation_cutoff, FrameLight* out) {
   if (!(in.radius > 0.0)) return Conversion::ZeroRadius;
-  FrameLight f;
+  FrameLight& f = *out;
   f.file_index = index;
   f.type = uint8_t(in.type);  // LightType and TS_LIGHT_* are the same rows of light_types.def
   ts_Light& k = f.kernel;
@@ -217,7 +218,6 @@ static Conversion convertLight(const Light& in, uint32_t index, const glm::dvec3
     f.sphere_center = toFloat((p + e) * 0.5);
     f.sphere_radius = float(std::sqrt(len2) * 0.5) + f.reach;
   }
-  *out = f;
   return Conversion::Ok;
 }
 
@@ -275,23 +275,28 @@ bool prepareFrame(const GBufferView& gbuffer, const LightList& lights, FrameSetu
                                            gbuffer.height, 0, kMaxGeometryDepth24);
   const ViewBox view = viewBox(s.camera, gbuffer.width, gbuffer.height);
   for (size_t i = 0; i < lights.lights.size(); ++i) {
-    FrameLight f;
+    // Converted in place at the end of its type's list (no copy of the 320-byte record), removed
+    // again if it cannot contribute.
+    std::vector<FrameLight>& list = s.lights[size_t(lights.lights[i].type)];
+    FrameLight& f = list.emplace_back();
     const Conversion c = convertLight(lights.lights[i], uint32_t(i), s.camera.position, view, attenuation_cutoff, &f);
     if (c == Conversion::ZeroRadius) {
+      list.pop_back();
       ++s.lights_dropped_zero_radius;
       continue;
     }
     if (c == Conversion::OutsideView) {
+      list.pop_back();
       ++s.lights_outside_camera;
       continue;
     }
     screenRect(f, gbuffer.camera, s.camera.position, gbuffer.width, gbuffer.height, &f);
     f.cull_inputs_finite = lightCullInputsFinite(f) ? 1 : 0;
     if (camera_cull && !lightTouchesRegion(f, screen)) {
+      list.pop_back();
       ++s.lights_outside_camera;
       continue;
     }
-    s.lights[f.type].push_back(f);
   }
   return true;
 }
