@@ -152,7 +152,8 @@ bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOpt
     *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
     return false;
   }
-  if (in.disabled_optimisations & ~uint32_t(kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast)) {
+  if (in.disabled_optimisations &
+      ~uint32_t(kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast | kNormalConeCull)) {
     *error = "disabled_optimisations has unknown bits (" + std::to_string(in.disabled_optimisations) + ")";
     return false;
   }
@@ -186,6 +187,7 @@ bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOpt
   o.strict = in.strict;
   o.cull = runtimeCulling(in.culling);
   o.kernel_options = runtimeKernelOptions(in.disabled_optimisations);
+  o.normal_cone_cull = !(in.disabled_optimisations & kNormalConeCull);
   o.eviction = in.eviction == Eviction::FlushAll ? EvictionPolicy::FlushAll : EvictionPolicy::Lru;
   o.group_by_key = in.group_by_key;
   o.resident_slack = in.resident_slack;

@@ -70,6 +70,7 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
 /// c > 0 (an approximation, `RenderOptions::normal_cone_max_nl`) also culls lights whose N . L is
 /// at most about c for every normal of the cone and every direction from the region.
 struct NormalConeTest {
+  bool enabled = true;  ///< RenderOptions::normal_cone_cull: false skips the stage (and the cone)
   float cos_margin = 1.0f, sin_margin = 0.0f;
   float min_sin = 0.0f;  ///< shipping: the total angle must be positive; a threshold: > -1
   /// The test for threshold c in [0, 1); c = 0 gives the shipping test bit for bit.

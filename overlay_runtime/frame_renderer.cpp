@@ -22,7 +22,9 @@ namespace {
 class ThreadedFrameRenderer final : public FrameRenderer {
  public:
   ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map)
-      : options_(options), map_(map), cone_test_(NormalConeTest::forMaxNL(options.normal_cone_max_nl)) {}
+      : options_(options), map_(map), cone_test_(NormalConeTest::forMaxNL(options.normal_cone_max_nl)) {
+    cone_test_.enabled = options.normal_cone_cull;
+  }
 
   /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.
   bool start(std::string* err) {

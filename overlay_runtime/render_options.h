@@ -50,6 +50,10 @@ struct RenderOptions {
   /// of every pass of the tile's list being copied and shaded for each subtile. The same sums in
   /// the same order, so the same bits. Off: each subtile runs every pass of the tile's list.
   bool subtile_passes = true;
+  /// The subtile stage's normal-cone test (full culling): a light behind every normal of the
+  /// subtile is removed. Its price is the subtile's cone (a pass over its normals) plus a test per
+  /// light; what it buys depends on the scene (bench row `uber no normal-cone`). Off: the same bits.
+  bool normal_cone_cull = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

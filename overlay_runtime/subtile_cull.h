@@ -34,7 +34,7 @@ inline int subtileCullStage(const FrameLight& f, CullMode cull, const NormalCone
       if (!sc.stencilAnyMatch(f.stencil_mask)) return kStageStencil;
       *needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
     }
-    if (!sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test)) return kStageNormalCone;
+    if (cone_test.enabled && !sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test)) return kStageNormalCone;
   }
   return kCullStages;
 }

@@ -224,6 +224,27 @@ TEST_CASE("culling, disabled optimisations, eviction and grouping reach the runt
         runtimeCounts([](tileshade::RenderOptions* o) { o->eviction = tileshade::EvictionPolicy::FlushAll; }));
 }
 
+TEST_CASE("disabling kNormalConeCull reaches the runtime: the cone removes no light, the pixels are the same", "[api]") {
+  const tileshade::Scene scene = tileshade::makeDefaultScene(tileshade::DefaultSceneParams{320, 180, 2048, 5});
+  auto render = [&](uint32_t disabled, std::vector<uint16_t>* pixels) {
+    api::RendererOptions o;
+    o.kernels = api::KernelMode::Ubershader;
+    o.disabled_optimisations = disabled;
+    std::string err;
+    auto r = api::Renderer::create(o, api::Catalog(), &err);
+    INFO(err);
+    REQUIRE(r);
+    pixels->assign(size_t(scene.gbuffer.width) * size_t(scene.gbuffer.height) * 4, 0);
+    REQUIRE(r->render(publicView(scene.gbuffer), publicLights(scene.lights),
+                      {pixels->data(), scene.gbuffer.width, scene.gbuffer.height, 0}, nullptr, &err));
+    return nlohmann::json::parse(r->statisticsJson())["work"]["culled_by_normal_cone"].get<uint64_t>();
+  };
+  std::vector<uint16_t> with_cone, without_cone;
+  CHECK(render(0, &with_cone) > 0);
+  CHECK(render(api::kNormalConeCull, &without_cone) == 0);
+  CHECK(with_cone == without_cone);
+}
+
 TEST_CASE("statisticsJson is the runtime's statistics document of the last frame, and {} before one", "[api]") {
   const tileshade::Scene& s = smallScene();
   auto r = uberRenderer();

@@ -152,3 +152,16 @@ TEST_CASE("the light copy into the local store is a timed phase, counted among t
     CHECK(t.fixedPhaseNs() == t.phaseNs() - t.shade_ns);
   }
 }
+
+TEST_CASE("the normal-cone stage switched off renders the same bits and keeps exactly the lights it removed", "[pipeline]") {
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 2048, 5});
+  RenderOptions on, off;
+  off.normal_cone_cull = false;
+  const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+  CHECK(a.image.rgba == b.image.rgba);
+  REQUIRE(a.stats.culled_by_normal_cone > 0);  // the stage removes lights in this scene
+  CHECK(b.stats.culled_by_normal_cone == 0);
+  CHECK(b.stats.subtile_light_refs == a.stats.subtile_light_refs + a.stats.culled_by_normal_cone);
+  CHECK(b.stats.culled_by_clip_planes == a.stats.culled_by_clip_planes);
+  CHECK(b.stats.culled_by_stencil == a.stats.culled_by_stencil);
+}

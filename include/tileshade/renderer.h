@@ -46,6 +46,7 @@ enum Optimisation : uint32_t {
   kAttenuationSkip = 1u << 1,  ///< skip a light for a quad whose 16 attenuations are all 0
   kUnpackLut = 1u << 2,        ///< 8-bit G-buffer unpacking by lookup table (else computed)
   kDiffuseFast = 1u << 3,      ///< the diffuse-only path of a quad no lane needs specular for
+  kNormalConeCull = 1u << 4,   ///< the subtile stage's normal-cone test (the same bits without it)
 };
 
 struct RendererOptions {
