@@ -10,6 +10,11 @@ static size_t align64(size_t x) { return (x + 63) & ~size_t(63); }
 bool planLocalStore(size_t total_bytes, size_t overlay_bytes, uint32_t light_capacity,
                     LocalStoreMap* out, std::string* err) {
   if (light_capacity < 16) light_capacity = 16;
+  if (light_capacity > 65535) {  // a subtile's list holds 16-bit indices into the pass's lights
+    *err = "a tile light capacity of " + std::to_string(light_capacity) +
+           " is more than the subtile lists' 16-bit indices address (at most 65535)";
+    return false;
+  }
   LocalStoreMap m;
   m.total = total_bytes;
   m.light_capacity = light_capacity;

@@ -40,3 +40,14 @@ TEST_CASE("local-store plan: a budget the data regions do not fit is refused wit
   CHECK_FALSE(planLocalStore(4096, 0, 512, &m, &err));
   CHECK_FALSE(err.empty());
 }
+
+TEST_CASE("local-store plan: a tile light capacity beyond the lists' 16-bit indices is refused, 65535 is not", "[local-store]") {
+  // A budget large enough for either capacity, so only the index width decides.
+  const size_t budget = size_t(64) << 20;
+  LocalStoreMap m;
+  std::string err;
+  CHECK(planLocalStore(budget, 0, 65535, &m, &err));
+  CHECK(m.light_capacity == 65535);
+  CHECK_FALSE(planLocalStore(budget, 0, 65536, &m, &err));
+  CHECK(err.find("65535") != std::string::npos);
+}

@@ -16,14 +16,16 @@ namespace {
 using Frame = test::RenderedFrame;
 using test::renderFrame;
 
-void requireSameFrame(const Frame& a, const Frame& b) {
+/// The same image and light lists; with same_keys, the same subtiles per key too (a change to
+/// which pass a multi-pass subtile's key describes changes the keys, not the lists).
+void requireSameFrame(const Frame& a, const Frame& b, bool same_keys = true) {
   CHECK(a.image.rgba == b.image.rgba);
   CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
   CHECK(a.stats.subtile_light_refs == b.stats.subtile_light_refs);
   CHECK(a.stats.culled_by_clip_planes == b.stats.culled_by_clip_planes);
   CHECK(a.stats.culled_by_stencil == b.stats.culled_by_stencil);
   CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
-  CHECK(a.stats.subtiles_per_key == b.stats.subtiles_per_key);
+  if (same_keys) CHECK(a.stats.subtiles_per_key == b.stats.subtiles_per_key);
 }
 
 }  // namespace
@@ -115,12 +117,7 @@ TEST_CASE("subtile passes of multi-pass tiles render the bits and light lists of
       off.subtile_passes = false;
       INFO("capacity " << capacity << " cull " << int(cull));
       const Frame a = renderFrame(s, on), b = renderFrame(s, off);
-      CHECK(a.image.rgba == b.image.rgba);
-      CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
-      CHECK(a.stats.subtile_light_refs == b.stats.subtile_light_refs);
-      CHECK(a.stats.culled_by_clip_planes == b.stats.culled_by_clip_planes);
-      CHECK(a.stats.culled_by_stencil == b.stats.culled_by_stencil);
-      CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
+      requireSameFrame(a, b, false);
       CHECK(a.stats.subtiles == b.stats.subtiles);
       CHECK(a.stats.light_quads_tested == b.stats.light_quads_tested);
       CHECK(a.stats.lit_light_pixels == b.stats.lit_light_pixels);
