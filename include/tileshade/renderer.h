@@ -58,7 +58,7 @@ struct RendererOptions {
   std::string isa;
   size_t local_store_bytes = 0;      ///< each worker's local-store budget; 0: the default (docs/local_store.md)
   size_t overlay_bytes = 0;          ///< its overlay (code) part; 0: what the data leaves of the budget
-  uint32_t tile_light_capacity = 0;  ///< lights one tile pass holds; 0: the default (512)
+  uint32_t tile_light_capacity = 0;  ///< lights one tile pass holds (at most 65535, at least 16); 0: the default (512)
   bool strict = false;               ///< Permutations: a subtile without an exact permutation fails the frame
   Culling culling = Culling::Full;
   uint32_t disabled_optimisations = 0;  ///< Optimisation bits to switch off (0: all on)
