@@ -19,19 +19,12 @@ namespace tileshade {
 void TileWorker::shadePasses(int tile_x0, int tile_y0) {
   (void)tile_x0;
   (void)tile_y0;
-  const LocalStoreMap& map = store_.map();
   const size_t n = tile_list_.size();
   chunk_ends_.clear();
   size_t begin = 0;
   do {
-    size_t end = begin;
-    uint32_t planes_used = 0;
-    while (end < n && end - begin < map.light_capacity &&
-           planes_used + uint32_t(tile_list_[end]->num_planes) <= map.plane_capacity)
-      planes_used += uint32_t(tile_list_[end++]->num_planes);
-    if (end == begin && begin < n) ++end;  // a single light always fits (4 planes <= capacity)
-    chunk_ends_.push_back(end);
-    begin = end;
+    chunk_ends_.push_back(runEnd(nullptr, begin, n));
+    begin = chunk_ends_.back();
   } while (begin < n);
   stats_.tile_passes += chunk_ends_.size();
   // Where each type's run ends (the list is sorted by type): found once per tile by binary
@@ -46,22 +39,7 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
     if (loaded == c) return;
     loaded = c;
     const auto t0 = Clock::now();
-    const size_t b = c == 0 ? 0 : chunk_ends_[c - 1], e = chunk_ends_[c];
-    ts_Light* lights = store_.lights();
-    float(*planes)[4] = store_.planes();
-    uint32_t used = 0;
-    for (size_t i = b; i < e; ++i) {
-      if (i + 8 < e) {  // the two lines the copy reads (FrameLight's lines 1 and 2), eight lights ahead
-        __builtin_prefetch(&tile_list_[i + 8]->kernel);
-        __builtin_prefetch(&tile_list_[i + 8]->position_d);
-      }
-      const FrameLight& f = *tile_list_[i];
-      ts_Light& k = lights[i - b];
-      // Rebased on the tile's origin in double: the kernel's positions are relative to it.
-      lightForTile(f, origin_d_, &k, planes + used);
-      k.plane_base = used;
-      used += uint32_t(f.num_planes);
-    }
+    copyRun(nullptr, c == 0 ? 0 : chunk_ends_[c - 1], chunk_ends_[c]);
     stats_.light_dma_ns += nsSince(t0);
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
@@ -100,12 +78,43 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
   }
 }
 
+size_t TileWorker::runEnd(const uint32_t* order, size_t b, size_t n) const {
+  const LocalStoreMap& map = store_.map();
+  size_t e = b;
+  uint32_t planes_used = 0;
+  for (; e < n && e - b < map.light_capacity; ++e) {
+    const uint32_t planes = uint32_t(tile_list_[order ? order[e] : e]->num_planes);
+    if (planes_used + planes > map.plane_capacity) break;
+    planes_used += planes;
+  }
+  if (e == b && b < n) ++e;  // a single light always fits (4 planes <= capacity)
+  return e;
+}
+
+void TileWorker::copyRun(const uint32_t* order, size_t b, size_t e) {
+  ts_Light* lights = store_.lights();
+  float(*planes)[4] = store_.planes();
+  uint32_t used = 0;
+  for (size_t j = b; j < e; ++j) {
+    if (j + 8 < e) {  // the two lines the copy reads (FrameLight's lines 1 and 2), eight lights ahead
+      const FrameLight* ahead = tile_list_[order ? order[j + 8] : j + 8];
+      __builtin_prefetch(&ahead->kernel);
+      __builtin_prefetch(&ahead->position_d);
+    }
+    const FrameLight& f = *tile_list_[order ? order[j] : j];
+    ts_Light& k = lights[j - b];
+    // Rebased on the tile's origin in double: the kernel's positions are relative to it.
+    lightForTile(f, origin_d_, &k, planes + used);
+    k.plane_base = used;
+    used += uint32_t(f.num_planes);
+  }
+}
+
 // Each subtile culls the whole tile list, then its kept lights (in frame order) are copied into
 // the local store in runs that fit: the kernel adds the same lights in the same order as the
 // tile's passes would, so the sums are the same; the key is the whole subtile's (a superset of
 // each run's features, which gives the same bits).
 void TileWorker::shadeSubtilePasses() {
-  const LocalStoreMap& map = store_.map();
   gathered_.resize(tile_list_.size());
   for (int s = 0; s < 8; ++s) {
     if (!scans_[s].any_geometry) {
@@ -118,13 +127,8 @@ void TileWorker::shadeSubtilePasses() {
     for (int t = 0; t < TS_LIGHT_TYPES; ++t) kept += whole.count[t];
     size_t b = 0;
     do {  // at least one run: a subtile that keeps no light still gets its ambient pass
-      size_t e = b;
-      uint32_t planes_used = 0;
-      while (e < kept && e - b < map.light_capacity &&
-             planes_used + uint32_t(tile_list_[gathered_[e]]->num_planes) <= map.plane_capacity)
-        planes_used += uint32_t(tile_list_[gathered_[e++]]->num_planes);
-      if (e == b && b < kept) ++e;  // a single light always fits (4 planes <= capacity)
-      const auto t0 = Clock::now();
+      const size_t e = runEnd(gathered_.data(), b, kept);
+      const auto t0 = Clock::now();  // the run's lists and copy: the phase light_dma
       PreparedSubtile run = whole;
       run.pass = (b == 0 ? TS_PASS_FIRST : 0u) | (e == kept ? TS_PASS_LAST : 0u);
       // The tile-list range this pass culled (--validate-culling re-checks its removed lights):
@@ -133,24 +137,13 @@ void TileWorker::shadeSubtilePasses() {
       run.end = tile_list_.size();
       for (int t = 0; t < TS_LIGHT_TYPES; ++t) run.count[t] = 0;
       for (size_t j = b; j < e; ++j) ++run.count[tile_list_[gathered_[j]]->type];
-      for (int t = 0; t < TS_LIGHT_TYPES; ++t)
-        run.type_first[t] = run.list_first[t] = t == 0 ? 0u : run.type_first[t - 1] + run.count[t - 1];
-      ts_Light* lights = store_.lights();
-      float(*planes)[4] = store_.planes();
+      // Every light of the run is kept: each type's list is 0, 1, ... after its first light.
       uint16_t* list = store_.list(s);
-      uint32_t used = 0;
-      for (size_t j = b; j < e; ++j) {
-        if (j + 8 < e) {  // the copy's two lines, eight lights ahead (scattered in memory)
-          __builtin_prefetch(&tile_list_[gathered_[j + 8]]->kernel);
-          __builtin_prefetch(&tile_list_[gathered_[j + 8]]->position_d);
-        }
-        const FrameLight& f = *tile_list_[gathered_[j]];
-        ts_Light& k = lights[j - b];
-        lightForTile(f, origin_d_, &k, planes + used);
-        k.plane_base = used;
-        used += uint32_t(f.num_planes);
-        list[j - b] = uint16_t(j - b - run.type_first[f.type]);  // every light of the run is kept
+      for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
+        run.type_first[t] = run.list_first[t] = t == 0 ? 0u : run.type_first[t - 1] + run.count[t - 1];
+        for (uint32_t i = 0; i < run.count[t]; ++i) list[run.type_first[t] + i] = uint16_t(i);
       }
+      copyRun(gathered_.data(), b, e);
       stats_.light_dma_ns += nsSince(t0);
       executeSubtilePass(run);
       b = e;

@@ -68,6 +68,12 @@ class TileWorker {
   /// RenderOptions::subtile_passes: shades a multi-pass tile subtile by subtile, copying only each
   /// subtile's kept lights into the local store.
   void shadeSubtilePasses();
+  /// The end of the pass that starts at light b of n: as many lights as the local store's light
+  /// list and plane pool hold (at least one). Light j is tile_list_[order[j]], or tile_list_[j].
+  size_t runEnd(const uint32_t* order, size_t b, size_t n) const;
+  /// Copies lights [b, e) (as runEnd) into the local store, rebased on the tile's origin, with
+  /// their clip planes (callers time it as the phase light_dma).
+  void copyRun(const uint32_t* order, size_t b, size_t e);
   void executeSubtilePass(const PreparedSubtile& prepared);
   void clearSubtileOutput(int subtile);
   // Recording (only with a FrameRecorder; tile_debug_passes.cpp).
