@@ -71,35 +71,62 @@ V sphereOutsideLanes(const RegionBounds& r, float kmax, V cx, V cy, V cz, V rad)
 void LightBoundsBatch::reserve(size_t n) {
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->reserve(n + 8);
   for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->reserve(n + 8);
+  gathered_.reserve(n);
 }
 
-void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
-  lights_ = lights;
+int8_t LightBoundsBatch::inputOf(const FrameLight& f, Input* in) {
+  *in = Input{0.0f, 0.0f, 0.0f, 0.0f, f.rect_x0, f.rect_y0, f.rect_x1, f.rect_y1};
+  const bool finite = f.cull_inputs_finite >= 0 ? f.cull_inputs_finite == 1 : lightCullInputsFinite(f);
+  if (!finite) return kScalar;  // lightTouchesRegion keeps it (kScalar asks it)
+  if (f.type == TS_LIGHT_POINT) {
+    in->cx = f.seg_a.x, in->cy = f.seg_a.y, in->cz = f.seg_a.z, in->rad = f.reach;
+    return kDecidedInLanes;
+  }
+  if (f.type == TS_LIGHT_SPOT) {
+    in->cx = f.sphere_center.x, in->cy = f.sphere_center.y, in->cz = f.sphere_center.z, in->rad = f.sphere_radius;
+    return kLanesThenScalar;
+  }
+  return kScalar;
+}
+
+void LightBoundsBatch::resizePadded(size_t n) {
   n_ = n;
   // Every element below n + 8 is written: a load of 8 lanes from any index below n stays inside
   // and reads defined values (the padding is kScalar, never read back).
   const size_t padded = n + 8;
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->resize(padded);
   for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->resize(padded);
-  for (size_t i = 0; i < padded; ++i) {
-    kind_[i] = kScalar;
-    cx_[i] = cy_[i] = cz_[i] = rad_[i] = 0.0f;
-    if (i >= n) {
-      rx0_[i] = ry0_[i] = rx1_[i] = ry1_[i] = 0;
-      continue;
-    }
+  for (size_t i = n; i < padded; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, kScalar);
+}
+
+void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
+  lights_ = lights;
+  resizePadded(n);
+  for (size_t i = 0; i < n; ++i) {
     if (i + 8 < n) __builtin_prefetch(lights[i + 8]);  // a bin's lights are scattered: line 0, eight ahead
-    const FrameLight& f = *lights[i];
-    rx0_[i] = f.rect_x0, ry0_[i] = f.rect_y0, rx1_[i] = f.rect_x1, ry1_[i] = f.rect_y1;
-    const bool finite = f.cull_inputs_finite >= 0 ? f.cull_inputs_finite == 1 : lightCullInputsFinite(f);
-    if (!finite) continue;  // lightTouchesRegion keeps it (kScalar asks it)
-    if (f.type == TS_LIGHT_POINT) {
-      kind_[i] = kDecidedInLanes;
-      cx_[i] = f.seg_a.x, cy_[i] = f.seg_a.y, cz_[i] = f.seg_a.z, rad_[i] = f.reach;
-    } else if (f.type == TS_LIGHT_SPOT) {
-      kind_[i] = kLanesThenScalar;
-      cx_[i] = f.sphere_center.x, cy_[i] = f.sphere_center.y, cz_[i] = f.sphere_center.z, rad_[i] = f.sphere_radius;
-    }
+    Input in;
+    const int8_t kind = inputOf(*lights[i], &in);
+    setLane(i, in, kind);
+  }
+}
+
+void LightBoundsBatch::assignGathered(const Input* inputs, const int8_t* kinds, const FrameLight* const* by_index,
+                                      const uint32_t* index, size_t n) {
+  gathered_.resize(n);
+  lights_ = gathered_.data();
+  resizePadded(n);
+  // Through local pointers: the pointer stores below would otherwise make the compiler reload
+  // every vector's data pointer on each light.
+  float *cx = cx_.data(), *cy = cy_.data(), *cz = cz_.data(), *rad = rad_.data();
+  int32_t *rx0 = rx0_.data(), *ry0 = ry0_.data(), *rx1 = rx1_.data(), *ry1 = ry1_.data(), *kind = kind_.data();
+  const FrameLight** lights = gathered_.data();
+  for (size_t i = 0; i < n; ++i) {
+    if (i + 16 < n) __builtin_prefetch(&inputs[index[i + 16]]);  // scattered over the frame's inputs
+    const uint32_t g = index[i];
+    const Input& in = inputs[g];
+    lights[i] = by_index[g];
+    cx[i] = in.cx, cy[i] = in.cy, cz[i] = in.cz, rad[i] = in.rad;
+    rx0[i] = in.rx0, ry0[i] = in.ry0, rx1[i] = in.rx1, ry1[i] = in.ry1, kind[i] = kinds[g];
   }
 }
 
@@ -111,11 +138,7 @@ void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kep
     rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], kind_[m] = kind_[i];
     ++m;
   }
-  for (size_t i = m; i < m + 8; ++i) {  // the padding again (kScalar, never read back)
-    cx_[i] = cy_[i] = cz_[i] = rad_[i] = 0.0f;
-    rx0_[i] = ry0_[i] = rx1_[i] = ry1_[i] = 0;
-    kind_[i] = kScalar;
-  }
+  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, kScalar);  // the padding again
   lights_ = kept;
   n_ = m;
 }

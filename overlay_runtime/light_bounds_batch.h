@@ -23,8 +23,19 @@ namespace tileshade {
 /// Test `cull: the batched bounds stage keeps exactly the lights lightTouchesRegion keeps`.
 class LightBoundsBatch {
  public:
+  /// One light's inputs as a lane holds them (32 bytes: TileLightBins keeps one per frame light).
+  struct Input {
+    float cx, cy, cz, rad;       ///< the sphere the lanes test (0 where the lanes decide nothing)
+    int32_t rx0, ry0, rx1, ry1;  ///< FrameLight's screen rectangle
+  };
+  /// How a light is decided (the Kind below), and its lane inputs: what assign() reads of it.
+  static int8_t inputOf(const FrameLight& f, Input* in);
   /// Takes the culling inputs of lights[0, n) (kept by pointer: they must outlive the batch).
   void assign(const FrameLight* const* lights, size_t n);
+  /// The same batch as assign() of the lights by_index[index[i]], i < n, from their inputs and
+  /// kinds precomputed once per frame (inputOf; indexed like by_index), not from the FrameLights.
+  void assignGathered(const Input* inputs, const int8_t* kinds, const FrameLight* const* by_index,
+                      const uint32_t* index, size_t n);
   /// Keeps only the lights whose keep[i] is non-zero, in order, now held as kept[0, count): the
   /// tile cull's survivors from the bin's batch, without reading their FrameLights again.
   void compact(const uint8_t* keep, const FrameLight* const* kept);
@@ -35,11 +46,19 @@ class LightBoundsBatch {
   void touches(const RegionBounds& region, int x0, int y0, int x1, int y1, size_t begin, size_t end,
                uint8_t* keep) const;
   size_t size() const { return n_; }
+  /// The batch's lights in order (assign's pointers, or assignGathered's looked up).
+  const FrameLight* const* lights() const { return lights_; }
 
  private:
   enum Kind : int32_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
+  void resizePadded(size_t n);  ///< n lanes and the padding after them
+  void setLane(size_t i, const Input& in, int32_t kind) {
+    cx_[i] = in.cx, cy_[i] = in.cy, cz_[i] = in.cz, rad_[i] = in.rad;
+    rx0_[i] = in.rx0, ry0_[i] = in.ry0, rx1_[i] = in.rx1, ry1_[i] = in.ry1, kind_[i] = kind;
+  }
   const FrameLight* const* lights_ = nullptr;
   size_t n_ = 0;
+  std::vector<const FrameLight*> gathered_;  ///< assignGathered's lights (lights_ points here)
   // Padded to a multiple of 8: padding lanes are kScalar and never read back.
   std::vector<float> cx_, cy_, cz_, rad_;
   std::vector<int32_t> rx0_, ry0_, rx1_, ry1_, kind_;

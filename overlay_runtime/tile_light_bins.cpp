@@ -31,10 +31,20 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
   tiles_y_ = (height + t - 1) / t;
   const size_t tiles = size_t(tiles_x_) * size_t(tiles_y_);
   offsets_.assign(tiles + 1, 0);
+  const size_t n = setup.visibleLights();
+  by_index_.resize(n);
+  inputs_.resize(n);
+  kinds_.resize(n);
   // Two passes in frame order (count, then place): each bin keeps frame order.
   for (int pass = 0; pass < 2; ++pass) {
+    uint32_t g = 0;
     for (const std::vector<FrameLight>& list : setup.lights)
       for (const FrameLight& f : list) {
+        const uint32_t index = g++;
+        if (pass == 0) {
+          by_index_[index] = &f;
+          kinds_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
+        }
         int tx0, ty0, tx1, ty1;
         if (!tileRange(f, tiles_x_, tiles_y_, &tx0, &ty0, &tx1, &ty1)) continue;
         for (int ty = ty0; ty <= ty1; ++ty)
@@ -45,12 +55,12 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
             if (pass == 0)
               ++offsets_[tile + 1];
             else
-              lights_[cursor_[tile]++] = &f;
+              index_[cursor_[tile]++] = index;
           }
       }
     if (pass == 0) {
       for (size_t i = 0; i < tiles; ++i) offsets_[i + 1] += offsets_[i];
-      lights_.resize(offsets_[tiles]);
+      index_.resize(offsets_[tiles]);
       cursor_.assign(offsets_.begin(), offsets_.end() - 1);
     }
   }

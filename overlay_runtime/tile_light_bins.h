@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/light_bounds_batch.h"
 
 namespace tileshade {
 
@@ -12,19 +13,30 @@ namespace tileshade {
 /// overlaps the tile's in-frame pixel rectangle (FrameLight::overlapsRect, the test a tile's cull
 /// applies first), in frame order: light types in order, each in file order. So a tile's list
 /// built from its bin is the list the scan over every light builds, in the same order.
+/// A bin holds frame indices (light g of the frame: types in order, each in file order); beside
+/// them, each light's bounds-stage inputs once per frame, 32 bytes a light, so a tile's cull
+/// gathers them from a compact array instead of a line of each scattered FrameLight.
 class TileLightBins {
  public:
   /// Rebuilds the bins for `setup` on a width x height frame (reuses its storage across frames).
   void build(const FrameSetup& setup, int width, int height);
-  const FrameLight* const* begin(int tile) const { return lights_.data() + offsets_[size_t(tile)]; }
-  const FrameLight* const* end(int tile) const { return lights_.data() + offsets_[size_t(tile) + 1]; }
-  size_t references() const { return lights_.size(); }
+  const uint32_t* begin(int tile) const { return index_.data() + offsets_[size_t(tile)]; }
+  const uint32_t* end(int tile) const { return index_.data() + offsets_[size_t(tile) + 1]; }
+  size_t references() const { return index_.size(); }
+  /// Light g of the frame, its bounds inputs and kind (LightBoundsBatch::inputOf).
+  const FrameLight* light(uint32_t g) const { return by_index_[g]; }
+  const FrameLight* const* lightsByIndex() const { return by_index_.data(); }
+  const LightBoundsBatch::Input* inputs() const { return inputs_.data(); }
+  const int8_t* kinds() const { return kinds_.data(); }
 
  private:
   int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<uint32_t> offsets_;        ///< tiles + 1 offsets into lights_
-  std::vector<uint32_t> cursor_;         ///< fill position per tile (build scratch)
-  std::vector<const FrameLight*> lights_;
+  std::vector<uint32_t> offsets_;  ///< tiles + 1 offsets into index_
+  std::vector<uint32_t> cursor_;   ///< fill position per tile (build scratch)
+  std::vector<uint32_t> index_;    ///< every bin's frame indices, bin after bin
+  std::vector<const FrameLight*> by_index_;
+  std::vector<LightBoundsBatch::Input> inputs_;
+  std::vector<int8_t> kinds_;
 };
 
 }  // namespace tileshade

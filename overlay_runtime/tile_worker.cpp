@@ -128,30 +128,34 @@ void TileWorker::cullTile(const RegionBounds* bounds, int x0, int y0, int x1, in
 // time with the next batch prefetched.
 void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, int y0, int x1, int y1) {
   tile_list_.clear();
-  const FrameLight* const* b = ctx_->bins->begin(tile);
-  const FrameLight* const* e = ctx_->bins->end(tile);
+  const TileLightBins& bins = *ctx_->bins;
+  const uint32_t* b = bins.begin(tile);
+  const uint32_t* e = bins.end(tile);
   if (ctx_->options->batched_bounds) {
     const size_t n = size_t(e - b);
-    bounds_batch_.assign(b, n);
+    // The bin's lanes from the frame's compact inputs (32 bytes a light, mostly in L2), not from
+    // a line of each scattered FrameLight.
+    bounds_batch_.assignGathered(bins.inputs(), bins.kinds(), bins.lightsByIndex(), b, n);
     bounds_kept_.resize(n);
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
+    const FrameLight* const* lights = bounds_batch_.lights();
     for (size_t i = 0; i < n; ++i)
       if (bounds_kept_[i]) {
-        tile_list_.push_back(b[i]);
+        tile_list_.push_back(lights[i]);
         // The two lines the local-store copy reads next (FrameLight's lines 1 and 2), from memory
         // now: a bin's lights are scattered and the copy, eight ahead, is too short a distance.
-        __builtin_prefetch(&b[i]->kernel);
-        __builtin_prefetch(&b[i]->position_d);
+        __builtin_prefetch(&lights[i]->kernel);
+        __builtin_prefetch(&lights[i]->position_d);
       }
     if (ctx_->options->cull >= CullMode::Subtile)  // the subtile stage's batch, when it runs
       bounds_batch_.compact(bounds_kept_.data(), tile_list_.data());
     return;
   }
-  for (const FrameLight* const* p = b; p < e; p += 16) {
-    const FrameLight* const* q = std::min(e, p + 16);
-    for (const FrameLight* const* k = q; k < std::min(e, q + 16); ++k) __builtin_prefetch(*k);
-    for (const FrameLight* const* k = p; k < q; ++k)
-      if (lightTouchesRegion(**k, bounds)) tile_list_.push_back(*k);
+  for (const uint32_t* p = b; p < e; p += 16) {
+    const uint32_t* q = std::min(e, p + 16);
+    for (const uint32_t* k = q; k < std::min(e, q + 16); ++k) __builtin_prefetch(bins.light(*k));
+    for (const uint32_t* k = p; k < q; ++k)
+      if (lightTouchesRegion(*bins.light(*k), bounds)) tile_list_.push_back(bins.light(*k));
   }
 }
 

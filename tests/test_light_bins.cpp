@@ -29,7 +29,8 @@ TEST_CASE("light bins hold exactly the lights whose rectangle meets each tile, i
         for (const FrameLight& f : list)
           if (f.rect_x0 < std::min(x0 + t, w) && x0 < f.rect_x1 && f.rect_y0 < std::min(y0 + t, h) && y0 < f.rect_y1)
             expected.push_back(&f);
-      const std::vector<const FrameLight*> got(bins.begin(tile), bins.end(tile));
+      std::vector<const FrameLight*> got;
+      for (const uint32_t* g = bins.begin(tile); g < bins.end(tile); ++g) got.push_back(bins.light(*g));
       INFO(w << "x" << h << " tile " << tile);
       CHECK(got == expected);
       total += expected.size();

@@ -1,6 +1,7 @@
 // tests/test_light_bounds_batch.cpp — the fast forms of the subtile culling stages give the scalar
-// decisions: the batched bounds (lightTouchesRegion's, at random and where it flips) and the
-// stencil set (a brute-force pass's).
+// decisions: the batched bounds (lightTouchesRegion's, at random and where it flips, from the
+// FrameLights and from the bins' precomputed inputs) and the stencil set (a brute-force pass's).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -28,10 +29,33 @@ struct Agreement {
   std::string first;
 };
 
-// Every light of `lights` in runs [begin, end) of several offsets (lanes that start mid-batch).
+void compareBatch(const LightBoundsBatch& batch, const std::vector<const FrameLight*>& lights, const Rect& q,
+                  const RegionBounds& rb, Agreement* a);
+
+// Every light of `lights` in runs [begin, end) of several offsets (lanes that start mid-batch), in
+// a batch of their FrameLights (assign) and in one gathered from their precomputed inputs
+// (assignGathered, as a tile's bin does: every second light, then all of them, by frame index).
 void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, const RegionBounds& rb, Agreement* a) {
   LightBoundsBatch batch;
   batch.assign(lights.data(), lights.size());
+  compareBatch(batch, lights, q, rb, a);
+  std::vector<LightBoundsBatch::Input> inputs(lights.size());
+  std::vector<int8_t> kinds(lights.size());
+  for (size_t g = 0; g < lights.size(); ++g) kinds[g] = LightBoundsBatch::inputOf(*lights[g], &inputs[g]);
+  for (const size_t step : {size_t(2), size_t(1)}) {
+    std::vector<uint32_t> index;
+    std::vector<const FrameLight*> picked;
+    for (size_t g = step - 1; g < lights.size(); g += step) index.push_back(uint32_t(g)), picked.push_back(lights[g]);
+    LightBoundsBatch gathered;
+    gathered.assignGathered(inputs.data(), kinds.data(), lights.data(), index.data(), index.size());
+    if (!std::equal(picked.begin(), picked.end(), gathered.lights()) && a->disagreements++ == 0)
+      a->first = "assignGathered looked up other lights";
+    compareBatch(gathered, picked, q, rb, a);
+  }
+}
+
+void compareBatch(const LightBoundsBatch& batch, const std::vector<const FrameLight*>& lights, const Rect& q,
+                  const RegionBounds& rb, Agreement* a) {
   const size_t n = lights.size();
   for (auto [begin, end] : {std::pair{size_t(0), n}, std::pair{size_t(3), n}, std::pair{n / 2, n},
                             std::pair{size_t(1), n > 5 ? n - 5 : n}, std::pair{n / 3, n / 3 + 9}}) {
