@@ -70,23 +70,27 @@ V sphereOutsideLanes(const RegionBounds& r, float kmax, V cx, V cy, V cz, V rad)
 
 void LightBoundsBatch::reserve(size_t n) {
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->reserve(n + 8);
-  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->reserve(n + 8);
+  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_}) v->reserve(n + 8);
+  traits_.reserve(n + 8);
   gathered_.reserve(n);
 }
 
-int8_t LightBoundsBatch::inputOf(const FrameLight& f, Input* in) {
+LightBoundsBatch::Traits LightBoundsBatch::inputOf(const FrameLight& f, Input* in) {
   *in = Input{0.0f, 0.0f, 0.0f, 0.0f, f.rect_x0, f.rect_y0, f.rect_x1, f.rect_y1};
+  Traits t;
+  t.stencil_mask = f.stencil_mask;
+  t.flags = uint8_t((f.num_planes > 0 ? kHasClipPlanes : 0) | (f.diffuse_only ? kDiffuseOnly : 0));
+  t.kind = kScalar;
   const bool finite = f.cull_inputs_finite >= 0 ? f.cull_inputs_finite == 1 : lightCullInputsFinite(f);
-  if (!finite) return kScalar;  // lightTouchesRegion keeps it (kScalar asks it)
+  if (!finite) return t;  // lightTouchesRegion keeps it (kScalar asks it)
   if (f.type == TS_LIGHT_POINT) {
     in->cx = f.seg_a.x, in->cy = f.seg_a.y, in->cz = f.seg_a.z, in->rad = f.reach;
-    return kDecidedInLanes;
-  }
-  if (f.type == TS_LIGHT_SPOT) {
+    t.kind = kDecidedInLanes;
+  } else if (f.type == TS_LIGHT_SPOT) {
     in->cx = f.sphere_center.x, in->cy = f.sphere_center.y, in->cz = f.sphere_center.z, in->rad = f.sphere_radius;
-    return kLanesThenScalar;
+    t.kind = kLanesThenScalar;
   }
-  return kScalar;
+  return t;
 }
 
 void LightBoundsBatch::resizePadded(size_t n) {
@@ -95,8 +99,9 @@ void LightBoundsBatch::resizePadded(size_t n) {
   // and reads defined values (the padding is kScalar, never read back).
   const size_t padded = n + 8;
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->resize(padded);
-  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_, &kind_}) v->resize(padded);
-  for (size_t i = n; i < padded; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, kScalar);
+  for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_}) v->resize(padded);
+  traits_.resize(padded);
+  for (size_t i = n; i < padded; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, Traits{});
 }
 
 void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
@@ -105,12 +110,12 @@ void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     if (i + 8 < n) __builtin_prefetch(lights[i + 8]);  // a bin's lights are scattered: line 0, eight ahead
     Input in;
-    const int8_t kind = inputOf(*lights[i], &in);
-    setLane(i, in, kind);
+    const Traits t = inputOf(*lights[i], &in);
+    setLane(i, in, t);
   }
 }
 
-void LightBoundsBatch::assignGathered(const Input* inputs, const int8_t* kinds, const FrameLight* const* by_index,
+void LightBoundsBatch::assignGathered(const Input* inputs, const Traits* traits, const FrameLight* const* by_index,
                                       const uint32_t* index, size_t n) {
   gathered_.resize(n);
   lights_ = gathered_.data();
@@ -118,7 +123,8 @@ void LightBoundsBatch::assignGathered(const Input* inputs, const int8_t* kinds, 
   // Through local pointers: the pointer stores below would otherwise make the compiler reload
   // every vector's data pointer on each light.
   float *cx = cx_.data(), *cy = cy_.data(), *cz = cz_.data(), *rad = rad_.data();
-  int32_t *rx0 = rx0_.data(), *ry0 = ry0_.data(), *rx1 = rx1_.data(), *ry1 = ry1_.data(), *kind = kind_.data();
+  int32_t *rx0 = rx0_.data(), *ry0 = ry0_.data(), *rx1 = rx1_.data(), *ry1 = ry1_.data();
+  Traits* tr = traits_.data();
   const FrameLight** lights = gathered_.data();
   for (size_t i = 0; i < n; ++i) {
     if (i + 16 < n) __builtin_prefetch(&inputs[index[i + 16]]);  // scattered over the frame's inputs
@@ -126,7 +132,7 @@ void LightBoundsBatch::assignGathered(const Input* inputs, const int8_t* kinds, 
     const Input& in = inputs[g];
     lights[i] = by_index[g];
     cx[i] = in.cx, cy[i] = in.cy, cz[i] = in.cz, rad[i] = in.rad;
-    rx0[i] = in.rx0, ry0[i] = in.ry0, rx1[i] = in.rx1, ry1[i] = in.ry1, kind[i] = kinds[g];
+    rx0[i] = in.rx0, ry0[i] = in.ry0, rx1[i] = in.rx1, ry1[i] = in.ry1, tr[i] = traits[g];
   }
 }
 
@@ -135,10 +141,10 @@ void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kep
   for (size_t i = 0; i < n_; ++i) {
     if (!keep[i]) continue;
     cx_[m] = cx_[i], cy_[m] = cy_[i], cz_[m] = cz_[i], rad_[m] = rad_[i];
-    rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], kind_[m] = kind_[i];
+    rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], traits_[m] = traits_[i];
     ++m;
   }
-  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, kScalar);  // the padding again
+  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, Traits{});  // the padding again
   lights_ = kept;
   n_ = m;
 }
@@ -169,7 +175,7 @@ void LightBoundsBatch::touches(const RegionBounds& region, int x0, int y0, int x
     for (size_t j = 0; j < lanes; ++j) {
       uint8_t k = 0;
       if (rect_bits >> j & 1u) {
-        const int32_t kind = lanes_valid ? kind_[i + j] : kScalar;
+        const int32_t kind = lanes_valid ? traits_[i + j].kind : kScalar;
         const bool outside = outside_bits >> j & 1u;
         if (kind == kDecidedInLanes)
           k = !outside;

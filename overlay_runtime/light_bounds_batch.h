@@ -28,13 +28,22 @@ class LightBoundsBatch {
     float cx, cy, cz, rad;       ///< the sphere the lanes test (0 where the lanes decide nothing)
     int32_t rx0, ry0, rx1, ry1;  ///< FrameLight's screen rectangle
   };
-  /// How a light is decided (the Kind below), and its lane inputs: what assign() reads of it.
-  static int8_t inputOf(const FrameLight& f, Input* in);
+  /// What the subtile stage asks of a light before its later stages (TileLightBins keeps one per
+  /// frame light beside its Input): so a light without clip planes or a stencil mask is decided
+  /// without a read of its FrameLight where the subtile's normal cone cannot cull.
+  struct Traits {
+    int8_t kind = 2;           ///< how the bounds stage decides it (Kind below)
+    uint8_t stencil_mask = 0;  ///< FrameLight::stencil_mask
+    uint8_t flags = 0;         ///< kHasClipPlanes | kDiffuseOnly
+  };
+  static constexpr uint8_t kHasClipPlanes = 1, kDiffuseOnly = 2;
+  /// A light's lane inputs and traits: what assign() reads of it.
+  static Traits inputOf(const FrameLight& f, Input* in);
   /// Takes the culling inputs of lights[0, n) (kept by pointer: they must outlive the batch).
   void assign(const FrameLight* const* lights, size_t n);
   /// The same batch as assign() of the lights by_index[index[i]], i < n, from their inputs and
-  /// kinds precomputed once per frame (inputOf; indexed like by_index), not from the FrameLights.
-  void assignGathered(const Input* inputs, const int8_t* kinds, const FrameLight* const* by_index,
+  /// traits precomputed once per frame (inputOf; indexed like by_index), not from the FrameLights.
+  void assignGathered(const Input* inputs, const Traits* traits, const FrameLight* const* by_index,
                       const uint32_t* index, size_t n);
   /// Keeps only the lights whose keep[i] is non-zero, in order, now held as kept[0, count): the
   /// tile cull's survivors from the bin's batch, without reading their FrameLights again.
@@ -48,20 +57,23 @@ class LightBoundsBatch {
   size_t size() const { return n_; }
   /// The batch's lights in order (assign's pointers, or assignGathered's looked up).
   const FrameLight* const* lights() const { return lights_; }
+  /// Light i's traits (i < size()).
+  const Traits& traits(size_t i) const { return traits_[i]; }
 
  private:
-  enum Kind : int32_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
+  enum Kind : int8_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
   void resizePadded(size_t n);  ///< n lanes and the padding after them
-  void setLane(size_t i, const Input& in, int32_t kind) {
+  void setLane(size_t i, const Input& in, const Traits& t) {
     cx_[i] = in.cx, cy_[i] = in.cy, cz_[i] = in.cz, rad_[i] = in.rad;
-    rx0_[i] = in.rx0, ry0_[i] = in.ry0, rx1_[i] = in.rx1, ry1_[i] = in.ry1, kind_[i] = kind;
+    rx0_[i] = in.rx0, ry0_[i] = in.ry0, rx1_[i] = in.rx1, ry1_[i] = in.ry1, traits_[i] = t;
   }
   const FrameLight* const* lights_ = nullptr;
   size_t n_ = 0;
   std::vector<const FrameLight*> gathered_;  ///< assignGathered's lights (lights_ points here)
   // Padded to a multiple of 8: padding lanes are kScalar and never read back.
   std::vector<float> cx_, cy_, cz_, rad_;
-  std::vector<int32_t> rx0_, ry0_, rx1_, ry1_, kind_;
+  std::vector<int32_t> rx0_, ry0_, rx1_, ry1_;
+  std::vector<Traits> traits_;
 };
 
 }  // namespace tileshade

@@ -9,6 +9,17 @@
 
 namespace tileshade {
 
+/// The stencil stage of a light whose mask is `mask` (0: none): true when it removes the light
+/// (full culling, no live pixel's stencil matches); else *needs_stencil says whether its kernel
+/// must still test the mask per pixel.
+inline bool stencilStageRemoves(uint8_t mask, CullMode cull, SubtileScan& sc, bool* needs_stencil) {
+  *needs_stencil = mask != 0;
+  if (cull != CullMode::Full || !*needs_stencil) return false;
+  if (!sc.stencilAnyMatch(mask)) return true;
+  *needs_stencil = !sc.stencilAllMatch(mask);
+  return false;
+}
+
 /// The stage that removes `f` from subtile (sx, sy), or kCullStages when it is kept; for a kept
 /// light, *needs_planes / *needs_stencil say whether its kernel must still test them per pixel.
 /// bounds_kept: the bounds stage's verdict when already known (LightBoundsBatch: 1 kept, 0
@@ -23,19 +34,15 @@ inline int subtileCullStage(const FrameLight& f, CullMode cull, const NormalCone
     if (!kept) return kStageBounds;
   }
   *needs_planes = f.num_planes > 0;
-  *needs_stencil = f.stencil_mask != 0;
-  if (cull == CullMode::Full) {
-    if (*needs_planes) {
-      const PlaneCoverage cov = clipPlaneCoverage(f, sc.bounds);
-      if (cov == PlaneCoverage::AllOutside) return kStageClipPlanes;
-      *needs_planes = cov == PlaneCoverage::Partial;
-    }
-    if (*needs_stencil) {
-      if (!sc.stencilAnyMatch(f.stencil_mask)) return kStageStencil;
-      *needs_stencil = !sc.stencilAllMatch(f.stencil_mask);
-    }
-    if (cone_test.enabled && !sc.back_lit && lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test)) return kStageNormalCone;
+  if (cull == CullMode::Full && *needs_planes) {
+    const PlaneCoverage cov = clipPlaneCoverage(f, sc.bounds);
+    if (cov == PlaneCoverage::AllOutside) return kStageClipPlanes;
+    *needs_planes = cov == PlaneCoverage::Partial;
   }
+  if (stencilStageRemoves(f.stencil_mask, cull, sc, needs_stencil)) return kStageStencil;
+  if (cull == CullMode::Full && cone_test.enabled && !sc.back_lit &&
+      lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test))
+    return kStageNormalCone;
   return kCullStages;
 }
 

@@ -34,7 +34,7 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
   const size_t n = setup.visibleLights();
   by_index_.resize(n);
   inputs_.resize(n);
-  kinds_.resize(n);
+  traits_.resize(n);
   // Two passes in frame order (count, then place): each bin keeps frame order.
   for (int pass = 0; pass < 2; ++pass) {
     uint32_t g = 0;
@@ -43,7 +43,7 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
         const uint32_t index = g++;
         if (pass == 0) {
           by_index_[index] = &f;
-          kinds_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
+          traits_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
         }
         int tx0, ty0, tx1, ty1;
         if (!tileRange(f, tiles_x_, tiles_y_, &tx0, &ty0, &tx1, &ty1)) continue;

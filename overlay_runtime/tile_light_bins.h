@@ -23,11 +23,11 @@ class TileLightBins {
   const uint32_t* begin(int tile) const { return index_.data() + offsets_[size_t(tile)]; }
   const uint32_t* end(int tile) const { return index_.data() + offsets_[size_t(tile) + 1]; }
   size_t references() const { return index_.size(); }
-  /// Light g of the frame, its bounds inputs and kind (LightBoundsBatch::inputOf).
+  /// Light g of the frame, its bounds inputs and traits (LightBoundsBatch::inputOf).
   const FrameLight* light(uint32_t g) const { return by_index_[g]; }
   const FrameLight* const* lightsByIndex() const { return by_index_.data(); }
   const LightBoundsBatch::Input* inputs() const { return inputs_.data(); }
-  const int8_t* kinds() const { return kinds_.data(); }
+  const LightBoundsBatch::Traits* traits() const { return traits_.data(); }
 
  private:
   int tiles_x_ = 0, tiles_y_ = 0;
@@ -36,7 +36,7 @@ class TileLightBins {
   std::vector<uint32_t> index_;    ///< every bin's frame indices, bin after bin
   std::vector<const FrameLight*> by_index_;
   std::vector<LightBoundsBatch::Input> inputs_;
-  std::vector<int8_t> kinds_;
+  std::vector<LightBoundsBatch::Traits> traits_;
 };
 
 }  // namespace tileshade

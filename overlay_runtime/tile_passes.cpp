@@ -135,8 +135,13 @@ void TileWorker::shadeSubtilePasses() {
       // the whole list on the first run, nothing after.
       run.begin = b == 0 ? 0 : tile_list_.size();
       run.end = tile_list_.size();
-      for (int t = 0; t < TS_LIGHT_TYPES; ++t) run.count[t] = 0;
-      for (size_t j = b; j < e; ++j) ++run.count[tile_list_[gathered_[j]]->type];
+      // Each type's count from where its run of the tile list ends (gathered_ is in list order),
+      // without reading the lights.
+      for (int t = 0, j = int(b); t < TS_LIGHT_TYPES; ++t) {
+        const int first = j;
+        while (j < int(e) && gathered_[size_t(j)] < type_end_[t]) ++j;
+        run.count[t] = uint32_t(j - first);
+      }
       // Every light of the run is kept: each type's list is 0, 1, ... after its first light.
       uint16_t* list = store_.list(s);
       for (int t = 0; t < TS_LIGHT_TYPES; ++t) {
@@ -185,6 +190,15 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     bounds_batch_.touches(sc.bounds, sc.x0, sc.y0, sc.x0 + sc.width, sc.y0 + sc.height, begin, end,
                           bounds_kept_.data());
   }
+  // Whether the normal-cone stage can remove a light here: asked once, when the first light that
+  // reaches the stage comes (the cone is built on first use, as subtileCullStage would).
+  int cone_may_cull = -1;
+  auto coneMayCull = [&] {
+    if (cone_may_cull < 0)
+      cone_may_cull = opt.cull == CullMode::Full && ctx_->cone_test.enabled && !sc.back_lit &&
+                      subtileCone(planes_in, s & 1, s >> 1, &sc).usable;
+    return cone_may_cull == 1;
+  };
   SubtileLightSummary sum;
   uint32_t cursor = 0;
   uint32_t type_first[TS_LIGHT_TYPES] = {0, 0, 0}, list_first[TS_LIGHT_TYPES] = {0, 0, 0};
@@ -195,23 +209,38 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     const size_t type_end = std::clamp(type_end_[t], begin, end);
     for (; i < type_end; ++i) {
       if (batched && !bounds_kept_[i - begin]) continue;  // removed by the bounds stage (unread)
-      const FrameLight& f = *tile_list_[i];
-      bool needs_planes = false, needs_stencil = false;
-      switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes,
-                               &needs_stencil, batched ? 1 : -1)) {
-        case kStageBounds: continue;
-        case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
-        case kStageStencil: ++stats_.culled_by_stencil; continue;
-        case kStageNormalCone: ++stats_.culled_by_normal_cone; continue;
-        default: break;
+      bool needs_planes = false, needs_stencil = false, diffuse_only = false, decided = false;
+      const LightBoundsBatch::Traits* traits = batched ? &bounds_batch_.traits(i) : nullptr;
+      if (traits && !(traits->flags & LightBoundsBatch::kHasClipPlanes)) {
+        // No clip plane: subtileCullStage's stencil stage from the mask the batch holds, and where
+        // no usable cone can remove it, the light is decided without reading its FrameLight (a
+        // cache miss per light in long tile lists).
+        if (stencilStageRemoves(traits->stencil_mask, opt.cull, sc, &needs_stencil)) {
+          ++stats_.culled_by_stencil;
+          continue;
+        }
+        decided = !coneMayCull();
+        diffuse_only = (traits->flags & LightBoundsBatch::kDiffuseOnly) != 0;
+      }
+      if (!decided) {
+        const FrameLight& f = *tile_list_[i];
+        switch (subtileCullStage(f, opt.cull, ctx_->cone_test, planes_in, s & 1, s >> 1, sc, &needs_planes,
+                                 &needs_stencil, batched ? 1 : -1)) {
+          case kStageBounds: continue;
+          case kStageClipPlanes: ++stats_.culled_by_clip_planes; continue;
+          case kStageStencil: ++stats_.culled_by_stencil; continue;
+          case kStageNormalCone: ++stats_.culled_by_normal_cone; continue;
+          default: break;
+        }
+        diffuse_only = f.diffuse_only;
       }
       if (gathered)
         gathered[cursor++] = uint32_t(i);
       else
         list[cursor++] = uint16_t(i - begin - type_first[t]);
       ++sum.count[t];
-      sum.diffuse_only |= f.diffuse_only;
-      sum.specular |= !f.diffuse_only;
+      sum.diffuse_only |= diffuse_only;
+      sum.specular |= !diffuse_only;
       sum.clip_planes |= needs_planes;
       sum.stencil |= needs_stencil;
     }

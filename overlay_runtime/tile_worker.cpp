@@ -135,7 +135,7 @@ void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, i
     const size_t n = size_t(e - b);
     // The bin's lanes from the frame's compact inputs (32 bytes a light, mostly in L2), not from
     // a line of each scattered FrameLight.
-    bounds_batch_.assignGathered(bins.inputs(), bins.kinds(), bins.lightsByIndex(), b, n);
+    bounds_batch_.assignGathered(bins.inputs(), bins.traits(), bins.lightsByIndex(), b, n);
     bounds_kept_.resize(n);
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());
     const FrameLight* const* lights = bounds_batch_.lights();

@@ -40,14 +40,14 @@ void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, con
   batch.assign(lights.data(), lights.size());
   compareBatch(batch, lights, q, rb, a);
   std::vector<LightBoundsBatch::Input> inputs(lights.size());
-  std::vector<int8_t> kinds(lights.size());
-  for (size_t g = 0; g < lights.size(); ++g) kinds[g] = LightBoundsBatch::inputOf(*lights[g], &inputs[g]);
+  std::vector<LightBoundsBatch::Traits> traits(lights.size());
+  for (size_t g = 0; g < lights.size(); ++g) traits[g] = LightBoundsBatch::inputOf(*lights[g], &inputs[g]);
   for (const size_t step : {size_t(2), size_t(1)}) {
     std::vector<uint32_t> index;
     std::vector<const FrameLight*> picked;
     for (size_t g = step - 1; g < lights.size(); g += step) index.push_back(uint32_t(g)), picked.push_back(lights[g]);
     LightBoundsBatch gathered;
-    gathered.assignGathered(inputs.data(), kinds.data(), lights.data(), index.data(), index.size());
+    gathered.assignGathered(inputs.data(), traits.data(), lights.data(), index.data(), index.size());
     if (!std::equal(picked.begin(), picked.end(), gathered.lights()) && a->disagreements++ == 0)
       a->first = "assignGathered looked up other lights";
     compareBatch(gathered, picked, q, rb, a);
