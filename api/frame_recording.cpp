@@ -9,6 +9,12 @@ namespace tileshade::api {
 namespace {
 
 static_assert(int(kCullStages) == int(tileshade::kCullStages) && int(kTilePhases) == int(tileshade::kTilePhases));
+static_assert(int(kPhaseDmaIn) == int(tileshade::kPhaseDmaIn) && int(kPhaseScan) == int(tileshade::kPhaseScan) &&
+              int(kPhaseCullTile) == int(tileshade::kPhaseCullTile) &&
+              int(kPhaseLightDma) == int(tileshade::kPhaseLightDma) &&
+              int(kPhaseCullSubtile) == int(tileshade::kPhaseCullSubtile) &&
+              int(kPhaseShade) == int(tileshade::kPhaseShade) && int(kPhaseDmaOut) == int(tileshade::kPhaseDmaOut) &&
+              int(kPhaseDebug) == int(tileshade::kPhaseDebug));
 static_assert(int(RecordedResolution::Uber) == int(tileshade::RecordedResolution::Uber) &&
               int(CacheEvent::TooLarge) == int(tileshade::CacheEvent::TooLarge));
 

@@ -32,13 +32,13 @@ nlohmann::json frameTrace(const api::FrameRecording& rec, const std::string& lab
     for (int p : {api::kPhaseDmaIn, api::kPhaseScan, api::kPhaseCullTile})
       if (p != api::kPhaseCullTile || !r.all_sky) slice(api::tilePhaseName(p), r.phase_begin_ns[p], r.phase_ns[p], nlohmann::json::object());
     if (!r.all_sky) {
-      // Subtile culling, shading and the debug passes interleave subtile by subtile: one slice
-      // spans them, with their sums laid back to back inside it.
+      // The light copy, subtile culling, shading and the debug passes interleave subtile by
+      // subtile: one slice spans them, with their sums laid back to back inside it.
       const uint64_t b = r.phase_begin_ns[api::kPhaseCullSubtile];
       const uint64_t e = std::max(b, r.phase_begin_ns[api::kPhaseDmaOut]);
       slice("subtile passes", b, e - b, {{"note", "children: per-phase sums, laid back to back"}});
       uint64_t at = b;
-      for (int p : {api::kPhaseCullSubtile, api::kPhaseShade, api::kPhaseDebug}) {
+      for (int p : {api::kPhaseLightDma, api::kPhaseCullSubtile, api::kPhaseShade, api::kPhaseDebug}) {
         if (!r.phase_ns[p]) continue;
         const uint64_t d = std::min(r.phase_ns[p], e - at);
         slice(api::tilePhaseName(p), at, d, nlohmann::json::object());

@@ -22,7 +22,8 @@ const char* resolutionName(RecordedResolution r) {
 }
 
 const char* tilePhaseName(int phase) {
-  static const char* const kNames[kTilePhases] = {"dma in", "scan", "cull tile", "cull subtiles + classify", "shade", "dma out", "debug passes"};
+  static const char* const kNames[kTilePhases] = {"dma in",   "scan",    "cull tile", "light dma", "cull subtiles + classify",
+                                                  "shade",    "dma out", "debug passes"};
   return phase >= 0 && phase < kTilePhases ? kNames[phase] : "?";
 }
 

@@ -50,10 +50,12 @@ struct SubtileRecord {
   uint32_t cull_ns = 0, shade_ns = 0;  ///< subtile cull + classify; resolve + kernel
 };
 
-/// kPhaseDebug: the recorder's own per-pixel light count and culling validation (0 without them);
-/// its time is inside the tile's start..end but in no other phase nor any subtile's cost.
+/// A tile's phases: render_stats.def's timers in its order (each tile's value is its share of that
+/// timer), then kPhaseDebug: the recorder's own per-pixel light count and culling validation (0
+/// without them), inside the tile's start..end but in no other phase nor any subtile's cost.
 enum TilePhase : uint8_t {
-  kPhaseDmaIn, kPhaseScan, kPhaseCullTile, kPhaseCullSubtile, kPhaseShade, kPhaseDmaOut, kPhaseDebug, kTilePhases
+  kPhaseDmaIn, kPhaseScan, kPhaseCullTile, kPhaseLightDma, kPhaseCullSubtile, kPhaseShade, kPhaseDmaOut, kPhaseDebug,
+  kTilePhases
 };
 const char* tilePhaseName(int phase);
 
@@ -63,7 +65,8 @@ struct TileRecord {
   uint32_t passes = 0, lights = 0;    ///< light passes; lights kept by the tile cull
   uint8_t all_sky = 0;
   /// Each phase as one interval since the frame start (phases of a tile run back to back, except
-  /// that subtile culling and shading interleave: their begin/end span the interleaved block).
+  /// that the light copy, subtile culling and shading interleave: their begin/end span the
+  /// interleaved block).
   uint64_t phase_begin_ns[kTilePhases] = {}, phase_ns[kTilePhases] = {};
 };
 

@@ -168,17 +168,23 @@ void TileWorker::renderTile(int index) {
   tile_index_ = index;
   debug_ns_ = 0;
   TileRecord* rec = recorder_ ? &recorder_->tile(index) : nullptr;
-  const uint64_t passes_before = stats_.tile_passes, cull_before = stats_.cull_subtile_ns, shade_before = stats_.shade_ns;
+  const uint64_t passes_before = stats_.tile_passes, cull_before = stats_.cull_subtile_ns, shade_before = stats_.shade_ns,
+                 light_dma_before = stats_.light_dma_ns;
   auto phase = [&](int p, Clock::time_point begin, uint64_t ns) {
     rec->phase_begin_ns[p] = recorder_->nsSinceOrigin(begin);
     rec->phase_ns[p] = ns;
   };
 
+  // Each phase's time is taken once: the frame's timer and the tile's record get the same value.
+  auto timed = [&](int p, uint64_t FrameStats::*timer, Clock::time_point begin) {
+    const uint64_t ns = nsSince(begin);
+    stats_.*timer += ns;
+    if (rec) phase(p, begin, ns);
+  };
   auto t0 = Clock::now();
   const auto tile_start = t0;
   dmaIn(x0, y0);
-  stats_.dma_in_ns += nsSince(t0);
-  if (rec) phase(kPhaseDmaIn, t0, nsSince(t0));
+  timed(kPhaseDmaIn, &FrameStats::dma_in_ns, t0);
 
   t0 = Clock::now();
   const uint32_t* planes[TS_GBUFFER_PLANES];
@@ -194,9 +200,8 @@ void TileWorker::renderTile(int index) {
     }
     stats_.unknown_material_pixels += scans_[s].unknown_material_pixels;
   }
-  stats_.scan_ns += nsSince(t0);
+  timed(kPhaseScan, &FrameStats::scan_ns, t0);
   if (rec) {
-    phase(kPhaseScan, t0, nsSince(t0));
     for (int s = 0; s < 8; ++s) recorder_->subtile(index, s).inside = scans_[s].width > 0 && scans_[s].height > 0;
   }
 
@@ -225,9 +230,8 @@ void TileWorker::renderTile(int index) {
       bounds_batch_.assign(tile_list_.data(), tile_list_.size());
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
-    stats_.cull_tile_ns += nsSince(t0);
+    timed(kPhaseCullTile, &FrameStats::cull_tile_ns, t0);
     if (rec) {
-      phase(kPhaseCullTile, t0, nsSince(t0));
       rec->lights = uint32_t(tile_list_.size());
       if (recorder_->options().validate_culling)
         for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 1;
@@ -235,6 +239,7 @@ void TileWorker::renderTile(int index) {
     t0 = Clock::now();
     shadePasses(x0, y0);
     if (rec) {
+      phase(kPhaseLightDma, t0, stats_.light_dma_ns - light_dma_before);
       phase(kPhaseCullSubtile, t0, stats_.cull_subtile_ns - cull_before);
       phase(kPhaseShade, t0, stats_.shade_ns - shade_before);
       if (recorder_->options().validate_culling)
@@ -244,9 +249,8 @@ void TileWorker::renderTile(int index) {
 
   t0 = Clock::now();
   dmaOut(x0, y0);
-  stats_.dma_out_ns += nsSince(t0);
+  timed(kPhaseDmaOut, &FrameStats::dma_out_ns, t0);
   if (rec) {
-    phase(kPhaseDmaOut, t0, nsSince(t0));
     rec->phase_ns[kPhaseDebug] = debug_ns_;
     rec->phase_begin_ns[kPhaseDebug] = rec->phase_begin_ns[kPhaseShade];
     rec->worker = worker_index_;

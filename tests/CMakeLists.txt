@@ -229,6 +229,7 @@ catch_discover_tests(plot_tests TEST_PREFIX "plot: " PROPERTIES TIMEOUT 60)
 # The frame recorder and render's debug outputs (EXR layers, trace, culling validation).
 add_executable(viz_tests
   test_frame_recording.cpp
+  test_recorded_phases.cpp
   embedded_key_set.cpp
 )
 target_link_libraries(viz_tests PRIVATE ts_test_support ts_runtime ts_reference ts_build_tool ts_debug_outputs)

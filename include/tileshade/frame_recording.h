@@ -34,10 +34,13 @@ enum CullStage : uint8_t {
   kStageNormalCone = 5,  ///< the light is behind every normal of the subtile
   kCullStages = 6,
 };
-/// The phases of one tile; kPhaseDebug is the recorder's own per-pixel light count and culling
-/// validation (0 without them), inside the tile's start..end but in no other phase or subtile cost.
+/// The phases of one tile: the frame statistics' phase timers, each tile's share (light dma: the
+/// copy of the tile's lights into the local store), then kPhaseDebug, the recorder's own per-pixel
+/// light count and culling validation (0 without them), inside the tile's start..end but in no
+/// other phase or subtile cost.
 enum TilePhase : uint8_t {
-  kPhaseDmaIn, kPhaseScan, kPhaseCullTile, kPhaseCullSubtile, kPhaseShade, kPhaseDmaOut, kPhaseDebug, kTilePhases
+  kPhaseDmaIn, kPhaseScan, kPhaseCullTile, kPhaseLightDma, kPhaseCullSubtile, kPhaseShade, kPhaseDmaOut, kPhaseDebug,
+  kTilePhases
 };
 const char* cullStageName(int stage);          ///< "camera", "tile", ... ("?" out of range)
 const char* resolutionName(RecordedResolution r);  ///< "exact", "superset", ...
@@ -65,8 +68,8 @@ struct TileRecord {
   uint64_t start_ns = 0, end_ns = 0;  ///< since the frame's start (one steady clock for all workers)
   uint32_t passes = 0, lights = 0;    ///< light passes; lights kept by the tile cull
   uint8_t all_sky = 0;
-  /// Each phase as one interval since the frame start (subtile culling and shading interleave:
-  /// their begin/end span the interleaved block).
+  /// Each phase as one interval since the frame start (the light copy, subtile culling and shading
+  /// interleave: their begin/end span the interleaved block).
   uint64_t phase_begin_ns[kTilePhases] = {}, phase_ns[kTilePhases] = {};
 };
 

@@ -1,0 +1,43 @@
+// tests/test_recorded_phases.cpp — the recorder's per-tile phases are the frame's phase timers
+// split by tile: each sums, over the tiles, to its timer exactly (the light copy among them).
+#include <iterator>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/frame_recording.h"
+#include "overlay_runtime/frame_renderer.h"
+#include "scene/default_scene.h"
+
+using namespace tileshade;
+
+TEST_CASE("recording: each tile's phase times add up to the frame's phase timers, the light copy among them", "[recording]") {
+  // Every timer of render_stats.def, in its order: the recorder's phases before kPhaseDebug.
+  const uint64_t FrameStats::*const timers[] = {
+#define RENDER_COUNTER(Name, Desc)
+#define RENDER_TIMER(Name, Desc) &FrameStats::Name,
+#include "overlay_runtime/render_stats.def"
+  };
+  static_assert(std::size(timers) == size_t(kPhaseDebug), "a recorded phase per timer, then the debug passes");
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 200, 3000, 5});
+  // Capacity 16: multi-pass tiles, whose light copies interleave with the subtile passes.
+  const uint32_t capacity = GENERATE(uint32_t(kDefaultTileLightCapacity), 16u);
+  INFO("tile light capacity " << capacity);
+  FrameRecorder rec(FrameRecorder::Options{});
+  RenderOptions o;
+  o.recorder = &rec;
+  o.tile_light_capacity = capacity;
+  std::string err;
+  auto r = FrameRenderer::create(o, &err);
+  INFO(err);
+  REQUIRE(r);
+  HdrImage image;
+  FrameStats stats;
+  REQUIRE(r->render(s.gbuffer, s.lights, &image, &stats, &err));
+  for (int p = 0; p < kPhaseDebug; ++p) {
+    uint64_t sum = 0;
+    for (const TileRecord& t : rec.tiles()) sum += t.phase_ns[p];
+    INFO("phase " << tilePhaseName(p));
+    CHECK(sum == stats.*timers[p]);
+    CHECK(sum > 0);
+  }
+}
