@@ -299,6 +299,7 @@ int runPermBench(const PermBenchInput& in) {
   printCacheFigures(res[1], res[0], map.overlay_bytes);
   printCacheTable(in, pc, res, isa, map.overlay_bytes);
   printMissSlope(pc, res);
+  if (in.plot_path.empty()) return 0;  // the chart only when asked for (--plot FILE.svg)
   return plotSweep(in, pc, res, isa, map.overlay_bytes, &err) ? 0 : benchFailure(err);
 }
 

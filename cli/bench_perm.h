@@ -30,7 +30,7 @@ struct PermBenchInput {
   std::string catalog_label;
   long long frames = 7;
   bool quick = false;     ///< fewer rows: no eviction/grouping rows, a 3-point sweep
-  std::string plot_path;  ///< the overlay-size sweep chart (PNG)
+  std::string plot_path;  ///< the overlay-size sweep chart (SVG); empty: none
 };
 
 /// Measures and prints the perm tables; returns the command's exit status.

@@ -136,7 +136,7 @@ int runBench(const Argv& argv) {
     spec.options.push_back(o);
   }
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
-  spec.options.push_back({"plot", "FILE.svg", "overlay-size sweep chart, SVG (default bench_overlay.svg)"});
+  spec.options.push_back({"plot", "FILE.svg", "also write the overlay-size sweep chart, SVG (none without it)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
   spec.options.push_back({"baselines-only", "", "only the baseline table (static uber, uber, perm, float C++ peer) and the cost per feature"});
   spec.options.push_back({"scaling", "", "only the scaling table: lights 256..64k x 360p..4K (frame, culling share, ns per lit light-pixel)"});
@@ -233,7 +233,7 @@ int runBench(const Argv& argv) {
   pin.catalog_label = catalog_label;
   pin.frames = frames;
   pin.quick = args.has("quick");
-  pin.plot_path = args.get("plot", "bench_overlay.svg");
+  pin.plot_path = args.get("plot", "");
   return runPermBench(pin);
 }
 
