@@ -1,6 +1,6 @@
 // cli/bench_perm.h — the perm rows of `tileshade bench`: perm against uber (also on a
 // diffuse-dominant variant), overlay-cache figures, eviction and grouping rows, and an
-// overlay-size sweep printed as a table and plotted to a PNG.
+// overlay-size sweep printed as a table (and drawn as an SVG with --plot).
 #pragma once
 #include <memory>
 #include <string>

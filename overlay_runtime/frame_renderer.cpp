@@ -94,7 +94,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     ctx_.lights_visible = setup.visibleLights();
     ctx_.cone_test = cone_test_;
     if (options_.light_bins && options_.cull != CullMode::None) {
-      bins_.build(setup, gbuffer.width, gbuffer.height);
+      bins_.build(setup, gbuffer.width, gbuffer.height, options_.batched_bounds);
       ctx_.bins = &bins_;
     }
     FrameSetup all_lights;

@@ -29,8 +29,8 @@ class LightBoundsBatch {
     int32_t rx0, ry0, rx1, ry1;  ///< FrameLight's screen rectangle
   };
   /// What the subtile stage asks of a light before its later stages (TileLightBins keeps one per
-  /// frame light beside its Input): so a light without clip planes or a stencil mask is decided
-  /// without a read of its FrameLight where the subtile's normal cone cannot cull.
+  /// frame light beside its Input): so a light without clip planes (with or without a stencil
+  /// mask) is decided without a read of its FrameLight where the subtile's normal cone cannot cull.
   struct Traits {
     int8_t kind = 2;           ///< how the bounds stage decides it (Kind below)
     uint8_t stencil_mask = 0;  ///< FrameLight::stencil_mask

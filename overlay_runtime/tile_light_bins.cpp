@@ -25,7 +25,7 @@ bool tileRange(const FrameLight& f, int tiles_x, int tiles_y, int* tx0, int* ty0
 
 }  // namespace
 
-void TileLightBins::build(const FrameSetup& setup, int width, int height) {
+void TileLightBins::build(const FrameSetup& setup, int width, int height, bool bounds_inputs) {
   const int t = int(TS_TILE_SIZE);
   tiles_x_ = (width + t - 1) / t;
   tiles_y_ = (height + t - 1) / t;
@@ -33,8 +33,8 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
   offsets_.assign(tiles + 1, 0);
   const size_t n = setup.visibleLights();
   by_index_.resize(n);
-  inputs_.resize(n);
-  traits_.resize(n);
+  inputs_.resize(bounds_inputs ? n : 0);
+  traits_.resize(bounds_inputs ? n : 0);
   // Two passes in frame order (count, then place): each bin keeps frame order.
   for (int pass = 0; pass < 2; ++pass) {
     uint32_t g = 0;
@@ -43,7 +43,7 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height) {
         const uint32_t index = g++;
         if (pass == 0) {
           by_index_[index] = &f;
-          traits_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
+          if (bounds_inputs) traits_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
         }
         int tx0, ty0, tx1, ty1;
         if (!tileRange(f, tiles_x_, tiles_y_, &tx0, &ty0, &tx1, &ty1)) continue;

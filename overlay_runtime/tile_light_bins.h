@@ -14,12 +14,15 @@ namespace tileshade {
 /// applies first), in frame order: light types in order, each in file order. So a tile's list
 /// built from its bin is the list the scan over every light builds, in the same order.
 /// A bin holds frame indices (light g of the frame: types in order, each in file order); beside
-/// them, each light's bounds-stage inputs once per frame, 32 bytes a light, so a tile's cull
-/// gathers them from a compact array instead of a line of each scattered FrameLight.
+/// them, each light's bounds-stage inputs once per frame (a 32-byte Input and 3 bytes of Traits,
+/// with its pointer), so a tile's cull gathers them from compact arrays instead of a line of each
+/// scattered FrameLight.
 class TileLightBins {
  public:
   /// Rebuilds the bins for `setup` on a width x height frame (reuses its storage across frames).
-  void build(const FrameSetup& setup, int width, int height);
+  /// bounds_inputs = false (RenderOptions::batched_bounds off): no lane inputs or traits, which
+  /// only the batched bounds stage reads (inputs() and traits() are then not to be used).
+  void build(const FrameSetup& setup, int width, int height, bool bounds_inputs = true);
   const uint32_t* begin(int tile) const { return index_.data() + offsets_[size_t(tile)]; }
   const uint32_t* end(int tile) const { return index_.data() + offsets_[size_t(tile) + 1]; }
   size_t references() const { return index_.size(); }

@@ -1,5 +1,7 @@
 // tests/test_light_bins.cpp — the per-frame light bins: each tile's bin is exactly the lights whose
-// screen rectangle meets the tile, in frame order, and binned culling renders the same bits.
+// screen rectangle meets the tile, in frame order, with each light's precomputed bounds inputs,
+// and binned culling renders the same bits.
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -12,7 +14,7 @@
 
 using namespace tileshade;
 
-TEST_CASE("light bins hold exactly the lights whose rectangle meets each tile, in frame order", "[pipeline]") {
+TEST_CASE("light bins hold exactly the lights whose rectangle meets each tile, in frame order, with their bounds inputs", "[pipeline]") {
   for (auto [w, h] : {std::pair{200, 130}, std::pair{320, 180}}) {
     const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 3000, 7});
     FrameSetup setup;
@@ -36,6 +38,20 @@ TEST_CASE("light bins hold exactly the lights whose rectangle meets each tile, i
       total += expected.size();
     }
     CHECK(bins.references() == total);
+    // Each light's precomputed lane inputs and traits are inputOf's for it.
+    size_t g = 0, mismatched = 0;
+    for (const auto& list : setup.lights)
+      for (const FrameLight& f : list) {
+        LightBoundsBatch::Input in;
+        const LightBoundsBatch::Traits want = LightBoundsBatch::inputOf(f, &in);
+        const LightBoundsBatch::Input& got = bins.inputs()[g];
+        const LightBoundsBatch::Traits& got_traits = bins.traits()[g];
+        mismatched += bins.light(uint32_t(g)) != &f || std::memcmp(&got, &in, sizeof(in)) != 0 ||
+                      got_traits.kind != want.kind || got_traits.stencil_mask != want.stencil_mask ||
+                      got_traits.flags != want.flags;
+        ++g;
+      }
+    CHECK(mismatched == 0);
     CHECK(total > size_t(tx * ty));  // the scene's lights really overlap tiles
   }
 }

@@ -31,6 +31,7 @@ struct Agreement {
 
 void compareBatch(const LightBoundsBatch& batch, const std::vector<const FrameLight*>& lights, const Rect& q,
                   const RegionBounds& rb, Agreement* a);
+void compareTraits(const LightBoundsBatch& batch, const std::vector<const FrameLight*>& lights, Agreement* a);
 
 // Every light of `lights` in runs [begin, end) of several offsets (lanes that start mid-batch), in
 // a batch of their FrameLights (assign) and in one gathered from their precomputed inputs
@@ -38,6 +39,7 @@ void compareBatch(const LightBoundsBatch& batch, const std::vector<const FrameLi
 void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, const RegionBounds& rb, Agreement* a) {
   LightBoundsBatch batch;
   batch.assign(lights.data(), lights.size());
+  compareTraits(batch, lights, a);
   compareBatch(batch, lights, q, rb, a);
   std::vector<LightBoundsBatch::Input> inputs(lights.size());
   std::vector<LightBoundsBatch::Traits> traits(lights.size());
@@ -50,7 +52,29 @@ void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, con
     gathered.assignGathered(inputs.data(), traits.data(), lights.data(), index.data(), index.size());
     if (!std::equal(picked.begin(), picked.end(), gathered.lights()) && a->disagreements++ == 0)
       a->first = "assignGathered looked up other lights";
+    compareTraits(gathered, picked, a);
     compareBatch(gathered, picked, q, rb, a);
+  }
+  // Compacted (every third light dropped, as the tile cull drops its rejects): the survivors'
+  // lanes and traits, in order.
+  std::vector<uint8_t> keep(lights.size());
+  std::vector<const FrameLight*> kept;
+  for (size_t g = 0; g < lights.size(); ++g)
+    if ((keep[g] = g % 3 != 1)) kept.push_back(lights[g]);
+  batch.compact(keep.data(), kept.data());
+  if (batch.size() != kept.size() && a->disagreements++ == 0) a->first = "compact kept another count";
+  compareTraits(batch, kept, a);
+  compareBatch(batch, kept, q, rb, a);
+}
+
+// Each lane's traits are inputOf's for its light (what the subtile stage reads instead of it).
+void compareTraits(const LightBoundsBatch& batch, const std::vector<const FrameLight*>& lights, Agreement* a) {
+  for (size_t i = 0; i < lights.size(); ++i) {
+    LightBoundsBatch::Input in;
+    const LightBoundsBatch::Traits want = LightBoundsBatch::inputOf(*lights[i], &in), got = batch.traits(i);
+    if ((got.kind != want.kind || got.stencil_mask != want.stencil_mask || got.flags != want.flags) &&
+        a->disagreements++ == 0)
+      a->first = "light " + std::to_string(i) + ": its lane's traits are not its own";
   }
 }
 

@@ -37,7 +37,8 @@ enum CullStage : uint8_t {
 /// The phases of one tile: the frame statistics' phase timers, each tile's share (light dma: the
 /// copy of the tile's lights into the local store), then kPhaseDebug, the recorder's own per-pixel
 /// light count and culling validation (0 without them), inside the tile's start..end but in no
-/// other phase or subtile cost.
+/// other phase or subtile cost. Index by name: kPhaseLightDma was inserted after kPhaseCullTile
+/// (the values after it moved up by one), and a new phase would enter in the timers' order.
 enum TilePhase : uint8_t {
   kPhaseDmaIn, kPhaseScan, kPhaseCullTile, kPhaseLightDma, kPhaseCullSubtile, kPhaseShade, kPhaseDmaOut, kPhaseDebug,
   kTilePhases
