@@ -101,7 +101,7 @@ void LightBoundsBatch::resizePadded(size_t n) {
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->resize(padded);
   for (std::vector<int32_t>* v : {&rx0_, &ry0_, &rx1_, &ry1_}) v->resize(padded);
   traits_.resize(padded);
-  for (size_t i = n; i < padded; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, Traits{});
+  for (size_t i = n; i < padded; ++i) setLane(i, Input{}, Traits{});
 }
 
 void LightBoundsBatch::assign(const FrameLight* const* lights, size_t n) {
@@ -144,7 +144,7 @@ void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kep
     rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], traits_[m] = traits_[i];
     ++m;
   }
-  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{0.0f, 0.0f, 0.0f, 0.0f, 0, 0, 0, 0}, Traits{});  // the padding again
+  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{}, Traits{});  // the padding again
   lights_ = kept;
   n_ = m;
 }

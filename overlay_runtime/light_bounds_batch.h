@@ -28,11 +28,14 @@ class LightBoundsBatch {
     float cx, cy, cz, rad;       ///< the sphere the lanes test (0 where the lanes decide nothing)
     int32_t rx0, ry0, rx1, ry1;  ///< FrameLight's screen rectangle
   };
+  /// How the bounds stage decides a light: in the lanes alone (point lights), the lanes' sphere
+  /// then the scalar cone (spot lights), or lightTouchesRegion (lines, non-finite inputs).
+  enum Kind : int8_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
   /// What the subtile stage asks of a light before its later stages (TileLightBins keeps one per
   /// frame light beside its Input): so a light without clip planes (with or without a stencil
   /// mask) is decided without a read of its FrameLight where the subtile's normal cone cannot cull.
   struct Traits {
-    int8_t kind = 2;           ///< how the bounds stage decides it (Kind below)
+    int8_t kind = kScalar;     ///< how the bounds stage decides it
     uint8_t stencil_mask = 0;  ///< FrameLight::stencil_mask
     uint8_t flags = 0;         ///< kHasClipPlanes | kDiffuseOnly
   };
@@ -61,7 +64,6 @@ class LightBoundsBatch {
   const Traits& traits(size_t i) const { return traits_[i]; }
 
  private:
-  enum Kind : int8_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
   void resizePadded(size_t n);  ///< n lanes and the padding after them
   void setLane(size_t i, const Input& in, const Traits& t) {
     cx_[i] = in.cx, cy_[i] = in.cy, cz_[i] = in.cz, rad_[i] = in.rad;

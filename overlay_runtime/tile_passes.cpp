@@ -217,9 +217,11 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
         // cache miss per light in long tile lists).
         if (stencilStageRemoves(traits->stencil_mask, opt.cull, sc, &needs_stencil)) {
           ++stats_.culled_by_stencil;
+          ++stats_.subtile_lights_unread;
           continue;
         }
         decided = !coneMayCull();
+        stats_.subtile_lights_unread += decided;
         diffuse_only = (traits->flags & LightBoundsBatch::kDiffuseOnly) != 0;
       }
       if (!decided) {

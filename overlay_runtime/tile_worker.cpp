@@ -131,10 +131,11 @@ void TileWorker::cullTileFromBin(const RegionBounds& bounds, int tile, int x0, i
   const TileLightBins& bins = *ctx_->bins;
   const uint32_t* b = bins.begin(tile);
   const uint32_t* e = bins.end(tile);
+  stats_.bin_light_refs += size_t(e - b);
   if (ctx_->options->batched_bounds) {
     const size_t n = size_t(e - b);
-    // The bin's lanes from the frame's compact inputs (32 bytes a light, mostly in L2), not from
-    // a line of each scattered FrameLight.
+    // The bin's lanes from the frame's compact inputs (32 bytes a light), not from a line of each
+    // scattered FrameLight.
     bounds_batch_.assignGathered(bins.inputs(), bins.traits(), bins.lightsByIndex(), b, n);
     bounds_kept_.resize(n);
     bounds_batch_.touches(bounds, x0, y0, x1, y1, 0, n, bounds_kept_.data());

@@ -42,6 +42,12 @@ TEST_CASE("batched tile and subtile bounds render the same bits and light lists 
       const Frame a = renderFrame(s, on), b = renderFrame(s, off);
       requireSameFrame(a, b);
       if (cull != CullMode::Tile) CHECK(a.stats.subtile_light_refs < a.stats.tile_light_refs * 8);  // it culls
+      // The batched subtile stage decides lights from their traits (never without the batch), and
+      // both tile culls test the same bins.
+      if (cull != CullMode::Tile) CHECK(a.stats.subtile_lights_unread > 0);
+      CHECK(b.stats.subtile_lights_unread == 0);
+      CHECK(a.stats.bin_light_refs == b.stats.bin_light_refs);
+      CHECK(a.stats.bin_light_refs >= a.stats.tile_light_refs);
     }
   }
 }
