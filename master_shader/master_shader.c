@@ -28,13 +28,12 @@
 #include "master_shader/shade_light.inc"
 #include "master_shader/store_quad.inc"
 
-#define TS_SHADE_LIST(TYPE)                                                               \
-  do {                                                                                    \
-    const ts_Light* lights = job->lights[TYPE];                                           \
-    const uint16_t* list = job->list[TYPE];                                               \
-    const uint32_t n = job->count[TYPE];                                                  \
-    for (uint32_t i = 0; i < n; ++i) shade_light(job, &s, &lights[list[i]], TYPE, &r, &g, &b, &st); \
-  } while (0)
+/* The light types this kernel shades, as a bit mask over their ids (light_types.def). A new type
+ * adds its PERM_ bit here (the assertion says so; docs/extending.md). */
+_Static_assert(TS_LIGHT_TYPES == 3, "add the new light type's PERM_LIGHT_ bit to kShadedLightTypes");
+static const uint32_t kShadedLightTypes = ((uint32_t)PERM_LIGHT_POINT << TS_LIGHT_POINT) |
+                                          ((uint32_t)PERM_LIGHT_SPOT << TS_LIGHT_SPOT) |
+                                          ((uint32_t)PERM_LIGHT_LINE << TS_LIGHT_LINE);
 
 __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob* job) {
   const uint32_t stride = job->row_stride;
@@ -65,15 +64,18 @@ __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob*
       g = vload_quad_f(job->accum + TS_SUBTILE_PIXELS + acc_off, TS_SUBTILE_W);
       b = vload_quad_f(job->accum + 2 * TS_SUBTILE_PIXELS + acc_off, TS_SUBTILE_W);
     }
-#if PERM_LIGHT_POINT
-    TS_SHADE_LIST(TS_LIGHT_POINT);
-#endif
-#if PERM_LIGHT_SPOT
-    TS_SHADE_LIST(TS_LIGHT_SPOT);
-#endif
-#if PERM_LIGHT_LINE
-    TS_SHADE_LIST(TS_LIGHT_LINE);
-#endif
+    /* One light loop for every type, the type a run-time value: shade_light is inlined once rather
+     * than once per type (each type's terms are behind `type ==` branches that a run of lights of
+     * one type predicts): a sixth to a fifth less compile CPU per build, about 1% more shading
+     * (docs/performance.md section 14). Types in id order, lights in list order, as before. */
+#pragma clang loop unroll(disable)
+    for (int type = 0; type < TS_LIGHT_TYPES; ++type) {
+      if (!((kShadedLightTypes >> type) & 1u)) continue;
+      const ts_Light* lights = job->lights[type];
+      const uint16_t* list = job->list[type];
+      const uint32_t n = job->count[type];
+      for (uint32_t i = 0; i < n; ++i) shade_light(job, &s, &lights[list[i]], type, &r, &g, &b, &st);
+    }
     if (job->pass & TS_PASS_LAST) {
       store_quad(job, qx, qy, r, g, b, sky);
     } else {

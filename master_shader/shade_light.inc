@@ -18,7 +18,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   ++st->tested;
   /* Light vector: to the position, or to the closest point of the segment. */
   vf lvx, lvy, lvz;
-  if (type == TS_LIGHT_LINE) {
+  if (PERM_LIGHT_LINE && type == TS_LIGHT_LINE) {
     const vf wx = s->px - vsplat(L->pos[0]), wy = s->py - vsplat(L->pos[1]),
              wz = s->pz - vsplat(L->pos[2]);
     const vf t = vsaturate(vdot3(wx, wy, wz, vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2])) *
@@ -78,7 +78,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
   const vf lx = vsel(at_surface, s->nx, lvx * inv_d); \
   const vf ly = vsel(at_surface, s->ny, lvy * inv_d); \
   const vf lz = vsel(at_surface, s->nz, lvz * inv_d)
-  if (type == TS_LIGHT_SPOT) {
+  if (PERM_LIGHT_SPOT && type == TS_LIGHT_SPOT) {
     TS_UNIT_LIGHT_VECTOR();
     const vf cd = -vdot3(vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2]), lx, ly, lz);
     const vf shape = vsaturate(vfma(cd, vsplat(L->spot_scale), vsplat(L->spot_offset)));

@@ -152,19 +152,35 @@ struct SwitchCounts {
 
 // One worker (tiles in a fixed order, so overlay counts repeat), the avx2 kernels (every host
 // runs them, so the counts do not depend on the CPU) and an overlay area of a few kernels: the
-// default frame at 1280x720 resolves its subtiles to the embedded set's three kernels per mode and
-// the übershader; at kSwitchOverlayBytes both grouping and resident-superset substitution change
-// the overlay's counts of that frame (a value found by trying: at 45,000-60,000 one of them does not).
-constexpr size_t kSwitchOverlayBytes = 70000;
+// default frame at 1280x720 resolves its subtiles to the embedded set's kernels and the
+// übershader. switchOverlayBytes() is the smallest area, in steps of 4 KiB, at which both grouping
+// and resident-superset substitution change the overlay's counts of that frame; it depends on the
+// blobs' code sizes, so it is searched for, not written down (it moved with every change of the
+// kernel's size).
+SwitchCounts runtimeCountsAt(size_t overlay_bytes, void (*set)(tileshade::RenderOptions*));
 
-SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
+size_t switchOverlayBytes() {
+  static const size_t bytes = [] {
+    for (size_t b = 16 * 1024; b <= 256 * 1024; b += 4 * 1024) {
+      const SwitchCounts d = runtimeCountsAt(b, [](tileshade::RenderOptions*) {});
+      if (d.misses == 0 || d.evictions == 0) continue;  // nothing is ever loaded, or all fits
+      if (runtimeCountsAt(b, [](tileshade::RenderOptions* o) { o->group_by_key = false; }) != d &&
+          runtimeCountsAt(b, [](tileshade::RenderOptions* o) { o->resident_slack = -1.0f; }) != d)
+        return b;
+    }
+    return size_t(0);
+  }();
+  return bytes;
+}
+
+SwitchCounts runtimeCountsAt(size_t overlay_bytes, void (*set)(tileshade::RenderOptions*)) {
   static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   tileshade::RenderOptions ro;
   ro.mode = tileshade::RenderMode::Perm;
   ro.workers = 1;
   ro.isa = tileshade::KernelIsa::Avx2;
   ro.isa_forced = true;
-  ro.overlay_bytes = kSwitchOverlayBytes;
+  ro.overlay_bytes = overlay_bytes;
   auto catalog = std::make_shared<tileshade::Catalog>();
   catalog->addEmbedded();
   ro.catalog = catalog;
@@ -180,12 +196,14 @@ SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) {
           s.overlay.resident_substitutes};
 }
 
+SwitchCounts runtimeCounts(void (*set)(tileshade::RenderOptions*)) { return runtimeCountsAt(switchOverlayBytes(), set); }
+
 SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
   static const tileshade::Scene scene = tileshade::makeDefaultScene({1280, 720, 1024, 1});
   api::RendererOptions o;
   o.workers = 1;
   o.isa = "avx2";
-  o.overlay_bytes = kSwitchOverlayBytes;
+  o.overlay_bytes = switchOverlayBytes();
   set(&o);
   std::string err;
   auto r = api::Renderer::create(o, api::Catalog::embedded(), &err);
@@ -204,6 +222,8 @@ SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
 TEST_CASE("culling, disabled optimisations, eviction and grouping reach the runtime as its own options say", "[api]") {
   // Each switch written twice, as the runtime's option and as the public one, independently of
   // api/'s mapping; each but eviction changes the counts of this scene (checked against the default).
+  REQUIRE(switchOverlayBytes() != 0);  // else no overlay area up to 256 KiB makes both switches matter
+  INFO("overlay bytes " << switchOverlayBytes());
   const SwitchCounts defaults = runtimeCounts([](tileshade::RenderOptions*) {});
   CHECK(apiCounts([](api::RendererOptions*) {}) == defaults);
   const SwitchCounts tile_culling = runtimeCounts([](tileshade::RenderOptions* o) { o->cull = tileshade::CullMode::Tile; });

@@ -178,13 +178,10 @@ TEST_CASE("scanMasterShader includes an extra included file in the include graph
 
 TEST_CASE("scanMasterShader lists a table feature the copy never tests as unused", "[scan]") {
   const std::string root = copyShader("unused");
-  const std::string src = root + "/master_shader/master_shader.c";
-  std::string text = readText(src);
-  const size_t a = text.find("#if PERM_LIGHT_LINE");
-  const size_t b = text.find("#endif", a);
-  REQUIRE((a != std::string::npos && b != std::string::npos));
-  text.erase(a, b + 7 - a);
-  writeText(src, text);
+  // The copy's two tests of PERM_LIGHT_LINE (the shaded-types mask and the segment's light vector)
+  // become constants.
+  replaceOnce(root + "/master_shader/master_shader.c", "(uint32_t)PERM_LIGHT_LINE", "(uint32_t)PERM_LIGHT_LINE", "0u");
+  replaceOnce(root + "/master_shader/shade_light.inc", "PERM_LIGHT_LINE &&", "PERM_LIGHT_LINE &&", "0 &&");
   const ScanResult r = scan(root);
   CHECK(contains(r.unused_features, "PERM_LIGHT_LINE"));
   CHECK(!contains(scan(kRoot).unused_features, "PERM_LIGHT_LINE"));
