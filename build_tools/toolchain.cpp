@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "build_tools/process.h"
 #include "master_shader/kernel_flags.h"
@@ -124,11 +125,19 @@ bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::s
 }
 
 bool toolchainIdentity(const Toolchain& tc, const std::string& cache_dir, std::string* out, std::string* err) {
-  std::string clang, lld, objcopy;
-  if (!toolIdentity(tc.clang, cache_dir, &clang, err) || !toolIdentity(tc.lld, cache_dir, &lld, err) ||
-      !toolIdentity(tc.objcopy, cache_dir, &objcopy, err))
-    return false;
-  *out = "clang: " + clang + "\nld.lld: " + lld + "\nllvm-objcopy: " + objcopy;
+  // The three tools are asked at once: on a cold cache each answer is a `--version` process
+  // (about 0.07 s), and the first blob of a build waits for all three.
+  const std::string* tools[3] = {&tc.clang, &tc.lld, &tc.objcopy};
+  std::string ids[3], errs[3];
+  bool ok[3];
+  std::thread others[2];
+  for (int i = 1; i < 3; ++i)
+    others[i - 1] = std::thread([&, i] { ok[i] = toolIdentity(*tools[i], cache_dir, &ids[i], &errs[i]); });
+  ok[0] = toolIdentity(*tools[0], cache_dir, &ids[0], &errs[0]);
+  for (std::thread& t : others) t.join();
+  for (int i = 0; i < 3; ++i)
+    if (!ok[i]) return *err = errs[i], false;
+  *out = "clang: " + ids[0] + "\nld.lld: " + ids[1] + "\nllvm-objcopy: " + ids[2];
   return true;
 }
 
