@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <system_error>
 #include <thread>
+#include <vector>
 
 #include "build_tools/process.h"
 #include "master_shader/kernel_flags.h"
@@ -83,7 +85,12 @@ std::vector<std::string> kernelCompileArgs(PermutationKey key, KernelIsa isa, co
   return a;
 }
 
-bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::string* out, std::string* err) {
+namespace {
+
+/// toolIdentity; with may_run false, only what is known in the process or memoised in cache_dir
+/// (false, with err untouched, when the tool would have to be run).
+bool identityOf(const std::string& clang, const std::string& cache_dir, bool may_run, std::string* out,
+                std::string* err) {
   struct stat st;
   std::string memo, binary_id;
   const std::string path = findTool(clang);
@@ -109,6 +116,7 @@ bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::s
       return true;
     }
   }
+  if (!may_run) return false;
   const ProcessResult r = runProcess({clang, "--version"});
   if (r.exit_code != 0) {
     *err = "'" + clang + " --version' failed: " + r.err;
@@ -124,17 +132,51 @@ bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::s
   return true;
 }
 
+}  // namespace
+
+bool toolIdentity(const std::string& clang, const std::string& cache_dir, std::string* out, std::string* err) {
+  return identityOf(clang, cache_dir, true, out, err);
+}
+
 bool toolchainIdentity(const Toolchain& tc, const std::string& cache_dir, std::string* out, std::string* err) {
-  // The three tools are asked at once: on a cold cache each answer is a `--version` process
-  // (about 0.07 s), and the first blob of a build waits for all three.
   const std::string* tools[3] = {&tc.clang, &tc.lld, &tc.objcopy};
   std::string ids[3], errs[3];
   bool ok[3];
-  std::thread others[2];
-  for (int i = 1; i < 3; ++i)
-    others[i - 1] = std::thread([&, i] { ok[i] = toolIdentity(*tools[i], cache_dir, &ids[i], &errs[i]); });
-  ok[0] = toolIdentity(*tools[0], cache_dir, &ids[0], &errs[0]);
-  for (std::thread& t : others) t.join();
+  bool all_known = true;
+  for (int i = 0; i < 3; ++i) {
+    ok[i] = identityOf(*tools[i], cache_dir, false, &ids[i], &errs[i]);
+    all_known = all_known && ok[i];
+  }
+  if (!all_known) {
+    // The unknown tools are asked at once: on a cold cache each answer is a `--version` process
+    // (about 0.07 s), and the first blob of a build waits for all three. A thread that cannot be
+    // started leaves its tool to this one.
+    auto ask = [&](int i) {
+      try {
+        ok[i] = toolIdentity(*tools[i], cache_dir, &ids[i], &errs[i]);
+      } catch (const std::exception& e) {
+        ok[i] = false;
+        errs[i] = std::string("cannot ask ") + *tools[i] + " for its version: " + e.what();
+      }
+    };
+    std::vector<std::thread> others;
+    others.reserve(3);
+    int mine = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (ok[i]) continue;
+      if (mine < 0) {
+        mine = i;
+        continue;
+      }
+      try {
+        others.emplace_back(ask, i);
+      } catch (const std::system_error&) {
+        ask(i);
+      }
+    }
+    ask(mine);
+    for (std::thread& t : others) t.join();
+  }
   for (int i = 0; i < 3; ++i)
     if (!ok[i]) return *err = errs[i], false;
   *out = "clang: " + ids[0] + "\nld.lld: " + ids[1] + "\nllvm-objcopy: " + ids[2];

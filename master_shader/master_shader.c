@@ -29,7 +29,8 @@
 #include "master_shader/store_quad.inc"
 
 /* The light types this kernel shades, as a bit mask over their ids (light_types.def). A new type
- * adds its PERM_ bit here (the assertion says so; docs/extending.md). */
+ * adds its PERM_ bit here and its count to the assertion (which fails on a new row of the table
+ * until then; docs/extending.md). */
 _Static_assert(TS_LIGHT_TYPES == 3, "add the new light type's PERM_LIGHT_ bit to kShadedLightTypes");
 static const uint32_t kShadedLightTypes = ((uint32_t)PERM_LIGHT_POINT << TS_LIGHT_POINT) |
                                           ((uint32_t)PERM_LIGHT_SPOT << TS_LIGHT_SPOT) |
