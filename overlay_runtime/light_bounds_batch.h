@@ -38,6 +38,7 @@ class LightBoundsBatch {
     int8_t kind = kScalar;     ///< how the bounds stage decides it
     uint8_t stencil_mask = 0;  ///< FrameLight::stencil_mask
     uint8_t flags = 0;         ///< kHasClipPlanes | kDiffuseOnly
+    bool operator==(const Traits&) const = default;
   };
   static constexpr uint8_t kHasClipPlanes = 1, kDiffuseOnly = 2;
   /// A light's lane inputs and traits: what assign() reads of it.

@@ -222,6 +222,8 @@ SwitchCounts apiCounts(void (*set)(api::RendererOptions*)) {
 TEST_CASE("culling, disabled optimisations, eviction and grouping reach the runtime as its own options say", "[api]") {
   // Each switch written twice, as the runtime's option and as the public one, independently of
   // api/'s mapping; each but eviction changes the counts of this scene (checked against the default).
+  // The search is what asserts that grouping and slack change the counts (at the size it found, by
+  // definition, so the two are not checked again below).
   REQUIRE(switchOverlayBytes() != 0);  // else no overlay area up to 256 KiB makes both switches matter
   INFO("overlay bytes " << switchOverlayBytes());
   const SwitchCounts defaults = runtimeCounts([](tileshade::RenderOptions*) {});
@@ -235,10 +237,8 @@ TEST_CASE("culling, disabled optimisations, eviction and grouping reach the runt
   CHECK(apiCounts([](api::RendererOptions* o) { o->disabled_optimisations = api::kUnpackLut | api::kSkipSkyQuads; }) ==
         no_sky_skip);
   const SwitchCounts ungrouped = runtimeCounts([](tileshade::RenderOptions* o) { o->group_by_key = false; });
-  CHECK(ungrouped != defaults);
   CHECK(apiCounts([](api::RendererOptions* o) { o->group_by_key = false; }) == ungrouped);
   const SwitchCounts no_slack = runtimeCounts([](tileshade::RenderOptions* o) { o->resident_slack = -1.0f; });
-  CHECK(no_slack != defaults);
   CHECK(apiCounts([](api::RendererOptions* o) { o->resident_slack = -1.0f; }) == no_slack);
   CHECK(apiCounts([](api::RendererOptions* o) { o->eviction = api::Eviction::FlushAll; }) ==
         runtimeCounts([](tileshade::RenderOptions* o) { o->eviction = tileshade::EvictionPolicy::FlushAll; }));

@@ -46,9 +46,7 @@ TEST_CASE("light bins hold exactly the lights whose rectangle meets each tile, i
         const LightBoundsBatch::Traits want = LightBoundsBatch::inputOf(f, &in);
         const LightBoundsBatch::Input& got = bins.inputs()[g];
         const LightBoundsBatch::Traits& got_traits = bins.traits()[g];
-        mismatched += bins.light(uint32_t(g)) != &f || std::memcmp(&got, &in, sizeof(in)) != 0 ||
-                      got_traits.kind != want.kind || got_traits.stencil_mask != want.stencil_mask ||
-                      got_traits.flags != want.flags;
+        mismatched += bins.light(uint32_t(g)) != &f || std::memcmp(&got, &in, sizeof(in)) != 0 || got_traits != want;
         ++g;
       }
     CHECK(mismatched == 0);

@@ -72,8 +72,7 @@ void compareTraits(const LightBoundsBatch& batch, const std::vector<const FrameL
   for (size_t i = 0; i < lights.size(); ++i) {
     LightBoundsBatch::Input in;
     const LightBoundsBatch::Traits want = LightBoundsBatch::inputOf(*lights[i], &in), got = batch.traits(i);
-    if ((got.kind != want.kind || got.stencil_mask != want.stencil_mask || got.flags != want.flags) &&
-        a->disagreements++ == 0)
+    if (got != want && a->disagreements++ == 0)
       a->first = "light " + std::to_string(i) + ": its lane's traits are not its own";
   }
 }
