@@ -54,6 +54,9 @@ struct RenderOptions {
   /// subtile is removed. Its price is the subtile's cone (a pass over its normals) plus a test per
   /// light; what it buys depends on the scene (bench row `uber no normal-cone`). Off: the same bits.
   bool normal_cone_cull = true;
+  /// The scan of a subtile inside the frame in 8-lane vectors across all its rows (subtile_scan.h)
+  /// instead of pixel by pixel (bench row `uber per-pixel scan`). Off: the same scans and bits.
+  bool vector_scan = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

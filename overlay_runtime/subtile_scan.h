@@ -22,6 +22,7 @@ struct SubtileScan {
   const uint32_t* stencil_plane = nullptr;      ///< the subtile's Z words in the local store
   uint8_t stencil_or = 0;               ///< OR of those values
   uint8_t stencil_and = 0;              ///< AND of those values (0xFF with no live pixel)
+  uint32_t normal_lo = 0, normal_hi = 0; ///< bytes 0-2: each GB0 normal byte's min and max over live pixels
   NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
   bool cone_ready = false;
   RegionBounds bounds;         ///< valid when any_geometry
@@ -30,10 +31,15 @@ struct SubtileScan {
   bool stencilAllMatch(uint8_t mask) const;   ///< every pixel has stencil & mask != 0
 };
 
-/// Scans subtile (sx, sy) of the tile in `planes` (local-store G-buffer, stride TS_TILE_SIZE).
+/// The GB0 bytes that hold the normal (SubtileScan::normal_lo, normal_hi).
+constexpr uint32_t kNormalBytes = 0x00FFFFFFu;
+
+/// Scans subtile (sx, sy) of the tile in `planes` (local-store G-buffer, stride TS_TILE_SIZE). A
+/// subtile inside the frame is scanned in vectors, a partial one (or any, with per_pixel: the
+/// reference, RenderOptions::vector_scan off) pixel by pixel; both give the same scan.
 void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
-                 SubtileScan* out);
+                 SubtileScan* out, bool per_pixel = false);
 
 /// Normal-byte spread above which the cone is not computed: a byte range of 96 is about 45 degrees
 /// of one component, so the cone would be too wide to cull anything (skipping it is always safe).

@@ -193,7 +193,7 @@ void TileWorker::renderTile(int index) {
   bool any = false;
   uint32_t zmin = 0xFFFFFFFFu, zmax = 0;
   for (int s = 0; s < 8; ++s) {
-    scanSubtile(planes, s & 1, s >> 1, x0, y0, g.width, g.height, ctx_->setup->camera, &scans_[s]);
+    scanSubtile(planes, s & 1, s >> 1, x0, y0, g.width, g.height, ctx_->setup->camera, &scans_[s], !opt.vector_scan);
     if (scans_[s].any_geometry) {
       any = true;
       zmin = std::min(zmin, scans_[s].zmin);

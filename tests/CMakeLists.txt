@@ -51,6 +51,7 @@ add_executable(cull_tests
   test_cull_volume.cpp
   test_cull_cones.cpp
   test_light_bounds_batch.cpp
+  test_subtile_scan.cpp
 )
 target_link_libraries(cull_tests PRIVATE ts_test_support ts_runtime)
 catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
