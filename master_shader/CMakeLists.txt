@@ -8,7 +8,7 @@
 # Flags of every kernel compile (host-linked übershader and blobs alike).
 set(TILESHADE_KERNEL_FLAGS
   -std=c11 -O3 -fPIC -ffreestanding -nostdlib -fno-builtin -fno-asynchronous-unwind-tables
-  -fno-stack-protector -fno-exceptions -ffp-contract=off -fno-math-errno -fvisibility=hidden
+  -fno-stack-protector -fno-exceptions -ffp-contract=off -fno-math-errno -fvisibility=hidden -falign-functions=64
   -mprefer-vector-width=512 -Wall -Wextra -Wundef -Wno-psabi -Werror)
 set(TILESHADE_KERNEL_FLAGS ${TILESHADE_KERNEL_FLAGS} PARENT_SCOPE)
 
