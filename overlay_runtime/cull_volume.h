@@ -82,10 +82,6 @@ struct NormalConeTest {
 /// zero). With a threshold: true when N . L <= c for every such pair (an approximation).
 bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region,
                            const NormalConeTest& test);
-/// The same test for a light of centre `center`, segment half-length `half_length` (0 for point and
-/// spot lights) and FrameLight::margin `margin`: lightBehindNormalCone is this of its light's.
-bool centerBehindNormalCone(const glm::vec3& center, float half_length, float margin, const NormalCone& cone,
-                            const RegionBounds& region, const NormalConeTest& test);
 inline bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, const RegionBounds& region) {
   static const NormalConeTest shipping = NormalConeTest::forMaxNL(0.0);
   return lightBehindNormalCone(light, cone, region, shipping);

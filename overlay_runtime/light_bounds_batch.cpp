@@ -90,7 +90,6 @@ LightBoundsBatch::Traits LightBoundsBatch::inputOf(const FrameLight& f, Input* i
     in->cx = f.sphere_center.x, in->cy = f.sphere_center.y, in->cz = f.sphere_center.z, in->rad = f.sphere_radius;
     t.kind = kLanesThenScalar;
   }
-  if (t.kind != kScalar) t.cone_x = f.seg_a.x, t.cone_y = f.seg_a.y, t.cone_z = f.seg_a.z, t.margin = f.margin;
   return t;
 }
 

@@ -33,11 +33,8 @@ class LightBoundsBatch {
   enum Kind : int8_t { kDecidedInLanes = 0, kLanesThenScalar = 1, kScalar = 2 };
   /// What the subtile stage asks of a light before its later stages (TileLightBins keeps one per
   /// frame light beside its Input): so a light without clip planes (with or without a stencil
-  /// mask) is decided without a read of its FrameLight, the normal-cone test included for a
-  /// point or spot light (kind != kScalar), from the origin and margin lightBehindNormalCone uses.
+  /// mask) is decided without a read of its FrameLight where the subtile's normal cone cannot cull.
   struct Traits {
-    float cone_x = 0.0f, cone_y = 0.0f, cone_z = 0.0f;  ///< FrameLight::seg_a (kind != kScalar; else 0)
-    float margin = 0.0f;       ///< FrameLight::margin (kind != kScalar; else 0)
     int8_t kind = kScalar;     ///< how the bounds stage decides it
     uint8_t stencil_mask = 0;  ///< FrameLight::stencil_mask
     uint8_t flags = 0;         ///< kHasClipPlanes | kDiffuseOnly

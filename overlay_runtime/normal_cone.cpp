@@ -117,20 +117,9 @@ bool lightBehindNormalCone(const FrameLight& light, const NormalCone& cone, cons
   const bool line = light.type == TS_LIGHT_LINE;
   const glm::vec3 lc = line ? (light.seg_a + light.seg_b) * 0.5f : light.seg_a;
   const float r_l = line ? 0.5f * glm::length(light.seg_b - light.seg_a) : 0.0f;
-  return centerBehindNormalCone(lc, r_l, light.margin, cone, region, test);
-}
-
-bool centerBehindNormalCone(const glm::vec3& lc, float r_l, float margin, const NormalCone& cone,
-                            const RegionBounds& region, const NormalConeTest& test) {
-  if (!cone.usable) return false;
   const glm::vec3 d = lc - region.center;
-  // The verdict below needs axis . d <= -sin_t * dist with sin_t > min_sin and dist > 0: with
-  // min_sin >= 0 (shipping) a light strictly in front of the region's centre (axis . d > 0, the
-  // same dot product) is kept without the square roots and the division.
-  const float along = glm::dot(cone.axis, d);
-  if (test.min_sin >= 0.0f && along > 0.0f) return false;
   const float dist2 = glm::dot(d, d);
-  const float s = region.radius + r_l + margin;
+  const float s = region.radius + r_l + light.margin;
   if (!(dist2 > s * s)) return false;
   const float dist = std::sqrt(dist2);
   const float sin_b = std::min(1.0f, s / dist);
@@ -143,7 +132,7 @@ bool centerBehindNormalCone(const glm::vec3& lc, float r_l, float margin, const 
   // Shipping: cos_t > 0 with sin_t > 0, alpha + beta + margin < 90 degrees; a threshold lets the
   // total be negative (then a light somewhat in front of the cone's plane is culled too).
   if (!(cos_t > 0.0f && sin_t > test.min_sin)) return false;
-  return along <= -sin_t * dist;
+  return glm::dot(cone.axis, d) <= -sin_t * dist;
 }
 
 }  // namespace tileshade

@@ -57,10 +57,6 @@ struct RenderOptions {
   /// The scan of a subtile inside the frame in 8-lane vectors across all its rows (subtile_scan.h)
   /// instead of pixel by pixel (bench row `uber per-pixel scan`). Off: the same scans and bits.
   bool vector_scan = true;
-  /// The subtile stage's normal-cone test of a point or spot light from the origin and margin its
-  /// batch traits hold (light_bounds_batch.h), without reading its FrameLight (bench row `uber
-  /// cone from record`: the record read for it, as before). The same decisions and bits.
-  bool cone_from_traits = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

@@ -14,7 +14,7 @@ namespace tileshade {
 /// applies first), in frame order: light types in order, each in file order. So a tile's list
 /// built from its bin is the list the scan over every light builds, in the same order.
 /// A bin holds frame indices (light g of the frame: types in order, each in file order); beside
-/// them, each light's bounds-stage inputs once per frame (a 32-byte Input and 20 bytes of Traits,
+/// them, each light's bounds-stage inputs once per frame (a 32-byte Input and 3 bytes of Traits,
 /// with its pointer), so a tile's cull gathers them from compact arrays instead of a line of each
 /// scattered FrameLight.
 class TileLightBins {

@@ -212,26 +212,15 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
       bool needs_planes = false, needs_stencil = false, diffuse_only = false, decided = false;
       const LightBoundsBatch::Traits* traits = batched ? &bounds_batch_.traits(i) : nullptr;
       if (traits && !(traits->flags & LightBoundsBatch::kHasClipPlanes)) {
-        // No clip plane: subtileCullStage's stencil stage from the mask the batch holds, then its
-        // normal-cone stage from the origin and margin the batch holds (point and spot lights), so
-        // the light is decided without reading its FrameLight (a cache miss per light in long
-        // tile lists). A line light reads its record only where a usable cone can remove it.
+        // No clip plane: subtileCullStage's stencil stage from the mask the batch holds, and where
+        // no usable cone can remove it, the light is decided without reading its FrameLight (a
+        // cache miss per light in long tile lists).
         if (stencilStageRemoves(traits->stencil_mask, opt.cull, sc, &needs_stencil)) {
           ++stats_.culled_by_stencil;
           ++stats_.subtile_lights_unread;
           continue;
         }
-        if (!coneMayCull()) {
-          decided = true;
-        } else if (opt.cone_from_traits && traits->kind != LightBoundsBatch::kScalar) {
-          if (centerBehindNormalCone(glm::vec3(traits->cone_x, traits->cone_y, traits->cone_z), 0.0f, traits->margin,
-                                     sc.cone, sc.bounds, ctx_->cone_test)) {
-            ++stats_.culled_by_normal_cone;
-            ++stats_.subtile_lights_unread;
-            continue;
-          }
-          decided = true;
-        }
+        decided = !coneMayCull();
         stats_.subtile_lights_unread += decided;
         diffuse_only = (traits->flags & LightBoundsBatch::kDiffuseOnly) != 0;
       }

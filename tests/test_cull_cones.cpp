@@ -1,5 +1,4 @@
-// tests/test_cull_cones.cpp — normal cones from GB0 bytes and the back-facing light test (cull_volume.h),
-// from a light's record and from its batch traits.
+// tests/test_cull_cones.cpp — normal cones from GB0 bytes and the back-facing light test (cull_volume.h).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,7 +7,6 @@
 #include <catch2/catch.hpp>
 
 #include "overlay_runtime/frame_setup.h"
-#include "overlay_runtime/light_bounds_batch.h"
 #include "tests/cull_test_helpers.h"
 
 using namespace tileshade;
@@ -237,59 +235,4 @@ TEST_CASE("normal-cone threshold c culls only lights with N.L <= c at every norm
     CHECK(culled_loose > culled_ship);
     CHECK(worst_nl > 0.0);  // it does cull lights that light the region a little
   }
-}
-
-TEST_CASE("the normal-cone verdict from a light's batch traits, with its early keep, is the full test's from its record", "[cull]") {
-  // The shipping test keeps a light strictly in front of the region's centre before its square
-  // roots; the same test without that step (min_sin just below 0: the early keep needs
-  // min_sin >= 0, and no reachable sin_t lies in between) must give every verdict it gives, and
-  // the subtile stage's form from LightBoundsBatch traits (point and spot lights) the record's.
-  const NormalConeTest ship = NormalConeTest::forMaxNL(0.0);
-  NormalConeTest full = ship;
-  full.min_sin = -std::numeric_limits<float>::min();
-  const View v = makeView(false);
-  Rng rng(6061);
-  int culled = 0, from_traits = 0, tested = 0;
-  for (int si = 0; si < 200; ++si) {
-    const int tx = uniInt(rng, 0, kW / kSw - 1) * kSw, ty = uniInt(rng, 0, kH / kSh - 1) * kSh;
-    const double d = logUni(rng, 1.0, 150.0);
-    const Rect q{tx, ty, tx + kSw, ty + kSh, depthAt(v, d), depthAt(v, d * uni(rng, 1.0, 1.3))};
-    const std::array<glm::dvec3, 8> corners = exactCorners(v, q);
-    const glm::dvec3 mid = (corners[0] + corners[7]) * 0.5;
-    const NormalSet s = randomNormals(rng, si % 3, unitVec(rng));
-    const NormalCone cone = s.cone();
-    LightList list;
-    for (int i = 0; i < 60; ++i) {
-      // Some lights just off the plane through the region's centre, where the early keep decides.
-      const glm::dvec3 off = i % 4 == 0 ? glm::dvec3(cone.axis) * uni(rng, -1e-3, 1e-3) : glm::dvec3(0.0);
-      const glm::dvec3 p = mid + v.rel.position + unitVec(rng) * logUni(rng, 0.05, 80.0) + off;
-      const double R = logUni(rng, 0.1, 200.0);
-      const int t = i % 3;
-      list.lights.push_back(t == 0   ? makePointLight(p, {1, 1, 1}, 1, R)
-                            : t == 1 ? makeSpotLight(p, unitVec(rng), 10, 40, {1, 1, 1}, 1, R)
-                                     : makeLineLight(p, p + unitVec(rng) * logUni(rng, 1e-3, 20.0), {1, 1, 1}, 1, R));
-    }
-    FrameSetup fs;
-    std::string err;
-    REQUIRE(prepareFrame(v.g, list, &fs, &err, false));
-    const RegionBounds rb = bounds(v, q);
-    for (const auto& per_type : fs.lights)
-      for (const FrameLight& f : per_type) {
-        ++tested;
-        const bool verdict = lightBehindNormalCone(f, cone, rb, ship);
-        INFO("subtile " << si << " light " << f.file_index);
-        REQUIRE(verdict == lightBehindNormalCone(f, cone, rb, full));
-        culled += verdict;
-        LightBoundsBatch::Input in;
-        const LightBoundsBatch::Traits t = LightBoundsBatch::inputOf(f, &in);
-        if (t.kind == LightBoundsBatch::kScalar) continue;
-        ++from_traits;
-        REQUIRE(centerBehindNormalCone(glm::vec3(t.cone_x, t.cone_y, t.cone_z), 0.0f, t.margin, cone, rb, ship) ==
-                verdict);
-      }
-  }
-  INFO(culled << " culled of " << tested);
-  CHECK(culled > 300);
-  CHECK(culled < tested / 2);
-  CHECK(from_traits > tested / 2);
 }

@@ -1,6 +1,5 @@
 // tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out, subtile passes, the cone stage from batch traits) render the same bits and
-// light lists as the frame without them.
+// streamed DMA out, subtile passes) render the same bits and light lists as the frame without them.
 #include <string>
 #include <vector>
 
@@ -168,19 +167,4 @@ TEST_CASE("the normal-cone stage switched off renders the same bits and keeps ex
   CHECK(b.stats.subtile_light_refs == a.stats.subtile_light_refs + a.stats.culled_by_normal_cone);
   CHECK(b.stats.culled_by_clip_planes == a.stats.culled_by_clip_planes);
   CHECK(b.stats.culled_by_stencil == a.stats.culled_by_stencil);
-}
-
-TEST_CASE("the normal-cone stage from batch traits removes the lights the record's test removes, shipping and with a threshold", "[pipeline]") {
-  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 2048, 5});
-  for (const double max_nl : {0.0, 0.3}) {
-    RenderOptions on, off;
-    on.normal_cone_max_nl = off.normal_cone_max_nl = max_nl;
-    off.cone_from_traits = false;
-    INFO("max N.L " << max_nl);
-    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
-    requireSameFrame(a, b);
-    CHECK(a.stats.culled_by_normal_cone > 0);  // the stage removes lights here
-    // Point and spot lights reach the cone stage without their record.
-    CHECK(a.stats.subtile_lights_unread > b.stats.subtile_lights_unread);
-  }
 }
