@@ -66,7 +66,43 @@ V sphereOutsideLanes(const RegionBounds& r, float kmax, V cx, V cy, V cz, V rad)
   return _mm256_or_ps(out, separated);
 }
 
+// Rows r[0..8) (eight lights' Inputs, eight 32-bit fields each) become columns: r[f] lane j =
+// field f of light j. Bit moves only.
+void transpose8x8(__m256i r[8]) {
+  __m256i t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = _mm256_unpacklo_epi32(r[k], r[k + 1]);
+    t[k + 1] = _mm256_unpackhi_epi32(r[k], r[k + 1]);
+  }
+  for (int k = 0; k < 8; k += 4) {
+    u[k] = _mm256_unpacklo_epi64(t[k], t[k + 2]);
+    u[k + 1] = _mm256_unpackhi_epi64(t[k], t[k + 2]);
+    u[k + 2] = _mm256_unpacklo_epi64(t[k + 1], t[k + 3]);
+    u[k + 3] = _mm256_unpackhi_epi64(t[k + 1], t[k + 3]);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = _mm256_permute2x128_si256(u[k], u[k + 4], 0x20);
+    r[k + 4] = _mm256_permute2x128_si256(u[k], u[k + 4], 0x31);
+  }
+}
+
+// For each 8-bit keep mask, the lane indices of its set bits in order (then zeros): the
+// vpermd that packs a group's kept lanes to its front.
+struct PackTable {
+  alignas(32) uint32_t index[256][8];
+  constexpr PackTable() : index{} {
+    for (uint32_t m = 0; m < 256; ++m) {
+      uint32_t n = 0;
+      for (uint32_t j = 0; j < 8; ++j)
+        if (m >> j & 1u) index[m][n++] = j;
+    }
+  }
+};
+constexpr PackTable kPack;
+
 }  // namespace
+
+static_assert(sizeof(LightBoundsBatch::Input) == 32, "an Input is one 8-lane row of 32-bit fields");
 
 void LightBoundsBatch::reserve(size_t n) {
   for (std::vector<float>* v : {&cx_, &cy_, &cz_, &rad_}) v->reserve(n + 8);
@@ -126,8 +162,26 @@ void LightBoundsBatch::assignGathered(const Input* inputs, const Traits* traits,
   int32_t *rx0 = rx0_.data(), *ry0 = ry0_.data(), *rx1 = rx1_.data(), *ry1 = ry1_.data();
   Traits* tr = traits_.data();
   const FrameLight** lights = gathered_.data();
-  for (size_t i = 0; i < n; ++i) {
-    if (i + 16 < n) __builtin_prefetch(&inputs[index[i + 16]]);  // scattered over the frame's inputs
+  size_t i = 0;
+  if (transposed_gather) {
+    // Eight lights at a time: each Input is one 32-byte load, and a transpose turns the eight
+    // into the eight lanes arrays (instead of 64 scalar loads and stores).
+    void* const columns[8] = {cx, cy, cz, rad, rx0, ry0, rx1, ry1};
+    for (; i + 8 <= n; i += 8) {
+      __m256i r[8];
+      for (int j = 0; j < 8; ++j) {
+        if (i + j + 16 < n) __builtin_prefetch(&inputs[index[i + j + 16]]);  // scattered over the frame's inputs
+        const uint32_t g = index[i + j];
+        r[j] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&inputs[g]));
+        lights[i + j] = by_index[g];
+        tr[i + j] = traits[g];
+      }
+      transpose8x8(r);
+      for (int f = 0; f < 8; ++f) _mm256_storeu_si256(reinterpret_cast<__m256i*>(static_cast<int32_t*>(columns[f]) + i), r[f]);
+    }
+  }
+  for (; i < n; ++i) {
+    if (i + 16 < n) __builtin_prefetch(&inputs[index[i + 16]]);
     const uint32_t g = index[i];
     const Input& in = inputs[g];
     lights[i] = by_index[g];
@@ -137,14 +191,33 @@ void LightBoundsBatch::assignGathered(const Input* inputs, const Traits* traits,
 }
 
 void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kept) {
-  size_t m = 0;
-  for (size_t i = 0; i < n_; ++i) {
+  size_t m = 0, i = 0;
+  if (transposed_gather) {
+    // Eight lanes at a time: each array's group packed to the front by one permute and stored at
+    // m (m <= i, so the store reaches only lanes already read; the padding covers the last group).
+    int32_t* const columns[8] = {reinterpret_cast<int32_t*>(cx_.data()), reinterpret_cast<int32_t*>(cy_.data()),
+                                 reinterpret_cast<int32_t*>(cz_.data()), reinterpret_cast<int32_t*>(rad_.data()),
+                                 rx0_.data(), ry0_.data(), rx1_.data(), ry1_.data()};
+    for (; i + 8 <= n_; i += 8) {
+      uint32_t mask = 0;
+      for (uint32_t j = 0; j < 8; ++j) mask |= uint32_t(keep[i + j] != 0) << j;
+      const __m256i pack = _mm256_load_si256(reinterpret_cast<const __m256i*>(kPack.index[mask]));
+      for (int32_t* c : columns)
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(c + m),
+                            _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + i)), pack));
+      for (uint32_t j = 0; j < 8; ++j) {
+        traits_[m] = traits_[i + j];
+        m += keep[i + j] != 0;
+      }
+    }
+  }
+  for (; i < n_; ++i) {
     if (!keep[i]) continue;
     cx_[m] = cx_[i], cy_[m] = cy_[i], cz_[m] = cz_[i], rad_[m] = rad_[i];
     rx0_[m] = rx0_[i], ry0_[m] = ry0_[i], rx1_[m] = rx1_[i], ry1_[m] = ry1_[i], traits_[m] = traits_[i];
     ++m;
   }
-  for (size_t i = m; i < m + 8; ++i) setLane(i, Input{}, Traits{});  // the padding again
+  for (size_t j = m; j < m + 8; ++j) setLane(j, Input{}, Traits{});  // the padding again
   lights_ = kept;
   n_ = m;
 }

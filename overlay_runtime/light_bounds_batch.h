@@ -59,6 +59,9 @@ class LightBoundsBatch {
   void touches(const RegionBounds& region, int x0, int y0, int x1, int y1, size_t begin, size_t end,
                uint8_t* keep) const;
   size_t size() const { return n_; }
+  /// assignGathered and compact eight lanes at a time (an 8x8 transpose of the Inputs, a permute
+  /// per array) rather than one field at a time: RenderOptions::transposed_gather. The same lanes.
+  bool transposed_gather = true;
   /// The batch's lights in order (assign's pointers, or assignGathered's looked up).
   const FrameLight* const* lights() const { return lights_; }
   /// Light i's traits (i < size()).

@@ -57,6 +57,10 @@ struct RenderOptions {
   /// The scan of a subtile inside the frame in 8-lane vectors across all its rows (subtile_scan.h)
   /// instead of pixel by pixel (bench row `uber per-pixel scan`). Off: the same scans and bits.
   bool vector_scan = true;
+  /// The batched bounds stage's lanes gathered from the bins' inputs and compacted eight lights at
+  /// a time (light_bounds_batch.h) instead of one field at a time (bench row `uber scalar
+  /// gather`). The same lanes, lists and bits.
+  bool transposed_gather = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

@@ -23,6 +23,7 @@ void TileWorker::beginFrame(const FrameContext& ctx) {
   chunk_ends_.clear();
   chunk_ends_.reserve(total + 1);
   bounds_batch_.reserve(total);
+  bounds_batch_.transposed_gather = ctx.options->transposed_gather;
   bounds_kept_.reserve(total);
   std::fill(key_counts_.begin(), key_counts_.end(), 0);
   stats_ = FrameStats{};

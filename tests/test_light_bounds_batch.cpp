@@ -35,36 +35,48 @@ void compareTraits(const LightBoundsBatch& batch, const std::vector<const FrameL
 
 // Every light of `lights` in runs [begin, end) of several offsets (lanes that start mid-batch), in
 // a batch of their FrameLights (assign) and in one gathered from their precomputed inputs
-// (assignGathered, as a tile's bin does: every second light, then all of them, by frame index).
+// (assignGathered, as a tile's bin does: every second light, then all of them, by frame index),
+// gathered and compacted eight lanes at a time and one field at a time (transposed_gather).
 void compareAll(const std::vector<const FrameLight*>& lights, const Rect& q, const RegionBounds& rb, Agreement* a) {
-  LightBoundsBatch batch;
-  batch.assign(lights.data(), lights.size());
-  compareTraits(batch, lights, a);
-  compareBatch(batch, lights, q, rb, a);
   std::vector<LightBoundsBatch::Input> inputs(lights.size());
   std::vector<LightBoundsBatch::Traits> traits(lights.size());
   for (size_t g = 0; g < lights.size(); ++g) traits[g] = LightBoundsBatch::inputOf(*lights[g], &inputs[g]);
-  for (const size_t step : {size_t(2), size_t(1)}) {
-    std::vector<uint32_t> index;
-    std::vector<const FrameLight*> picked;
-    for (size_t g = step - 1; g < lights.size(); g += step) index.push_back(uint32_t(g)), picked.push_back(lights[g]);
-    LightBoundsBatch gathered;
-    gathered.assignGathered(inputs.data(), traits.data(), lights.data(), index.data(), index.size());
-    if (!std::equal(picked.begin(), picked.end(), gathered.lights()) && a->disagreements++ == 0)
-      a->first = "assignGathered looked up other lights";
-    compareTraits(gathered, picked, a);
-    compareBatch(gathered, picked, q, rb, a);
+  for (const bool transposed : {true, false}) {
+    const std::string how = transposed ? " (eight lanes at a time)" : " (one field at a time)";
+    LightBoundsBatch batch;
+    batch.transposed_gather = transposed;
+    batch.assign(lights.data(), lights.size());
+    compareTraits(batch, lights, a);
+    compareBatch(batch, lights, q, rb, a);
+    for (const size_t step : {size_t(2), size_t(1)}) {
+      std::vector<uint32_t> index;
+      std::vector<const FrameLight*> picked;
+      for (size_t g = step - 1; g < lights.size(); g += step) index.push_back(uint32_t(g)), picked.push_back(lights[g]);
+      LightBoundsBatch gathered;
+      gathered.transposed_gather = transposed;
+      gathered.assignGathered(inputs.data(), traits.data(), lights.data(), index.data(), index.size());
+      if (!std::equal(picked.begin(), picked.end(), gathered.lights()) && a->disagreements++ == 0)
+        a->first = "assignGathered looked up other lights" + how;
+      compareTraits(gathered, picked, a);
+      compareBatch(gathered, picked, q, rb, a);
+    }
+    // Compacted twice (every third light dropped, as the tile cull drops its rejects; then a
+    // pattern of every 8-lane mask in turn): the survivors' lanes and traits, in order.
+    std::vector<const FrameLight*> current(lights);
+    for (int round = 0; round < 2; ++round) {
+      std::vector<uint8_t> keep(current.size());
+      std::vector<const FrameLight*> kept;
+      for (size_t g = 0; g < current.size(); ++g) {
+        keep[g] = round == 0 ? g % 3 != 1 : ((g / 8 * 37) >> (g % 8) & 1u);
+        if (keep[g]) kept.push_back(current[g]);
+      }
+      batch.compact(keep.data(), kept.data());
+      if (batch.size() != kept.size() && a->disagreements++ == 0) a->first = "compact kept another count" + how;
+      compareTraits(batch, kept, a);
+      compareBatch(batch, kept, q, rb, a);
+      current = kept;
+    }
   }
-  // Compacted (every third light dropped, as the tile cull drops its rejects): the survivors'
-  // lanes and traits, in order.
-  std::vector<uint8_t> keep(lights.size());
-  std::vector<const FrameLight*> kept;
-  for (size_t g = 0; g < lights.size(); ++g)
-    if ((keep[g] = g % 3 != 1)) kept.push_back(lights[g]);
-  batch.compact(keep.data(), kept.data());
-  if (batch.size() != kept.size() && a->disagreements++ == 0) a->first = "compact kept another count";
-  compareTraits(batch, kept, a);
-  compareBatch(batch, kept, q, rb, a);
 }
 
 // Each lane's traits are inputOf's for its light (what the subtile stage reads instead of it).

@@ -1,5 +1,6 @@
 // tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out, subtile passes) render the same bits and light lists as the frame without them.
+// streamed DMA out, subtile passes, the gathered lanes) render the same bits and light lists as
+// the frame without them.
 #include <string>
 #include <vector>
 
@@ -167,4 +168,17 @@ TEST_CASE("the normal-cone stage switched off renders the same bits and keeps ex
   CHECK(b.stats.subtile_light_refs == a.stats.subtile_light_refs + a.stats.culled_by_normal_cone);
   CHECK(b.stats.culled_by_clip_planes == a.stats.culled_by_clip_planes);
   CHECK(b.stats.culled_by_stencil == a.stats.culled_by_stencil);
+}
+
+TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and light lists of one field at a time", "[pipeline]") {
+  // 213x147: partial tiles; 2048 lights: bins of many lights, groups of eight and tails.
+  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 7});
+    RenderOptions on, off;
+    off.transposed_gather = false;
+    INFO(w << "x" << h);
+    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+    requireSameFrame(a, b);
+    CHECK(a.stats.bin_light_refs > a.stats.tile_light_refs);  // the tile cull compacts its bins
+  }
 }
