@@ -1,5 +1,6 @@
 // overlay_runtime/light_bounds_batch.cpp — lightTouchesRegion's rectangle and sphere tests in AVX2
-// lanes, each operation the scalar code's own (compiled without FP contraction), in its order.
+// lanes, each operation the scalar code's own (compiled without FP contraction), in its order; the
+// lanes gathered from the bins and compacted eight at a time.
 #include "overlay_runtime/light_bounds_batch.h"
 
 #include <immintrin.h>
@@ -194,7 +195,7 @@ void LightBoundsBatch::compact(const uint8_t* keep, const FrameLight* const* kep
   size_t m = 0, i = 0;
   if (transposed_gather) {
     // Eight lanes at a time: each array's group packed to the front by one permute and stored at
-    // m (m <= i, so the store reaches only lanes already read; the padding covers the last group).
+    // m (m <= i, so the store reaches only lanes of this group, already read, or earlier ones).
     int32_t* const columns[8] = {reinterpret_cast<int32_t*>(cx_.data()), reinterpret_cast<int32_t*>(cy_.data()),
                                  reinterpret_cast<int32_t*>(cz_.data()), reinterpret_cast<int32_t*>(rad_.data()),
                                  rx0_.data(), ry0_.data(), rx1_.data(), ry1_.data()};

@@ -27,6 +27,7 @@ class LightBoundsBatch {
   struct Input {
     float cx, cy, cz, rad;       ///< the sphere the lanes test (0 where the lanes decide nothing)
     int32_t rx0, ry0, rx1, ry1;  ///< FrameLight's screen rectangle
+    bool operator==(const Input&) const = default;
   };
   /// How the bounds stage decides a light: in the lanes alone (point lights), the lanes' sphere
   /// then the scalar cone (spot lights), or lightTouchesRegion (lines, non-finite inputs).
@@ -66,6 +67,8 @@ class LightBoundsBatch {
   const FrameLight* const* lights() const { return lights_; }
   /// Light i's traits (i < size()).
   const Traits& traits(size_t i) const { return traits_[i]; }
+  /// Light i's lane inputs as the lanes hold them (i < size()).
+  Input lane(size_t i) const { return Input{cx_[i], cy_[i], cz_[i], rad_[i], rx0_[i], ry0_[i], rx1_[i], ry1_[i]}; }
 
  private:
   void resizePadded(size_t n);  ///< n lanes and the padding after them

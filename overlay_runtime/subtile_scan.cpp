@@ -67,8 +67,8 @@ bool SubtileScan::stencilAllMatch(uint8_t mask) const {
 namespace {
 // The reductions of a subtile's pixels, before they become a SubtileScan. Every one is an integer
 // OR, AND, min, max or sum, so any order gives the same result: the vector path equals the
-// per-pixel one bit for bit (test `scan: the vector scan of a full subtile equals the per-pixel
-// scan ...`). Sky pixels contribute each reduction's identity.
+// per-pixel one bit for bit (test `scan: the vector and per-pixel scans of a subtile give a
+// brute-force pass's facts`). Sky pixels contribute each reduction's identity.
 struct ScanSums {
   uint32_t zmin = 0xFFFFFFFFu, zmax = 0, mats = 0, spec = 0, unknown = 0, sky = 0, st_or = 0, st_and = 0xFFu;
   uint32_t normal_lo = kNormalBytes, normal_hi = 0;  // per byte 0-2 of GB0 over live pixels

@@ -7,6 +7,9 @@
 
 namespace tileshade {
 
+/// The GB0 bytes that hold the normal (SubtileScan::normal_lo, normal_hi).
+constexpr uint32_t kNormalBytes = 0x00FFFFFFu;
+
 struct SubtileScan {
   int x0 = 0, y0 = 0;          ///< frame position of the subtile's top-left pixel
   int width = 0, height = 0;   ///< pixels inside the frame (0 when entirely outside)
@@ -22,7 +25,8 @@ struct SubtileScan {
   const uint32_t* stencil_plane = nullptr;      ///< the subtile's Z words in the local store
   uint8_t stencil_or = 0;               ///< OR of those values
   uint8_t stencil_and = 0;              ///< AND of those values (0xFF with no live pixel)
-  uint32_t normal_lo = 0, normal_hi = 0; ///< bytes 0-2: each GB0 normal byte's min and max over live pixels
+  uint32_t normal_lo = kNormalBytes;    ///< bytes 0-2: each GB0 normal byte's min over live pixels
+  uint32_t normal_hi = 0;               ///< ... and max (no live pixel: 0xFF and 0, no range)
   NormalCone cone;             ///< valid once cone_ready (computed on first use: cheap subtiles skip it)
   bool cone_ready = false;
   RegionBounds bounds;         ///< valid when any_geometry
@@ -31,12 +35,10 @@ struct SubtileScan {
   bool stencilAllMatch(uint8_t mask) const;   ///< every pixel has stencil & mask != 0
 };
 
-/// The GB0 bytes that hold the normal (SubtileScan::normal_lo, normal_hi).
-constexpr uint32_t kNormalBytes = 0x00FFFFFFu;
-
 /// Scans subtile (sx, sy) of the tile in `planes` (local-store G-buffer, stride TS_TILE_SIZE). A
-/// subtile inside the frame is scanned in vectors, a partial one (or any, with per_pixel: the
-/// reference, RenderOptions::vector_scan off) pixel by pixel; both give the same scan.
+/// subtile inside the frame is scanned in vectors (while features.def's material ids are their
+/// bits, materialIdsAreBits()), a partial one (or any, with per_pixel: the reference,
+/// RenderOptions::vector_scan off) pixel by pixel; both give the same scan.
 void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy, int tile_x0,
                  int tile_y0, int frame_width, int frame_height, const CameraRelative& camera,
                  SubtileScan* out, bool per_pixel = false);

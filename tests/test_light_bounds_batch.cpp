@@ -243,6 +243,53 @@ TEST_CASE("the batched bounds stage agrees with lightTouchesRegion on non-finite
   CHECK(a.kept < a.compared);
 }
 
+TEST_CASE("the bounds lanes gathered and compacted eight at a time hold each light's own inputs, for every 8-lane mask", "[cull]") {
+  // 256 groups of eight (group k keeps the lanes of mask k) and a tail of five; inputs whose
+  // every field names its light, gathered in reverse frame order; both ways of moving lanes.
+  const size_t n = 256 * 8 + 5;
+  std::vector<FrameLight> records(n);
+  std::vector<const FrameLight*> by_index(n);
+  std::vector<LightBoundsBatch::Input> inputs(n);
+  std::vector<LightBoundsBatch::Traits> traits(n);
+  std::vector<uint32_t> index(n);
+  for (size_t g = 0; g < n; ++g) {
+    const float f = float(g);
+    const int32_t k = int32_t(g);
+    by_index[g] = &records[g];
+    inputs[g] = LightBoundsBatch::Input{f + 0.25f, 2.0f * f, -f, f + 0.5f, k, k + 1, -k, 3 * k};
+    traits[g].kind = int8_t(g % 3);
+    traits[g].stencil_mask = uint8_t(g * 7);
+    traits[g].flags = uint8_t(g % 4);
+    index[g] = uint32_t(n - 1 - g);
+  }
+  std::vector<uint8_t> keep(n);
+  for (size_t i = 0; i < n; ++i) keep[i] = i < 256 * 8 ? uint8_t((i / 8) >> (i % 8) & 1u) : uint8_t(0x15u >> (i - 256 * 8) & 1u);
+  for (const bool transposed : {true, false}) {
+    INFO((transposed ? "eight lanes at a time" : "one field at a time"));
+    LightBoundsBatch batch;
+    batch.transposed_gather = transposed;
+    batch.assignGathered(inputs.data(), traits.data(), by_index.data(), index.data(), n);
+    REQUIRE(batch.size() == n);
+    for (size_t i = 0; i < n; ++i) {
+      INFO("lane " << i);
+      REQUIRE(batch.lane(i) == inputs[index[i]]);
+      REQUIRE(batch.traits(i) == traits[index[i]]);
+      REQUIRE(batch.lights()[i] == by_index[index[i]]);
+    }
+    std::vector<const FrameLight*> kept;
+    std::vector<uint32_t> kept_g;
+    for (size_t i = 0; i < n; ++i)
+      if (keep[i]) kept.push_back(by_index[index[i]]), kept_g.push_back(index[i]);
+    batch.compact(keep.data(), kept.data());
+    REQUIRE(batch.size() == kept.size());
+    for (size_t m = 0; m < kept.size(); ++m) {
+      INFO("kept lane " << m);
+      REQUIRE(batch.lane(m) == inputs[kept_g[m]]);
+      REQUIRE(batch.traits(m) == traits[kept_g[m]]);
+    }
+  }
+}
+
 TEST_CASE("a subtile's stencil queries equal a brute-force pass over its live pixels", "[cull]") {
   // The stencil stage (scanSubtile's OR and AND of the live stencils, the value set built on first
   // use) on a local-store Z plane (stride 64) of random stencils with sky pixels and partial

@@ -76,31 +76,40 @@ void checkFacts(const SubtileScan& s, const Facts& f) {
 
 }  // namespace
 
+static_assert(materialIdsAreBits(), "the vector path runs only while material ids are their bits");
+
 TEST_CASE("scan: the vector and per-pixel scans of a subtile give a brute-force pass's facts", "[scan]") {
   Rng rng(11);
   const View view = makeView(false);
   std::vector<uint32_t> planes[TS_GBUFFER_PLANES];
   for (auto& p : planes) p.assign(size_t(TS_TILE_SIZE) * TS_TILE_SIZE, 0u);
-  size_t full = 0, partial = 0, with_unknown = 0, with_sky = 0, without_specular = 0;
+  size_t full = 0, partial = 0, with_unknown = 0, with_sky = 0, without_specular = 0, metallic_only = 0,
+         top_depth = 0, mixed_stencil = 0;
   for (int round = 0; round < 300; ++round) {
     // Each round draws how likely each fact is, so that rounds with none of a kind (no sky, no
     // specular, one material) come up as well as mixed ones.
     const int sky_in = uniInt(rng, 0, 3) == 0 ? 0 : uniInt(rng, 1, 8);  // 1 in sky_in pixels is sky
     const int unknown_in = uniInt(rng, 0, 2) == 0 ? 0 : uniInt(rng, 1, 40);
-    const bool specular = uniInt(rng, 0, 2) != 0;
+    // Specular from GB1's byte and from the metallic id, drawn apart (either alone must show).
+    const bool gb1_specular = uniInt(rng, 0, 2) == 0, metallic = uniInt(rng, 0, 2) == 0;
     const int materials = uniInt(rng, 1, int(TS_MATERIAL_COUNT));
     const uint32_t n_base = uint32_t(uniInt(rng, 0, 255)), n_spread = uint32_t(uniInt(rng, 0, 255));
-    const uint32_t z_base = uint32_t(uniInt(rng, 0, 0xFFFF00));
+    // Some rounds put every live depth at the top of the range, just below sky.
+    const uint32_t z_base = round % 5 == 4 ? 0xFFFFF0u : uint32_t(uniInt(rng, 0, 0xFFFF00));
+    // A few stencil values a round, so the OR and the AND of a subtile's are not all bits and none.
+    uint32_t stencils[3];
+    for (uint32_t& v : stencils) v = uint32_t(uniInt(rng, 0, 255));
+    const int stencil_kinds = uniInt(rng, 1, 3);
     for (size_t i = 0; i < planes[TS_GBZ].size(); ++i) {
       const bool sky = sky_in > 0 && uniInt(rng, 1, sky_in) == 1;
-      const uint32_t stencil = uint32_t(uniInt(rng, 0, 255));
-      planes[TS_GBZ][i] = sky ? kSkyThreshold + stencil
+      const uint32_t stencil = stencils[uniInt(rng, 0, stencil_kinds - 1)];
+      planes[TS_GBZ][i] = sky ? kSkyThreshold + uint32_t(uniInt(rng, 0, 255))
                               : (std::min<uint32_t>(0xFFFFFE, z_base + uint32_t(uniInt(rng, 0, 0xFF))) << 8) | stencil;
       uint32_t id = uint32_t(uniInt(rng, 0, materials - 1));
       if (unknown_in > 0 && uniInt(rng, 1, unknown_in) == 1) id = uint32_t(uniInt(rng, int(TS_MATERIAL_COUNT), 255));
-      if (!specular && id == TS_MATERIAL_METALLIC) id = TS_MATERIAL_STANDARD;
+      if (!metallic && id == TS_MATERIAL_METALLIC) id = TS_MATERIAL_STANDARD;
       planes[TS_GB2][i] = (id << 24) | uint32_t(uniInt(rng, 0, 0xFFFFFF));
-      planes[TS_GB1][i] = (specular && uniInt(rng, 0, 3) == 0 ? uint32_t(uniInt(rng, 1, 255)) << 24 : 0u) |
+      planes[TS_GB1][i] = (gb1_specular && uniInt(rng, 0, 3) == 0 ? uint32_t(uniInt(rng, 1, 255)) << 24 : 0u) |
                           uint32_t(uniInt(rng, 0, 0xFFFFFF));
       uint32_t n = uint32_t(uniInt(rng, 0, 255)) << 24;
       for (int c = 0; c < 3; ++c)
@@ -131,6 +140,9 @@ TEST_CASE("scan: the vector and per-pixel scans of a subtile give a brute-force 
       with_unknown += facts.unknown > 0;
       with_sky += facts.any_sky;
       without_specular += facts.any_geometry && !facts.any_specular;
+      metallic_only += facts.any_specular && !gb1_specular;
+      top_depth += facts.any_geometry && facts.zmax >= 0xFFFFF0u;
+      mixed_stencil += facts.any_geometry && facts.st_or != 0xFFu && facts.st_or != facts.st_and;
     }
   }
   // Both paths and each kind of subtile were exercised.
@@ -139,4 +151,7 @@ TEST_CASE("scan: the vector and per-pixel scans of a subtile give a brute-force 
   CHECK(with_unknown > 200);
   CHECK(with_sky > 200);
   CHECK(without_specular > 200);
+  CHECK(metallic_only > 100);
+  CHECK(top_depth > 100);
+  CHECK(mixed_stencil > 100);
 }

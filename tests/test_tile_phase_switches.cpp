@@ -1,6 +1,6 @@
 // tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out, subtile passes, the gathered lanes) render the same bits and light lists as
-// the frame without them.
+// streamed DMA out, subtile passes, the gathered lanes, the vector scan) render the same bits and
+// light lists as the frame without them.
 #include <string>
 #include <vector>
 
@@ -180,5 +180,19 @@ TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and 
     const Frame a = renderFrame(s, on), b = renderFrame(s, off);
     requireSameFrame(a, b);
     CHECK(a.stats.bin_light_refs > a.stats.tile_light_refs);  // the tile cull compacts its bins
+  }
+}
+
+TEST_CASE("the vector scan renders the bits, light lists and keys of the per-pixel scan", "[pipeline]") {
+  // 213x147: partial subtiles (the per-pixel path in both) beside full ones.
+  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 1024, 3});
+    RenderOptions on, off;
+    off.vector_scan = false;
+    INFO(w << "x" << h);
+    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+    requireSameFrame(a, b);
+    CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
+    CHECK(a.stats.unknown_material_pixels == b.stats.unknown_material_pixels);
   }
 }
