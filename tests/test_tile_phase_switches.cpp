@@ -170,29 +170,33 @@ TEST_CASE("the normal-cone stage switched off renders the same bits and keeps ex
   CHECK(b.stats.culled_by_stencil == a.stats.culled_by_stencil);
 }
 
-TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and light lists of one field at a time", "[pipeline]") {
-  // 213x147: partial tiles; 2048 lights: bins of many lights, groups of eight and tails.
+namespace {
+/// The default scene at 320x180 and at 213x147 (partial tiles and subtiles on both edges) rendered
+/// with the shipping options and with `switch_off` applied: the same frame, then `check(on, off)`.
+template <typename SwitchOff, typename Check>
+void compareAtTwoSizes(int lights, uint64_t seed, SwitchOff switch_off, Check check) {
   for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
-    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 7});
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, lights, seed});
     RenderOptions on, off;
-    off.transposed_gather = false;
+    switch_off(off);
     INFO(w << "x" << h);
     const Frame a = renderFrame(s, on), b = renderFrame(s, off);
     requireSameFrame(a, b);
-    CHECK(a.stats.bin_light_refs > a.stats.tile_light_refs);  // the tile cull compacts its bins
+    check(a, b);
   }
+}
+}  // namespace
+
+TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and light lists of one field at a time", "[pipeline]") {
+  // 2048 lights: bins of many lights, groups of eight and tails.
+  compareAtTwoSizes(2048, 7, [](RenderOptions& o) { o.transposed_gather = false; }, [](const Frame& a, const Frame&) {
+    CHECK(a.stats.bin_light_refs > a.stats.tile_light_refs);  // the tile cull compacts its bins
+  });
 }
 
 TEST_CASE("the vector scan renders the bits, light lists and keys of the per-pixel scan", "[pipeline]") {
-  // 213x147: partial subtiles (the per-pixel path in both) beside full ones.
-  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
-    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 1024, 3});
-    RenderOptions on, off;
-    off.vector_scan = false;
-    INFO(w << "x" << h);
-    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
-    requireSameFrame(a, b);
-    CHECK(a.stats.culled_by_normal_cone == b.stats.culled_by_normal_cone);
+  // Partial subtiles take the per-pixel path in both, beside full ones.
+  compareAtTwoSizes(1024, 3, [](RenderOptions& o) { o.vector_scan = false; }, [](const Frame& a, const Frame& b) {
     CHECK(a.stats.unknown_material_pixels == b.stats.unknown_material_pixels);
-  }
+  });
 }
