@@ -42,6 +42,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
   add("uber tile-list passes", [](RenderOptions& o) { o.subtile_passes = false; });
   add("uber no normal-cone", [](RenderOptions& o) { o.normal_cone_cull = false; });
   add("uber per-pixel scan", [](RenderOptions& o) { o.vector_scan = false; });
+  add("uber per-pixel cone", [](RenderOptions& o) { o.byte_box_cone = false; });
   add("uber scalar gather", [](RenderOptions& o) { o.transposed_gather = false; });
   if (catalog)
     add("perm (shipping)", [&](RenderOptions& o) {

@@ -63,6 +63,10 @@ struct NormalCone {
 
 /// Accumulates decoded normals (GB0 bytes, as the kernel decodes them) into a cone.
 NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride, int width, int height);
+/// A cone containing every normal whose GB0 bytes lie in the box lo..hi (bytes 0-2 of each: per
+/// component, the least and the greatest byte of the region's live pixels), from the box's corners
+/// alone: no pass over the pixels, wider than normalConeFromGB0's where the normals curve.
+NormalCone normalConeFromByteBox(uint32_t lo, uint32_t hi);
 
 /// How conservative the back-facing test is: the extra angle added to cone + light spread
 /// (cos, sin), and the least sine of the total it accepts. The shipping test (max N.L 0) culls a
@@ -71,6 +75,7 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
 /// at most about c for every normal of the cone and every direction from the region.
 struct NormalConeTest {
   bool enabled = true;  ///< RenderOptions::normal_cone_cull: false skips the stage (and the cone)
+  bool byte_box = true;  ///< RenderOptions::byte_box_cone: the cone from the scan's byte box
   float cos_margin = 1.0f, sin_margin = 0.0f;
   float min_sin = 0.0f;  ///< shipping: the total angle must be positive; a threshold: > -1
   /// The test for threshold c in [0, 1); c = 0 gives the shipping test bit for bit.

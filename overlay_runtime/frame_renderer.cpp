@@ -24,6 +24,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   ThreadedFrameRenderer(const RenderOptions& options, const LocalStoreMap& map)
       : options_(options), map_(map), cone_test_(NormalConeTest::forMaxNL(options.normal_cone_max_nl)) {
     cone_test_.enabled = options.normal_cone_cull;
+    cone_test_.byte_box = options.byte_box_cone;
   }
 
   /// Creates each worker's resolver (and, for perm mode, its overlay cache), then the threads.

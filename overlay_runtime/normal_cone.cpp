@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "overlay_runtime/cull_volume.h"
 
@@ -87,6 +88,38 @@ NormalCone normalConeFromGB0(const uint32_t* gb0, const uint32_t* z, int stride,
   const double alpha = std::acos(std::clamp(double(cos_min), -1.0, 1.0)) + kConeMarginRad;
   if (!(alpha < kHalfPi)) return cone;
   cone.axis = glm::vec3(ax, ay, az);
+  cone.cos_alpha = float(std::cos(alpha));
+  cone.usable = true;
+  return cone;
+}
+
+// Every normal v of the box has v . axis >= dot_min (linear in v: least at a corner) and
+// |v| <= len_max (convex: greatest at a corner), so with dot_min > 0 its angle to the axis is at
+// most acos(dot_min / len_max). Decoded in double as the kernel decodes in float (b * 2/255 - 1;
+// the float rounding, ~1e-7, is inside kConeMarginRad, as for normalConeFromGB0).
+NormalCone normalConeFromByteBox(uint32_t lo, uint32_t hi) {
+  NormalCone cone;
+  double box[2][3];
+  for (int c = 0; c < 3; ++c) {
+    const uint32_t l = (lo >> (8 * c)) & 0xFFu, h = (hi >> (8 * c)) & 0xFFu;
+    if (l > h) return cone;  // no live pixel
+    box[0][c] = double(l) * (2.0 / 255.0) - 1.0;
+    box[1][c] = double(h) * (2.0 / 255.0) - 1.0;
+  }
+  const glm::dvec3 mid = (glm::dvec3(box[0][0], box[0][1], box[0][2]) + glm::dvec3(box[1][0], box[1][1], box[1][2])) * 0.5;
+  const double mid_len = glm::length(mid);
+  if (!(mid_len > 1e-6)) return cone;
+  const glm::dvec3 axis = mid / mid_len;
+  double dot_min = std::numeric_limits<double>::infinity(), len_max = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 v(box[k & 1][0], box[(k >> 1) & 1][1], box[(k >> 2) & 1][2]);
+    dot_min = std::min(dot_min, glm::dot(axis, v));
+    len_max = std::max(len_max, glm::length(v));
+  }
+  if (!(dot_min > 0.0) || !(len_max > 0.0)) return cone;
+  const double alpha = std::acos(std::clamp(dot_min / len_max, -1.0, 1.0)) + kConeMarginRad;
+  if (!(alpha < kHalfPi)) return cone;
+  cone.axis = glm::vec3(axis);
   cone.cos_alpha = float(std::cos(alpha));
   cone.usable = true;
   return cone;

@@ -57,6 +57,10 @@ struct RenderOptions {
   /// The scan of a subtile inside the frame in 8-lane vectors across all its rows (subtile_scan.h)
   /// instead of pixel by pixel (bench row `uber per-pixel scan`). Off: the same scans and bits.
   bool vector_scan = true;
+  /// The normal-cone stage's cone from the scan's per-component byte ranges (cull_volume.h,
+  /// normalConeFromByteBox) instead of a pass over every pixel's normal (bench row `uber per-pixel
+  /// cone`). Wider where the normals curve, so it may remove fewer lights. The same bits.
+  bool byte_box_cone = true;
   /// The batched bounds stage's lanes gathered from the bins' inputs and compacted eight lights at
   /// a time (light_bounds_batch.h) instead of one field at a time (bench row `uber scalar
   /// gather`). The same lanes, lists and bits.

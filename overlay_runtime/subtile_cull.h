@@ -41,7 +41,7 @@ inline int subtileCullStage(const FrameLight& f, CullMode cull, const NormalCone
   }
   if (stencilStageRemoves(f.stencil_mask, cull, sc, needs_stencil)) return kStageStencil;
   if (cull == CullMode::Full && cone_test.enabled && !sc.back_lit &&
-      lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc), sc.bounds, cone_test))
+      lightBehindNormalCone(f, subtileCone(planes_in, sx, sy, &sc, cone_test.byte_box), sc.bounds, cone_test))
     return kStageNormalCone;
   return kCullStages;
 }

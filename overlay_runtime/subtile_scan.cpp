@@ -226,7 +226,7 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
 }
 
 const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
-                              SubtileScan* scan) {
+                              SubtileScan* scan, bool byte_box) {
   if (!scan->cone_ready) {
     scan->cone_ready = true;
     if (scan->any_geometry && !scan->back_lit) {
@@ -237,7 +237,9 @@ const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], i
       bool narrow = true;
       for (int c = 0; c < 3; ++c)
         narrow &= int((scan->normal_hi >> (8 * c)) & 0xFFu) - int((scan->normal_lo >> (8 * c)) & 0xFFu) <= kMaxConeByteRange;
-      if (narrow) scan->cone = normalConeFromGB0(gb0, z, int(TS_TILE_SIZE), scan->width, scan->height);
+      if (narrow)
+        scan->cone = byte_box ? normalConeFromByteBox(scan->normal_lo, scan->normal_hi)
+                              : normalConeFromGB0(gb0, z, int(TS_TILE_SIZE), scan->width, scan->height);
     }
   }
   return scan->cone;

@@ -48,8 +48,9 @@ void scanSubtile(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy
 constexpr int kMaxConeByteRange = 96;
 
 /// The subtile's normal cone, computed on first call (never usable for back-lit materials, nor
-/// when the live pixels' normal bytes spread more than kMaxConeByteRange in some component).
+/// when the live pixels' normal bytes spread more than kMaxConeByteRange in some component): with
+/// byte_box, from the scan's byte ranges (normalConeFromByteBox), else from every pixel's normal.
 const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], int sx, int sy,
-                              SubtileScan* scan);
+                              SubtileScan* scan, bool byte_box);
 
 }  // namespace tileshade

@@ -196,7 +196,7 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
   auto coneMayCull = [&] {
     if (cone_may_cull < 0)
       cone_may_cull = opt.cull == CullMode::Full && ctx_->cone_test.enabled && !sc.back_lit &&
-                      subtileCone(planes_in, s & 1, s >> 1, &sc).usable;
+                      subtileCone(planes_in, s & 1, s >> 1, &sc, ctx_->cone_test.byte_box).usable;
     return cone_may_cull == 1;
   };
   SubtileLightSummary sum;

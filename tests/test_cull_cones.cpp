@@ -92,6 +92,47 @@ TEST_CASE("normalConeFromGB0 of a flat wall is its normal widened by a small mar
   CHECK(c.cos_alpha > std::cos(0.01f));
 }
 
+TEST_CASE("normalConeFromByteBox contains every normal whose bytes lie in the box, and a wall's is its normal", "[cull]") {
+  // Boxes around random normals, from a point to 60 bytes a side; every corner and 600 random
+  // byte triples of each box, decoded and normalised as the kernel decodes (the test's double).
+  Rng rng(47);
+  int usable = 0, tested = 0;
+  for (int i = 0; i < 300; ++i) {
+    const glm::u8vec3 c = test::encodeNormal(unitVec(rng));
+    uint32_t lo = 0, hi = 0;
+    int lo_b[3], hi_b[3];
+    for (int k = 0; k < 3; ++k) {
+      const int spread = i % 3 == 0 ? 0 : uniInt(rng, 0, 60);
+      lo_b[k] = std::max(0, int(c[k]) - uniInt(rng, 0, spread));
+      hi_b[k] = std::min(255, int(c[k]) + uniInt(rng, 0, spread));
+      lo |= uint32_t(lo_b[k]) << (8 * k);
+      hi |= uint32_t(hi_b[k]) << (8 * k);
+    }
+    const NormalCone cone = normalConeFromByteBox(lo, hi);
+    if (i % 3 == 0) REQUIRE(cone.usable);  // one normal: always usable
+    if (!cone.usable) continue;
+    ++usable;
+    REQUIRE(std::fabs(glm::length(cone.axis) - 1.0f) < 1e-5f);
+    for (int j = 0; j < 608; ++j) {
+      glm::u8vec3 b;
+      for (int k = 0; k < 3; ++k)
+        b[k] = uint8_t(j < 8 ? (j >> k & 1 ? hi_b[k] : lo_b[k]) : uniInt(rng, lo_b[k], hi_b[k]));
+      ++tested;
+      REQUIRE(glm::dot(glm::dvec3(cone.axis), test::decodeNormal(b)) >= double(cone.cos_alpha));
+    }
+    if (i % 3 == 0) {  // a flat wall: its normal, widened by the margin only
+      CHECK(glm::length(glm::dvec3(cone.axis) - test::decodeNormal(c)) < 1e-6);
+      CHECK(cone.cos_alpha > std::cos(0.01f));
+    }
+  }
+  CHECK(usable > 200);
+  CHECK(tested > 100000);
+  // A box reaching across the origin of normal space holds opposite normals: never usable; nor a
+  // box with no live pixel (lo above hi).
+  CHECK_FALSE(normalConeFromByteBox(0x00101010u, 0x00F0F0F0u).usable);
+  CHECK_FALSE(normalConeFromByteBox(0x00FFFFFFu, 0x00000000u).usable);
+}
+
 TEST_CASE("lightBehindNormalCone is true only when N.L <= 0 for every normal and region point", "[cull]") {
   const View v = makeView(false);
   Rng rng(4242);

@@ -1,6 +1,6 @@
 // tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out, subtile passes, the gathered lanes, the vector scan) render the same bits and
-// light lists as the frame without them.
+// streamed DMA out, subtile passes, the gathered lanes, the vector scan, the byte-box cone) render
+// the same bits (and, but for the cone, the same light lists) as the frame without them.
 #include <string>
 #include <vector>
 
@@ -199,4 +199,20 @@ TEST_CASE("the vector scan renders the bits, light lists and keys of the per-pix
   compareAtTwoSizes(1024, 3, [](RenderOptions& o) { o.vector_scan = false; }, [](const Frame& a, const Frame& b) {
     CHECK(a.stats.unknown_material_pixels == b.stats.unknown_material_pixels);
   });
+}
+
+TEST_CASE("the normal cone from the scan's byte box renders the bits of the per-pixel cone and still culls", "[pipeline]") {
+  // The cones differ (the box's is wider where normals curve), so the lights each removes may too;
+  // the image may not.
+  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
+    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 5});
+    RenderOptions on, off;
+    off.byte_box_cone = false;
+    INFO(w << "x" << h);
+    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+    CHECK(a.image.rgba == b.image.rgba);
+    CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
+    CHECK(a.stats.culled_by_normal_cone > 0);
+    CHECK(b.stats.culled_by_normal_cone > 0);
+  }
 }
