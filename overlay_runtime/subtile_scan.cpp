@@ -230,16 +230,17 @@ const NormalCone& subtileCone(const uint32_t* const planes[TS_GBUFFER_PLANES], i
   if (!scan->cone_ready) {
     scan->cone_ready = true;
     if (scan->any_geometry && !scan->back_lit) {
-      const size_t base = size_t(sy) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(sx) * TS_SUBTILE_W;
-      const uint32_t* gb0 = planes[TS_GB0] + base;
-      const uint32_t* z = planes[TS_GBZ] + base;
       // The normal bytes' ranges over the live pixels come from the scan.
       bool narrow = true;
       for (int c = 0; c < 3; ++c)
         narrow &= int((scan->normal_hi >> (8 * c)) & 0xFFu) - int((scan->normal_lo >> (8 * c)) & 0xFFu) <= kMaxConeByteRange;
-      if (narrow)
-        scan->cone = byte_box ? normalConeFromByteBox(scan->normal_lo, scan->normal_hi)
-                              : normalConeFromGB0(gb0, z, int(TS_TILE_SIZE), scan->width, scan->height);
+      if (narrow && byte_box) {
+        scan->cone = normalConeFromByteBox(scan->normal_lo, scan->normal_hi);
+      } else if (narrow) {
+        const size_t base = size_t(sy) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(sx) * TS_SUBTILE_W;
+        scan->cone = normalConeFromGB0(planes[TS_GB0] + base, planes[TS_GBZ] + base, int(TS_TILE_SIZE), scan->width,
+                                       scan->height);
+      }
     }
   }
   return scan->cone;

@@ -172,7 +172,7 @@ TEST_CASE("the normal-cone stage switched off renders the same bits and keeps ex
 
 namespace {
 /// The default scene at 320x180 and at 213x147 (partial tiles and subtiles on both edges) rendered
-/// with the shipping options and with `switch_off` applied: the same frame, then `check(on, off)`.
+/// with the shipping options and with `switch_off` applied, then `check(on, off)`.
 template <typename SwitchOff, typename Check>
 void compareAtTwoSizes(int lights, uint64_t seed, SwitchOff switch_off, Check check) {
   for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
@@ -180,16 +180,15 @@ void compareAtTwoSizes(int lights, uint64_t seed, SwitchOff switch_off, Check ch
     RenderOptions on, off;
     switch_off(off);
     INFO(w << "x" << h);
-    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
-    requireSameFrame(a, b);
-    check(a, b);
+    check(renderFrame(s, on), renderFrame(s, off));
   }
 }
 }  // namespace
 
 TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and light lists of one field at a time", "[pipeline]") {
   // 2048 lights: bins of many lights, groups of eight and tails.
-  compareAtTwoSizes(2048, 7, [](RenderOptions& o) { o.transposed_gather = false; }, [](const Frame& a, const Frame&) {
+  compareAtTwoSizes(2048, 7, [](RenderOptions& o) { o.transposed_gather = false; }, [](const Frame& a, const Frame& b) {
+    requireSameFrame(a, b);
     CHECK(a.stats.bin_light_refs > a.stats.tile_light_refs);  // the tile cull compacts its bins
   });
 }
@@ -197,6 +196,7 @@ TEST_CASE("the bounds lanes gathered eight lights at a time render the bits and 
 TEST_CASE("the vector scan renders the bits, light lists and keys of the per-pixel scan", "[pipeline]") {
   // Partial subtiles take the per-pixel path in both, beside full ones.
   compareAtTwoSizes(1024, 3, [](RenderOptions& o) { o.vector_scan = false; }, [](const Frame& a, const Frame& b) {
+    requireSameFrame(a, b);
     CHECK(a.stats.unknown_material_pixels == b.stats.unknown_material_pixels);
   });
 }
@@ -204,15 +204,10 @@ TEST_CASE("the vector scan renders the bits, light lists and keys of the per-pix
 TEST_CASE("the normal cone from the scan's byte box renders the bits of the per-pixel cone and still culls", "[pipeline]") {
   // The cones differ (the box's is wider where normals curve), so the lights each removes may too;
   // the image may not.
-  for (auto [w, h] : {std::pair{320, 180}, std::pair{213, 147}}) {
-    const Scene s = makeDefaultScene(DefaultSceneParams{w, h, 2048, 5});
-    RenderOptions on, off;
-    off.byte_box_cone = false;
-    INFO(w << "x" << h);
-    const Frame a = renderFrame(s, on), b = renderFrame(s, off);
+  compareAtTwoSizes(2048, 5, [](RenderOptions& o) { o.byte_box_cone = false; }, [](const Frame& a, const Frame& b) {
     CHECK(a.image.rgba == b.image.rgba);
     CHECK(a.stats.tile_light_refs == b.stats.tile_light_refs);
     CHECK(a.stats.culled_by_normal_cone > 0);
     CHECK(b.stats.culled_by_normal_cone > 0);
-  }
+  });
 }
