@@ -44,6 +44,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
   add("uber per-pixel scan", [](RenderOptions& o) { o.vector_scan = false; });
   add("uber per-pixel cone", [](RenderOptions& o) { o.byte_box_cone = false; });
   add("uber scalar gather", [](RenderOptions& o) { o.transposed_gather = false; });
+  add("uber caller waits", [](RenderOptions& o) { o.caller_renders = false; });
   if (catalog)
     add("perm (shipping)", [&](RenderOptions& o) {
       o.mode = RenderMode::Perm;
@@ -62,7 +63,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
     label = label.substr(0, label.size() - 3);  // drop "_ns"
     std::printf(" %11s", label.c_str());
   }
-  std::printf(" %8s %8s\n", "fixed", "px!=1st");
+  std::printf(" %8s %8s %8s %8s\n", "fixed", "busy ms", "gap ms", "px!=1st");
   for (size_t i = 0; i < res.size(); ++i) {
     const BenchResult& r = res[i];
     if (!r.ok()) {
@@ -81,13 +82,22 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
                 s.p75, q.median, q.p25, q.p75, spreadOf(r.setup_ms).median);
     for (const PhaseColumn& p : kPhases)
       std::printf(" %10.1f%%", total > 0 ? 100.0 * double(r.measured.*p.field) / total : 0.0);
-    std::printf(" %7.1f%% %8lld\n", total > 0 ? 100.0 * fixed / total : 0.0, differingPixels(res[0].image, r.image));
+    std::vector<double> busy, gap;  // per frame: the phases' time per worker; the frame's time outside them
+    for (size_t f = 0; f < r.shade_ms.size() && f < r.other_ms.size() && f < r.ms.size() && f < r.setup_ms.size(); ++f) {
+      busy.push_back((r.shade_ms[f] + r.other_ms[f]) / double(r.steady.workers > 0 ? r.steady.workers : 1));
+      gap.push_back(r.ms[f] - r.setup_ms[f] - busy.back());
+    }
+    const double busy_ms = busy.empty() ? 0.0 : spreadOf(busy).median, gap_ms = gap.empty() ? 0.0 : spreadOf(gap).median;
+    std::printf(" %7.1f%% %8.2f %8.2f %8lld\n", total > 0 ? 100.0 * fixed / total : 0.0, busy_ms, gap_ms,
+                differingPixels(res[0].image, r.image));
   }
   std::printf(
       "vs 1st: median of the per-round ratio first row's frame / this row's frame (< 1: slower than the\n"
       "shipping row), with its quartiles. setup ms: median of the frame's serial setup (prepareFrame, light\n"
       "bins), before the workers start; not a phase. Phase columns: each phase timer (render_stats.def) summed over\n"
-      "workers and frames, as a share of all of them; fixed: every phase but shading. px!=1st: pixels\n"
+      "workers and frames, as a share of all of them; fixed: every phase but shading. busy ms: median over the\n"
+      "frames of the phases' time per worker (their sum over workers / workers); gap ms: median of the\n"
+      "frame's time outside the setup and that mean (dispatch, idle workers at the end, untimed work). px!=1st: pixels\n"
       "differing from the first row (expected 0).\n");
   return true;
 }

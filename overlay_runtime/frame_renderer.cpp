@@ -44,7 +44,9 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       }
       workers_.push_back(std::make_unique<TileWorker>(map_, resolvers_.back().get(), i));
     }
-    for (int i = 0; i < n; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
+    // With caller_renders, worker 0 is the thread that calls renderView: only the others get
+    // threads of their own.
+    for (int i = options_.caller_renders ? 1 : 0; i < n; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
     return true;
   }
 
@@ -119,19 +121,25 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     next_tile_.store(0);
     tile_count_ = ctx_.tiles_x * ctx_.tiles_y;
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      running_ = int(workers_.size());
+      std::lock_guard<std::mutex> lock(mutex_);
+      running_.store(int(threads_.size()));  // the threads of their own (not the caller)
       ++generation_;
-      wake_.notify_all();
-      done_.wait(lock, [this] { return running_ == 0; });
+    }
+    wake_.notify_all();
+    if (options_.caller_renders) {
+      {
+        const KernelFloatMode mode;  // this thread is worker 0, in the kernels' floating-point mode
+        renderTiles(*workers_[0]);
+      }
+      waitForWorkers(kTailSpinUs);
+    } else {
+      waitForWorkers(0);
     }
     FrameStats total;
     for (auto& w : workers_) {
       w->endFrame();
       total.add(w->stats());
-      const std::vector<uint64_t>& kc = w->keyCounts();
-      for (size_t k = 0; k < kc.size(); ++k)
-        if (kc[k]) total.subtiles_per_key[uint32_t(k)] += kc[k];
+      for (const uint32_t k : w->keysSeen()) total.subtiles_per_key[k] += w->keyCounts()[k];
     }
     for (OverlayCache* c : caches_) {
       total.overlay.add(c->stats());
@@ -183,8 +191,40 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     catalog_generation_ = generation;
   }
 
+  static constexpr unsigned kFlushDenormals = 0x8040;  ///< MXCSR flush-to-zero and denormals-are-zero
+
+  /// Flush-to-zero and denormals-are-zero on the calling thread while it lives; its own mode after.
+  struct KernelFloatMode {
+    const unsigned saved = _mm_getcsr();
+    KernelFloatMode() { _mm_setcsr(saved | kFlushDenormals); }
+    ~KernelFloatMode() { _mm_setcsr(saved); }
+    KernelFloatMode(const KernelFloatMode&) = delete;
+    KernelFloatMode& operator=(const KernelFloatMode&) = delete;
+  };
+
+  /// Takes tiles by atomic increment until none is left.
+  void renderTiles(TileWorker& w) {
+    for (int t = next_tile_.fetch_add(1); t < tile_count_; t = next_tile_.fetch_add(1)) w.renderTile(t);
+  }
+
+  /// After worker 0's last tile: the others have at most a tile or two left, so spin on the count
+  /// for a while (a sleeping thread's wake-up costs tens of microseconds on this kind of machine)
+  /// before sleeping.
+  void waitForWorkers(int spin_us) {
+    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_us);
+    while (running_.load(std::memory_order_acquire) != 0) {
+      if (std::chrono::steady_clock::now() > spin_until) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        done_.wait(lock, [this] { return running_.load(std::memory_order_acquire) == 0; });
+        return;
+      }
+      _mm_pause();
+    }
+  }
+  static constexpr int kTailSpinUs = 500;
+
   void workerLoop(int index) {
-    _mm_setcsr(_mm_getcsr() | 0x8040);  // flush-to-zero and denormals-are-zero in every worker
+    _mm_setcsr(_mm_getcsr() | kFlushDenormals);  // flush-to-zero and denormals-are-zero in every worker
     uint64_t seen = 0;
     for (;;) {
       {
@@ -193,11 +233,10 @@ class ThreadedFrameRenderer final : public FrameRenderer {
         seen = generation_;
         if (quit_) return;
       }
-      TileWorker& w = *workers_[size_t(index)];
-      for (int t = next_tile_.fetch_add(1); t < tile_count_; t = next_tile_.fetch_add(1)) w.renderTile(t);
+      renderTiles(*workers_[size_t(index)]);
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (--running_ == 0) done_.notify_one();
+        if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) done_.notify_one();
       }
     }
   }
@@ -224,7 +263,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   uint64_t generation_ = 0;
-  int running_ = 0;
+  std::atomic<int> running_{0};  ///< helper threads still rendering this frame's tiles
   bool quit_ = false;
   std::mutex pending_mutex_;
   std::shared_ptr<const Catalog> pending_catalog_;

@@ -65,6 +65,11 @@ struct RenderOptions {
   /// a time (light_bounds_batch.h) instead of one field at a time (bench row `uber scalar
   /// gather`). The same lanes, lists and bits.
   bool transposed_gather = true;
+  /// The thread that calls render is worker 0 (in the kernels' floating-point mode while it
+  /// renders) and spins briefly for the others at the end, so a frame wakes one thread fewer and
+  /// does not sleep through its end (bench row `uber caller waits`). Off: every worker has a
+  /// thread of its own and the caller sleeps until they finish. The same bits.
+  bool caller_renders = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;

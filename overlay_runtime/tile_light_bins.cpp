@@ -11,10 +11,13 @@ namespace {
 
 int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-/// The tiles [tx0, tx1] x [ty0, ty1] that may overlap f's rectangle (exact bounds of the
-/// overlapsRect predicate before the frame-edge clip; callers re-check each tile).
-bool tileRange(const FrameLight& f, int tiles_x, int tiles_y, int* tx0, int* ty0, int* tx1, int* ty1) {
+/// The tiles [tx0, tx1] x [ty0, ty1] whose in-frame pixel rectangles f's rectangle overlaps
+/// (FrameLight::overlapsRect): each tile of the range does, since a rectangle that starts inside
+/// the frame meets every tile its bounds span, clipped or not.
+bool tileRange(const FrameLight& f, int width, int height, int tiles_x, int tiles_y, int* tx0, int* ty0, int* tx1,
+               int* ty1) {
   if (f.rect_x1 <= f.rect_x0 || f.rect_y1 <= f.rect_y0) return false;
+  if (f.rect_x0 >= width || f.rect_y0 >= height || f.rect_x1 <= 0 || f.rect_y1 <= 0) return false;
   const int t = int(TS_TILE_SIZE);
   *tx0 = std::max(0, floorDiv(f.rect_x0, t));
   *ty0 = std::max(0, floorDiv(f.rect_y0, t));
@@ -35,33 +38,45 @@ void TileLightBins::build(const FrameSetup& setup, int width, int height, bool b
   by_index_.resize(n);
   inputs_.resize(bounds_inputs ? n : 0);
   traits_.resize(bounds_inputs ? n : 0);
-  // Two passes in frame order (count, then place): each bin keeps frame order.
-  for (int pass = 0; pass < 2; ++pass) {
-    uint32_t g = 0;
-    for (const std::vector<FrameLight>& list : setup.lights)
-      for (const FrameLight& f : list) {
-        const uint32_t index = g++;
-        if (pass == 0) {
-          by_index_[index] = &f;
-          if (bounds_inputs) traits_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
-        }
-        int tx0, ty0, tx1, ty1;
-        if (!tileRange(f, tiles_x_, tiles_y_, &tx0, &ty0, &tx1, &ty1)) continue;
-        for (int ty = ty0; ty <= ty1; ++ty)
-          for (int tx = tx0; tx <= tx1; ++tx) {
-            const int x0 = tx * t, y0 = ty * t;
-            if (!f.overlapsRect(x0, y0, std::min(x0 + t, width), std::min(y0 + t, height))) continue;
-            const size_t tile = size_t(ty) * size_t(tiles_x_) + size_t(tx);
-            if (pass == 0)
-              ++offsets_[tile + 1];
-            else
-              index_[cursor_[tile]++] = index;
-          }
+  ranges_.resize(n);
+  // Count: each light adds 1 to a run of tiles in each row of its range, as a difference at the
+  // run's two ends (one row of tiles_x + 1 per tile row), then a prefix sum along the rows.
+  const size_t row = size_t(tiles_x_) + 1;
+  row_counts_.assign(size_t(tiles_y_) * row, 0);
+  uint32_t g = 0;
+  for (const std::vector<FrameLight>& list : setup.lights)
+    for (const FrameLight& f : list) {
+      const uint32_t index = g++;
+      by_index_[index] = &f;
+      if (bounds_inputs) traits_[index] = LightBoundsBatch::inputOf(f, &inputs_[index]);
+      int tx0, ty0, tx1, ty1;
+      TileRange& r = ranges_[index];
+      if (!tileRange(f, width, height, tiles_x_, tiles_y_, &tx0, &ty0, &tx1, &ty1)) {
+        r = TileRange{1, 1, 0, 0};  // empty
+        continue;
       }
-    if (pass == 0) {
-      for (size_t i = 0; i < tiles; ++i) offsets_[i + 1] += offsets_[i];
-      index_.resize(offsets_[tiles]);
-      cursor_.assign(offsets_.begin(), offsets_.end() - 1);
+      r = TileRange{uint16_t(tx0), uint16_t(ty0), uint16_t(tx1), uint16_t(ty1)};
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        ++row_counts_[size_t(ty) * row + size_t(tx0)];
+        --row_counts_[size_t(ty) * row + size_t(tx1) + 1];
+      }
+    }
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    int32_t run = 0;
+    for (int tx = 0; tx < tiles_x_; ++tx) {
+      run += row_counts_[size_t(ty) * row + size_t(tx)];
+      const size_t tile = size_t(ty) * size_t(tiles_x_) + size_t(tx);
+      offsets_[tile + 1] = offsets_[tile] + uint32_t(run);
+    }
+  }
+  index_.resize(offsets_[tiles]);
+  cursor_.assign(offsets_.begin(), offsets_.end() - 1);
+  // Place, in frame order, so each bin keeps frame order.
+  for (uint32_t i = 0; i < uint32_t(n); ++i) {
+    const TileRange r = ranges_[i];
+    for (int ty = r.ty0; ty <= r.ty1; ++ty) {
+      uint32_t* cursor = cursor_.data() + size_t(ty) * size_t(tiles_x_);
+      for (int tx = r.tx0; tx <= r.tx1; ++tx) index_[cursor[tx]++] = i;
     }
   }
 }

@@ -36,6 +36,11 @@ class TileLightBins {
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<uint32_t> offsets_;  ///< tiles + 1 offsets into index_
   std::vector<uint32_t> cursor_;   ///< fill position per tile (build scratch)
+  struct TileRange {
+    uint16_t tx0, ty0, tx1, ty1;  ///< inclusive; tx0 > tx1: no tile
+  };
+  std::vector<TileRange> ranges_;     ///< per frame light: the tiles its rectangle meets (build scratch)
+  std::vector<int32_t> row_counts_;   ///< per tile row, tiles_x + 1 count differences (build scratch)
   std::vector<uint32_t> index_;    ///< every bin's frame indices, bin after bin
   std::vector<const FrameLight*> by_index_;
   std::vector<LightBoundsBatch::Input> inputs_;

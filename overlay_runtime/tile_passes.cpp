@@ -248,7 +248,10 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     }
   }
   const PermutationKey key = canonicalize(classifySubtile(sc, sum, opt.specular_sg));
-  if (pass & TS_PASS_FIRST) ++key_counts_[keyIndex(key)];  // per subtile, not per light pass
+  if (pass & TS_PASS_FIRST) {  // per subtile, not per light pass
+    uint64_t& count = key_counts_[keyIndex(key)];
+    if (count++ == 0) keys_seen_.push_back(keyIndex(key));
+  }
   stats_.subtile_light_refs += cursor;
   stats_.max_subtile_lights = std::max<uint64_t>(stats_.max_subtile_lights, cursor);
   out->subtile = s;

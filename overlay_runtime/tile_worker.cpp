@@ -25,7 +25,9 @@ void TileWorker::beginFrame(const FrameContext& ctx) {
   bounds_batch_.reserve(total);
   bounds_batch_.transposed_gather = ctx.options->transposed_gather;
   bounds_kept_.reserve(total);
-  std::fill(key_counts_.begin(), key_counts_.end(), 0);
+  for (const uint32_t k : keys_seen_) key_counts_[k] = 0;
+  keys_seen_.clear();
+  keys_seen_.reserve(std::min<size_t>(kKeySpace, size_t(ctx.tiles_x) * size_t(ctx.tiles_y) * 8));
   stats_ = FrameStats{};
   counters_ = ts_KernelCounters{};
   *store_.tables() = ctx.setup->tables;

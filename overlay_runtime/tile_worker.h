@@ -42,7 +42,10 @@ class TileWorker {
   /// Folds the kernel's counters into stats(); call once after the frame's last tile.
   void endFrame();
   FrameStats& stats() { return stats_; }
+  /// Subtiles per canonical key this frame (indexed by key bits: kKeySpace entries).
   const std::vector<uint64_t>& keyCounts() const { return key_counts_; }
+  /// The keys whose count is not 0, in the order they first appeared this frame.
+  const std::vector<uint32_t>& keysSeen() const { return keys_seen_; }
 
  private:
   void dmaIn(int x0, int y0);
@@ -98,6 +101,8 @@ class TileWorker {
   std::vector<uint8_t> bounds_kept_;           // their verdicts (the bin's, or a pass's run)
   std::vector<uint32_t> gathered_;             // a subtile's kept lights (tile_list_ indices)
   std::vector<uint64_t> key_counts_;           // subtiles per canonical key (indexed by bits)
+  std::vector<uint32_t> keys_seen_;            // the non-zero entries of key_counts_: a frame
+                                               // clears and reports those, not all kKeySpace
   ts_KernelCounters counters_{};
   ts_TileOrigin origin_{};       // the current tile's position origin (kernel_abi.h)
   glm::dvec3 origin_d_{0.0};     // ... in double, to rebase its lights and planes

@@ -1,6 +1,8 @@
 // tests/test_hard_cases.cpp — SHADING_REFERENCE §5 hard cases of the surface and BRDF (uber vs reference).
 #include <cmath>
 
+#include <immintrin.h>
+
 #include <catch2/catch.hpp>
 
 #include "master_shader/shading_constants.h"
@@ -278,7 +280,10 @@ TEST_CASE("hard case 8: N.H = 0 (pow(0, n)) and translucency power edges are fin
     }
 }
 
-TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and match the reference", "[hard-case]") {
+namespace {
+
+/// Hard case 11's frame: a highlight tail, a radiance and an attenuation in the float denormal range.
+GBuffer denormalCaseGBuffer(LightList* out) {
   PlaneSceneParams p;
   p.width = 64;
   p.height = 48;
@@ -293,6 +298,15 @@ TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and
   // A radiance in the float denormal range, and a light whose radius ends just beyond the plane.
   l.lights.push_back(makePointLight({0.0, 0.0, 1.0}, {1e-39, 1e-39, 1e-39}, 1.0, 10.0));
   l.lights.push_back(makePointLight({-1.0, 0.5, 3.0}, {1, 1, 1}, 1e-30, 3.0001));
+  *out = l;
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and match the reference", "[hard-case]") {
+  LightList l;
+  const GBuffer g = denormalCaseGBuffer(&l);
   const Rendered r = renderBoth(g, l);
   checkClose(r);
   int64_t tail = 0, mismatched = 0;
@@ -306,4 +320,22 @@ TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and
   INFO(tail << " pixels below the floor");
   CHECK(tail > 100);
   CHECK(mismatched == 0);
+}
+
+TEST_CASE("hard case 11 renders the same bits and counts on the calling thread as on a worker thread, and the caller gets its own MXCSR back", "[hard-case]") {
+  LightList l;
+  const GBuffer g = denormalCaseGBuffer(&l);
+  const unsigned csr = _mm_getcsr();
+  _mm_setcsr(csr & ~0x8040u);  // the caller computes with denormals (FTZ and DAZ off)
+  RenderOptions caller, helper;
+  caller.workers = helper.workers = 1;
+  helper.caller_renders = false;  // the one worker is a thread of its own, in the kernels' mode
+  FrameStats cs, hs;
+  const HdrImage a = renderUber(g, l, caller, &cs), b = renderUber(g, l, helper, &hs);
+  const unsigned after = _mm_getcsr();
+  _mm_setcsr(csr);
+  CHECK((after & 0x8040u) == 0);
+  CHECK(differingPixels(a, b) == 0);
+  CHECK(cs.lit_light_pixels == hs.lit_light_pixels);
+  CHECK(cs.light_quads_att_skipped == hs.light_quads_att_skipped);
 }

@@ -254,7 +254,7 @@ TEST_CASE("uber images are identical with 1 and 2 workers", "[pipeline]") {
   }
 }
 
-TEST_CASE("uber renders the same frame twice by one renderer identically", "[pipeline]") {
+TEST_CASE("uber renders the same frame twice by one renderer identically, with the same per-key counts", "[pipeline]") {
   for (const Case& sc : scenes()) {
     DYNAMIC_SECTION(sc.name) {
       std::string err;
@@ -270,6 +270,11 @@ TEST_CASE("uber renders the same frame twice by one renderer identically", "[pip
       INFO("first difference: " << firstDifference(a, b));
       CHECK(differingPixels(a, b) == 0);
       CHECK(sa.lit_light_pixels == sb.lit_light_pixels);
+      // The per-key subtile counts restart each frame (only the keys a frame saw are cleared).
+      CHECK(sa.subtiles_per_key == sb.subtiles_per_key);
+      uint64_t subtiles = 0;
+      for (const auto& [key, count] : sb.subtiles_per_key) subtiles += count;
+      CHECK(subtiles == sb.subtiles);
     }
   }
 }
