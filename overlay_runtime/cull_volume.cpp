@@ -2,31 +2,65 @@
 #include "overlay_runtime/cull_volume.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+
+#include <immintrin.h>
 
 namespace tileshade {
 
 namespace {
 
+// The float after f toward -infinity / +infinity (std::nextafter's value, without the library
+// call; f is neither NaN nor the infinity it moves toward).
+float nextDown(float f) {
+  uint32_t b = std::bit_cast<uint32_t>(f);
+  b = f > 0.0f ? b - 1u : f == 0.0f ? 0x80000001u : b + 1u;
+  return std::bit_cast<float>(b);
+}
+float nextUp(float f) {
+  uint32_t b = std::bit_cast<uint32_t>(f);
+  b = f < 0.0f ? b - 1u : f == 0.0f ? 1u : b + 1u;
+  return std::bit_cast<float>(b);
+}
+
 // Rounds a double to the nearest float no greater (down) / no smaller (up) than it.
 float roundDown(double v) {
-  float f = float(v);
-  if (double(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
+  const float f = float(v);
+  return double(f) > v ? nextDown(f) : f;
 }
 float roundUp(double v) {
-  float f = float(v);
-  if (double(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
+  const float f = float(v);
+  return double(f) < v ? nextUp(f) : f;
 }
 
 bool regionFinite(const RegionBounds& r);  // below, with the other finiteness helpers
 
-double maxCornerDistance2(const glm::dvec3 (&c)[8], const glm::dvec3& p) {
-  double m = 0.0;
-  for (const glm::dvec3& q : c) m = std::max(m, glm::dot(q - p, q - p));
-  return m;
+// The eight corners in structure-of-arrays form, two 4-lane vectors per axis (corner k in lane
+// k & 3 of vector k >> 2), for the bounding sphere's searches.
+struct CornerLanes {
+  __m256d x[2], y[2], z[2];
+};
+
+double horizontalMax(__m256d v) {
+  const __m128d m = _mm_max_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  return _mm_cvtsd_f64(_mm_max_sd(m, _mm_unpackhi_pd(m, m)));
+}
+double horizontalMin(__m256d v) {
+  const __m128d m = _mm_min_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  return _mm_cvtsd_f64(_mm_min_sd(m, _mm_unpackhi_pd(m, m)));
+}
+
+// max over the corners of |c_k - p|^2.
+double maxCornerDistance2(const CornerLanes& c, const glm::dvec3& p) {
+  __m256d m[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m256d dx = _mm256_sub_pd(c.x[h], _mm256_set1_pd(p.x)), dy = _mm256_sub_pd(c.y[h], _mm256_set1_pd(p.y)),
+                  dz = _mm256_sub_pd(c.z[h], _mm256_set1_pd(p.z));
+    m[h] = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
+  }
+  return horizontalMax(_mm256_max_pd(m[0], m[1]));
 }
 
 }  // namespace
@@ -45,17 +79,42 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   const double Z[2] = {double(zmin) / kDepth24Scale, double(zmax) / kDepth24Scale};
 
   RegionBounds rb;
-  glm::dvec3 c[8];
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  glm::dvec3 centroid(0.0);
-  for (int k = 0; k < 8; ++k) {
-    const glm::dvec4 h = inv * glm::dvec4(X[k & 1], Y[(k >> 1) & 1], Z[(k >> 2) & 1], 1.0);
-    c[k] = glm::dvec3(h) / h.w;
-    rb.corners[k] = glm::vec3(c[k]);
-    lo = glm::min(lo, c[k]);
-    hi = glm::max(hi, c[k]);
-    centroid += c[k] * 0.125;
+  // inv * (X, Y, Z, 1) is linear in each coordinate: per component, corner k's value is
+  // (x term + y term) + z term, eight corners in two 4-lane vectors (corners 0-3 at zmin, 4-7 at
+  // zmax; lane k & 3: bit 0 x1, bit 1 y1).
+  __m256d comp[4][2];
+  for (int r = 0; r < 4; ++r) {
+    const double x0t = inv[0][r] * X[0], x1t = inv[0][r] * X[1], y0t = inv[1][r] * Y[0], y1t = inv[1][r] * Y[1];
+    const __m256d xy = _mm256_add_pd(_mm256_set_pd(x1t, x0t, x1t, x0t), _mm256_set_pd(y1t, y1t, y0t, y0t));
+    comp[r][0] = _mm256_add_pd(xy, _mm256_set1_pd(inv[2][r] * Z[0] + inv[3][r]));
+    comp[r][1] = _mm256_add_pd(xy, _mm256_set1_pd(inv[2][r] * Z[1] + inv[3][r]));
   }
+  CornerLanes lanes;
+  for (int h = 0; h < 2; ++h) {
+    const __m256d iw = _mm256_div_pd(_mm256_set1_pd(1.0), comp[3][h]);
+    lanes.x[h] = _mm256_mul_pd(comp[0][h], iw);
+    lanes.y[h] = _mm256_mul_pd(comp[1][h], iw);
+    lanes.z[h] = _mm256_mul_pd(comp[2][h], iw);
+  }
+  alignas(32) double cx[8], cy[8], cz[8];
+  for (int h = 0; h < 2; ++h) {
+    _mm256_store_pd(cx + 4 * h, lanes.x[h]);
+    _mm256_store_pd(cy + 4 * h, lanes.y[h]);
+    _mm256_store_pd(cz + 4 * h, lanes.z[h]);
+  }
+  for (int k = 0; k < 8; ++k) rb.corners[k] = glm::vec3(float(cx[k]), float(cy[k]), float(cz[k]));
+  // NaN corners (a degenerate camera) leave a NaN or a partial extent: regionFinite, or the
+  // NaN corners themselves, then keep every light.
+  auto minOf = [](const __m256d (&v)[2]) { return horizontalMin(_mm256_min_pd(v[0], v[1])); };
+  auto maxOf = [](const __m256d (&v)[2]) { return horizontalMax(_mm256_max_pd(v[0], v[1])); };
+  auto quarterSum = [](__m256d v) {  // (v0 + v1 + v2 + v3) / 4
+    const __m128d s2 = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+    return _mm_cvtsd_f64(_mm_add_sd(s2, _mm_unpackhi_pd(s2, s2))) * 0.25;
+  };
+  const glm::dvec3 lo(minOf(lanes.x), minOf(lanes.y), minOf(lanes.z)), hi(maxOf(lanes.x), maxOf(lanes.y), maxOf(lanes.z));
+  const glm::dvec3 near_c(quarterSum(lanes.x[0]), quarterSum(lanes.y[0]), quarterSum(lanes.z[0]));
+  const glm::dvec3 far_c(quarterSum(lanes.x[1]), quarterSum(lanes.y[1]), quarterSum(lanes.z[1]));
+  const glm::dvec3 centroid = (near_c + far_c) * 0.5;
   rb.aabb_min = glm::vec3(roundDown(lo.x), roundDown(lo.y), roundDown(lo.z));
   rb.aabb_max = glm::vec3(roundUp(hi.x), roundUp(hi.y), roundUp(hi.z));
 
@@ -74,7 +133,7 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   for (int i = 0; i < 6; ++i) {
     glm::dvec4 p = raw[i] * s;
     const double len = glm::length(glm::dvec3(p));
-    if (len > 0.0 && std::isfinite(len)) p /= len;
+    if (len > 0.0 && std::isfinite(len)) p *= 1.0 / len;
     // The centroid fixes the sign wherever it is clearly off the plane (not for a flat slice's
     // near/far planes, which pass through it: those keep the orientation from the w sign).
     const double dc = glm::dot(glm::dvec3(p), centroid) + p.w;
@@ -85,29 +144,27 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   // Bounding sphere: the best of the AABB centre and points on the near-face-centre to
   // far-face-centre segment (where the minimal sphere of a frustum slice lies); radius measured
   // from the float centre to the double corners and rounded up, so it bounds the exact corners.
-  glm::dvec3 near_c(0.0), far_c(0.0);
-  for (int k = 0; k < 4; ++k) {
-    near_c += c[k] * 0.25;
-    far_c += c[k + 4] * 0.25;
-  }
   glm::dvec3 best = (lo + hi) * 0.5;
-  double best_r2 = maxCornerDistance2(c, best);
+  double best_r2 = maxCornerDistance2(lanes, best);
   // Along p(t) = near_c + t d, |c_k - p(t)|^2 = a_k + b_k t + |d|^2 t^2: the squared max distance
   // is a common parabola plus the upper envelope of eight lines, convex in t, so a golden-section
-  // search on that form finds its minimum (one evaluation of 8 multiply-adds per step, no
-  // division). Any centre gives a valid sphere; this one is near-minimal.
+  // search on that form finds its minimum (one evaluation of 8 multiply-adds per step, in two
+  // 4-lane vectors, no division). Any centre gives a valid sphere; this one is near-minimal.
   const glm::dvec3 d = far_c - near_c;
   const double d2 = glm::dot(d, d);
-  double a[8], b[8];
-  for (int k = 0; k < 8; ++k) {
-    const glm::dvec3 e = c[k] - near_c;
-    a[k] = glm::dot(e, e);
-    b[k] = -2.0 * glm::dot(e, d);
+  __m256d a[2], b[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m256d ex = _mm256_sub_pd(lanes.x[h], _mm256_set1_pd(near_c.x)),
+                  ey = _mm256_sub_pd(lanes.y[h], _mm256_set1_pd(near_c.y)),
+                  ez = _mm256_sub_pd(lanes.z[h], _mm256_set1_pd(near_c.z));
+    a[h] = _mm256_fmadd_pd(ez, ez, _mm256_fmadd_pd(ey, ey, _mm256_mul_pd(ex, ex)));
+    const __m256d ed = _mm256_fmadd_pd(ez, _mm256_set1_pd(d.z),
+                                       _mm256_fmadd_pd(ey, _mm256_set1_pd(d.y), _mm256_mul_pd(ex, _mm256_set1_pd(d.x))));
+    b[h] = _mm256_mul_pd(_mm256_set1_pd(-2.0), ed);
   }
   auto envelope = [&](double t) {
-    double m = a[0] + b[0] * t;
-    for (int k = 1; k < 8; ++k) m = std::max(m, a[k] + b[k] * t);
-    return m + d2 * t * t;
+    const __m256d tv = _mm256_set1_pd(t);
+    return horizontalMax(_mm256_max_pd(_mm256_fmadd_pd(b[0], tv, a[0]), _mm256_fmadd_pd(b[1], tv, a[1]))) + d2 * t * t;
   };
   constexpr double kGolden = 0.6180339887498949;  // (sqrt(5) - 1) / 2
   double ta = 0.0, tb = 1.0, t1 = 1.0 - kGolden, t2 = kGolden;
@@ -124,9 +181,9 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
     }
   }
   const glm::dvec3 cand = near_c + d * (0.5 * (ta + tb));
-  if (maxCornerDistance2(c, cand) < best_r2) best = cand;
+  if (maxCornerDistance2(lanes, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
-  rb.radius = roundUp(std::sqrt(maxCornerDistance2(c, glm::dvec3(rb.center))));
+  rb.radius = roundUp(std::sqrt(maxCornerDistance2(lanes, glm::dvec3(rb.center))));
   rb.inputs_finite = regionFinite(rb) ? 1 : 0;
   // Exactly separatedAlong's former per-test maximum (same order, so NaN corners give the same).
   auto l1_of = [](const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };

@@ -221,6 +221,22 @@ TEST_CASE("lightTouchesRegion keeps every light type with a NaN centre", "[cull]
   }
 }
 
+// (makeCameraRelative refuses such a camera; regionBounds' vector extents must still not cull.)
+TEST_CASE("regionBounds of a camera with a NaN matrix entry keeps every light", "[cull]") {
+  const View v = makeView(false);
+  const Rect q{640, 320, 704, 384, depthAt(v, 5.0), depthAt(v, 8.0)};
+  const FrameLight far_light = pointLight(glm::vec3(1e5f, 1e5f, 1e5f), 1.0f);
+  REQUIRE_FALSE(lightTouchesRegion(far_light, bounds(v, q)));  // culled by the sound camera
+  for (int col = 0; col < 4; ++col)
+    for (int row = 0; row < 4; ++row) {
+      CameraRelative rel = v.rel;
+      rel.ndc_to_relative[col][row] = std::numeric_limits<double>::quiet_NaN();
+      INFO("entry " << col << "," << row);
+      const RegionBounds rb = regionBounds(rel, kW, kH, q.x0, q.y0, q.x1, q.y1, q.zmin, q.zmax);
+      CHECK(lightTouchesRegion(far_light, rb));
+    }
+}
+
 TEST_CASE("clipPlaneCoverage classifications hold at every sample", "[cull]") {
   const View v = makeView(false);
   Rng rng(77);
