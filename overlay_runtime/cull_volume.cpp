@@ -103,8 +103,15 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
     _mm256_store_pd(cz + 4 * h, lanes.z[h]);
   }
   for (int k = 0; k < 8; ++k) rb.corners[k] = glm::vec3(float(cx[k]), float(cy[k]), float(cz[k]));
-  // NaN corners (a degenerate camera) leave a NaN or a partial extent: regionFinite, or the
-  // NaN corners themselves, then keep every light.
+  // A NaN corner (a degenerate camera) can leave the lanes' minima and maxima finite without the
+  // other corners (vector min and max return their second operand on NaN): such a region is
+  // marked not finite below, so every light is kept.
+  bool corner_nan = false;
+  for (int h = 0; h < 2; ++h) {
+    const __m256d unordered = _mm256_or_pd(_mm256_cmp_pd(lanes.x[h], lanes.y[h], _CMP_UNORD_Q),
+                                           _mm256_cmp_pd(lanes.z[h], lanes.z[h], _CMP_UNORD_Q));
+    corner_nan |= _mm256_movemask_pd(unordered) != 0;
+  }
   auto minOf = [](const __m256d (&v)[2]) { return horizontalMin(_mm256_min_pd(v[0], v[1])); };
   auto maxOf = [](const __m256d (&v)[2]) { return horizontalMax(_mm256_max_pd(v[0], v[1])); };
   auto quarterSum = [](__m256d v) {  // (v0 + v1 + v2 + v3) / 4
@@ -133,7 +140,12 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   for (int i = 0; i < 6; ++i) {
     glm::dvec4 p = raw[i] * s;
     const double len = glm::length(glm::dvec3(p));
-    if (len > 0.0 && std::isfinite(len)) p *= 1.0 / len;
+    // One division; a subnormal length (no DAZ on the setup's thread) divides, where 1 / len
+    // would overflow.
+    if (len >= std::numeric_limits<double>::min() && std::isfinite(len))
+      p *= 1.0 / len;
+    else if (len > 0.0 && std::isfinite(len))
+      p /= len;
     // The centroid fixes the sign wherever it is clearly off the plane (not for a flat slice's
     // near/far planes, which pass through it: those keep the orientation from the w sign).
     const double dc = glm::dot(glm::dvec3(p), centroid) + p.w;
@@ -184,7 +196,7 @@ RegionBounds regionBounds(const CameraRelative& camera, int width, int height, i
   if (maxCornerDistance2(lanes, cand) < best_r2) best = cand;
   rb.center = glm::vec3(best);
   rb.radius = roundUp(std::sqrt(maxCornerDistance2(lanes, glm::dvec3(rb.center))));
-  rb.inputs_finite = regionFinite(rb) ? 1 : 0;
+  rb.inputs_finite = !corner_nan && regionFinite(rb) ? 1 : 0;
   // Exactly separatedAlong's former per-test maximum (same order, so NaN corners give the same).
   auto l1_of = [](const glm::vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
   float kmax = l1_of(rb.corners[0]);

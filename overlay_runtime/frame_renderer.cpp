@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include <cpuid.h>
 #include <immintrin.h>
 
 #include "overlay_runtime/frame_recording.h"
@@ -127,10 +128,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     }
     wake_.notify_all();
     if (options_.caller_renders) {
-      {
-        const KernelFloatMode mode;  // this thread is worker 0, in the kernels' floating-point mode
-        renderTiles(*workers_[0]);
-      }
+      renderCallerTiles();  // this thread is worker 0
       waitForWorkers(kTailSpinUs);
     } else {
       waitForWorkers(0);
@@ -191,16 +189,41 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     catalog_generation_ = generation;
   }
 
-  static constexpr unsigned kFlushDenormals = 0x8040;  ///< MXCSR flush-to-zero and denormals-are-zero
+  /// The kernels' MXCSR on every worker, whatever the thread had: round to nearest, every
+  /// exception masked, flush-to-zero and denormals-are-zero.
+  static constexpr unsigned kKernelMxcsr = 0x9FC0;
 
-  /// Flush-to-zero and denormals-are-zero on the calling thread while it lives; its own mode after.
+  /// The kernels' MXCSR on the calling thread while it lives; the thread's own mode after.
   struct KernelFloatMode {
     const unsigned saved = _mm_getcsr();
-    KernelFloatMode() { _mm_setcsr(saved | kFlushDenormals); }
+    KernelFloatMode() { _mm_setcsr(kKernelMxcsr); }
     ~KernelFloatMode() { _mm_setcsr(saved); }
     KernelFloatMode(const KernelFloatMode&) = delete;
     KernelFloatMode& operator=(const KernelFloatMode&) = delete;
   };
+
+  /// The caller's share of the tiles. Worker 0's overlay cache may hold code another calling
+  /// thread loaded in an earlier frame, so a new caller first executes a serialising instruction
+  /// (the cross-modifying-code rule; the cache's own load serialises only the thread that loads).
+  /// If a tile throws, the other workers are drained before the exception leaves, so none still
+  /// writes into the caller's frame.
+  void renderCallerTiles() {
+    const std::thread::id self = std::this_thread::get_id();
+    if (self != last_caller_) {
+      unsigned a, b, c, d;
+      __cpuid(0, a, b, c, d);
+      (void)a, (void)b, (void)c, (void)d;
+      last_caller_ = self;
+    }
+    const KernelFloatMode mode;
+    try {
+      renderTiles(*workers_[0]);
+    } catch (...) {
+      next_tile_.store(tile_count_);
+      waitForWorkers(0);
+      throw;
+    }
+  }
 
   /// Takes tiles by atomic increment until none is left.
   void renderTiles(TileWorker& w) {
@@ -224,7 +247,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   static constexpr int kTailSpinUs = 500;
 
   void workerLoop(int index) {
-    _mm_setcsr(_mm_getcsr() | kFlushDenormals);  // flush-to-zero and denormals-are-zero in every worker
+    _mm_setcsr(kKernelMxcsr);  // not the creating thread's mode: every worker computes alike
     uint64_t seen = 0;
     for (;;) {
       {
@@ -259,6 +282,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   TileLightBins bins_;  ///< per-frame light bins (storage reused across frames)
   FrameSetup setup_;     ///< this frame's lights and constants (light lists reused across frames)
   std::atomic<int> next_tile_{0};
+  std::thread::id last_caller_;  ///< the thread that last rendered worker 0's tiles
   int tile_count_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_, done_;

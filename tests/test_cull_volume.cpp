@@ -237,6 +237,36 @@ TEST_CASE("regionBounds of a camera with a NaN matrix entry keeps every light", 
     }
 }
 
+TEST_CASE("regionBounds marked finite holds every corner, whatever overflow or NaN the camera gives some corners", "[cull]") {
+  // Matrices with entries near the double range: some corners overflow to inf, inf - inf gives
+  // NaN at others. A region marked finite must still bound every corner it reports.
+  Rng rng(23);
+  const double big = std::numeric_limits<double>::max();
+  const double values[] = {0.0, 1.0, -1.0, 0.5, big, -big, 1e300, -1e300, 1e-310};
+  int finite_regions = 0, not_finite = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    CameraRelative rel;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) rel.ndc_to_relative[c][r] = values[uniInt(rng, 0, 8)];
+    rel.relative_to_ndc = glm::dmat4(1.0);
+    const RegionBounds rb = regionBounds(rel, kW, kH, 100, 50, 164, 114, 1000u, 9000000u);
+    if (rb.inputs_finite != 1) {
+      ++not_finite;
+      continue;
+    }
+    ++finite_regions;
+    INFO("trial " << trial);
+    for (const glm::vec3& k : rb.corners)
+      for (int a = 0; a < 3; ++a) {
+        REQUIRE(std::isfinite(k[a]));
+        REQUIRE(k[a] >= rb.aabb_min[a]);
+        REQUIRE(k[a] <= rb.aabb_max[a]);
+      }
+  }
+  CHECK(finite_regions > 100);  // both kinds occur
+  CHECK(not_finite > 100);
+}
+
 TEST_CASE("clipPlaneCoverage classifications hold at every sample", "[cull]") {
   const View v = makeView(false);
   Rng rng(77);

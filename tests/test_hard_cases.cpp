@@ -325,16 +325,27 @@ TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and
 TEST_CASE("hard case 11 renders the same bits and counts on the calling thread as on a worker thread, and the caller gets its own MXCSR back", "[hard-case]") {
   LightList l;
   const GBuffer g = denormalCaseGBuffer(&l);
-  const unsigned csr = _mm_getcsr();
-  _mm_setcsr(csr & ~0x8040u);  // the caller computes with denormals (FTZ and DAZ off)
+  // The caller computes with denormals (FTZ and DAZ off) and rounds toward zero: the kernels on
+  // its thread must still run in their own mode, and give the caller its mode back.
+  const unsigned callers = (_mm_getcsr() & ~0x8040u & ~0x6000u) | 0x6000u;
+  struct CallerMode {
+    const unsigned saved = _mm_getcsr();
+    explicit CallerMode(unsigned m) { _mm_setcsr(m); }
+    ~CallerMode() { _mm_setcsr(saved); }
+  };
   RenderOptions caller, helper;
   caller.workers = helper.workers = 1;
   helper.caller_renders = false;  // the one worker is a thread of its own, in the kernels' mode
   FrameStats cs, hs;
-  const HdrImage a = renderUber(g, l, caller, &cs), b = renderUber(g, l, helper, &hs);
-  const unsigned after = _mm_getcsr();
-  _mm_setcsr(csr);
-  CHECK((after & 0x8040u) == 0);
+  HdrImage a;
+  unsigned after = 0;
+  {
+    const CallerMode mode(callers);
+    a = renderUber(g, l, caller, &cs);
+    after = _mm_getcsr();
+  }
+  const HdrImage b = renderUber(g, l, helper, &hs);
+  CHECK((after & ~0x3Fu) == (callers & ~0x3Fu));  // the control bits (not the sticky exception flags)
   CHECK(differingPixels(a, b) == 0);
   CHECK(cs.lit_light_pixels == hs.lit_light_pixels);
   CHECK(cs.light_quads_att_skipped == hs.light_quads_att_skipped);

@@ -254,6 +254,21 @@ TEST_CASE("uber images are identical with 1 and 2 workers", "[pipeline]") {
   }
 }
 
+TEST_CASE("uber images are identical with the calling thread as worker 0 and with every worker a thread of its own", "[pipeline]") {
+  for (const Case& sc : scenes()) {
+    DYNAMIC_SECTION(sc.name) {
+      RenderOptions a, b;
+      a.workers = b.workers = 2;
+      b.caller_renders = false;
+      FrameStats as, bs;
+      requireIdentical(*sc.scene, a, b, &as, &bs);
+      CHECK(as.workers == 2);
+      CHECK(bs.workers == 2);
+      CHECK(as.subtiles_per_key == bs.subtiles_per_key);
+    }
+  }
+}
+
 TEST_CASE("uber renders the same frame twice by one renderer identically, with the same per-key counts", "[pipeline]") {
   for (const Case& sc : scenes()) {
     DYNAMIC_SECTION(sc.name) {
