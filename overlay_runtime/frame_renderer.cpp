@@ -82,6 +82,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   bool renderView(const GBufferView& gbuffer, const LightList& lights, const HdrImageView& out, FrameStats* stats,
                   std::string* err) override {
     const auto t0 = std::chrono::steady_clock::now();
+    const ScopedMxcsr setup_mode(kSetupMxcsr);
     if (out.width != gbuffer.width || out.height != gbuffer.height) {
       *err = "the output is " + std::to_string(out.width) + "x" + std::to_string(out.height) + " but the G-buffer is " +
              std::to_string(gbuffer.width) + "x" + std::to_string(gbuffer.height);
@@ -192,14 +193,18 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   /// The kernels' MXCSR on every worker, whatever the thread had: round to nearest, every
   /// exception masked, flush-to-zero and denormals-are-zero.
   static constexpr unsigned kKernelMxcsr = 0x9FC0;
+  /// The frame's setup on the calling thread (the double-precision light conversion and bounds):
+  /// the default mode (round to nearest, every exception masked, no flushing), whatever the
+  /// caller's, so the image does not depend on the thread that asks for it.
+  static constexpr unsigned kSetupMxcsr = 0x1F80;
 
-  /// The kernels' MXCSR on the calling thread while it lives; the thread's own mode after.
-  struct KernelFloatMode {
+  /// An MXCSR on the calling thread while it lives; the thread's own mode after.
+  struct ScopedMxcsr {
     const unsigned saved = _mm_getcsr();
-    KernelFloatMode() { _mm_setcsr(kKernelMxcsr); }
-    ~KernelFloatMode() { _mm_setcsr(saved); }
-    KernelFloatMode(const KernelFloatMode&) = delete;
-    KernelFloatMode& operator=(const KernelFloatMode&) = delete;
+    explicit ScopedMxcsr(unsigned mode) { _mm_setcsr(mode); }
+    ~ScopedMxcsr() { _mm_setcsr(saved); }
+    ScopedMxcsr(const ScopedMxcsr&) = delete;
+    ScopedMxcsr& operator=(const ScopedMxcsr&) = delete;
   };
 
   /// The caller's share of the tiles. Worker 0's overlay cache may hold code another calling
@@ -215,7 +220,7 @@ class ThreadedFrameRenderer final : public FrameRenderer {
       (void)a, (void)b, (void)c, (void)d;
       last_caller_ = self;
     }
-    const KernelFloatMode mode;
+    const ScopedMxcsr mode(kKernelMxcsr);
     try {
       renderTiles(*workers_[0]);
     } catch (...) {

@@ -322,7 +322,7 @@ TEST_CASE("hard case 11: denormal-range lobes and attenuations flush to zero and
   CHECK(mismatched == 0);
 }
 
-TEST_CASE("hard case 11 renders the same bits and counts on the calling thread as on a worker thread, and the caller gets its own MXCSR back", "[hard-case]") {
+TEST_CASE("hard case 11 renders the same bits and counts whatever the calling thread's MXCSR, on it as on a worker thread, and the caller gets its own MXCSR back", "[hard-case]") {
   LightList l;
   const GBuffer g = denormalCaseGBuffer(&l);
   // The caller computes with denormals (FTZ and DAZ off) and rounds toward zero: the kernels on
@@ -344,9 +344,10 @@ TEST_CASE("hard case 11 renders the same bits and counts on the calling thread a
     a = renderUber(g, l, caller, &cs);
     after = _mm_getcsr();
   }
-  const HdrImage b = renderUber(g, l, helper, &hs);
+  const HdrImage b = renderUber(g, l, helper, &hs), c = renderUber(g, l, caller);  // c: in the default mode
   CHECK((after & ~0x3Fu) == (callers & ~0x3Fu));  // the control bits (not the sticky exception flags)
   CHECK(differingPixels(a, b) == 0);
+  CHECK(differingPixels(a, c) == 0);
   CHECK(cs.lit_light_pixels == hs.lit_light_pixels);
   CHECK(cs.light_quads_att_skipped == hs.light_quads_att_skipped);
 }

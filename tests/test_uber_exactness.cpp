@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <immintrin.h>
+
 #include "tests/pipeline_helpers.h"
 #include "tests/support/synthetic_scene.h"
 
@@ -267,6 +269,27 @@ TEST_CASE("uber images are identical with the calling thread as worker 0 and wit
       CHECK(as.subtiles_per_key == bs.subtiles_per_key);
     }
   }
+}
+
+TEST_CASE("uber images do not depend on the calling thread's rounding mode or denormal flags", "[pipeline]") {
+  // The frame's setup (double-precision light conversion, float rounding of positions and
+  // bounds) runs on the calling thread: it must not take the caller's MXCSR.
+  const Scene s = makeDefaultScene(DefaultSceneParams{320, 180, 512, 3});
+  RenderOptions o;
+  o.workers = 2;
+  FrameStats base_stats, odd_stats;
+  const HdrImage base = renderUber(s.gbuffer, s.lights, o, &base_stats);
+  const unsigned saved = _mm_getcsr();
+  _mm_setcsr((saved & ~0x6000u) | 0x6000u);  // round toward zero
+  std::string err;
+  std::unique_ptr<FrameRenderer> r = FrameRenderer::create(o, &err);
+  HdrImage odd;
+  const bool ok = r && r->render(s.gbuffer, s.lights, &odd, &odd_stats, &err);
+  _mm_setcsr(saved);
+  REQUIRE(ok);
+  INFO("first difference: " << firstDifference(base, odd));
+  CHECK(differingPixels(base, odd) == 0);
+  CHECK(base_stats.tile_light_refs == odd_stats.tile_light_refs);
 }
 
 TEST_CASE("uber renders the same frame twice by one renderer identically, with the same per-key counts", "[pipeline]") {
