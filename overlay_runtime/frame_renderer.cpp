@@ -13,6 +13,7 @@
 
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
+#include "overlay_runtime/scoped_mxcsr.h"
 #include "overlay_runtime/tile_worker.h"
 #include "scene/worker_count.h"
 
@@ -198,14 +199,6 @@ class ThreadedFrameRenderer final : public FrameRenderer {
   /// caller's, so the image does not depend on the thread that asks for it.
   static constexpr unsigned kSetupMxcsr = 0x1F80;
 
-  /// An MXCSR on the calling thread while it lives; the thread's own mode after.
-  struct ScopedMxcsr {
-    const unsigned saved = _mm_getcsr();
-    explicit ScopedMxcsr(unsigned mode) { _mm_setcsr(mode); }
-    ~ScopedMxcsr() { _mm_setcsr(saved); }
-    ScopedMxcsr(const ScopedMxcsr&) = delete;
-    ScopedMxcsr& operator=(const ScopedMxcsr&) = delete;
-  };
 
   /// The caller's share of the tiles. Worker 0's overlay cache may hold code another calling
   /// thread loaded in an earlier frame, so a new caller first executes a serialising instruction
@@ -235,9 +228,9 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     for (int t = next_tile_.fetch_add(1); t < tile_count_; t = next_tile_.fetch_add(1)) w.renderTile(t);
   }
 
-  /// After worker 0's last tile: the others have at most a tile or two left, so spin on the count
-  /// for a while (a sleeping thread's wake-up costs tens of microseconds on this kind of machine)
-  /// before sleeping.
+  /// Until every helper thread has finished the frame's tiles. After worker 0's last tile the
+  /// others have at most a tile or two left, so the caller spins on the count for `spin_us` (a
+  /// sleeping thread's wake-up costs tens of microseconds on this kind of machine) before sleeping.
   void waitForWorkers(int spin_us) {
     const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_us);
     while (running_.load(std::memory_order_acquire) != 0) {

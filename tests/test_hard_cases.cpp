@@ -1,11 +1,10 @@
 // tests/test_hard_cases.cpp — SHADING_REFERENCE §5 hard cases of the surface and BRDF (uber vs reference).
 #include <cmath>
 
-#include <immintrin.h>
-
 #include <catch2/catch.hpp>
 
 #include "master_shader/shading_constants.h"
+#include "overlay_runtime/scoped_mxcsr.h"
 #include "tests/pipeline_helpers.h"
 
 using namespace tileshade;
@@ -327,12 +326,7 @@ TEST_CASE("hard case 11 renders the same bits and counts whatever the calling th
   const GBuffer g = denormalCaseGBuffer(&l);
   // The caller computes with denormals (FTZ and DAZ off) and rounds toward zero: the kernels on
   // its thread must still run in their own mode, and give the caller its mode back.
-  const unsigned callers = (_mm_getcsr() & ~0x8040u & ~0x6000u) | 0x6000u;
-  struct CallerMode {
-    const unsigned saved = _mm_getcsr();
-    explicit CallerMode(unsigned m) { _mm_setcsr(m); }
-    ~CallerMode() { _mm_setcsr(saved); }
-  };
+  const unsigned callers = (_mm_getcsr() & ~kMxcsrFlushDenormals) | kMxcsrRoundTowardZero;
   RenderOptions caller, helper;
   caller.workers = helper.workers = 1;
   helper.caller_renders = false;  // the one worker is a thread of its own, in the kernels' mode
@@ -340,7 +334,7 @@ TEST_CASE("hard case 11 renders the same bits and counts whatever the calling th
   HdrImage a;
   unsigned after = 0;
   {
-    const CallerMode mode(callers);
+    const ScopedMxcsr mode(callers);
     a = renderUber(g, l, caller, &cs);
     after = _mm_getcsr();
   }

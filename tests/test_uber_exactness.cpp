@@ -5,8 +5,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <immintrin.h>
-
+#include "overlay_runtime/scoped_mxcsr.h"
 #include "tests/pipeline_helpers.h"
 #include "tests/support/synthetic_scene.h"
 
@@ -279,13 +278,14 @@ TEST_CASE("uber images do not depend on the calling thread's rounding mode or de
   o.workers = 2;
   FrameStats base_stats, odd_stats;
   const HdrImage base = renderUber(s.gbuffer, s.lights, o, &base_stats);
-  const unsigned saved = _mm_getcsr();
-  _mm_setcsr((saved & ~0x6000u) | 0x6000u);  // round toward zero
   std::string err;
-  std::unique_ptr<FrameRenderer> r = FrameRenderer::create(o, &err);
   HdrImage odd;
-  const bool ok = r && r->render(s.gbuffer, s.lights, &odd, &odd_stats, &err);
-  _mm_setcsr(saved);
+  bool ok = false;
+  {
+    const ScopedMxcsr round_toward_zero(_mm_getcsr() | kMxcsrRoundTowardZero);
+    std::unique_ptr<FrameRenderer> r = FrameRenderer::create(o, &err);
+    ok = r && r->render(s.gbuffer, s.lights, &odd, &odd_stats, &err);
+  }
   REQUIRE(ok);
   INFO("first difference: " << firstDifference(base, odd));
   CHECK(differingPixels(base, odd) == 0);
