@@ -97,7 +97,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
       "bins), before the workers start; not a phase. Phase columns: each phase timer (render_stats.def) summed over\n"
       "workers and frames, as a share of all of them; fixed: every phase but shading. busy ms: median over the\n"
       "frames of the phases' time per worker (their sum over workers / workers); gap ms: median of the\n"
-      "frame's time outside the setup and that mean (dispatch, idle workers at the end, untimed work). px!=1st: pixels\n"
+      "frame's time outside the setup and that mean (dispatch, idle workers at the end, work between tiles). px!=1st: pixels\n"
       "differing from the first row (expected 0).\n");
   return true;
 }

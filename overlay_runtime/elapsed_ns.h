@@ -8,8 +8,10 @@ namespace tileshade {
 
 using Clock = std::chrono::steady_clock;
 
-inline uint64_t nsSince(Clock::time_point t0) {
-  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+inline uint64_t nsBetween(Clock::time_point t0, Clock::time_point t1) {
+  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
 }
+
+inline uint64_t nsSince(Clock::time_point t0) { return nsBetween(t0, Clock::now()); }
 
 }  // namespace tileshade

@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <cstring>
 
-#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/subtile_classifier.h"
 #include "overlay_runtime/subtile_cull.h"
 #include "overlay_runtime/tile_worker.h"
@@ -38,9 +37,8 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
   auto load = [&](size_t c) {
     if (loaded == c) return;
     loaded = c;
-    const auto t0 = Clock::now();
     copyRun(nullptr, c == 0 ? 0 : chunk_ends_[c - 1], chunk_ends_[c]);
-    stats_.light_dma_ns += nsSince(t0);
+    endSpan(&FrameStats::light_dma_ns);  // since the tile cull: the passes' ends and the copy
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
   // by key, so one loaded permutation serves every subtile of its kind before the next is needed.
@@ -128,8 +126,7 @@ void TileWorker::shadeSubtilePasses() {
     size_t b = 0;
     do {  // at least one run: a subtile that keeps no light still gets its ambient pass
       const size_t e = runEnd(gathered_.data(), b, kept);
-      const auto t0 = Clock::now();  // the run's lists and copy: the phase light_dma
-      PreparedSubtile run = whole;
+      PreparedSubtile run = whole;  // the run's lists and copy: the phase light_dma
       run.pass = (b == 0 ? TS_PASS_FIRST : 0u) | (e == kept ? TS_PASS_LAST : 0u);
       // The tile-list range this pass culled (--validate-culling re-checks its removed lights):
       // the whole list on the first run, nothing after.
@@ -149,7 +146,7 @@ void TileWorker::shadeSubtilePasses() {
         for (uint32_t i = 0; i < run.count[t]; ++i) list[run.type_first[t] + i] = uint16_t(i);
       }
       copyRun(gathered_.data(), b, e);
-      stats_.light_dma_ns += nsSince(t0);
+      endSpan(&FrameStats::light_dma_ns);
       executeSubtilePass(run);
       b = e;
     } while (b < kept);
@@ -172,7 +169,6 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
                                     uint32_t* gathered) {
   const RenderOptions& opt = *ctx_->options;
   SubtileScan& sc = scans_[s];
-  auto t0 = Clock::now();
   const uint32_t* planes_in[TS_GBUFFER_PLANES];
   for (int p = 0; p < TS_GBUFFER_PLANES; ++p) planes_in[p] = store_.gbufferPlane(p);
   if (pass & TS_PASS_FIRST) ++stats_.subtiles;
@@ -264,8 +260,7 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     out->list_first[t] = list_first[t];
     out->count[t] = sum.count[t];
   }
-  const uint64_t ns = nsSince(t0);
-  stats_.cull_subtile_ns += ns;
+  const uint64_t ns = endSpan(&FrameStats::cull_subtile_ns);
   if (rec) {
     const uint32_t planes = uint32_t(stats_.culled_by_clip_planes - culled_before[0]);
     const uint32_t stencil = uint32_t(stats_.culled_by_stencil - culled_before[1]);
@@ -278,6 +273,7 @@ void TileWorker::prepareSubtilePass(int s, size_t begin, size_t end, uint32_t pa
     rec->lights[kStageNormalCone] += cursor;
     if (pass & TS_PASS_FIRST) rec->key = key.bits;  // as the stats count keys: the first pass's
     rec->cull_ns += uint32_t(std::min<uint64_t>(ns, 0xFFFFFFFFu));
+    restartSpan();
   }
 }
 
@@ -285,7 +281,6 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   const RenderOptions& opt = *ctx_->options;
   const int s = p.subtile;
   const SubtileScan& sc = scans_[s];
-  auto t0 = Clock::now();
   const KernelChoice choice = resolver_->resolve(p.key);
   ts_SubtileJob job{};
   const size_t pix = size_t(s >> 1) * TS_SUBTILE_H * TS_TILE_SIZE + size_t(s & 1) * TS_SUBTILE_W;
@@ -311,15 +306,16 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   const ts_KernelCounters before = counters_;
   choice.entry(&job);
   ++stats_.kernel_calls;
-  const uint64_t ns = nsSince(t0);
-  stats_.shade_ns += ns;
+  const uint64_t ns = endSpan(&FrameStats::shade_ns);
   if (recorder_) {
     recordSubtilePass(p, choice, before, ns);
-    const auto debug_start = Clock::now();
+    restartSpan();
+    const Clock::time_point debug_start = reading_;
     if (recorder_->options().pixel_lights) countPixelLights(p, choice.entry, job);
     if (recorder_->options().validate_culling && recorder_->sampledForValidation(tile_index_, s))
       validateCulling(p, job);
-    debug_ns_ += nsSince(debug_start);
+    restartSpan();
+    debug_ns_ += nsBetween(debug_start, reading_);
   }
 }
 

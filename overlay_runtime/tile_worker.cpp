@@ -6,7 +6,6 @@
 
 #include <immintrin.h>
 
-#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/subtile_classifier.h"
 
 namespace tileshade {
@@ -178,19 +177,20 @@ void TileWorker::renderTile(int index) {
     rec->phase_begin_ns[p] = recorder_->nsSinceOrigin(begin);
     rec->phase_ns[p] = ns;
   };
-
   // Each phase's time is taken once: the frame's timer and the tile's record get the same value.
-  auto timed = [&](int p, uint64_t FrameStats::*timer, Clock::time_point begin) {
-    const uint64_t ns = nsSince(begin);
-    stats_.*timer += ns;
-    if (rec) phase(p, begin, ns);
+  auto timed = [&](int p, uint64_t FrameStats::*timer) {
+    const Clock::time_point begin = reading_;
+    const uint64_t ns = endSpan(timer);
+    if (rec) {
+      phase(p, begin, ns);
+      restartSpan();  // the record's own work is in no phase
+    }
   };
-  auto t0 = Clock::now();
-  const auto tile_start = t0;
+  restartSpan();
+  const Clock::time_point tile_start = reading_;
   dmaIn(x0, y0);
-  timed(kPhaseDmaIn, &FrameStats::dma_in_ns, t0);
+  timed(kPhaseDmaIn, &FrameStats::dma_in_ns);
 
-  t0 = Clock::now();
   const uint32_t* planes[TS_GBUFFER_PLANES];
   for (int p = 0; p < TS_GBUFFER_PLANES; ++p) planes[p] = store_.gbufferPlane(p);
   bool any = false;
@@ -204,9 +204,10 @@ void TileWorker::renderTile(int index) {
     }
     stats_.unknown_material_pixels += scans_[s].unknown_material_pixels;
   }
-  timed(kPhaseScan, &FrameStats::scan_ns, t0);
+  timed(kPhaseScan, &FrameStats::scan_ns);
   if (rec) {
     for (int s = 0; s < 8; ++s) recorder_->subtile(index, s).inside = scans_[s].width > 0 && scans_[s].height > 0;
+    restartSpan();
   }
 
   if (any) {
@@ -218,7 +219,6 @@ void TileWorker::renderTile(int index) {
     ++stats_.tiles_all_sky;
     std::memset(store_.output(), 0, size_t(TS_TILE_SIZE) * TS_TILE_SIZE * 8);
   } else {
-    t0 = Clock::now();
     if (opt.cull == CullMode::None) {
       cullTile(nullptr, 0, 0, 0, 0);
     } else {
@@ -234,32 +234,36 @@ void TileWorker::renderTile(int index) {
       bounds_batch_.assign(tile_list_.data(), tile_list_.size());
     stats_.tile_light_refs += tile_list_.size();
     stats_.max_tile_lights = std::max<uint64_t>(stats_.max_tile_lights, tile_list_.size());
-    timed(kPhaseCullTile, &FrameStats::cull_tile_ns, t0);
+    timed(kPhaseCullTile, &FrameStats::cull_tile_ns);
     if (rec) {
       rec->lights = uint32_t(tile_list_.size());
       if (recorder_->options().validate_culling)
         for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 1;
+      restartSpan();
     }
-    t0 = Clock::now();
+    const Clock::time_point passes_start = reading_;
     shadePasses(x0, y0);
     if (rec) {
-      phase(kPhaseLightDma, t0, stats_.light_dma_ns - light_dma_before);
-      phase(kPhaseCullSubtile, t0, stats_.cull_subtile_ns - cull_before);
-      phase(kPhaseShade, t0, stats_.shade_ns - shade_before);
+      phase(kPhaseLightDma, passes_start, stats_.light_dma_ns - light_dma_before);
+      phase(kPhaseCullSubtile, passes_start, stats_.cull_subtile_ns - cull_before);
+      phase(kPhaseShade, passes_start, stats_.shade_ns - shade_before);
       if (recorder_->options().validate_culling)
         for (const FrameLight* f : tile_list_) in_tile_[f->file_index] = 0;
+      restartSpan();
     }
   }
 
-  t0 = Clock::now();
   dmaOut(x0, y0);
-  timed(kPhaseDmaOut, &FrameStats::dma_out_ns, t0);
+  const Clock::time_point dma_out_begin = reading_;
+  const uint64_t dma_out_ns = endSpan(&FrameStats::dma_out_ns);
+  const Clock::time_point tile_end = reading_;
   if (rec) {
+    phase(kPhaseDmaOut, dma_out_begin, dma_out_ns);
     rec->phase_ns[kPhaseDebug] = debug_ns_;
     rec->phase_begin_ns[kPhaseDebug] = rec->phase_begin_ns[kPhaseShade];
     rec->worker = worker_index_;
     rec->start_ns = recorder_->nsSinceOrigin(tile_start);
-    rec->end_ns = recorder_->nsSinceOrigin(Clock::now());
+    rec->end_ns = recorder_->nsSinceOrigin(tile_end);
     rec->passes = uint32_t(stats_.tile_passes - passes_before);
     rec->all_sky = !any;
   }

@@ -8,6 +8,7 @@
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
+#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/light_bounds_batch.h"
 #include "overlay_runtime/local_store.h"
 #include "overlay_runtime/render_options.h"
@@ -48,6 +49,17 @@ class TileWorker {
   const std::vector<uint32_t>& keysSeen() const { return keys_seen_; }
 
  private:
+  /// Ends the timed span that began at the last reading: adds its nanoseconds to `timer` and
+  /// returns them; the next span begins at this reading (two phases in a row share one).
+  uint64_t endSpan(uint64_t FrameStats::*timer) {
+    const Clock::time_point end = Clock::now();
+    const uint64_t ns = nsBetween(reading_, end);
+    stats_.*timer += ns;
+    reading_ = end;
+    return ns;
+  }
+  /// Starts a span here: after work that no phase counts (records, debug passes).
+  void restartSpan() { reading_ = Clock::now(); }
   void dmaIn(int x0, int y0);
   void dmaOut(int x0, int y0);
   void cullTile(const RegionBounds* bounds, int x0, int y0, int x1, int y1);
@@ -109,6 +121,7 @@ class TileWorker {
   FrameStats stats_;
   int worker_index_ = 0;
   int tile_index_ = 0;
+  Clock::time_point reading_{};  ///< the phase timers' last clock reading (endSpan)
   uint64_t debug_ns_ = 0;  ///< this tile's debug-pass time
   FrameRecorder* recorder_ = nullptr;
   // Debug passes: an accumulator, removed-light copies and their planes, index lists.

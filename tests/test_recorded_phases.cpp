@@ -1,5 +1,6 @@
 // tests/test_recorded_phases.cpp — the recorder's per-tile phases are the frame's phase timers
-// split by tile: each sums, over the tiles, to its timer exactly (the light copy among them).
+// split by tile: each sums, over the tiles, to its timer exactly (the light copy among them), and
+// each tile's phases fit in its span.
 #include <iterator>
 
 #include <catch2/catch.hpp>
@@ -10,7 +11,7 @@
 
 using namespace tileshade;
 
-TEST_CASE("recording: each tile's phase times add up to the frame's phase timers, the light copy among them", "[recording]") {
+TEST_CASE("recording: each tile's phase times add up to the frame's phase timers, the light copy among them; each tile's phases fit in its span", "[recording]") {
   // Every timer of render_stats.def, in its order: the recorder's phases before kPhaseDebug.
   const uint64_t FrameStats::*const timers[] = {
 #define RENDER_COUNTER(Name, Desc)
@@ -39,5 +40,13 @@ TEST_CASE("recording: each tile's phase times add up to the frame's phase timers
     INFO("phase " << tilePhaseName(p));
     CHECK(sum == stats.*timers[p]);
     CHECK(sum > 0);
+  }
+  // A tile's phases lie inside its span, which lies inside the frame.
+  for (const TileRecord& t : rec.tiles()) {
+    uint64_t phases = 0;
+    for (int p = 0; p < kPhaseDebug; ++p) phases += t.phase_ns[p];
+    CHECK(t.end_ns >= t.start_ns);
+    CHECK(phases <= t.end_ns - t.start_ns);
+    CHECK(double(t.end_ns) <= stats.frame_seconds * 1e9);
   }
 }
