@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "overlay_runtime/kernel_resolver.h"
@@ -43,7 +44,8 @@ struct Job {
   ts_KernelCounters counters{};
   ts_SubtileJob job{};
   uint32_t lights = 0;
-  explicit Job(PermutationKey key) : st(makeSyntheticSubtile(key, 0)), job(syntheticSubtileJob(st)) {
+  explicit Job(PermutationKey key) : Job(makeSyntheticSubtile(key, 0)) {}
+  explicit Job(SyntheticSubtile subtile) : st(std::move(subtile)), job(syntheticSubtileJob(st)) {
     for (int t = 0; t < TS_LIGHT_TYPES; ++t) lights += job.count[t];
     job.accum = accum.data();
     job.out_rgba = out.data();
@@ -106,10 +108,29 @@ void runFeatureCostBench(bool quick) {
     std::printf("%-40s %6u %10.0f %+10.0f %11.1f %10.0f %+10.0f %10.2fx\n", r.name.c_str(), j.lights, cu, cu - base_u,
                 cu / std::max(1u, j.lights), cs, cs - base_s, cs / cu);
   }
+  // The light loop alone: the difference between 257 copies of one point light and 1, each
+  // reaching every pixel, per shaded (light, quad) pair.
+  constexpr uint32_t kCopies = 256;
+  PermutationKey spec = base;
+  spec.set(Feature::DiffuseOnlyLights, false);
+  spec.set(Feature::SpecularLights, true);
+  spec.set(Feature::SpecularAlbedo, true);
+  for (const auto& [name, key] : {std::pair<const char*, PermutationKey>{"diffuse point", base},
+                                  std::pair<const char*, PermutationKey>{"specular point", spec}}) {
+    Job one(makeLightLoopSubtile(key, 1)), many(makeLightLoopSubtile(key, kCopies + 1));
+    const double pairs = double(kCopies) * TS_QUADS_PER_SUBTILE;
+    const double cu = (nsPerCall(uber, many.job, calls / 10, reps) - nsPerCall(uber, one.job, calls, reps)) * ghz / pairs;
+    const double cs = (nsPerCall(stat, many.job, calls / 10, reps) - nsPerCall(stat, one.job, calls, reps)) * ghz / pairs;
+    std::printf("%-40s %6u %10s %10s %11.1f %10s %10s %10.2fx\n", (std::string("per shaded light-quad, ") + name).c_str(),
+                kCopies, "-", "-", cu, "-", "-", cs / cu);
+  }
   ghz = std::max(ghz, measureCoreGhz());  // the clock again after the rows (best of both)
   std::printf("clock after the rows: %.2f GHz\n", ghz);
   std::printf("cyc/q: cycles per 4x4 quad per kernel call (all its lights); delta: against the base row. Every\n"
-              "quad of these subtiles holds each material present (the worst case for per-quad branches).\n");
+              "quad of these subtiles holds each material present (the worst case for per-quad branches).\n"
+              "per shaded light-quad rows: cycles per (light, quad) pair of the light loop alone, from 257 copies of one\n"
+              "point light that reaches every pixel less 1 copy (none skipped); static/uber there is the static\n"
+              "übershader's cost per pair over the übershader's.\n");
 }
 
 }  // namespace tileshade::cli

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "overlay_runtime/frame_setup.h"
 #include "scene/camera.h"
@@ -111,6 +112,17 @@ struct Guarded {
 };
 
 }  // namespace
+
+SyntheticSubtile makeLightLoopSubtile(PermutationKey key, uint32_t n) {
+  SyntheticSubtile st = makeSyntheticSubtile(key, 0);
+  ts_Light one = st.lights[TS_LIGHT_POINT].at(0);
+  one.threshold = 0.0f;                                // att = 1 / (bias + d2) > 0 at every pixel
+  one.cull_dist2 = std::numeric_limits<float>::max();  // never skipped by the range test
+  for (int t = 0; t < TS_LIGHT_TYPES; ++t) st.lights[t].clear(), st.lists[t].clear();
+  st.lights[TS_LIGHT_POINT].assign(n, one);
+  for (uint32_t i = 0; i < n; ++i) st.lists[TS_LIGHT_POINT].push_back(uint16_t(i));
+  return st;
+}
 
 ts_SubtileJob syntheticSubtileJob(const SyntheticSubtile& st) {
   ts_SubtileJob job{};

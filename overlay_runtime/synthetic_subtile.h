@@ -26,6 +26,11 @@ struct SyntheticSubtile {
 /// and light placement so that several distinct subtiles of one key can be compared.
 SyntheticSubtile makeSyntheticSubtile(PermutationKey key, uint32_t variant = 0);
 
+/// The subtile of `key` (which has point lights) with its lights replaced by `n` copies of its
+/// first point light, made to reach every pixel (no cut-off radius): every (light, quad) pair of
+/// a quad with a live pixel is shaded and none is skipped. The bench's light-loop rows time it.
+SyntheticSubtile makeLightLoopSubtile(PermutationKey key, uint32_t n);
+
 /// What one kernel call wrote: the subtile's fp16 RGBA (TS_SUBTILE_W x TS_SUBTILE_H pixels at a
 /// row stride of TS_TILE_SIZE), and whether any byte around its output, accumulator or counters
 /// (guard bands of 4 KiB each side) changed: a kernel must write only what the job points at.

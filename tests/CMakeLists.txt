@@ -77,6 +77,7 @@ catch_discover_tests(kernel_tests TEST_PREFIX "kernel: " PROPERTIES TIMEOUT 300)
 # The bench's baseline rows (static übershader, float C++ peer) render the right image.
 add_executable(bench_tests
   test_bench_baselines.cpp
+  test_light_loop_subtile.cpp
 )
 target_link_libraries(bench_tests PRIVATE ts_test_support ts_runtime ts_reference ts_bench_peer)
 catch_discover_tests(bench_tests TEST_PREFIX "bench: " PROPERTIES TIMEOUT 120)
