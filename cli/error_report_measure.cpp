@@ -34,7 +34,7 @@ std::vector<ReportSetting> errorReportSettings() {
   bound(2e-1, 3e-2);
   add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
-  add("no att-skip", "no per-quad skip of lights whose 16 attenuations are 0",
+  add("no att-skip", "no per-quad skip of lights out of range (or outside a spot cone)",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
   add("no diffuse-fast", "no per-quad diffuse-only path",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });

@@ -73,7 +73,7 @@ typedef struct ts_UnpackTables {
 
 /* ts_FrameConstants.options and ts_SubtileJob.options: optimisation switches (all on = default) */
 #define TS_OPT_SKIP_SKY_QUADS 0x1u  /* skip all-sky quads */
-#define TS_OPT_ATT_SKIP 0x2u        /* skip a light for a quad when all 16 attenuations are 0 */
+#define TS_OPT_ATT_SKIP 0x2u        /* skip a light for a quad when no lane is in its range (or spot cone) */
 #define TS_OPT_LUT 0x4u             /* 8-bit unpacking by lookup table (else computed) */
 #define TS_OPT_DIFFUSE_FAST 0x8u    /* per-quad diffuse-only path when no lane needs specular */
 #define TS_OPT_ALL 0xFu

@@ -63,10 +63,10 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     }
   }
 #endif
-  if (TS_SPECIALISE && (job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
-    ++st->att_skipped;
-    return;
-  }
+  /* No second early out on !vany(att > 0) here: that branch waits for the division, and one that
+   * resolves late costs more than the few pairs it skips (the stencil and plane masks, the band
+   * just inside cull_dist2 where att rounds to 0): frame 0.967 without it (docs/performance.md
+   * section 17). Such a pair adds exact zeros (every weight below carries att). */
 
   /* 1 / |lv|; at the surface point (d2 < TS_MIN_LIGHT_DIST2) L := N. */
   const vf inv_d = ts_rsqrt_nonneg(d2); /* d2 finite, >= 0; d2 ~ 0 selects L = N below */
