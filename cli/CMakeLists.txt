@@ -69,6 +69,7 @@ add_executable(tileshade
   bench_baselines.cpp
   bench_fixed_phases.cpp
   bench_feature_cost.cpp
+  bench_divider_floor.cpp
   bench_scaling.cpp
   cmd_error_report.cpp
   cmd_math_accuracy.cpp

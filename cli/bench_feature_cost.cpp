@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/bench_divider_floor.h"
 #include "overlay_runtime/kernel_resolver.h"
 #include "overlay_runtime/synthetic_subtile.h"
 #include "permutations/kernel_isa.h"
@@ -124,13 +125,16 @@ void runFeatureCostBench(bool quick) {
     std::printf("%-40s %6u %10s %10s %11.1f %10s %10s %10.2fx\n", (std::string("per shaded light-quad, ") + name).c_str(),
                 kCopies, "-", "-", cu, "-", "-", cs / cu);
   }
+  std::printf("%-40s %6s %10s %10s %11.1f %10s %10s %10s\n", "floor: its divisions alone", "-", "-", "-",
+              dividerFloorNsPerLightQuad(isa) * ghz, "-", "-", "-");
   ghz = std::max(ghz, measureCoreGhz());  // the clock again after the rows (best of both)
   std::printf("clock after the rows: %.2f GHz\n", ghz);
   std::printf("cyc/q: cycles per 4x4 quad per kernel call (all its lights); delta: against the base row. Every\n"
               "quad of these subtiles holds each material present (the worst case for per-quad branches).\n"
               "per shaded light-quad rows: cycles per (light, quad) pair of the light loop alone, from 257 copies of one\n"
               "point light that reaches every pixel less 1 copy (none skipped); static/uber there is the static\n"
-              "übershader's cost per pair over the übershader's.\n");
+              "übershader's cost per pair over the übershader's. floor: the kernel's two divisions and one square\n"
+              "root of a light-quad alone (16 lanes, eight light-quads at a time: what the divider needs per pair).\n");
 }
 
 }  // namespace tileshade::cli
