@@ -1,6 +1,7 @@
 // cli/bench_feature_cost.cpp — cost per feature per quad: each row's synthetic subtile classifies
 // as a base key plus one feature (overlay_runtime/synthetic_subtile.h); the kernel is called on it
-// repeatedly and its best time per call turned into cycles at the calibrated clock.
+// repeatedly and its best time per call turned into cycles at the calibrated clock. Then the light
+// loop per shaded light-quad (makeLightLoopSubtile) and its divisions' floor (bench_divider_floor.h).
 #include "cli/bench_feature_cost.h"
 
 #include <algorithm>

@@ -121,7 +121,8 @@ int runBench(const Argv& argv) {
       "flush-all, grouping by key on/off, and an overlay-size sweep (table + SVG chart).\n"
       "Recording-cost rows: the frame recorder off and on, interleaved (--recording-only: just those).\n"
       "Baselines, interleaved: the static übershader (every feature everywhere, branch-free), the\n"
-      "übershader, perm and a plain float C++ tiled-deferred peer; cost per feature per quad (cycles).\n"
+      "übershader, perm and a plain float C++ tiled-deferred peer; cost per feature per quad (cycles), the\n"
+      "light loop per shaded light-quad and the floor its divisions set.\n"
       "--scaling: only the lights x resolution table (minutes; --frames defaults to 3 there).\n"
       "--key-sets A,B,...: only catalogs side by side (keys, blobs, kernels, hit rate, frame time).\n"
       "--fixed-phases: only the phase shares with each fixed-phase switch on and off.\n"
@@ -138,7 +139,7 @@ int runBench(const Argv& argv) {
   spec.options.push_back({"perm-only", "", "skip the uber optimisation rows (perm rows only)"});
   spec.options.push_back({"plot", "FILE.svg", "also write the overlay-size sweep chart, SVG (none without it)"});
   spec.options.push_back({"recording-only", "", "only the recording-cost rows (frame recorder off vs on)"});
-  spec.options.push_back({"baselines-only", "", "only the baseline table (static uber, uber, perm, float C++ peer) and the cost per feature"});
+  spec.options.push_back({"baselines-only", "", "only the baseline table (static uber, uber, perm, float C++ peer), the cost per feature and the light-loop rows"});
   spec.options.push_back({"scaling", "", "only the scaling table: lights 256..64k x 360p..4K (frame, culling share, ns per lit light-pixel)"});
   spec.options.push_back({"scaling-max-pixels", "N", "--scaling: skip resolutions above N pixels"});
   spec.options.push_back({"scaling-max-lights", "N", "--scaling: skip light counts above N"});

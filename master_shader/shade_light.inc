@@ -65,8 +65,9 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #endif
   /* No second early out on !vany(att > 0) here: that branch waits for the division, and one that
    * resolves late costs more than the few pairs it skips (the stencil and plane masks, the band
-   * just inside cull_dist2 where att rounds to 0): frame 0.967 without it (docs/performance.md
-   * section 17). Such a pair adds exact zeros (every weight below carries att). */
+   * just inside cull_dist2 where att rounds to 0): frame 0.967 without it when the FP pipes are
+   * shared, ~1.0 when not (docs/performance.md section 17). Such a pair adds exact zeros (every
+   * weight below carries att). */
 
   /* 1 / |lv|; at the surface point (d2 < TS_MIN_LIGHT_DIST2) L := N. */
   const vf inv_d = ts_rsqrt_nonneg(d2); /* d2 finite, >= 0; d2 ~ 0 selects L = N below */
@@ -83,6 +84,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf cd = -vdot3(vsplat(L->axis[0]), vsplat(L->axis[1]), vsplat(L->axis[2]), lx, ly, lz);
     const vf shape = vsaturate(vfma(cd, vsplat(L->spot_scale), vsplat(L->spot_offset)));
     att = att * (shape * shape);
+    /* Outside the cone (or masked by the stencil and planes above) at every lane: skipped. */
     if (TS_SPECIALISE && (job->options & TS_OPT_ATT_SKIP) && !vany(att > vsplat(0.0f))) {
       ++st->att_skipped;
       return;

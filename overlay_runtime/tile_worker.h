@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "overlay_runtime/cull_volume.h"
+#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_setup.h"
 #include "overlay_runtime/kernel_resolver.h"
-#include "overlay_runtime/elapsed_ns.h"
 #include "overlay_runtime/light_bounds_batch.h"
 #include "overlay_runtime/local_store.h"
 #include "overlay_runtime/render_options.h"

@@ -43,7 +43,7 @@ enum class Eviction : uint8_t { LeastRecentlyUsed, FlushAll };
 /// Kernel optimisations RendererOptions::disabled_optimisations switches off, to measure them.
 enum Optimisation : uint32_t {
   kSkipSkyQuads = 1u << 0,     ///< skip all-sky quads
-  kAttenuationSkip = 1u << 1,  ///< skip a light for a quad whose 16 attenuations are all 0
+  kAttenuationSkip = 1u << 1,  ///< skip a light for a quad when no lane is in its range (or its spot cone)
   kUnpackLut = 1u << 2,        ///< 8-bit G-buffer unpacking by lookup table (else computed)
   kDiffuseFast = 1u << 3,      ///< the diffuse-only path of a quad no lane needs specular for
   kNormalConeCull = 1u << 4,   ///< the subtile stage's normal-cone test (the same bits without it)
