@@ -67,14 +67,36 @@ double nsPerCall(ts_KernelEntry entry, const ts_SubtileJob& job, int calls, int 
   return best;
 }
 
+PermutationKey diffuseBaseKey() {
+  PermutationKey base;
+  for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights}) base.set(f, true);
+  return base;
+}
+
+/// Cycles per shaded pair: `copies` + 1 copies of one light against 1 copy (makeLightLoopSubtile).
+double lightQuadCycles(ts_KernelEntry entry, PermutationKey key, uint32_t copies, int calls, int reps, double ghz) {
+  Job one(makeLightLoopSubtile(key, 1)), many(makeLightLoopSubtile(key, copies + 1));
+  const double pairs = double(copies) * TS_QUADS_PER_SUBTILE;
+  return (nsPerCall(entry, many.job, std::max(1, calls / 10), reps) - nsPerCall(entry, one.job, calls, reps)) * ghz / pairs;
+}
 }  // namespace
+
+double diffuseLightQuadCycles() {
+  const double ghz = measureCoreGhz();
+  return lightQuadCycles(uberKernel(bestCpuIsa(), false), diffuseBaseKey(), 256, 20, 20, ghz);
+}
+
+void printMachineMoment(const char* when) {
+  std::printf("machine at the %s: the light loop takes %.1f cycles per shaded diffuse light-quad (about 16 when\n"
+              "this VM's FP pipes are not shared, 25 when they are: docs/performance.md section 1)\n",
+              when, diffuseLightQuadCycles());
+}
 
 void runFeatureCostBench(bool quick) {
   const KernelIsa isa = bestCpuIsa();
   const ts_KernelEntry uber = uberKernel(isa, false), stat = staticUberKernel(isa);
   double ghz = measureCoreGhz();
-  PermutationKey base;
-  for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights}) base.set(f, true);
+  const PermutationKey base = diffuseBaseKey();
   struct Row {
     std::string name;
     std::vector<Feature> add;
@@ -119,10 +141,8 @@ void runFeatureCostBench(bool quick) {
   spec.set(Feature::SpecularAlbedo, true);
   for (const auto& [name, key] : {std::pair<const char*, PermutationKey>{"diffuse point", base},
                                   std::pair<const char*, PermutationKey>{"specular point", spec}}) {
-    Job one(makeLightLoopSubtile(key, 1)), many(makeLightLoopSubtile(key, kCopies + 1));
-    const double pairs = double(kCopies) * TS_QUADS_PER_SUBTILE;
-    const double cu = (nsPerCall(uber, many.job, calls / 10, reps) - nsPerCall(uber, one.job, calls, reps)) * ghz / pairs;
-    const double cs = (nsPerCall(stat, many.job, calls / 10, reps) - nsPerCall(stat, one.job, calls, reps)) * ghz / pairs;
+    const double cu = lightQuadCycles(uber, key, kCopies, calls, reps, ghz);
+    const double cs = lightQuadCycles(stat, key, kCopies, calls, reps, ghz);
     std::printf("%-40s %6u %10s %10s %11.1f %10s %10s %10.2fx\n", (std::string("per shaded light-quad, ") + name).c_str(),
                 kCopies, "-", "-", cu, "-", "-", cs / cu);
   }

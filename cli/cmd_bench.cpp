@@ -157,7 +157,10 @@ int runBench(const Argv& argv) {
     if (!args.getInt("scaling-max-pixels", 1, 1LL << 40, 0, &max_pixels, &err) ||
         !args.getInt("scaling-max-lights", 1, 1LL << 40, 0, &max_lights, &err))
       return fail("bench", err);
+    printMachineMoment("start");
     if (!runScalingBench(frames, max_pixels, max_lights, &err)) return fail("bench", err);
+    std::printf("\n");
+    printMachineMoment("end");
     return 0;
   }
   Scene scene;
@@ -180,22 +183,31 @@ int runBench(const Argv& argv) {
   const KernelIsa* isa = args.has("isa") ? &isa_choice : nullptr;
   std::printf("scene: %s, %zu lights, %d cores, %lld frames per configuration\n", label.c_str(),
               scene.lights.lights.size(), cores, frames);
+  printMachineMoment("start");
+  // The same line after the tables: a run whose two lines differ spans both kinds of moment.
+  auto done = [](int rc) {
+    if (rc == 0) {
+      std::printf("\n");
+      printMachineMoment("end");
+    }
+    return rc;
+  };
   const std::shared_ptr<const Catalog> recording_catalog = have == BenchCatalog::Loaded ? catalog : nullptr;
   if (args.has("compare-scenes")) {
     if (!runSceneComparison(args.get("compare-scenes"), recording_catalog, frames, &err)) return fail("bench", err);
-    return 0;
+    return done(0);
   }
   if (args.has("key-sets")) {
     if (!runKeySetBench(scene, key_set_rows, frames, isa, &err)) return fail("bench", err);
-    return 0;
+    return done(0);
   }
   if (args.has("fixed-phases")) {
     if (!runFixedPhaseBench(scene, recording_catalog, frames, isa, &err)) return fail("bench", err);
-    return 0;
+    return done(0);
   }
   if (args.has("recording-only")) {
     if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
-    return 0;
+    return done(0);
   }
   HdrImage reference;
   ReferenceStats rs;
@@ -206,7 +218,7 @@ int runBench(const Argv& argv) {
   if (args.has("baselines-only")) {
     if (!runBaselineBench(scene, ref_f, recording_catalog, frames, &err)) return fail("bench", err);
     runFeatureCostBench(args.has("quick"));
-    return 0;
+    return done(0);
   }
   if (!args.has("perm-only")) {
     HdrImage reference_sg;
@@ -225,7 +237,7 @@ int runBench(const Argv& argv) {
   if (!runRecordingBench(scene, recording_catalog, frames, &err)) return fail("bench", err);
   if (have != BenchCatalog::Loaded) {
     std::printf("\n%s\n", catalog_note.c_str());
-    return 0;
+    return done(0);
   }
   PermBenchInput pin;
   pin.scene = &scene;
@@ -235,7 +247,7 @@ int runBench(const Argv& argv) {
   pin.frames = frames;
   pin.quick = args.has("quick");
   pin.plot_path = args.get("plot", "");
-  return runPermBench(pin);
+  return done(runPermBench(pin));
 }
 
 }  // namespace tileshade::cli
