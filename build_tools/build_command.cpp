@@ -165,10 +165,11 @@ bool selectKeys(const command_line::Arguments& args, const BuildOptions& o, cons
   std::vector<PermutationKey> unmerged;
   for (const std::string& file : args.all("keys")) {
     std::vector<PermutationKey> keys;
-    if (!readKeysFile(file, &keys, err)) return false;
+    std::vector<uint64_t> uses;
+    if (!readKeysFile(file, &keys, err, &uses)) return false;
     sel->from_file += keys.size();
     addKeys(sel, keys);
-    for (PermutationKey k : keys) addUses(o.modes, std::nullopt, k, 1, &per_mode, &unmerged);
+    for (size_t i = 0; i < keys.size(); ++i) addUses(o.modes, std::nullopt, keys[i], uses[i], &per_mode, &unmerged);
   }
   if (args.has("all")) {
     const std::vector<PermutationKey> all = allCanonicalKeys(o.modes);

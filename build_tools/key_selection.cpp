@@ -34,7 +34,25 @@ bool parseKeyWord(const std::string& word, std::vector<PermutationKey>* out, std
   return true;
 }
 
-bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std::string* err) {
+namespace {
+// A keys-file line's use count: decimal digits only, 1..kMaxKeyUses.
+bool parseUses(const std::string& word, uint64_t* uses, std::string* err) {
+  uint64_t v = 0;
+  bool ok = !word.empty() && word.size() <= 15;
+  for (char c : word) ok &= c >= '0' && c <= '9';
+  if (ok)
+    for (char c : word) v = v * 10 + uint64_t(c - '0');
+  if (!ok || v == 0 || v > kMaxKeyUses) {
+    *err = "bad use count '" + word + "' (a whole number from 1 to " + std::to_string(kMaxKeyUses) + ")";
+    return false;
+  }
+  *uses = v;
+  return true;
+}
+}  // namespace
+
+bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std::string* err,
+                  std::vector<uint64_t>* uses) {
   std::string text;
   if (!readFileBytes(path, 16u << 20, &text, err)) {
     *err = "cannot read keys file " + path + " (" + *err + ")";
@@ -49,12 +67,23 @@ bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std
     ++line_no;
     if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const size_t b = line.find_first_not_of(" \t"), e_ = line.find_last_not_of(" \t\r");
+    std::vector<std::string> words;
+    for (size_t p = line.find_first_not_of(" \t\r"); p != std::string::npos; p = line.find_first_not_of(" \t\r", p)) {
+      const size_t q = std::min(line.find_first_of(" \t\r", p), line.size());
+      words.push_back(line.substr(p, q - p));
+      p = q;
+    }
+    uint64_t count = 1;
     std::string e;
-    if (!parseKeyWord(line.substr(b, e_ - b + 1), out, &e)) {
+    if (words.size() > 2)
+      e = "expected a key and an optional use count, found a third word '" + words[2] + "'";
+    else if (parseKeyWord(words[0], out, &e) && (words.size() < 2 || parseUses(words[1], &count, &e)))
+      e.clear();
+    if (!e.empty()) {
       *err = path + ":" + std::to_string(line_no) + ": " + e;
       return false;
     }
+    if (uses) uses->resize(out->size(), count);
   }
   return true;
 }

@@ -14,7 +14,7 @@ namespace tileshade::build {
 constexpr long long kMaxMergedKeys = 4096;
 
 /// A canonical key of one specular mode's key set and how often it is used (subtiles of the
-/// profiled frames; 1 per line of a keys file).
+/// profiled frames; a keys-file line's count, 1 when it gives none).
 struct KeyUse {
   PermutationKey key;
   uint64_t uses = 1;

@@ -212,6 +212,7 @@ add_executable(build_tests
   test_compile_server.cpp
   test_canonical_code.cpp
   test_key_set_merge.cpp
+  test_keys_file.cpp
   test_max_keys_cli.cpp
 )
 target_link_libraries(build_tests PRIVATE ts_build_tool ts_test_support)

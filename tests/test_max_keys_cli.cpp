@@ -1,6 +1,6 @@
 // tests/test_max_keys_cli.cpp — `tileshade-build build --max-keys N` end to end: bad N refused
 // before anything is written, N at or above the key count changes nothing, N = 1 builds the one
-// superset and key_map.json maps every requested key to it.
+// superset and key_map.json maps every requested key to it; a keys file's use counts decide the merge.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -89,6 +89,34 @@ TEST_CASE("build --max-keys 1 builds the one superset of three keys and maps eac
   // A later build without --max-keys removes the map, which would no longer describe the catalog.
   REQUIRE(buildKeys(dir, dir + "/out", {}).exit_code == 0);
   CHECK_FALSE(fs::exists(dir + "/out/key_map.json"));
+}
+
+TEST_CASE("build --max-keys merges by a keys file's use counts: the rarely used key joins the partner that adds least") {
+  const std::string dir = scratchDir("max-keys-counts");
+  // MatStandard 0x1 | LightPoint 0x40 | DiffuseOnlyLights 0x200 = k0241; + ClipPlanes 0x800 = k0a41;
+  // + Sky 0x4000 = k4241. The base key is used once, the others 100 times each: the base key goes
+  // where it adds least, into Sky's kernel (Sky weighs less than ClipPlanes, features.def).
+  writeText(dir + "/keys.txt",
+            "MatStandard|LightPoint|DiffuseOnlyLights 1\n"
+            "MatStandard|LightPoint|DiffuseOnlyLights|ClipPlanes 100\n"
+            "MatStandard|LightPoint|DiffuseOnlyLights|Sky 100\n");
+  const auto r = buildKeys(dir, dir + "/out", {"--max-keys", "2"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::vector<std::string> expected = {"k0a41.avx2", "k4241.avx2", "k7fff.avx2"};
+  CHECK(catalogStems(dir + "/out") == expected);
+  const auto map = nlohmann::json::parse(readText(dir + "/out/key_map.json"));
+  REQUIRE(map["modes"][0]["keys"].size() == 3);
+  for (const auto& k : map["modes"][0]["keys"]) {
+    INFO(k.dump());
+    if (k["key"] == "k0241") {
+      CHECK(k["uses"] == 1);
+      CHECK(k["served_by"] == "k4241");
+    } else {
+      CHECK(k["uses"] == 100);
+      CHECK(k["served_by"] == k["key"]);
+    }
+  }
 }
 
 }  // namespace tileshade::test
