@@ -58,6 +58,7 @@ bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std
     *err = "cannot read keys file " + path + " (" + *err + ")";
     return false;
   }
+  if (uses) uses->resize(out->size(), 1);
   size_t line_no = 0, start = 0;
   while (start < text.size()) {
     size_t end = text.find('\n', start);

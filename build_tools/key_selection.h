@@ -21,14 +21,16 @@ bool parseKeyWord(const std::string& word, std::vector<PermutationKey>* out, std
 
 /// Reads one key per line (feature names A|B|C, a number, or an id k0241; '#' starts a comment;
 /// blank lines ignored; `uber`, `uber-exact`, `uber-sg` name the übershaders), optionally followed
-/// by how often the key is used (a decimal count, 1 to kMaxKeyUses; 1 when absent), the weight
+/// by how often the key is used (up to 15 decimal digits, 1 to kMaxKeyUses; 1 when absent), the weight
 /// `build --max-keys` merges by (`render --stats`'s `subtiles_per_key` gives such counts). An
 /// unknown name, a bad count or a third word fails with the file and line. `uses`, when not null,
-/// gets each appended key's count.
+/// is made as long as *out, keys already in *out counting 1, and gets each appended key's count.
 bool readKeysFile(const std::string& path, std::vector<PermutationKey>* out, std::string* err,
                   std::vector<uint64_t>* uses = nullptr);
-/// The largest use count a keys-file line may give (2^48: far above any frame's subtiles).
-constexpr uint64_t kMaxKeyUses = uint64_t(1) << 48;
+/// The largest use count a keys-file line may give: 2^32, far above any frame's subtiles, and small
+/// enough that a 16 MiB keys file's counts times the features' weights stay far below 2^64 in the
+/// merge's sums (build_tools/key_set_merge.cpp).
+constexpr uint64_t kMaxKeyUses = uint64_t(1) << 32;
 
 /// Every canonical key whose mode is one of `modes`, ascending.
 std::vector<PermutationKey> allCanonicalKeys(const std::vector<PermutationKey>& modes);

@@ -47,10 +47,10 @@ double dividerFloorNsPerLightQuad(KernelIsa isa) {
     for (int k = 0; k < kChains; ++k)
       for (int j = 0; j < 16; ++j) x[k][j] = 1.0f + 0.01f * float(k * 16 + j);
     const auto t0 = std::chrono::steady_clock::now();
-    if (isa == KernelIsa::Avx512)
-      loopAvx512(x);
-    else
-      loopAvx2(x);
+    switch (isa) {  // no default: a new row of kernel_isas.def needs its loop here (-Wswitch)
+      case KernelIsa::Avx512: loopAvx512(x); break;
+      case KernelIsa::Avx2: loopAvx2(x); break;
+    }
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, ns / double(kIterations * kChains));
   }

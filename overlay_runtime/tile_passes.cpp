@@ -32,13 +32,14 @@ void TileWorker::shadePasses(int tile_x0, int tile_y0) {
     type_end_[t] = size_t(std::partition_point(tile_list_.begin(), tile_list_.end(),
                                                [t](const FrameLight* f) { return f->type <= t; }) -
                           tile_list_.begin());
+  endSpan(&FrameStats::light_dma_ns);  // the list's passes and type runs, whichever path follows
 
   size_t loaded = SIZE_MAX;
   auto load = [&](size_t c) {
     if (loaded == c) return;
     loaded = c;
     copyRun(nullptr, c == 0 ? 0 : chunk_ends_[c - 1], chunk_ends_[c]);
-    endSpan(&FrameStats::light_dma_ns);  // since the tile cull: the passes' ends and the copy
+    endSpan(&FrameStats::light_dma_ns);  // the copy
   };
   // One pass (the usual case): cull and classify all eight subtiles first, then run them grouped
   // by key, so one loaded permutation serves every subtile of its kind before the next is needed.
@@ -309,13 +310,16 @@ void TileWorker::executeSubtilePass(const PreparedSubtile& p) {
   const uint64_t ns = endSpan(&FrameStats::shade_ns);
   if (recorder_) {
     recordSubtilePass(p, choice, before, ns);
-    restartSpan();
-    const Clock::time_point debug_start = reading_;
-    if (recorder_->options().pixel_lights) countPixelLights(p, choice.entry, job);
-    if (recorder_->options().validate_culling && recorder_->sampledForValidation(tile_index_, s))
-      validateCulling(p, job);
-    restartSpan();
-    debug_ns_ += nsBetween(debug_start, reading_);
+    const bool pixel_lights = recorder_->options().pixel_lights;
+    const bool validate = recorder_->options().validate_culling && recorder_->sampledForValidation(tile_index_, s);
+    restartSpan();  // the record's own work is in no phase
+    if (pixel_lights || validate) {  // the debug passes: the tile's debug phase
+      const Clock::time_point debug_start = reading_;
+      if (pixel_lights) countPixelLights(p, choice.entry, job);
+      if (validate) validateCulling(p, job);
+      restartSpan();
+      debug_ns_ += nsBetween(debug_start, reading_);
+    }
   }
 }
 

@@ -31,6 +31,11 @@ TEST_CASE("keys file: a line's optional count is its key's uses, 1 without one, 
   REQUIRE(build::parseKeyWord("MatStandard|LightPoint|DiffuseOnlyLights|ClipPlanes", &expected, &err));
   REQUIRE(build::parseKeyWord("uber", &expected, &err));
   CHECK(keys == expected);
+  // Keys already in the list count 1; the file's keys are appended with theirs.
+  std::vector<PermutationKey> more = {expected[0]};
+  std::vector<uint64_t> more_uses;
+  REQUIRE(build::readKeysFile(dir + "/keys.txt", &more, &err, &more_uses));
+  CHECK(more_uses == std::vector<uint64_t>{1, 12, 40, 1, 7, 7});
   // Without the uses vector the same file reads as before.
   std::vector<PermutationKey> plain;
   REQUIRE(build::readKeysFile(dir + "/keys.txt", &plain, &err));
@@ -45,8 +50,8 @@ TEST_CASE("keys file: a bad count or a third word fails with the file, the line 
     std::vector<PermutationKey> keys;
     std::vector<uint64_t> uses;
     std::string err;
-    INFO(word << ": " << err);
     CHECK_FALSE(build::readKeysFile(dir + "/keys.txt", &keys, &err, &uses));
+    INFO(word << ": " << err);
     CHECK(err.find(dir + "/keys.txt:2: ") != std::string::npos);
     const std::string shown = word == "12 13" ? "'13'" : "'" + word + "'";
     CHECK(err.find(shown) != std::string::npos);

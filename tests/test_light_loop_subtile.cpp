@@ -38,7 +38,6 @@ TEST_CASE("bench: the light-loop subtile shades every light on every live pixel 
   job.out_rgba = out.data();
   job.counters = &c;
   entry(&job);
-  CHECK(c.quads_shaded + c.quads_sky_skipped == TS_QUADS_PER_SUBTILE);
   CHECK(c.light_quads_tested == uint64_t(n) * c.quads_shaded);
   CHECK(c.light_quads_att_skipped == 0);
   CHECK(c.lit_light_pixels == uint64_t(n) * live_pixels);

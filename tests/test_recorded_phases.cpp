@@ -22,11 +22,19 @@ TEST_CASE("recording: each tile's phase times add up to the frame's phase timers
   const Scene s = makeDefaultScene(DefaultSceneParams{320, 200, 3000, 5});
   // Capacity 16: multi-pass tiles, whose light copies interleave with the subtile passes.
   const uint32_t capacity = GENERATE(uint32_t(kDefaultTileLightCapacity), 16u);
-  INFO("tile light capacity " << capacity);
-  FrameRecorder rec(FrameRecorder::Options{});
+  // The pass paths (grouped by key, each subtile's own runs, the tile list's passes) and the
+  // debug passes, whose time is the tile's debug phase and in no other.
+  const int variant = GENERATE(0, 1, 2, 3);
+  INFO("tile light capacity " << capacity << ", variant " << variant);
+  FrameRecorder::Options ro;
+  ro.pixel_lights = ro.validate_culling = variant == 3;
+  ro.validate_rate = 0.1;
+  FrameRecorder rec(ro);
   RenderOptions o;
   o.recorder = &rec;
   o.tile_light_capacity = capacity;
+  o.group_by_key = variant != 1;
+  o.subtile_passes = variant != 2;
   std::string err;
   auto r = FrameRenderer::create(o, &err);
   INFO(err);
@@ -41,12 +49,17 @@ TEST_CASE("recording: each tile's phase times add up to the frame's phase timers
     CHECK(sum == stats.*timers[p]);
     CHECK(sum > 0);
   }
-  // A tile's phases lie inside its span, which lies inside the frame.
+  // A tile's phases lie inside its span, which lies inside the frame; the debug passes' time is
+  // the debug phase's alone.
+  uint64_t debug = 0;
+  for (const TileRecord& t : rec.tiles()) debug += t.phase_ns[kPhaseDebug];
+  CHECK((debug > 0) == (variant == 3));
   for (const TileRecord& t : rec.tiles()) {
     uint64_t phases = 0;
     for (int p = 0; p < kPhaseDebug; ++p) phases += t.phase_ns[p];
     CHECK(t.end_ns >= t.start_ns);
-    CHECK(phases <= t.end_ns - t.start_ns);
+    CHECK(phases + t.phase_ns[kPhaseDebug] <= t.end_ns - t.start_ns);
+    if (variant != 3) CHECK(t.phase_ns[kPhaseDebug] == 0);
     CHECK(double(t.end_ns) <= stats.frame_seconds * 1e9);
   }
 }
