@@ -9,6 +9,7 @@
 #include "cli/bench_feature_cost.h"
 #include "cli/bench_fixed_phases.h"
 #include "cli/bench_key_sets.h"
+#include "cli/bench_measure.h"
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
 #include "cli/bench_scaling.h"
@@ -56,7 +57,9 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   return rows;
 }
 
-/// The reference row and every uber configuration, each measured on its own (warm-up + frames).
+/// The reference row and every uber configuration, interleaved: one cold frame each, then `frames`
+/// rounds of one frame per configuration (bench_measure.h), so the machine's slow moments hit every
+/// row alike.
 bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage& ref_f, const FloatImage& ref_sg_f,
                  long long frames, bool quick, int cores, std::string* errp) {
   std::string& err = *errp;
@@ -67,36 +70,37 @@ bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage&
               rs.seconds * 1e9 * cores / double(std::max<uint64_t>(1, rs.lit_light_pixels)), "", "0", "0");
   std::vector<BenchRow> rows = benchRows(RenderOptions{}, cores);
   if (quick) rows.resize(2);
-  double uber_ms = 0;
-  for (const BenchRow& row : rows) {
-    auto renderer = FrameRenderer::create(row.options, &err);
-    if (!renderer) {
-      std::printf("%-22s skipped: %s\n", row.name.c_str(), err.c_str());
+  std::vector<BenchConfig> configs;
+  for (const BenchRow& row : rows) configs.push_back({row.name, &scene, row.options, 0});
+  std::vector<BenchResult> res;
+  if (!measureInterleaved(configs, frames, &res, &err)) return false;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const BenchRow& row = rows[i];
+    const BenchResult& r = res[i];
+    if (!r.ok()) {
+      std::printf("%-22s skipped: %s\n", row.name.c_str(), r.skipped.c_str());
       continue;
     }
-    HdrImage img;
-    FrameStats fs;
-    std::vector<double> times;
-    renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err);  // warm-up
-    for (long long f = 0; f < frames; ++f) {
-      if (!renderer->render(scene.gbuffer, scene.lights, &img, &fs, &err)) return false;
-      times.push_back(fs.frame_seconds);
-    }
-    const double ms = benchMedian(times) * 1e3;
-    if (row.name == "uber") uber_ms = ms;
+    const double ms = r.medianMs();
+    // vs uber: the median over rounds of the uber row's frame over this row's, both from one round.
+    std::vector<double> per_round;
+    if (res[0].ok())
+      for (size_t f = 0; f < r.ms.size() && f < res[0].ms.size(); ++f) per_round.push_back(res[0].ms[f] / r.ms[f]);
+    const FrameStats& fs = r.steady;
     const double phases = double(fs.phaseNs());
     const double cull_share = phases > 0 ? 100.0 * double(fs.cull_tile_ns + fs.cull_subtile_ns) / phases : 0;
     const int workers = fs.workers;
     const double lit = double(std::max<uint64_t>(1, fs.lit_light_pixels));
     CompareResult cr;
-    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, toFloatImage(img), &cr, &err);
+    compareImages(row.options.specular_sg ? ref_sg_f : ref_f, toFloatImage(r.image), &cr, &err);
     std::printf("%-22s %10.2f %8.1fx %8.2fx %6.1f%% %12llu %9.3f %9.3f %10.2e %10.2e\n", row.name.c_str(), ms,
-                rs.seconds * 1e3 / ms, uber_ms > 0 ? uber_ms / ms : 1.0, cull_share,
-                (unsigned long long)fs.lit_light_pixels, ms * 1e6 * workers / lit, double(fs.shade_ns) / lit,
-                cr.p99_rel, cr.max_rel);
+                rs.seconds * 1e3 / ms, per_round.empty() ? 1.0 : benchMedian(per_round), cull_share,
+                (unsigned long long)fs.lit_light_pixels, ms * 1e6 * workers / lit,
+                r.medianShadeMs() * 1e6 / lit, cr.p99_rel, cr.max_rel);
   }
   std::printf(
-      "\nvs ref / vs uber: speed-up of the median frame against the reference and the default uber row.\n"
+      "\nRows interleaved: one cold frame each, then the frames round-robin. vs ref: speed-up of the median\n"
+      "frame against the reference; vs uber: median over the rounds of the uber row's frame / this row's.\n"
       "cull %%: tile + subtile culling share of the summed phase time. ns/lp/c: frame time x workers\n"
       "per lit light-pixel; shade ns: kernel time (summed over workers) per lit light-pixel. Errors are\n"
       "relative, per channel, over pixels whose reference exceeds %g (sg rows against the sg reference).\n",
