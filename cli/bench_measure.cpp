@@ -17,7 +17,7 @@ double BenchResult::medianShadeMs() const { return benchMedian(shade_ms); }
 double BenchResult::medianOtherMs() const { return benchMedian(other_ms); }
 
 bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frames,
-                        std::vector<BenchResult>* results, std::string* err) {
+                        std::vector<BenchResult>* results, std::string* err, int warm_frames) {
   results->assign(configs.size(), BenchResult{});
   std::vector<std::unique_ptr<FrameRenderer>> renderers(configs.size());
   for (size_t i = 0; i < configs.size(); ++i) {
@@ -30,10 +30,11 @@ bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frame
       if (!renderers[i]) continue;
       BenchResult& r = (*results)[i];
       FrameStats fs;
-      if (!renderers[i]->render(configs[i].scene->gbuffer, configs[i].scene->lights, &r.image, &fs, err)) {
-        *err = configs[i].name + ": " + *err;
-        return false;
-      }
+      for (int w = 0; w <= (round == 0 ? 0 : warm_frames); ++w)  // the last one is timed
+        if (!renderers[i]->render(configs[i].scene->gbuffer, configs[i].scene->lights, &r.image, &fs, err)) {
+          *err = configs[i].name + ": " + *err;
+          return false;
+        }
       if (round == 0) {
         r.cold = fs;
         r.cold_ms = fs.frame_seconds * 1e3;

@@ -34,10 +34,12 @@ struct BenchResult {
 };
 
 /// Creates every renderer, renders one cold frame of each, then `frames` rounds of one frame
-/// per configuration, so slow phases of a shared machine hit all rows alike. Fails only when a
-/// frame fails.
+/// per configuration, so slow phases of a shared machine hit all rows alike. With `warm_frames`
+/// > 0 each configuration renders that many untimed frames before its timed one in every round,
+/// so the timed frame follows its own and not another configuration's (whose data would have
+/// pushed its own out of the caches). Fails only when a frame fails.
 bool measureInterleaved(const std::vector<BenchConfig>& configs, long long frames,
-                        std::vector<BenchResult>* results, std::string* err);
+                        std::vector<BenchResult>* results, std::string* err, int warm_frames = 0);
 
 /// Pixels whose RGBA halves differ bitwise; -1 when the sizes differ.
 long long differingPixels(const HdrImage& a, const HdrImage& b);

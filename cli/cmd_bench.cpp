@@ -73,7 +73,9 @@ bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage&
   std::vector<BenchConfig> configs;
   for (const BenchRow& row : rows) configs.push_back({row.name, &scene, row.options, 0});
   std::vector<BenchResult> res;
-  if (!measureInterleaved(configs, frames, &res, &err)) return false;
+  // One untimed frame before each timed one: a frame of `uber cull none` (or any other row) would
+  // otherwise leave the next row's data out of the caches.
+  if (!measureInterleaved(configs, frames, &res, &err, 1)) return false;
   for (size_t i = 0; i < rows.size(); ++i) {
     const BenchRow& row = rows[i];
     const BenchResult& r = res[i];
@@ -99,8 +101,9 @@ bool runUberRows(const Scene& scene, const ReferenceStats& rs, const FloatImage&
                 r.medianShadeMs() * 1e6 / lit, cr.p99_rel, cr.max_rel);
   }
   std::printf(
-      "\nRows interleaved: one cold frame each, then the frames round-robin. vs ref: speed-up of the median\n"
-      "frame against the reference; vs uber: median over the rounds of the uber row's frame / this row's.\n"
+      "\nRows interleaved: one cold frame each, then rounds of an untimed and a timed frame per row. vs ref:\n"
+      "speed-up of the median frame against the reference; vs uber: median over the rounds of the uber\n"
+      "row's frame / this row's.\n"
       "cull %%: tile + subtile culling share of the summed phase time. ns/lp/c: frame time x workers\n"
       "per lit light-pixel; shade ns: kernel time (summed over workers) per lit light-pixel. Errors are\n"
       "relative, per channel, over pixels whose reference exceeds %g (sg rows against the sg reference).\n",
