@@ -70,6 +70,7 @@ add_executable(tileshade
   bench_fixed_phases.cpp
   bench_feature_cost.cpp
   bench_divider_floor.cpp
+  bench_machine_moment.cpp
   bench_scaling.cpp
   cmd_error_report.cpp
   cmd_math_accuracy.cpp

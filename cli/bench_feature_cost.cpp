@@ -86,11 +86,6 @@ double diffuseLightQuadCycles() {
   return lightQuadCycles(uberKernel(bestCpuIsa(), false), diffuseBaseKey(), 256, 20, 20, ghz);
 }
 
-void printMachineMoment(const char* when) {
-  std::printf("machine at the %s: the light loop takes %.1f cycles per shaded diffuse light-quad (about 16 when\n"
-              "this VM's FP pipes are not shared, 25 when they are: docs/performance.md section 1)\n",
-              when, diffuseLightQuadCycles());
-}
 
 void runFeatureCostBench(bool quick) {
   const KernelIsa isa = bestCpuIsa();

@@ -15,10 +15,8 @@ void runFeatureCostBench(bool quick);
 /// Cycles per shaded (light, quad) pair of the übershader's light loop on a diffuse point light
 /// (the row `per shaded light-quad, diffuse point`), measured in about 0.1 s. On this project's VM
 /// the same code takes about 16 when its FP pipes are not shared and 25 when they are
-/// (docs/performance.md section 1), so `bench` prints it before and after its tables.
+/// (docs/performance.md section 1), so `bench` prints it before and after its tables
+/// (bench_machine_moment.h).
 double diffuseLightQuadCycles();
-
-/// The line `bench` prints with it (`when`: "start" or "end").
-void printMachineMoment(const char* when);
 
 }  // namespace tileshade::cli

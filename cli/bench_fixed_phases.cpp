@@ -51,7 +51,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
       o.catalog = catalog;
     });
   std::vector<BenchResult> res;
-  if (!measureInterleaved(configs, frames, &res, err)) return false;
+  if (!measureInterleaved(configs, frames, &res, err, 1)) return false;
   if (!res[0].ok()) return *err = configs[0].name + ": " + res[0].skipped, false;
 
   std::printf("\nfixed phases (%d workers, %lld interleaved frames after a cold one; shares of the summed phase time)\n",

@@ -9,6 +9,7 @@
 #include "cli/bench_feature_cost.h"
 #include "cli/bench_fixed_phases.h"
 #include "cli/bench_key_sets.h"
+#include "cli/bench_machine_moment.h"
 #include "cli/bench_measure.h"
 #include "cli/bench_perm.h"
 #include "cli/bench_recording.h"
