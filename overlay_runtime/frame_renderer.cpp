@@ -191,14 +191,14 @@ class ThreadedFrameRenderer final : public FrameRenderer {
     catalog_generation_ = generation;
   }
 
-  /// The kernels' MXCSR on every worker, whatever the thread had: round to nearest, every
-  /// exception masked, flush-to-zero and denormals-are-zero.
-  static constexpr unsigned kKernelMxcsr = 0x9FC0;
   /// The frame's setup on the calling thread (the double-precision light conversion and bounds):
   /// the default mode (round to nearest, every exception masked, no flushing), whatever the
   /// caller's, so the image does not depend on the thread that asks for it.
   static constexpr unsigned kSetupMxcsr = 0x1F80;
-
+  /// The kernels' MXCSR on every worker, whatever the thread had: the setup's mode with
+  /// flush-to-zero and denormals-are-zero (0x9FC0).
+  static constexpr unsigned kKernelMxcsr = kSetupMxcsr | kMxcsrFlushDenormals;
+  static_assert(kKernelMxcsr == 0x9FC0u, "round to nearest, exceptions masked, FTZ and DAZ");
 
   /// The caller's share of the tiles. Worker 0's overlay cache may hold code another calling
   /// thread loaded in an earlier frame, so a new caller first executes a serialising instruction
