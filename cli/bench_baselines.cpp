@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <memory>
 
 #include "cli/bench_measure.h"
 #include "cli/bench_peer.h"
@@ -43,7 +44,8 @@ struct BaselineRow {
 bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shared_ptr<const Catalog> catalog,
                       long long frames, std::string* err) {
   std::vector<BaselineRow> rows;
-  auto addRenderer = [&](const std::string& name, RenderOptions o) {
+  auto uber_stats = std::make_shared<FrameStats>();  // the uber row's last frame: its light-loop mix
+  auto addRenderer = [&](const std::string& name, RenderOptions o, std::shared_ptr<FrameStats> keep = nullptr) {
     std::string why;
     auto r = std::shared_ptr<FrameRenderer>(FrameRenderer::create(o, &why).release());
     if (!r) {
@@ -52,9 +54,10 @@ bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shar
     }
     BaselineRow row;
     row.name = name;
-    row.frame = [r, &scene](HdrImage* img, double* ms, double* shade_ms, uint64_t* lit, std::string* e) {
+    row.frame = [r, &scene, keep](HdrImage* img, double* ms, double* shade_ms, uint64_t* lit, std::string* e) {
       FrameStats fs;
       if (!r->render(scene.gbuffer, scene.lights, img, &fs, e)) return false;
+      if (keep) *keep = fs;
       *ms = fs.frame_seconds * 1e3;
       *shade_ms = double(fs.shade_ns) / 1e6;
       *lit = fs.lit_light_pixels;
@@ -65,7 +68,7 @@ bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shar
   RenderOptions stat;
   stat.static_uber = true;
   addRenderer("static uber (branch-free)", stat);
-  addRenderer("uber", RenderOptions{});
+  addRenderer("uber", RenderOptions{}, uber_stats);
   if (catalog) {
     RenderOptions perm;
     perm.mode = RenderMode::Perm;
@@ -116,6 +119,15 @@ bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shar
       "runtime specialisation per quad; peer: per 16x16 tile light list, per pixel per light, float,\n"
       "-O3 -march=native (cli/bench_peer.cpp). shade ms: kernel phase summed over workers. ns/lp/c:\n"
       "median frame x workers per lit light-pixel. Errors against the double reference.\n");
+  // Which pairs the light loop ran, so the per-pair cycles of the cost-per-feature table below
+  // can be weighed against this frame.
+  const FrameStats& u = *uber_stats;
+  const uint64_t shaded = u.light_quads_tested - u.light_quads_att_skipped;
+  std::printf("uber's light loop: %llu (light, quad) pairs tested, %llu shaded past the range and cone tests, %llu\n"
+              "(%.1f%% of the shaded) with the specular lobe\n",
+              (unsigned long long)u.light_quads_tested, (unsigned long long)shaded,
+              (unsigned long long)u.light_quads_specular,
+              100.0 * double(u.light_quads_specular) / double(std::max<uint64_t>(1, shaded)));
   return true;
 }
 

@@ -21,7 +21,7 @@
 extern "C" {
 #endif
 
-#define TS_KERNEL_ABI_VERSION 2u  /* 2: tile-relative positions (ts_TileOrigin) */
+#define TS_KERNEL_ABI_VERSION 3u  /* 2: tile-relative positions (ts_TileOrigin); 3: light_quads_specular */
 
 #define TS_TILE_SIZE 64u     /* pixels per tile side */
 #define TS_SUBTILE_W 32u     /* subtile width in pixels */
@@ -114,6 +114,7 @@ typedef struct ts_KernelCounters {
   uint64_t light_quads_tested;
   uint64_t light_quads_att_skipped;
   uint64_t lit_light_pixels;   /* (pixel, light) pairs with att > 0 after the masks */
+  uint64_t light_quads_specular; /* (light, quad) pairs that evaluated the specular lobe */
 } ts_KernelCounters;
 
 /* ts_SubtileJob.pass */

@@ -5,7 +5,8 @@
 
 typedef struct QuadStats {
   uint64_t tested, att_skipped;
-  uint64_t lit; /* lit (light, pixel) pairs */
+  uint64_t lit;  /* lit (light, pixel) pairs */
+  uint64_t spec; /* pairs that evaluated the specular lobe */
 } QuadStats;
 
 TS_INLINE vf smoothstep_v(vf e0, vf inv_width, vf x) {
@@ -146,6 +147,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
 #endif
   /* No lane facing the light: every specular term is exactly 0 (it carries saturate(N . L)). */
   if (!TS_SPECIALISE || (spec_light && s->any_spec && vany(nl > vsplat(0.0f)))) {
+    ++st->spec;
     TS_UNIT_LIGHT_VECTOR();
     const vf hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
     const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);

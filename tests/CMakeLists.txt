@@ -58,6 +58,7 @@ catch_discover_tests(cull_tests TEST_PREFIX "cull: " PROPERTIES TIMEOUT 120)
 
 # The kernel: its math, its exactness against the übershader, its accuracy against the reference.
 add_executable(kernel_tests
+  test_kernel_counters.cpp
   test_kernel_math.cpp
   test_simd_paths.cpp
 )

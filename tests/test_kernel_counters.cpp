@@ -1,0 +1,71 @@
+// tests/test_kernel_counters.cpp — the kernel's work counters say which (light, quad) pairs ran
+// which part of the light loop: light_quads_specular counts the pairs that evaluated the lobe.
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "overlay_runtime/kernel_resolver.h"
+#include "overlay_runtime/synthetic_subtile.h"
+#include "permutations/kernel_isa.h"
+
+using namespace tileshade;
+
+namespace {
+
+ts_KernelCounters runCounted(ts_KernelEntry entry, const SyntheticSubtile& st) {
+  std::vector<uint16_t> out(TS_TILE_SIZE * TS_SUBTILE_H * 4);
+  std::vector<float> accum(3 * TS_SUBTILE_PIXELS);
+  ts_KernelCounters c{};
+  ts_SubtileJob job = syntheticSubtileJob(st);
+  job.accum = accum.data();
+  job.out_rgba = out.data();
+  job.counters = &c;
+  entry(&job);
+  return c;
+}
+
+PermutationKey specularKey() {
+  PermutationKey k;
+  for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::SpecularLights, Feature::SpecularAlbedo})
+    k.set(f, true);
+  return k;
+}
+
+}  // namespace
+
+TEST_CASE("light_quads_specular: none without specular albedo or with diffuse-only lights; every tested pair in the static übershader", "[kernel]") {
+  const uint32_t n = 5;
+  PermutationKey diffuse;
+  for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::DiffuseOnlyLights}) diffuse.set(f, true);
+  // The specular subtile again, every light marked diffuse-only: the übershader skips its lobe.
+  SyntheticSubtile diffuse_lights = makeLightLoopSubtile(specularKey(), n);
+  for (ts_Light& l : diffuse_lights.lights[TS_LIGHT_POINT]) l.flags |= TS_LIGHT_FLAG_DIFFUSE_ONLY;
+  for (const KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+    if (!cpuSupports(isa)) continue;
+    INFO(isaName(isa));
+    for (const SyntheticSubtile& st : {makeLightLoopSubtile(diffuse, n), diffuse_lights}) {
+      const ts_KernelCounters u = runCounted(uberKernel(isa, false), st);
+      const ts_KernelCounters s = runCounted(staticUberKernel(isa), st);
+      REQUIRE(u.light_quads_tested == uint64_t(n) * u.quads_shaded);
+      CHECK(u.light_quads_specular == 0);
+      CHECK(s.light_quads_specular == s.light_quads_tested);  // it evaluates every lobe, then masks
+    }
+  }
+}
+
+TEST_CASE("light_quads_specular: once per (light, quad) pair with specular lights, in the übershader and its SG form alike", "[kernel]") {
+  const uint32_t n = 6;
+  const SyntheticSubtile one = makeLightLoopSubtile(specularKey(), 1), many = makeLightLoopSubtile(specularKey(), n);
+  for (const KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+    if (!cpuSupports(isa)) continue;
+    for (const bool sg : {false, true}) {
+      INFO(isaName(isa) << (sg ? " sg" : " exact"));
+      const ts_KernelCounters a = runCounted(uberKernel(isa, sg), one), b = runCounted(uberKernel(isa, sg), many);
+      // n copies of one light evaluate the lobe on exactly the quads one copy does, n times each.
+      CHECK(a.light_quads_specular > 0);
+      CHECK(a.light_quads_specular <= a.quads_shaded);
+      CHECK(b.light_quads_specular == uint64_t(n) * a.light_quads_specular);
+      CHECK(b.light_quads_specular <= b.light_quads_tested);
+    }
+  }
+}
