@@ -31,6 +31,7 @@ uint32_t runtimeKernelOptions(uint32_t disabled) {
   if (disabled & kAttenuationSkip) o &= ~TS_OPT_ATT_SKIP;
   if (disabled & kUnpackLut) o &= ~TS_OPT_LUT;
   if (disabled & kDiffuseFast) o &= ~TS_OPT_DIFFUSE_FAST;
+  if (disabled & kLobeSkip) o &= ~TS_OPT_LOBE_SKIP;
   return o;
 }
 
@@ -152,8 +153,7 @@ bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOpt
     *error = "workers must be 0 (one per hardware thread) .. 256 (got " + std::to_string(in.workers) + ")";
     return false;
   }
-  if (in.disabled_optimisations &
-      ~uint32_t(kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast | kNormalConeCull)) {
+  if (in.disabled_optimisations & ~uint32_t(kAllOptimisations)) {
     *error = "disabled_optimisations has unknown bits (" + std::to_string(in.disabled_optimisations) + ")";
     return false;
   }

@@ -124,10 +124,13 @@ bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shar
   const FrameStats& u = *uber_stats;
   const uint64_t shaded = u.light_quads_tested - u.light_quads_att_skipped;
   std::printf("uber's light loop: %llu (light, quad) pairs tested, %llu shaded past the range and cone tests, %llu\n"
-              "(%.1f%% of the shaded) with the specular lobe\n",
+              "(%.1f%% of the shaded) with the specular lobe, of which %llu (%.1f%%) skipped its terms: a lobe of 0 at\n"
+              "every lane (TS_OPT_LOBE_SKIP)\n",
               (unsigned long long)u.light_quads_tested, (unsigned long long)shaded,
               (unsigned long long)u.light_quads_specular,
-              100.0 * double(u.light_quads_specular) / double(std::max<uint64_t>(1, shaded)));
+              100.0 * double(u.light_quads_specular) / double(std::max<uint64_t>(1, shaded)),
+              (unsigned long long)u.light_quads_lobe_skipped,
+              100.0 * double(u.light_quads_lobe_skipped) / double(std::max<uint64_t>(1, u.light_quads_specular)));
   return true;
 }
 

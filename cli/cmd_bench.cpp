@@ -46,6 +46,7 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   add("uber no att-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
   add("uber no lut", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
   add("uber no diffuse-fast", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
+  add("uber no lobe-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LOBE_SKIP; });
   add("uber sg specular", [](RenderOptions& o) { o.specular_sg = true; });
   add("uber cull subtile", [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("uber cull tile", [](RenderOptions& o) { o.cull = CullMode::Tile; });

@@ -38,6 +38,8 @@ std::vector<ReportSetting> errorReportSettings() {
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
   add("no diffuse-fast", "no per-quad diffuse-only path",
       [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
+  add("no lobe-skip", "the specular terms of every pair, also where the lobe is exactly 0 at every lane",
+      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LOBE_SKIP; });
   add("no sky-skip", "all-sky quads shaded", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS; });
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });

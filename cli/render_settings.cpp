@@ -22,7 +22,7 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
-      {"disable", "LIST", "optimisations to switch off: sky-skip, att-skip, lut, diffuse-fast, normal-cone (comma list)"},
+      {"disable", "LIST", "optimisations to switch off: sky-skip, att-skip, lut, diffuse-fast, normal-cone, lobe-skip (comma list)"},
       {"isa", "ISA", "kernel ISA: " + isaNameList() + " (default: the best this CPU runs)"},
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
@@ -76,8 +76,9 @@ bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) 
     else if (item == "lut") *disabled |= api::kUnpackLut;
     else if (item == "diffuse-fast") *disabled |= api::kDiffuseFast;
     else if (item == "normal-cone") *disabled |= api::kNormalConeCull;
+    else if (item == "lobe-skip") *disabled |= api::kLobeSkip;
     else if (!item.empty()) {
-      *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast, normal-cone)";
+      *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast, normal-cone, lobe-skip)";
       return false;
     }
   }

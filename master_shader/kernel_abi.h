@@ -21,7 +21,7 @@
 extern "C" {
 #endif
 
-#define TS_KERNEL_ABI_VERSION 3u  /* 2: tile-relative positions (ts_TileOrigin); 3: light_quads_specular */
+#define TS_KERNEL_ABI_VERSION 3u  /* 2: tile-relative positions (ts_TileOrigin); 3: light_quads_specular, TS_OPT_LOBE_SKIP */
 
 #define TS_TILE_SIZE 64u     /* pixels per tile side */
 #define TS_SUBTILE_W 32u     /* subtile width in pixels */
@@ -76,7 +76,8 @@ typedef struct ts_UnpackTables {
 #define TS_OPT_ATT_SKIP 0x2u        /* skip a light for a quad when no lane is in its range (or spot cone) */
 #define TS_OPT_LUT 0x4u             /* 8-bit unpacking by lookup table (else computed) */
 #define TS_OPT_DIFFUSE_FAST 0x8u    /* per-quad diffuse-only path when no lane needs specular */
-#define TS_OPT_ALL 0xFu
+#define TS_OPT_LOBE_SKIP 0x10u      /* skip a light's specular terms for a quad when its lobe is exactly 0 at every lane */
+#define TS_OPT_ALL 0x1Fu
 
 /* Camera and frame constants. Position reconstruction (docs/formats.md, "Depth"):
  *   t = ((float)depth24 - depth_origin_hi) - depth_origin_lo
@@ -115,6 +116,7 @@ typedef struct ts_KernelCounters {
   uint64_t light_quads_att_skipped;
   uint64_t lit_light_pixels;   /* (pixel, light) pairs with att > 0 after the masks */
   uint64_t light_quads_specular; /* (light, quad) pairs that evaluated the specular lobe */
+  uint64_t light_quads_lobe_skipped; /* ... of those, whose lobe was 0 at every lane (TS_OPT_LOBE_SKIP) */
 } ts_KernelCounters;
 
 /* ts_SubtileJob.pass */

@@ -140,6 +140,17 @@ TS_INLINE vf ts_pow_unit(vf x, vf y) {
   return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
+/* The lobe cut of ts_pow_unit(., y): every x below it (x >= 0) gives exactly 0, because the
+ * exponent t = y log2 x is then below -127 + (rounding), past the -126 where ts_pow_unit returns 0
+ * (TS_LOBE_CUT_T = 127 leaves a margin of 1 in t against the polynomials' ~1e-7 and the
+ * roundings; tests/test_kernel_math.cpp checks the floats below every smoothness byte's cut). */
+#define TS_LOBE_CUT_T 127.0f
+TS_INLINE vf ts_pow_unit_zero_below(vf y) { return ts_exp2(vsplat(-TS_LOBE_CUT_T) / y); }
+
+/* The same for the spherical-Gaussian lobe ts_exp2(k (x - 1)): 1 - T / k (below 0 for small k:
+ * no x then). */
+TS_INLINE vf ts_sg_zero_below(vf k) { return vsplat(1.0f) - vsplat(TS_LOBE_CUT_T) / k; }
+
 /* 1/sqrt(x) for finite x >= 0: bit-trick estimate refined by `steps` Newton steps
  * y' = y (1.5 - 0.5 x y^2) (3 steps: relative error ~1e-7), without special-value guards. x = 0
  * gives a large finite value, so callers that select a fallback for tiny x (the light at the

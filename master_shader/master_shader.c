@@ -39,7 +39,7 @@ static const uint32_t kShadedLightTypes = ((uint32_t)PERM_LIGHT_POINT << TS_LIGH
 __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob* job) {
   const uint32_t stride = job->row_stride;
   uint64_t quads_shaded = 0, quads_sky = 0;
-  QuadStats st = {0, 0, 0, 0};
+  QuadStats st = {0, 0, 0, 0, 0};
   for (uint32_t q = 0; q < TS_QUADS_PER_SUBTILE; ++q) {
     const uint32_t qx = q & 7u, qy = q >> 3;
     const uint32_t off = qy * 4u * stride + qx * 4u;
@@ -93,4 +93,5 @@ __attribute__((visibility("default"))) void TS_KERNEL_ENTRY(const ts_SubtileJob*
   c->light_quads_att_skipped += st.att_skipped;
   c->lit_light_pixels += st.lit;
   c->light_quads_specular += st.spec;
+  c->light_quads_lobe_skipped += st.lobe_skipped;
 }

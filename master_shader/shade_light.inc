@@ -7,6 +7,7 @@ typedef struct QuadStats {
   uint64_t tested, att_skipped;
   uint64_t lit;  /* lit (light, pixel) pairs */
   uint64_t spec; /* pairs that evaluated the specular lobe */
+  uint64_t lobe_skipped; /* ... whose lobe was exactly 0 at every lane */
 } QuadStats;
 
 TS_INLINE vf smoothstep_v(vf e0, vf inv_width, vf x) {
@@ -153,6 +154,16 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     const vf h2 = vdot3(hx, hy, hz, hx, hy, hz);
     const vf inv_h = ts_rsqrt_nonneg(h2); /* h2 ~ 0 is masked off by `on` below */
     const vf x = vsaturate(vdot3(s->nx, s->ny, s->nz, hx, hy, hz) * inv_h);
+#if TS_SPECIALISE
+    /* TS_OPT_LOBE_SKIP: N . H below the lobe cut at every lane (surface.inc) makes the lobe
+     * exactly 0 at each, so the terms below would add zeros (+0 to a sum that is not -0) or be
+     * masked off by `on`: skipped, the same bits. A glossy surface pays for the lobe only near its
+     * highlight (29% of the default frame's specular pairs skipped; docs/performance.md section 18). */
+    if ((job->options & TS_OPT_LOBE_SKIP) && !vany(x >= s->lobe_cut))
+      ++st->lobe_skipped;
+    else
+#endif
+    {
     const vf c = vsaturate(vdot3(s->vx, s->vy, s->vz, hx, hy, hz) * inv_h);
     const vf om = vsplat(1.0f) - c;
     const vf om2 = om * om;
@@ -181,6 +192,7 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
       dr = dr + spec;
       dg = dg + spec;
       db = db + spec;
+    }
     }
   }
 #endif

@@ -10,6 +10,7 @@ typedef struct Surface {
   vf f0r, f0g, f0b;       /* Fresnel base: albedo for metals, specular albedo otherwise */
   vf m;                   /* material parameter */
   vf spec_power, spec_norm, sg_k;
+  vf lobe_cut;            /* N . H below which the lobe is exactly 0 (TS_OPT_LOBE_SKIP; 2 at lanes without specular) */
   vf skin_w, skin_inv;    /* wrap w and 1 / (1 + w) */
   vu stencil;
   vi sky;                 /* lanes that are sky (never lit) */
@@ -127,6 +128,17 @@ TS_INLINE void unpack_quad(const ts_SubtileJob* job, uint32_t off, uint32_t qx, 
   s->has_spec = (vi)(f0 > vsplat(0.0f)) & live;
 #endif
   s->any_spec = !TS_SPECIALISE || vany(s->has_spec) || !(job->options & TS_OPT_DIFFUSE_FAST);
+#if TS_SPECIALISE && PERM_SPECULAR_LIGHTS && PERM_SPECULAR_ALBEDO
+  /* Once per quad, for the per-light test of shade_light.inc. */
+  if (s->any_spec && (job->options & TS_OPT_LOBE_SKIP)) {
+#if PERM_SPEC_SG
+    const vf cut = ts_sg_zero_below(s->sg_k);
+#else
+    const vf cut = ts_pow_unit_zero_below(s->spec_power);
+#endif
+    s->lobe_cut = vsel(s->has_spec, cut, vsplat(2.0f));
+  }
+#endif
 
   s->skin_w = s->m * vsplat((float)TS_SKIN_MAX_WRAP);
   s->skin_inv = vsplat(1.0f);

@@ -57,6 +57,7 @@ void TileWorker::endFrame() {
   stats_.light_quads_att_skipped += counters_.light_quads_att_skipped;
   stats_.lit_light_pixels += counters_.lit_light_pixels;
   stats_.light_quads_specular += counters_.light_quads_specular;
+  stats_.light_quads_lobe_skipped += counters_.light_quads_lobe_skipped;
   counters_ = ts_KernelCounters{};
 }
 

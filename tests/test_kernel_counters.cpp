@@ -69,3 +69,34 @@ TEST_CASE("light_quads_specular: once per (light, quad) pair with specular light
     }
   }
 }
+
+TEST_CASE("lobe skip: a glossy subtile skips the specular terms of many pairs and writes the bits of the kernel without the skip", "[kernel]") {
+  const uint32_t n = 4;
+  SyntheticSubtile glossy = makeLightLoopSubtile(specularKey(), n);
+  for (uint32_t& w : glossy.planes[TS_GB0]) w = (w & 0x00FFFFFFu) | 255u << 24;  // n = 2048 everywhere
+  for (const KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+    if (!cpuSupports(isa)) continue;
+    for (const bool sg : {false, true}) {
+      INFO(isaName(isa) << (sg ? " sg" : " exact"));
+      auto run = [&](uint32_t options, ts_KernelCounters* c, std::vector<uint16_t>* out) {
+        std::vector<float> accum(3 * TS_SUBTILE_PIXELS);
+        out->assign(TS_TILE_SIZE * TS_SUBTILE_H * 4, 0);
+        ts_SubtileJob job = syntheticSubtileJob(glossy);
+        job.options = options;
+        job.accum = accum.data();
+        job.out_rgba = out->data();
+        job.counters = c;
+        uberKernel(isa, sg)(&job);
+      };
+      ts_KernelCounters on{}, off{};
+      std::vector<uint16_t> with, without;
+      run(TS_OPT_ALL, &on, &with);
+      run(TS_OPT_ALL & ~TS_OPT_LOBE_SKIP, &off, &without);
+      CHECK(with == without);
+      CHECK(on.light_quads_specular == off.light_quads_specular);
+      CHECK(off.light_quads_lobe_skipped == 0);
+      CHECK(on.light_quads_lobe_skipped > 0);  // a lobe this narrow misses most quads
+      CHECK(on.light_quads_lobe_skipped < on.light_quads_specular);  // but not the highlight's
+    }
+  }
+}

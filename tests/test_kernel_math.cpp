@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "master_shader/kernel_math.h"
+#include "master_shader/shading_constants.h"
 #include "scene/hdr_image.h"
 
 namespace {
@@ -121,6 +122,46 @@ TEST_CASE("kernel pow_unit keeps the n = 2048 lobe within 1e-4 relative of doubl
   const auto z = applyLanes({0.0f, 1.0f}, [](vf v) { return ts_pow_unit(v, vsplat(2048.0f)); });
   CHECK(z[0] == 0.0f);
   CHECK(z[1] == 1.0f);
+}
+
+TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow and SG; the cut sits at t = -127", "[kernel-math]") {
+  // Both ways the kernel gets n from the smoothness byte: the host's table (double exp2) and the
+  // computed path (the kernel's exp2 of the same affine map).
+  std::vector<float> powers;
+  for (int b = 0; b < 256; ++b) {
+    powers.push_back(float(std::exp2(TS_SPEC_POWER_MIN_LOG2 + TS_SPEC_POWER_RANGE_LOG2 * (b / 255.0))));
+    const vf computed = ts_exp2(vfma(vsplat(float(b)) * vsplat(1.0f / 255.0f), vsplat(float(TS_SPEC_POWER_RANGE_LOG2)),
+                                     vsplat(float(TS_SPEC_POWER_MIN_LOG2))));
+    powers.push_back(computed[0]);
+  }
+  size_t nonzero_below = 0, checked = 0;
+  for (const float n : powers) {
+    const float cut = ts_pow_unit_zero_below(vsplat(n))[0];
+    // The cut is where the exact exponent n log2 x is -127 (within rounding): below -126, where
+    // the lobe underflows to 0, by a margin of 1.
+    INFO("n = " << n << " cut " << cut);
+    CHECK(double(n) * std::log2(double(cut)) == Approx(-127.0).epsilon(1e-5));
+    const float k = (n + float(TS_SG_OFFSET)) * float(TS_INV_LN2);
+    const float sg_cut = ts_sg_zero_below(vsplat(k))[0];
+    if (sg_cut > 0.0f) CHECK(double(k) * (double(sg_cut) - 1.0) == Approx(-127.0).epsilon(1e-5));
+    // The 4096 floats just below each cut, and 512 spread down to 0.
+    for (const float c : {cut, sg_cut}) {
+      if (!(c > 0.0f)) continue;
+      std::vector<float> x;
+      float v = c;
+      for (int i = 0; i < 4096; ++i) x.push_back(v = std::nextafter(v, 0.0f));
+      for (int i = 1; i <= 512; ++i) x.push_back(c * float(i) / 513.0f);
+      const bool sg = &c == &sg_cut;
+      const auto y = applyLanes(x, [&](vf xv) {
+        return sg ? ts_exp2(vsplat(k) * (xv - vsplat(1.0f))) : ts_pow_unit(xv, vsplat(n));
+      });
+      for (const float r : y) nonzero_below += !(r == 0.0f && !std::signbit(r));
+      checked += y.size();
+    }
+  }
+  INFO(checked << " lobes below their cut");
+  CHECK(checked > 2 * 256 * 4096);
+  CHECK(nonzero_below == 0);
 }
 
 TEST_CASE("kernel fp16 pack equals the host store rule bit for bit", "[kernel-math]") {

@@ -207,7 +207,8 @@ TEST_CASE("uber images are identical with tile light capacity 16 (multi-pass) an
 
 TEST_CASE("uber images are identical with each optimisation switch off", "[pipeline]") {
   const std::pair<const char*, uint32_t> switches[] = {
-      {"skip sky quads", TS_OPT_SKIP_SKY_QUADS}, {"att skip", TS_OPT_ATT_SKIP}, {"diffuse fast", TS_OPT_DIFFUSE_FAST}};
+      {"skip sky quads", TS_OPT_SKIP_SKY_QUADS}, {"att skip", TS_OPT_ATT_SKIP}, {"diffuse fast", TS_OPT_DIFFUSE_FAST},
+      {"lobe skip", TS_OPT_LOBE_SKIP}};
   for (const Case& sc : scenes())
     for (const auto& [name, bit] : switches)
       for (const bool sg : {false, true}) {

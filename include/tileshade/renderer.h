@@ -47,6 +47,8 @@ enum Optimisation : uint32_t {
   kUnpackLut = 1u << 2,        ///< 8-bit G-buffer unpacking by lookup table (else computed)
   kDiffuseFast = 1u << 3,      ///< the diffuse-only path of a quad no lane needs specular for
   kNormalConeCull = 1u << 4,   ///< the subtile stage's normal-cone test (the same bits without it)
+  kLobeSkip = 1u << 5,         ///< skip a light's specular terms for a quad whose lobe is exactly 0 at every lane
+  kAllOptimisations = kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast | kNormalConeCull | kLobeSkip,
 };
 
 struct RendererOptions {
