@@ -32,6 +32,8 @@ SubtileRecord publicSubtile(const tileshade::SubtileRecord& s) {
   r.light_quads_tested = s.light_quads_tested;
   r.lit_light_quads = s.lit_light_quads;
   r.lit_light_pixels = s.lit_light_pixels;
+  r.specular_light_quads = s.specular_light_quads;
+  r.lobe_skipped_light_quads = s.lobe_skipped_light_quads;
   r.quads_shaded = s.quads_shaded;
   r.quads_sky_skipped = s.quads_sky_skipped;
   r.cull_ns = s.cull_ns;

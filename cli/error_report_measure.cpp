@@ -26,7 +26,7 @@ std::vector<ReportSetting> errorReportSettings() {
     s.back().p99_bound = p99;
     s.back().hdr_flip_bound = hdr_flip;
   };
-  add("shipping", "exact specular, LUT unpacking, att-skip, diffuse-fast, sky-skip, full culling, no cut-off",
+  add("shipping", "exact specular, LUT unpacking, att-skip, diffuse-fast, sky-skip, lobe-skip, full culling, no cut-off",
       [](RenderOptions&) {});
   s.back().shipping = true;
   add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",

@@ -95,7 +95,7 @@ void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette
   std::map<uint32_t, int> run_index;
   nlohmann::json run_keys = nlohmann::json::array();
   nlohmann::json col_key, col_run, col_res, col_cache, col_ev, col_passes, col_cull, col_shade, col_quads, col_sky,
-      col_litq, col_tested, col_litpx, col_err, col_inside;
+      col_litq, col_tested, col_litpx, col_spec, col_lobe, col_err, col_inside;
   nlohmann::json col_lights = nlohmann::json::array();
   for (int s = 0; s < api::kCullStages; ++s) col_lights.push_back(nlohmann::json::array());
   for (const api::SubtileRecord& s : rec.subtiles()) {
@@ -121,6 +121,8 @@ void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette
     col_litq.push_back(s.lit_light_quads);
     col_tested.push_back(s.light_quads_tested);
     col_litpx.push_back(s.lit_light_pixels);
+    col_spec.push_back(s.specular_light_quads);
+    col_lobe.push_back(s.lobe_skipped_light_quads);
     col_err.push_back(s.culling_errors);
     col_inside.push_back(s.inside);
     for (int k = 0; k < api::kCullStages; ++k) col_lights[size_t(k)].push_back(s.lights[k]);
@@ -129,7 +131,8 @@ void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette
   d["subtiles"] = {{"key", col_key}, {"run", col_run}, {"resolution", col_res}, {"cache", col_cache},
                    {"evictions", col_ev}, {"passes", col_passes}, {"cull_ns", col_cull}, {"shade_ns", col_shade},
                    {"quads_shaded", col_quads}, {"quads_sky_skipped", col_sky}, {"lit_light_quads", col_litq},
-                   {"light_quads_tested", col_tested}, {"lit_light_pixels", col_litpx}, {"culling_errors", col_err},
+                   {"light_quads_tested", col_tested}, {"lit_light_pixels", col_litpx},
+                   {"specular_light_quads", col_spec}, {"lobe_skipped_light_quads", col_lobe}, {"culling_errors", col_err},
                    {"inside", col_inside}, {"lights", col_lights}};
 
 }

@@ -208,6 +208,7 @@
     } else rows.push(['key', S.inside[i] ? 'not shaded (all sky)' : 'outside the frame']);
     D.stages.forEach((name, k) => rows.push([k === 0 ? 'lights visible' : 'after ' + name, S.lights[k][i]]));
     rows.push(['shaded light-quads', `${S.lit_light_quads[i]} of ${S.light_quads_tested[i]} tested`],
+      ['with the specular lobe', `${S.specular_light_quads[i]} light-quads, ${S.lobe_skipped_light_quads[i]} of them 0 at every pixel (skipped)`],
       ['lit light-pixels', S.lit_light_pixels[i]], ['quads shaded / sky-skipped', `${S.quads_shaded[i]} / ${S.quads_sky_skipped[i]}`],
       ['cost', `cull ${us(S.cull_ns[i])}, shade ${us(S.shade_ns[i])}`], ['tile time', us(tile.end - tile.start)]);
     if (pixelLights && px !== undefined) rows.push([`lights at (${px}, ${py})`, pixelLights[py * W + px]]);

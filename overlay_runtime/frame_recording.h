@@ -46,6 +46,9 @@ struct SubtileRecord {
   /// and normal cone: index kStageTile .. kStageNormalCone (summed over passes).
   uint32_t lights[kCullStages] = {0, 0, 0, 0, 0, 0};
   uint32_t light_quads_tested = 0, lit_light_quads = 0, lit_light_pixels = 0;
+  /// Shaded pairs that evaluated the specular lobe, and of those the ones whose lobe was 0 at every
+  /// lane (their specular terms skipped: TS_OPT_LOBE_SKIP).
+  uint32_t specular_light_quads = 0, lobe_skipped_light_quads = 0;
   uint32_t quads_shaded = 0, quads_sky_skipped = 0;
   uint32_t cull_ns = 0, shade_ns = 0;  ///< subtile cull + classify; resolve + kernel
 };

@@ -36,6 +36,8 @@ void TileWorker::recordSubtilePass(const PreparedSubtile& p, const KernelChoice&
   r.light_quads_tested += clamp32(tested);
   r.lit_light_quads += clamp32(tested - skipped);
   r.lit_light_pixels += clamp32(counters_.lit_light_pixels - before.lit_light_pixels);
+  r.specular_light_quads += clamp32(counters_.light_quads_specular - before.light_quads_specular);
+  r.lobe_skipped_light_quads += clamp32(counters_.light_quads_lobe_skipped - before.light_quads_lobe_skipped);
   r.quads_shaded += clamp32(counters_.quads_shaded - before.quads_shaded);
   r.quads_sky_skipped += clamp32(counters_.quads_sky_skipped - before.quads_sky_skipped);
   r.shade_ns += clamp32(shade_ns);

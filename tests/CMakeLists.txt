@@ -63,7 +63,8 @@ add_executable(kernel_tests
   test_simd_paths.cpp
 )
 target_link_libraries(kernel_tests PRIVATE ts_test_support ts_runtime ts_reference)
-target_compile_options(kernel_tests PRIVATE -Wno-psabi)
+# -ffp-contract=off: the kernel math the tests call is compiled as the kernels compile it.
+target_compile_options(kernel_tests PRIVATE -Wno-psabi -ffp-contract=off)
 # simd.h's paths are chosen by the preprocessor: one probe object per kernel ISA, compiled as the
 # kernels are (their flags and -march), for test_simd_paths.cpp.
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)

@@ -136,12 +136,14 @@ TEST_CASE("recording: per-subtile records add up to the frame's counters", "[rec
   RenderOptions o = permOptions();
   o.recorder = &rec;
   const Rendered r = render(s.gbuffer, s.lights, o);
-  uint64_t shaded = 0, lit = 0, refs = 0, quads = 0, misses = 0, tile_refs = 0, calls = 0;
+  uint64_t shaded = 0, lit = 0, refs = 0, quads = 0, misses = 0, tile_refs = 0, calls = 0, spec = 0, lobe = 0;
   std::set<int> workers;
   for (const SubtileRecord& sr : rec.subtiles()) {
     shaded += sr.passes ? 1 : 0;
     calls += sr.passes;
     lit += sr.lit_light_pixels;
+    spec += sr.specular_light_quads;
+    lobe += sr.lobe_skipped_light_quads;
     refs += sr.lights[kStageNormalCone];
     quads += sr.quads_shaded;
     misses += sr.cache == CacheEvent::Miss;
@@ -154,6 +156,9 @@ TEST_CASE("recording: per-subtile records add up to the frame's counters", "[rec
   CHECK(shaded == r.stats.subtiles);  // subtiles with geometry (all-sky ones are counted apart)
   CHECK(calls == r.stats.kernel_calls);
   CHECK(lit == r.stats.lit_light_pixels);
+  CHECK(spec == r.stats.light_quads_specular);
+  CHECK(lobe == r.stats.light_quads_lobe_skipped);
+  CHECK(r.stats.light_quads_lobe_skipped > 0);  // the default scene has glossy pixels
   CHECK(refs == r.stats.subtile_light_refs);
   CHECK(quads == r.stats.quads_shaded);
   CHECK(tile_refs == r.stats.tile_light_refs);

@@ -344,4 +344,6 @@ TEST_CASE("hard case 11 renders the same bits and counts whatever the calling th
   CHECK(differingPixels(a, c) == 0);
   CHECK(cs.lit_light_pixels == hs.lit_light_pixels);
   CHECK(cs.light_quads_att_skipped == hs.light_quads_att_skipped);
+  CHECK(cs.light_quads_specular == hs.light_quads_specular);
+  CHECK(cs.light_quads_lobe_skipped == hs.light_quads_lobe_skipped);
 }

@@ -1,5 +1,6 @@
 // tests/test_kernel_counters.cpp — the kernel's work counters say which (light, quad) pairs ran
 // which part of the light loop: light_quads_specular counts the pairs that evaluated the lobe.
+#include <cstring>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -78,21 +79,28 @@ TEST_CASE("lobe skip: a glossy subtile skips the specular terms of many pairs an
     if (!cpuSupports(isa)) continue;
     for (const bool sg : {false, true}) {
       INFO(isaName(isa) << (sg ? " sg" : " exact"));
-      auto run = [&](uint32_t options, ts_KernelCounters* c, std::vector<uint16_t>* out) {
-        std::vector<float> accum(3 * TS_SUBTILE_PIXELS);
+      // The fp16 output of a whole pass, and the float sums a first pass leaves for the next.
+      auto run = [&](uint32_t options, ts_KernelCounters* c, std::vector<uint16_t>* out, uint32_t pass,
+                     std::vector<float>* accum) {
+        accum->assign(3 * TS_SUBTILE_PIXELS, 0.0f);
         out->assign(TS_TILE_SIZE * TS_SUBTILE_H * 4, 0);
         ts_SubtileJob job = syntheticSubtileJob(glossy);
         job.options = options;
-        job.accum = accum.data();
+        job.pass = pass;
+        job.accum = accum->data();
         job.out_rgba = out->data();
         job.counters = c;
         uberKernel(isa, sg)(&job);
       };
-      ts_KernelCounters on{}, off{};
+      ts_KernelCounters on{}, off{}, unused{};
       std::vector<uint16_t> with, without;
-      run(TS_OPT_ALL, &on, &with);
-      run(TS_OPT_ALL & ~TS_OPT_LOBE_SKIP, &off, &without);
+      std::vector<float> sums_with, sums_without;
+      run(TS_OPT_ALL, &on, &with, TS_PASS_FIRST | TS_PASS_LAST, &sums_with);
+      run(TS_OPT_ALL & ~TS_OPT_LOBE_SKIP, &off, &without, TS_PASS_FIRST | TS_PASS_LAST, &sums_without);
       CHECK(with == without);
+      run(TS_OPT_ALL, &unused, &with, TS_PASS_FIRST, &sums_with);
+      run(TS_OPT_ALL & ~TS_OPT_LOBE_SKIP, &unused, &without, TS_PASS_FIRST, &sums_without);
+      CHECK(std::memcmp(sums_with.data(), sums_without.data(), sums_with.size() * sizeof(float)) == 0);
       CHECK(on.light_quads_specular == off.light_quads_specular);
       CHECK(off.light_quads_lobe_skipped == 0);
       CHECK(on.light_quads_lobe_skipped > 0);  // a lobe this narrow misses most quads

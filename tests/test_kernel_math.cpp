@@ -124,7 +124,15 @@ TEST_CASE("kernel pow_unit keeps the n = 2048 lobe within 1e-4 relative of doubl
   CHECK(z[1] == 1.0f);
 }
 
-TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow and SG; the cut sits at t = -127", "[kernel-math]") {
+// The pow of the fast exp2/log2 tier (TS_MATH_FAST_EXP_LOG): ts_pow_unit's composition with the
+// degree-5 polynomials; the lobe skip is on in that tier too.
+static vf fastPowUnit(vf x, vf y) {
+  const vf t = y * ts_log2_normal_deg5(x);
+  const vf r = ts_exp2_in_range_deg5(vmax(t, vsplat(-126.0f)));
+  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
+}
+
+TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow (both tiers) and SG; the cut sits at t = -127", "[kernel-math]") {
   // Both ways the kernel gets n from the smoothness byte: the host's table (double exp2) and the
   // computed path (the kernel's exp2 of the same affine map).
   std::vector<float> powers;
@@ -134,7 +142,8 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
                                      vsplat(float(TS_SPEC_POWER_MIN_LOG2))));
     powers.push_back(computed[0]);
   }
-  size_t nonzero_below = 0, checked = 0;
+  enum Lobe { kPow, kFastPow, kSg, kLobes };
+  size_t nonzero_below[kLobes] = {0, 0, 0}, checked[kLobes] = {0, 0, 0};
   for (const float n : powers) {
     const float cut = ts_pow_unit_zero_below(vsplat(n))[0];
     // The cut is where the exact exponent n log2 x is -127 (within rounding): below -126, where
@@ -144,24 +153,27 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
     const float k = (n + float(TS_SG_OFFSET)) * float(TS_INV_LN2);
     const float sg_cut = ts_sg_zero_below(vsplat(k))[0];
     if (sg_cut > 0.0f) CHECK(double(k) * (double(sg_cut) - 1.0) == Approx(-127.0).epsilon(1e-5));
-    // The 4096 floats just below each cut, and 512 spread down to 0.
-    for (const float c : {cut, sg_cut}) {
+    for (int lobe = 0; lobe < kLobes; ++lobe) {
+      // The 4096 floats just below the cut, and 512 spread down to 0.
+      const float c = lobe == kSg ? sg_cut : cut;
       if (!(c > 0.0f)) continue;
       std::vector<float> x;
       float v = c;
       for (int i = 0; i < 4096; ++i) x.push_back(v = std::nextafter(v, 0.0f));
       for (int i = 1; i <= 512; ++i) x.push_back(c * float(i) / 513.0f);
-      const bool sg = &c == &sg_cut;
       const auto y = applyLanes(x, [&](vf xv) {
-        return sg ? ts_exp2(vsplat(k) * (xv - vsplat(1.0f))) : ts_pow_unit(xv, vsplat(n));
+        if (lobe == kSg) return ts_exp2(vsplat(k) * (xv - vsplat(1.0f)));
+        return lobe == kFastPow ? fastPowUnit(xv, vsplat(n)) : ts_pow_unit(xv, vsplat(n));
       });
-      for (const float r : y) nonzero_below += !(r == 0.0f && !std::signbit(r));
-      checked += y.size();
+      for (const float r : y) nonzero_below[lobe] += !(r == 0.0f && !std::signbit(r));
+      checked[lobe] += y.size();
     }
   }
-  INFO(checked << " lobes below their cut");
-  CHECK(checked > 2 * 256 * 4096);
-  CHECK(nonzero_below == 0);
+  for (int lobe = 0; lobe < kLobes; ++lobe) {
+    INFO((lobe == kPow ? "pow" : lobe == kFastPow ? "fast pow" : "sg") << ": " << checked[lobe] << " lobes below their cut");
+    CHECK(checked[lobe] > (lobe == kSg ? 100u : 2u * 256u) * 4096u);  // SG: k below 127 has no cut above 0
+    CHECK(nonzero_below[lobe] == 0);
+  }
 }
 
 TEST_CASE("kernel fp16 pack equals the host store rule bit for bit", "[kernel-math]") {
