@@ -26,6 +26,14 @@ vf powUnitFast(vf x, vf y) {
   return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
+// ts_pow_unit built from the cores that shipped until docs/performance.md section 18
+// (TS_MATH_PREV_EXP_LOG = 1).
+vf powUnitPrev(vf x, vf y) {
+  const vf t = y * ts_log2_normal_deg9(x);
+  const vf r = ts_exp2_in_range_deg7(vmax(t, vsplat(-126.0f)));
+  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
+}
+
 constexpr float floatOf(uint32_t bits) { return std::bit_cast<float>(bits); }
 constexpr uint32_t bitsOf(float f) { return std::bit_cast<uint32_t>(f); }
 
@@ -119,7 +127,8 @@ int runMathAccuracy(const Argv& argv) {
       "the inputs the kernel uses; pow is sampled (two arguments). ts_rsqrt_nonneg is the shipping\n"
       "sqrt then divide; the Newton rows the bit-trick estimate with 3 (shipping until\n"
       "docs/performance.md section 10), 2 and 1 steps (error-report's tiers); the 'fast' rows the degree-5\n"
-      "exp2/log2 tier (TS_MATH_FAST_EXP_LOG, measured for speed and image error by error-report).",
+      "exp2/log2 tier (TS_MATH_FAST_EXP_LOG, measured for speed and image error by error-report); the\n"
+      "'pre-s18' rows the exp2 and log2 that shipped until docs/performance.md section 18 (TS_MATH_PREV_EXP_LOG).",
       {},
       0,
       0};
@@ -143,6 +152,9 @@ int runMathAccuracy(const Argv& argv) {
       {"rsqrt 3 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 3); }, rsqrtd, 0, 0.01f, 100},
       {"rsqrt 2 Newton steps", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 2); }, rsqrtd, 0, 0.01f, 100},
       {"rsqrt 1 Newton step", "[1, 4) every float", bitsOf(1.0f), bitsOf(4.0f) - 1, [](vf x) { return ts_rsqrt_nonneg_steps(x, 1); }, rsqrtd, 0, 0.01f, 100},
+      {"exp2 deg-7 (pre-s18)", "[-126, -2^-20] every float", bitsOf(-std::ldexp(1.0f, -20)), bitsOf(-126.0f), ts_exp2_in_range_deg7, exp2d, 0, -30, 0},
+      {"log2 deg-9 (pre-s18)", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2_normal_deg9, log2d, 1e-30, 0.01f, 1},
+      {"log2 deg-9 (pre-s18)", "(1, 2^24] every float", bitsOf(1.0f) + 1, bitsOf(16777216.0f), ts_log2_normal_deg9, log2d, 1e-30, 1, 1000},
       {"exp2 fast (deg 5)", "[-126, -2^-20] every float", bitsOf(-std::ldexp(1.0f, -20)), bitsOf(-126.0f), ts_exp2_in_range_deg5, exp2d, 0, -30, 0},
       {"exp2 fast (deg 5)", "[2^-20, 127] every float", bitsOf(std::ldexp(1.0f, -20)), bitsOf(127.0f), ts_exp2_in_range_deg5, exp2d, 0, 0, 30},
       {"log2 fast (deg 5)", "[2^-126, 1] every float (N.H)", bitsOf(std::ldexp(1.0f, -126)), bitsOf(1.0f), ts_log2_normal_deg5, log2d, 1e-30, 0.01f, 1},
@@ -158,14 +170,18 @@ int runMathAccuracy(const Argv& argv) {
     std::fflush(stdout);
   }
   // pow on the specular domain: x in (0, 1], n in [2, 2048]; sampled, results >= 2^-24 only.
+  enum PowForm { kShipping, kPrev, kFast };
   struct PowRow {
     float n;
-    bool fast;
+    PowForm form;
   };
-  for (const PowRow pr : {PowRow{2, false}, PowRow{16, false}, PowRow{128, false}, PowRow{1024, false},
-                          PowRow{2048, false}, PowRow{16, true}, PowRow{2048, true}}) {
+  for (const PowRow pr : {PowRow{2, kShipping}, PowRow{16, kShipping}, PowRow{128, kShipping}, PowRow{1024, kShipping},
+                          PowRow{2048, kShipping}, PowRow{16, kPrev}, PowRow{2048, kPrev}, PowRow{16, kFast},
+                          PowRow{2048, kFast}}) {
     const float n = pr.n;
-    const auto pow_f = [pr](vf x, vf y) { return pr.fast ? powUnitFast(x, y) : ts_pow_unit(x, y); };
+    const auto pow_f = [pr](vf x, vf y) {
+      return pr.form == kFast ? powUnitFast(x, y) : pr.form == kPrev ? powUnitPrev(x, y) : ts_pow_unit(x, y);
+    };
     Accuracy a;
     for (uint32_t b = bitsOf(std::ldexp(1.0f, -24)); b <= bitsOf(1.0f); b += 7) {
       const float x = floatOf(b);
@@ -181,7 +197,8 @@ int runMathAccuracy(const Argv& argv) {
       ++a.count;
     }
     char name[64], range[64];
-    std::snprintf(name, sizeof name, pr.fast ? "pow fast n=%g" : "ts_pow_unit n=%g", double(n));
+    std::snprintf(name, sizeof name, pr.form == kFast ? "pow fast n=%g" : pr.form == kPrev ? "pow pre-s18 n=%g" : "ts_pow_unit n=%g",
+                  double(n));
     std::snprintf(range, sizeof range, "(0, 1], every 7th float, x^n >= 2^-24");
     std::printf("%-22s %-36s %14llu %10.2f %12.3e %14.7g %8.3f\n", name, range, (unsigned long long)a.count, a.max_ulp,
                 a.max_rel, a.worst_x, nsPerCall([&pow_f, n](vf x) { return pow_f(x, vsplat(n)); }, 0.5f, 1.0f));

@@ -65,6 +65,8 @@ std::vector<ReportSetting> errorReportSettings() {
   bound(1.5, 6e-1);  // no useful bound: n = 2048 highlights are lost (max_specular p99 0.997)
   add("fast exp2/log2", "exp2, log2 (so pow) by degree-5 polynomials, ~1e-5 (kernel_math.h TS_MATH_FAST_EXP_LOG)",
       [](RenderOptions& o) { o.kernel_math = KernelMath::FastExpLog; });  // keeps the shipping bound
+  add("exp2/log2 pre-s18", "exp2 by a degree-7 Taylor form, log2 by degree 9 in m - 1 (shipping until docs/performance.md section 18; kernel_math.h TS_MATH_PREV_EXP_LOG)",
+      [](RenderOptions& o) { o.kernel_math = KernelMath::PrevExpLog; });  // keeps the shipping bound
   struct CutoffBound {
     double cutoff, p99, hdr_flip;
   };

@@ -27,7 +27,7 @@ target_include_directories(ts_kernel_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_SOU
 # shipping entries keep kernel_math.h's defaults), entry ts_uber_exact_<variant>_<isa>. The variant
 # list is overlay_runtime/uber_kernels.cpp's.
 set(TILESHADE_MATH_VARIANTS "rsqrt3:TS_MATH_RSQRT_STEPS=3" "rsqrt2:TS_MATH_RSQRT_STEPS=2" "rsqrt1:TS_MATH_RSQRT_STEPS=1"
-                            "fastexplog:TS_MATH_FAST_EXP_LOG=1")
+                            "fastexplog:TS_MATH_FAST_EXP_LOG=1" "prevexplog:TS_MATH_PREV_EXP_LOG=1")
 add_library(ts_uber_kernels STATIC uber_kernels_archive.c)
 foreach(isa IN LISTS TILESHADE_KERNEL_ISAS)
   set(variants "exact:" "sg:" "static:")

@@ -16,12 +16,18 @@
  *                        that many Newton steps (3 was shipping until docs/performance.md
  *                        section 10);
  *   TS_MATH_FAST_EXP_LOG 1: exp2 and log2 (so pow) by degree-5 polynomials (~1e-5 relative)
- *                        instead of degree 7 and 9 (~1e-7). */
+ *                        instead of the shipping forms (~1e-7);
+ *   TS_MATH_PREV_EXP_LOG 1: the shipping exp2 and log2 until docs/performance.md section 18 (a
+ *                        degree-7 Taylor exp2, a degree-9 log2 in m - 1; ~1e-7 as well), kept to
+ *                        measure the present ones against. */
 #ifndef TS_MATH_RSQRT_STEPS
 #define TS_MATH_RSQRT_STEPS 0
 #endif
 #ifndef TS_MATH_FAST_EXP_LOG
 #define TS_MATH_FAST_EXP_LOG 0
+#endif
+#ifndef TS_MATH_PREV_EXP_LOG
+#define TS_MATH_PREV_EXP_LOG 0
 #endif
 
 /* 2^xc for xc already in [-126, 127]: round-to-nearest split xc = n + f, |f| <= 0.5, 2^f by a
@@ -37,6 +43,23 @@ TS_INLINE vf ts_exp2_in_range_deg7(vf xc) {
   p = vfma(p, f, vsplat(1.0f / 6.0f));
   p = vfma(p, f, vsplat(0.5f));
   p = vfma(p, f, vsplat(1.0f));
+  p = vfma(p, f, vsplat(1.0f));
+  return p * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
+}
+
+/* Shipping since docs/performance.md section 18: the same split, 2^f by a degree-6 near-minimax
+ * polynomial in f itself (mpmath.chebyfit of 2^f on [-0.5, 0.5]: absolute error 1.95e-9, below
+ * the degree-7 Taylor form's 5e-9, with no multiply by ln 2 and one term fewer: two operations
+ * fewer per exp2). ts_exp2_in_range_deg7 stays as the tier TS_MATH_PREV_EXP_LOG. */
+TS_INLINE vf ts_exp2_in_range_minimax6(vf xc) {
+  const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
+  const vf f = xc - n; /* [-0.5, 0.5], exact */
+  vf p = vsplat(0.00015461444698569129f);
+  p = vfma(p, f, vsplat(0.0013400428177615838f));
+  p = vfma(p, f, vsplat(0.0096180566785246381f));
+  p = vfma(p, f, vsplat(0.055503272266703021f));
+  p = vfma(p, f, vsplat(0.24022650922288758f));
+  p = vfma(p, f, vsplat(0.6931472067028326f));
   p = vfma(p, f, vsplat(1.0f));
   return p * (vf)((__builtin_convertvector(n, vi) + visplat(127)) << 23);
 }
@@ -57,8 +80,10 @@ TS_INLINE vf ts_exp2_in_range_deg5(vf xc) {
 
 #if TS_MATH_FAST_EXP_LOG
 #define ts_exp2_in_range ts_exp2_in_range_deg5
-#else
+#elif TS_MATH_PREV_EXP_LOG
 #define ts_exp2_in_range ts_exp2_in_range_deg7
+#else
+#define ts_exp2_in_range ts_exp2_in_range_minimax6
 #endif
 
 /* 2^x. x < -126 -> 0 (a denormal result would be flushed anyway), x > 127.5 -> +Inf, NaN -> NaN. */
@@ -101,6 +126,24 @@ TS_INLINE vf ts_log2_normal_deg9(vf x) {
   return vfma(u * p, vsplat(1.44269504088896341f), e);
 }
 
+/* Shipping since docs/performance.md section 18: ln m = 2 atanh(s) with s = (m - 1) / (m + 1) in
+ * [-0.1716, 0.1716] (an IEEE division, on the divider beside the FMA pipes), and
+ * 2 atanh(s) / (s ln 2) a degree-3 near-minimax polynomial in z = s^2 (mpmath.chebyfit on
+ * [0, 0.02944]: relative error 7e-10 before rounding). Six FMA-pipe operations fewer than
+ * ts_log2_normal_deg9, which stays as the tier TS_MATH_PREV_EXP_LOG. m - 1 is exact and
+ * m + 1 = u + 2; x = 1 gives exactly 0. */
+TS_INLINE vf ts_log2_normal_atanh(vf x) {
+  vf e;
+  const vf u = ts_log2_split(x, &e);
+  const vf s = u / (u + vsplat(2.0f));
+  const vf z = s * s;
+  vf p = vsplat(0.43171769745887384f);
+  p = vfma(p, z, vsplat(0.57671518601902343f));
+  p = vfma(p, z, vsplat(0.96179883880211f));
+  p = vfma(p, z, vsplat(2.8853900798033363f));
+  return vfma(s, p, e);
+}
+
 /* The fast tier of ts_log2_normal_deg9: a degree-5 fit of ln(1 + u) / u at the Chebyshev nodes of
  * the same interval (relative error 8.4e-6). */
 TS_INLINE vf ts_log2_normal_deg5(vf x) {
@@ -117,8 +160,10 @@ TS_INLINE vf ts_log2_normal_deg5(vf x) {
 
 #if TS_MATH_FAST_EXP_LOG
 #define ts_log2_normal ts_log2_normal_deg5
-#else
+#elif TS_MATH_PREV_EXP_LOG
 #define ts_log2_normal ts_log2_normal_deg9
+#else
+#define ts_log2_normal ts_log2_normal_atanh
 #endif
 
 /* log2(x). x = 0 -> -Inf, x < 0 or NaN -> NaN, +Inf -> +Inf. Denormal inputs read as 0 (DAZ). */

@@ -32,11 +32,12 @@ class KernelResolver {
 /// The kernel's math accuracy tier (master_shader/kernel_math.h, TS_MATH_*): compile-time, so a
 /// tier other than Shipping is a separate host-linked übershader (exact specular, --mode uber).
 enum class KernelMath : uint8_t {
-  Shipping,    ///< 1/sqrt as IEEE sqrt and divide (1.5 ULP), exp2/log2 degree 7/9 (~1e-7)
+  Shipping,    ///< 1/sqrt as IEEE sqrt and divide (1.5 ULP), exp2/log2 minimax 6 / atanh 3 (~1e-7)
   Rsqrt3,      ///< rsqrt with 3 Newton steps (shipping until docs/performance.md section 10)
   Rsqrt2,      ///< rsqrt with 2 Newton steps
   Rsqrt1,      ///< rsqrt with 1 Newton step
   FastExpLog,  ///< exp2/log2 (and pow) by degree-5 polynomials (~1e-5)
+  PrevExpLog,  ///< exp2/log2 by degree 7/9 (~1e-7; shipping until docs/performance.md section 18)
 };
 
 /// The host-linked übershader for an ISA and specular mode (and math tier: a tier other than

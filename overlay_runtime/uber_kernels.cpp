@@ -10,7 +10,8 @@ extern "C" {
   void ts_uber_exact_rsqrt3_##name(const ts_SubtileJob*);           \
   void ts_uber_exact_rsqrt2_##name(const ts_SubtileJob*);           \
   void ts_uber_exact_rsqrt1_##name(const ts_SubtileJob*);           \
-  void ts_uber_exact_fastexplog_##name(const ts_SubtileJob*);
+  void ts_uber_exact_fastexplog_##name(const ts_SubtileJob*);       \
+  void ts_uber_exact_prevexplog_##name(const ts_SubtileJob*);
 #include "permutations/kernel_isas.def"
 }
 
@@ -28,6 +29,7 @@ ts_KernelEntry uberKernel(KernelIsa isa, bool specular_sg, KernelMath math) {
       case KernelMath::Rsqrt2: return ts_uber_exact_rsqrt2_##name;     \
       case KernelMath::Rsqrt1: return ts_uber_exact_rsqrt1_##name;     \
       case KernelMath::FastExpLog: return ts_uber_exact_fastexplog_##name; \
+      case KernelMath::PrevExpLog: return ts_uber_exact_prevexplog_##name; \
     }                                                                  \
     return nullptr;
 #include "permutations/kernel_isas.def"

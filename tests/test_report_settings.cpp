@@ -14,10 +14,11 @@
 
 using namespace tileshade;
 
-TEST_CASE("math tiers are separate kernels: rsqrt 2 or 1 steps and fast exp2/log2 change the image, 3 steps agrees within fp16", "[error-report]") {
+TEST_CASE("math tiers are separate kernels: rsqrt 2 or 1 steps and fast exp2/log2 change the image, 3 steps and the pre-section-18 exp2/log2 agree within fp16", "[error-report]") {
   const Scene scene = test::smallReportScene();
   const FloatImage shipping = test::renderToFloat(scene, RenderOptions{});
-  for (KernelMath m : {KernelMath::Rsqrt3, KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog}) {
+  for (KernelMath m : {KernelMath::Rsqrt3, KernelMath::Rsqrt2, KernelMath::Rsqrt1, KernelMath::FastExpLog,
+                       KernelMath::PrevExpLog}) {
     RenderOptions o;
     o.kernel_math = m;
     const FloatImage img = test::renderToFloat(scene, o);
@@ -25,9 +26,10 @@ TEST_CASE("math tiers are separate kernels: rsqrt 2 or 1 steps and fast exp2/log
     const ts_KernelEntry tier = uberKernel(bestCpuIsa(), false, m);
     CHECK(tier != nullptr);
     CHECK(tier != uberKernel(bestCpuIsa(), false, KernelMath::Shipping));
-    if (m == KernelMath::Rsqrt3) {
-      // 3 Newton steps (1.9 ULP) and sqrt + divide (1.5 ULP) are closer than fp16 resolves: the
-      // two images agree within one fp16 step (not necessarily bit for bit).
+    if (m == KernelMath::Rsqrt3 || m == KernelMath::PrevExpLog) {
+      // 3 Newton steps (1.9 ULP) and sqrt + divide (1.5 ULP), and the previous exp2/log2 and the
+      // present ones (both ~1e-7), are closer than fp16 resolves: the two images agree within one
+      // fp16 step (not necessarily bit for bit).
       REQUIRE(img.rgba.size() == shipping.rgba.size());
       for (size_t i = 0; i < img.rgba.size(); ++i)
         REQUIRE(std::fabs(img.rgba[i] - shipping.rgba[i]) <= std::ldexp(std::fabs(shipping.rgba[i]), -10) + 1e-7f);
