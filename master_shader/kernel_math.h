@@ -32,7 +32,8 @@
 
 /* 2^xc for xc already in [-126, 127]: round-to-nearest split xc = n + f, |f| <= 0.5, 2^f by a
  * degree-7 Taylor polynomial of e^(f ln 2) (truncation < 5e-9 relative), scaled through the
- * exponent bits. The core of ts_exp2 and ts_pow_unit. */
+ * exponent bits. The core of ts_exp2 and ts_pow_unit until docs/performance.md section 18; now
+ * the tier TS_MATH_PREV_EXP_LOG. */
 TS_INLINE vf ts_exp2_in_range_deg7(vf xc) {
   const vf n = __builtin_elementwise_floor(xc + vsplat(0.5f));
   const vf f = (xc - n) * vsplat(0.69314718055994531f); /* |f| <= ln(2) / 2 */
@@ -94,10 +95,6 @@ TS_INLINE vf ts_exp2(vf x) {
   return vsel(x != x, x, r);
 }
 
-/* log2 of a finite, normal x > 0: x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = u P(u),
- * u = m - 1 (exact), P a degree-9 Chebyshev fit of ln(1 + u) / u on that interval (relative error
- * ~1e-7 in float, and no division; relative accuracy holds near x = 1, where pow(x, 2048) is
- * most sensitive). The core of ts_log2 and ts_pow_unit. */
 /* The mantissa split of ts_log2_normal: x = 2^e m, u = m - 1 in [sqrt(1/2) - 1, sqrt(2) - 1). */
 TS_INLINE vf ts_log2_split(vf x, vf* e_out) {
   const vi bits = (vi)x;
@@ -110,6 +107,11 @@ TS_INLINE vf ts_log2_split(vf x, vf* e_out) {
   return (vf)mb - vsplat(1.0f);
 }
 
+/* log2 of a finite, normal x > 0: x = 2^e * m with m in [sqrt(1/2), sqrt(2)); ln m = u P(u),
+ * u = m - 1 (exact), P a degree-9 Chebyshev fit of ln(1 + u) / u on that interval (relative error
+ * ~1e-7 in float, and no division; relative accuracy holds near x = 1, where pow(x, 2048) is
+ * most sensitive). The core of ts_log2 and ts_pow_unit until docs/performance.md section 18; now
+ * the tier TS_MATH_PREV_EXP_LOG. */
 TS_INLINE vf ts_log2_normal_deg9(vf x) {
   vf e;
   const vf u = ts_log2_split(x, &e);
@@ -129,9 +131,10 @@ TS_INLINE vf ts_log2_normal_deg9(vf x) {
 /* Shipping since docs/performance.md section 18: ln m = 2 atanh(s) with s = (m - 1) / (m + 1) in
  * [-0.1716, 0.1716] (an IEEE division, on the divider beside the FMA pipes), and
  * 2 atanh(s) / (s ln 2) a degree-3 near-minimax polynomial in z = s^2 (mpmath.chebyfit on
- * [0, 0.02944]: relative error 7e-10 before rounding). Six FMA-pipe operations fewer than
- * ts_log2_normal_deg9, which stays as the tier TS_MATH_PREV_EXP_LOG. m - 1 is exact and
- * m + 1 = u + 2; x = 1 gives exactly 0. */
+ * [0, 0.02944]: relative error 7e-10 before rounding). Six FMA-pipe operations (an add, a
+ * multiply, four multiply-adds) against ts_log2_normal_deg9's eleven, which stays as the tier
+ * TS_MATH_PREV_EXP_LOG. m - 1 is exact; m + 1 is computed as u + 2 (one rounding, as m + 1 would
+ * be); x = 1 gives exactly 0. */
 TS_INLINE vf ts_log2_normal_atanh(vf x) {
   vf e;
   const vf u = ts_log2_split(x, &e);

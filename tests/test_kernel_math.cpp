@@ -132,7 +132,14 @@ static vf fastPowUnit(vf x, vf y) {
   return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
 }
 
-TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow (both tiers) and SG; the cut sits at t = -127", "[kernel-math]") {
+// ... and of the tier TS_MATH_PREV_EXP_LOG (the forms that shipped until section 18).
+static vf prevPowUnit(vf x, vf y) {
+  const vf t = y * ts_log2_normal_deg9(x);
+  const vf r = ts_exp2_in_range_deg7(vmax(t, vsplat(-126.0f)));
+  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
+}
+
+TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow (every tier) and SG; the cut sits at t = -127", "[kernel-math]") {
   // Both ways the kernel gets n from the smoothness byte: the host's table (double exp2) and the
   // computed path (the kernel's exp2 of the same affine map).
   std::vector<float> powers;
@@ -142,8 +149,8 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
                                      vsplat(float(TS_SPEC_POWER_MIN_LOG2))));
     powers.push_back(computed[0]);
   }
-  enum Lobe { kPow, kFastPow, kSg, kLobes };
-  size_t nonzero_below[kLobes] = {0, 0, 0}, checked[kLobes] = {0, 0, 0};
+  enum Lobe { kPow, kFastPow, kPrevPow, kSg, kLobes };
+  size_t nonzero_below[kLobes] = {0, 0, 0, 0}, checked[kLobes] = {0, 0, 0, 0};
   for (const float n : powers) {
     const float cut = ts_pow_unit_zero_below(vsplat(n))[0];
     // The cut is where the exact exponent n log2 x is -127 (within rounding): below -126, where
@@ -163,6 +170,7 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
       for (int i = 1; i <= 512; ++i) x.push_back(c * float(i) / 513.0f);
       const auto y = applyLanes(x, [&](vf xv) {
         if (lobe == kSg) return ts_exp2(vsplat(k) * (xv - vsplat(1.0f)));
+        if (lobe == kPrevPow) return prevPowUnit(xv, vsplat(n));
         return lobe == kFastPow ? fastPowUnit(xv, vsplat(n)) : ts_pow_unit(xv, vsplat(n));
       });
       for (const float r : y) nonzero_below[lobe] += !(r == 0.0f && !std::signbit(r));
@@ -170,7 +178,9 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
     }
   }
   for (int lobe = 0; lobe < kLobes; ++lobe) {
-    INFO((lobe == kPow ? "pow" : lobe == kFastPow ? "fast pow" : "sg") << ": " << checked[lobe] << " lobes below their cut");
+    INFO((lobe == kPow ? "pow" : lobe == kFastPow ? "fast pow" : lobe == kPrevPow ? "pre-s18 pow" : "sg") << ": "
+                                                                                                  << checked[lobe]
+                                                                                                  << " lobes below their cut");
     CHECK(checked[lobe] > (lobe == kSg ? 100u : 2u * 256u) * 4096u);  // SG: k below 127 has no cut above 0
     CHECK(nonzero_below[lobe] == 0);
   }
