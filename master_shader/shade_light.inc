@@ -164,35 +164,35 @@ TS_INLINE void shade_light(const ts_SubtileJob* job, const Surface* s, const ts_
     else
 #endif
     {
-    const vf c = vsaturate(vdot3(s->vx, s->vy, s->vz, hx, hy, hz) * inv_h);
-    const vf om = vsplat(1.0f) - c;
-    const vf om2 = om * om;
-    const vf om5 = om2 * om2 * om;
+      const vf c = vsaturate(vdot3(s->vx, s->vy, s->vz, hx, hy, hz) * inv_h);
+      const vf om = vsplat(1.0f) - c;
+      const vf om2 = om * om;
+      const vf om5 = om2 * om2 * om;
 #if PERM_SPEC_SG
-    const vf lobe = ts_exp2(s->sg_k * (x - vsplat(1.0f)));
+      const vf lobe = ts_exp2(s->sg_k * (x - vsplat(1.0f)));
 #else
-    const vf lobe = ts_pow_unit(x, s->spec_power);
+      const vf lobe = ts_pow_unit(x, s->spec_power);
 #endif
-    const vf ks = s->spec_norm * lobe * sat_nl * att;
+      const vf ks = s->spec_norm * lobe * sat_nl * att;
 #if TS_SPECIALISE
-    const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
+      const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2));
 #else /* TS_STATIC_UBER evaluates diffuse-only lights too: their specular is masked off */
-    const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2)) & visplat(-(int32_t)spec_light);
+      const vi on = s->has_spec & (vi)(h2 >= vsplat((float)TS_MIN_HALF_LEN2)) & visplat(-(int32_t)spec_light);
 #endif
 #if PERM_MAT_METALLIC
-    if (s->any_metal) {
-      dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
-      dg = dg + vand(on, vfma(vsplat(1.0f) - s->f0g, om5, s->f0g) * ks);
-      db = db + vand(on, vfma(vsplat(1.0f) - s->f0b, om5, s->f0b) * ks);
-    } else
+      if (s->any_metal) {
+        dr = dr + vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
+        dg = dg + vand(on, vfma(vsplat(1.0f) - s->f0g, om5, s->f0g) * ks);
+        db = db + vand(on, vfma(vsplat(1.0f) - s->f0b, om5, s->f0b) * ks);
+      } else
 #endif
-    {
-      /* No metal lane: F0 is grey, so one Fresnel serves all three channels (same bits). */
-      const vf spec = vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
-      dr = dr + spec;
-      dg = dg + spec;
-      db = db + spec;
-    }
+      {
+        /* No metal lane: F0 is grey, so one Fresnel serves all three channels (same bits). */
+        const vf spec = vand(on, vfma(vsplat(1.0f) - s->f0r, om5, s->f0r) * ks);
+        dr = dr + spec;
+        dg = dg + spec;
+        db = db + spec;
+      }
     }
   }
 #endif

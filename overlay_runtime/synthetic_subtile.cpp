@@ -155,6 +155,7 @@ KernelRun runOnSyntheticSubtile(ts_KernelEntry entry, const SyntheticSubtile& st
   KernelRun run;
   run.rgba.resize(out_words);
   std::memcpy(run.rgba.data(), out.data(), out_words * sizeof(uint16_t));
+  std::memcpy(&run.counters, counters.data(), sizeof(ts_KernelCounters));
   run.wrote_outside = !out.guardsIntact() || !accum.guardsIntact() || !counters.guardsIntact();
   return run;
 }

@@ -36,6 +36,7 @@ SyntheticSubtile makeLightLoopSubtile(PermutationKey key, uint32_t n);
 /// (guard bands of 4 KiB each side) changed: a kernel must write only what the job points at.
 struct KernelRun {
   std::vector<uint16_t> rgba;
+  ts_KernelCounters counters{};  ///< what the call added to zeroed counters
   bool wrote_outside = false;
 };
 

@@ -14,15 +14,7 @@ using namespace tileshade;
 namespace {
 
 ts_KernelCounters runCounted(ts_KernelEntry entry, const SyntheticSubtile& st) {
-  std::vector<uint16_t> out(TS_TILE_SIZE * TS_SUBTILE_H * 4);
-  std::vector<float> accum(3 * TS_SUBTILE_PIXELS);
-  ts_KernelCounters c{};
-  ts_SubtileJob job = syntheticSubtileJob(st);
-  job.accum = accum.data();
-  job.out_rgba = out.data();
-  job.counters = &c;
-  entry(&job);
-  return c;
+  return runOnSyntheticSubtile(entry, st).counters;
 }
 
 PermutationKey specularKey() {

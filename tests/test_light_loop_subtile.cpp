@@ -1,6 +1,5 @@
 // tests/test_light_loop_subtile.cpp — the subtile the bench's per-light-quad rows time: every
 // (light, quad) pair of its live quads is shaded, none skipped, in the übershader and the static one.
-#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -30,14 +29,7 @@ TEST_CASE("bench: the light-loop subtile shades every light on every live pixel 
   REQUIRE(live_pixels > 0);
   const KernelIsa isa = bestCpuIsa();
   const ts_KernelEntry entry = static_uber ? staticUberKernel(isa) : uberKernel(isa, false);
-  std::vector<uint16_t> out(TS_TILE_SIZE * TS_SUBTILE_H * 4);
-  std::vector<float> accum(3 * TS_SUBTILE_PIXELS);
-  ts_KernelCounters c{};
-  ts_SubtileJob job = syntheticSubtileJob(st);
-  job.accum = accum.data();
-  job.out_rgba = out.data();
-  job.counters = &c;
-  entry(&job);
+  const ts_KernelCounters c = runOnSyntheticSubtile(entry, st).counters;
   CHECK(c.light_quads_tested == uint64_t(n) * c.quads_shaded);
   CHECK(c.light_quads_att_skipped == 0);
   CHECK(c.lit_light_pixels == uint64_t(n) * live_pixels);
