@@ -122,6 +122,7 @@ bool runBaselineBench(const Scene& scene, const FloatImage& reference, std::shar
   // Which pairs the light loop ran, so the per-pair cycles of the cost-per-feature table below
   // can be weighed against this frame.
   const FrameStats& u = *uber_stats;
+  if (u.light_quads_tested == 0) return true;  // the uber row was skipped (its reason is printed above)
   const uint64_t shaded = u.light_quads_tested - u.light_quads_att_skipped;
   std::printf("uber's light loop: %llu (light, quad) pairs tested, %llu shaded past the range and cone tests, %llu\n"
               "(%.1f%% of the shaded) with the specular lobe, of which %llu (%.1f%%) skipped its terms: a lobe of 0 at\n"

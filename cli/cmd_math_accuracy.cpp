@@ -19,21 +19,6 @@ namespace tileshade::cli {
 
 namespace {
 
-// ts_pow_unit built from the fast tier's cores (TS_MATH_FAST_EXP_LOG = 1), as that kernel has it.
-vf powUnitFast(vf x, vf y) {
-  const vf t = y * ts_log2_normal_deg5(x);
-  const vf r = ts_exp2_in_range_deg5(vmax(t, vsplat(-126.0f)));
-  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
-}
-
-// ts_pow_unit built from the cores that shipped until docs/performance.md section 18
-// (TS_MATH_PREV_EXP_LOG = 1).
-vf powUnitPrev(vf x, vf y) {
-  const vf t = y * ts_log2_normal_deg9(x);
-  const vf r = ts_exp2_in_range_deg7(vmax(t, vsplat(-126.0f)));
-  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
-}
-
 constexpr float floatOf(uint32_t bits) { return std::bit_cast<float>(bits); }
 constexpr uint32_t bitsOf(float f) { return std::bit_cast<uint32_t>(f); }
 
@@ -180,7 +165,7 @@ int runMathAccuracy(const Argv& argv) {
                           PowRow{2048, kFast}}) {
     const float n = pr.n;
     const auto pow_f = [pr](vf x, vf y) {
-      return pr.form == kFast ? powUnitFast(x, y) : pr.form == kPrev ? powUnitPrev(x, y) : ts_pow_unit(x, y);
+      return pr.form == kFast ? ts_pow_unit_fast(x, y) : pr.form == kPrev ? ts_pow_unit_prev(x, y) : ts_pow_unit(x, y);
     };
     Accuracy a;
     for (uint32_t b = bitsOf(std::ldexp(1.0f, -24)); b <= bitsOf(1.0f); b += 7) {

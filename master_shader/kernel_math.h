@@ -181,12 +181,19 @@ TS_INLINE vf ts_log2(vf x) {
 
 /* x^y for x in [0, 1] and y >= 0 (the specular lobe (N.H)^n) as exp2(y log2 x). On that domain
  * the argument of exp2 is in [-Inf, 0] and log2's argument is finite and non-negative, so the
- * NaN/Inf/overflow handling of the general functions is not needed; x = 0 -> 0, x = 1 -> 1. */
-TS_INLINE vf ts_pow_unit(vf x, vf y) {
-  const vf t = y * ts_log2_normal(x);
-  const vf r = ts_exp2_in_range(vmax(t, vsplat(-126.0f)));
-  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
-}
+ * NaN/Inf/overflow handling of the general functions is not needed; x = 0 -> 0, x = 1 -> 1.
+ * Defined once over the cores of each math tier: ts_pow_unit is this build's (the kernels'), the
+ * _fast and _prev forms are the tiers' own, for `math-accuracy` and the tests to compare. */
+#define TS_DEFINE_POW_UNIT(name, log2_normal, exp2_in_range)                       \
+  TS_INLINE vf name(vf x, vf y) {                                                  \
+    const vf t = y * log2_normal(x);                                               \
+    const vf r = exp2_in_range(vmax(t, vsplat(-126.0f)));                          \
+    return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r); \
+  }
+TS_DEFINE_POW_UNIT(ts_pow_unit, ts_log2_normal, ts_exp2_in_range)
+TS_DEFINE_POW_UNIT(ts_pow_unit_fast, ts_log2_normal_deg5, ts_exp2_in_range_deg5)  /* TS_MATH_FAST_EXP_LOG */
+TS_DEFINE_POW_UNIT(ts_pow_unit_prev, ts_log2_normal_deg9, ts_exp2_in_range_deg7)  /* TS_MATH_PREV_EXP_LOG */
+#undef TS_DEFINE_POW_UNIT
 
 /* The lobe cut of ts_pow_unit(., y): every x below it (x >= 0) gives exactly 0, because the
  * exponent t = y log2 x is then below -127 + (rounding), past the -126 where ts_pow_unit returns 0

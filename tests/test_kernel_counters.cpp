@@ -13,10 +13,6 @@ using namespace tileshade;
 
 namespace {
 
-ts_KernelCounters runCounted(ts_KernelEntry entry, const SyntheticSubtile& st) {
-  return runOnSyntheticSubtile(entry, st).counters;
-}
-
 PermutationKey specularKey() {
   PermutationKey k;
   for (Feature f : {Feature::MatStandard, Feature::LightPoint, Feature::SpecularLights, Feature::SpecularAlbedo})
@@ -37,8 +33,8 @@ TEST_CASE("light_quads_specular: none without specular albedo or with diffuse-on
     if (!cpuSupports(isa)) continue;
     INFO(isaName(isa));
     for (const SyntheticSubtile& st : {makeLightLoopSubtile(diffuse, n), diffuse_lights}) {
-      const ts_KernelCounters u = runCounted(uberKernel(isa, false), st);
-      const ts_KernelCounters s = runCounted(staticUberKernel(isa), st);
+      const ts_KernelCounters u = runOnSyntheticSubtile(uberKernel(isa, false), st).counters;
+      const ts_KernelCounters s = runOnSyntheticSubtile(staticUberKernel(isa), st).counters;
       REQUIRE(u.light_quads_tested == uint64_t(n) * u.quads_shaded);
       CHECK(u.light_quads_specular == 0);
       CHECK(s.light_quads_specular == s.light_quads_tested);  // it evaluates every lobe, then masks
@@ -53,7 +49,8 @@ TEST_CASE("light_quads_specular: once per (light, quad) pair with specular light
     if (!cpuSupports(isa)) continue;
     for (const bool sg : {false, true}) {
       INFO(isaName(isa) << (sg ? " sg" : " exact"));
-      const ts_KernelCounters a = runCounted(uberKernel(isa, sg), one), b = runCounted(uberKernel(isa, sg), many);
+      const ts_KernelCounters a = runOnSyntheticSubtile(uberKernel(isa, sg), one).counters;
+      const ts_KernelCounters b = runOnSyntheticSubtile(uberKernel(isa, sg), many).counters;
       // n copies of one light evaluate the lobe on exactly the quads one copy does, n times each.
       CHECK(a.light_quads_specular > 0);
       CHECK(a.light_quads_specular <= a.quads_shaded);

@@ -124,21 +124,6 @@ TEST_CASE("kernel pow_unit keeps the n = 2048 lobe within 1e-4 relative of doubl
   CHECK(z[1] == 1.0f);
 }
 
-// The pow of the fast exp2/log2 tier (TS_MATH_FAST_EXP_LOG): ts_pow_unit's composition with the
-// degree-5 polynomials; the lobe skip is on in that tier too.
-static vf fastPowUnit(vf x, vf y) {
-  const vf t = y * ts_log2_normal_deg5(x);
-  const vf r = ts_exp2_in_range_deg5(vmax(t, vsplat(-126.0f)));
-  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
-}
-
-// ... and of the tier TS_MATH_PREV_EXP_LOG (the forms that shipped until section 18).
-static vf prevPowUnit(vf x, vf y) {
-  const vf t = y * ts_log2_normal_deg9(x);
-  const vf r = ts_exp2_in_range_deg7(vmax(t, vsplat(-126.0f)));
-  return vsel((t < vsplat(-126.0f)) | (vi)(x == vsplat(0.0f)), vsplat(0.0f), r);
-}
-
 TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for every smoothness byte, pow (every tier) and SG; the cut sits at t = -127", "[kernel-math]") {
   // Both ways the kernel gets n from the smoothness byte: the host's table (double exp2) and the
   // computed path (the kernel's exp2 of the same affine map).
@@ -170,8 +155,8 @@ TEST_CASE("kernel lobe cut: every N.H below it gives a lobe of exactly 0, for ev
       for (int i = 1; i <= 512; ++i) x.push_back(c * float(i) / 513.0f);
       const auto y = applyLanes(x, [&](vf xv) {
         if (lobe == kSg) return ts_exp2(vsplat(k) * (xv - vsplat(1.0f)));
-        if (lobe == kPrevPow) return prevPowUnit(xv, vsplat(n));
-        return lobe == kFastPow ? fastPowUnit(xv, vsplat(n)) : ts_pow_unit(xv, vsplat(n));
+        if (lobe == kPrevPow) return ts_pow_unit_prev(xv, vsplat(n));
+        return lobe == kFastPow ? ts_pow_unit_fast(xv, vsplat(n)) : ts_pow_unit(xv, vsplat(n));
       });
       for (const float r : y) nonzero_below[lobe] += !(r == 0.0f && !std::signbit(r));
       checked[lobe] += y.size();
