@@ -8,6 +8,7 @@
 #include "api/frame_recording_impl.h"
 #include "api/light_conversion.h"
 #include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/optimisations.h"
 #include "overlay_runtime/stats_json.h"
 #include "reference/reference_shader.h"
 #include "scene/worker_count.h"
@@ -23,16 +24,6 @@ CullMode runtimeCulling(Culling c) {
     case Culling::Subtile: return CullMode::Subtile;
     default: return CullMode::Full;
   }
-}
-
-uint32_t runtimeKernelOptions(uint32_t disabled) {
-  uint32_t o = TS_OPT_ALL;
-  if (disabled & kSkipSkyQuads) o &= ~TS_OPT_SKIP_SKY_QUADS;
-  if (disabled & kAttenuationSkip) o &= ~TS_OPT_ATT_SKIP;
-  if (disabled & kUnpackLut) o &= ~TS_OPT_LUT;
-  if (disabled & kDiffuseFast) o &= ~TS_OPT_DIFFUSE_FAST;
-  if (disabled & kLobeSkip) o &= ~TS_OPT_LOBE_SKIP;
-  return o;
 }
 
 bool checkGBuffer(const GBufferView& g, std::string* error) {
@@ -186,8 +177,7 @@ bool runtimeOptions(const RendererOptions& in, const Catalog& catalog, RenderOpt
   if (in.tile_light_capacity) o.tile_light_capacity = in.tile_light_capacity;
   o.strict = in.strict;
   o.cull = runtimeCulling(in.culling);
-  o.kernel_options = runtimeKernelOptions(in.disabled_optimisations);
-  o.normal_cone_cull = !(in.disabled_optimisations & kNormalConeCull);
+  disableOptimisations(in.disabled_optimisations, &o);
   o.eviction = in.eviction == Eviction::FlushAll ? EvictionPolicy::FlushAll : EvictionPolicy::Lru;
   o.group_by_key = in.group_by_key;
   o.resident_slack = in.resident_slack;
@@ -296,6 +286,8 @@ std::string Renderer::statisticsJson() const {
   // The opt-in approximations this frame was rendered with (0: exact), so a stats file says so.
   j["approximations"] = {{"attenuation_cutoff", impl_->options.attenuation_cutoff},
                          {"normal_cone_max_nl", impl_->options.normal_cone_max_nl}};
+  // ... and the optimisations switched off to measure them (tileshade/optimisations.def flags).
+  j["disabled_optimisations"] = disabledOptimisationFlags(impl_->options);
   return j.dump(2);
 }
 

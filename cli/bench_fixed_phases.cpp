@@ -7,6 +7,7 @@
 
 #include "cli/bench_baselines.h"
 #include "cli/bench_measure.h"
+#include "overlay_runtime/optimisations.h"
 
 namespace tileshade::cli {
 
@@ -30,7 +31,7 @@ bool isFixedPhase(const PhaseColumn& p) { return p.field != &FrameStats::shade_n
 bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catalog, long long frames,
                         const KernelIsa* isa, std::string* err) {
   std::vector<BenchConfig> configs;
-  auto add = [&](const char* name, auto tweak) {
+  auto add = [&](const std::string& name, auto tweak) {
     RenderOptions o;
     if (isa) o.isa = *isa, o.isa_forced = true;
     tweak(o);
@@ -40,7 +41,8 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
   add("uber scalar bounds", [](RenderOptions& o) { o.batched_bounds = false; });
   add("uber cached dma out", [](RenderOptions& o) { o.stream_output = false; });
   add("uber tile-list passes", [](RenderOptions& o) { o.subtile_passes = false; });
-  add("uber no normal-cone", [](RenderOptions& o) { o.normal_cone_cull = false; });
+  for (const OptimisationInfo& opt : optimisations())  // the host stages' switches; the kernel's are in bench's first table
+    if (!opt.kernel_bit) add("uber no " + std::string(opt.flag), [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
   add("uber per-pixel scan", [](RenderOptions& o) { o.vector_scan = false; });
   add("uber per-pixel cone", [](RenderOptions& o) { o.byte_box_cone = false; });
   add("uber scalar gather", [](RenderOptions& o) { o.transposed_gather = false; });

@@ -19,6 +19,7 @@
 #include "cli/commands.h"
 #include "cli/render_settings.h"
 #include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/optimisations.h"
 #include "reference/reference_shader.h"
 #include "scene/image_compare.h"
 #include "scene/worker_count.h"
@@ -42,11 +43,8 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   add("uber", [](RenderOptions&) {});
   add("uber 1 worker", [](RenderOptions& o) { o.workers = 1; });
   if (cores != 2) add("uber 2 workers", [](RenderOptions& o) { o.workers = 2; });
-  add("uber no sky-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS; });
-  add("uber no att-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
-  add("uber no lut", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
-  add("uber no diffuse-fast", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
-  add("uber no lobe-skip", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LOBE_SKIP; });
+  for (const OptimisationInfo& opt : optimisations())  // the kernel's switches; the culling stages' are in --fixed-phases
+    if (opt.kernel_bit) add("uber no " + std::string(opt.flag), [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
   add("uber sg specular", [](RenderOptions& o) { o.specular_sg = true; });
   add("uber cull subtile", [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("uber cull tile", [](RenderOptions& o) { o.cull = CullMode::Tile; });

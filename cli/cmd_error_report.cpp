@@ -13,8 +13,8 @@ int runErrorReport(const Argv& argv) {
   CommandSpec spec{
       "error-report",
       "tileshade error-report --out DIR [--frames N] [--width W --height H] [--scene DIR ...] [--no-hard-cases] [--hard-width W --hard-height H]",
-      "Renders every approximation setting (SG vs exact specular, LUT vs computed unpacking, att-skip,\n"
-      "diffuse-fast, sky-skip, lobe-skip, culling levels, normal-cone thresholds, rsqrt steps, fast exp2/log2,\n"
+      "Renders every approximation setting (SG vs exact specular, each optimisation of `render --disable`\n"
+      "switched off, culling levels, normal-cone thresholds, rsqrt steps, fast exp2/log2,\n"
       "attenuation cut-offs, and the shipping combinations)\n"
       "on each scene, frames interleaved across settings, and measures each against the double-\n"
       "precision reference: median frame time with its spread, ns per lit light-pixel per core,\n"

@@ -7,6 +7,7 @@
 #include "cli/error_report.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_renderer.h"
+#include "overlay_runtime/optimisations.h"
 #include "reference/reference_shader.h"
 
 namespace tileshade::cli {
@@ -26,21 +27,14 @@ std::vector<ReportSetting> errorReportSettings() {
     s.back().p99_bound = p99;
     s.back().hdr_flip_bound = hdr_flip;
   };
-  add("shipping", "exact specular, LUT unpacking, att-skip, diffuse-fast, sky-skip, lobe-skip, full culling, no cut-off",
+  add("shipping", "exact specular, full culling, no cut-off, and every optimisation: " + optimisationFlagList(),
       [](RenderOptions&) {});
   s.back().shipping = true;
   add("sg specular", "spherical-Gaussian lobe instead of exact pow (shipping --spec sg)",
       [](RenderOptions& o) { o.specular_sg = true; });
   bound(2e-1, 3e-2);
-  add("no lut", "8-bit unpacking computed (pow 2.4, exp2) instead of looked up",
-      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LUT; });
-  add("no att-skip", "no per-quad skip of lights out of range (or outside a spot cone)",
-      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_ATT_SKIP; });
-  add("no diffuse-fast", "no per-quad diffuse-only path",
-      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_DIFFUSE_FAST; });
-  add("no lobe-skip", "the specular terms of every pair, also where the lobe is exactly 0 at every lane",
-      [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_LOBE_SKIP; });
-  add("no sky-skip", "all-sky quads shaded", [](RenderOptions& o) { o.kernel_options &= ~TS_OPT_SKIP_SKY_QUADS; });
+  for (const OptimisationInfo& opt : optimisations())  // each within the shipping bound (the same bits, or the LUT's)
+    add("no " + std::string(opt.flag), opt.off, [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });

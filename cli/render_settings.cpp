@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/catalog_loading.h"
+#include "overlay_runtime/optimisations.h"
 #include "permutations/kernel_isa.h"
 #include "permutations/local_store_plan.h"
 
@@ -22,7 +23,7 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
-      {"disable", "LIST", "optimisations to switch off: sky-skip, att-skip, lut, diffuse-fast, normal-cone, lobe-skip (comma list)"},
+      {"disable", "LIST", "optimisations to switch off, to measure them (comma list): " + optimisationFlagList()},
       {"isa", "ISA", "kernel ISA: " + isaNameList() + " (default: the best this CPU runs)"},
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
@@ -71,16 +72,13 @@ bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) 
   std::stringstream ss(args.get("disable"));
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item == "sky-skip") *disabled |= api::kSkipSkyQuads;
-    else if (item == "att-skip") *disabled |= api::kAttenuationSkip;
-    else if (item == "lut") *disabled |= api::kUnpackLut;
-    else if (item == "diffuse-fast") *disabled |= api::kDiffuseFast;
-    else if (item == "normal-cone") *disabled |= api::kNormalConeCull;
-    else if (item == "lobe-skip") *disabled |= api::kLobeSkip;
-    else if (!item.empty()) {
-      *err = "unknown optimisation '" + item + "' in --disable (sky-skip, att-skip, lut, diffuse-fast, normal-cone, lobe-skip)";
+    if (item.empty()) continue;
+    const OptimisationInfo* row = findOptimisation(item);
+    if (!row) {
+      *err = "unknown optimisation '" + item + "' in --disable (" + optimisationFlagList() + ")";
       return false;
     }
+    *disabled |= row->bit;
   }
   return true;
 }

@@ -15,6 +15,7 @@ add_library(ts_runtime STATIC
   local_store.cpp
   overlay_cache.cpp
   normal_cone.cpp
+  optimisations.cpp
   scene_key_counts.cpp
   stats_json.cpp
   subtile_classifier.cpp

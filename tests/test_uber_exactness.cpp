@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "overlay_runtime/optimisations.h"
 #include "overlay_runtime/scoped_mxcsr.h"
 #include "tests/pipeline_helpers.h"
 #include "tests/support/synthetic_scene.h"
@@ -205,20 +206,24 @@ TEST_CASE("uber images are identical with tile light capacity 16 (multi-pass) an
     }
 }
 
-TEST_CASE("uber images are identical with each optimisation switch off", "[pipeline]") {
-  const std::pair<const char*, uint32_t> switches[] = {
-      {"skip sky quads", TS_OPT_SKIP_SKY_QUADS}, {"att skip", TS_OPT_ATT_SKIP}, {"diffuse fast", TS_OPT_DIFFUSE_FAST},
-      {"lobe skip", TS_OPT_LOBE_SKIP}};
-  for (const Case& sc : scenes())
-    for (const auto& [name, bit] : switches)
+TEST_CASE("uber images are identical with each same-bits optimisation of optimisations.def switched off", "[pipeline]") {
+  int switches = 0;
+  for (const OptimisationInfo& opt : optimisations()) {
+    if (!opt.same_bits) continue;
+    ++switches;
+    for (const Case& sc : scenes())
       for (const bool sg : {false, true}) {
-        DYNAMIC_SECTION(sc.name << " without " << name << (sg ? " sg" : " exact")) {
+        DYNAMIC_SECTION(sc.name << " without " << opt.flag << (sg ? " sg" : " exact")) {
           RenderOptions base, v;
           base.specular_sg = v.specular_sg = sg;
-          v.kernel_options = TS_OPT_ALL & ~bit;
+          disableOptimisations(opt.bit, &v);
+          REQUIRE(disabledOptimisationFlags(base).empty());
+          REQUIRE(disabledOptimisationFlags(v) == std::vector<std::string>{opt.flag});  // that switch, and only it
           requireIdentical(*sc.scene, base, v);
         }
       }
+  }
+  CHECK(switches >= 5);  // every row but the LUT's
 }
 
 TEST_CASE("uber images are identical for the AVX2 and AVX-512 kernels", "[pipeline]") {

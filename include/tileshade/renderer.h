@@ -40,15 +40,15 @@ enum class Culling : uint8_t {
 };
 /// The overlay cache's choice of what to evict when a kernel does not fit.
 enum class Eviction : uint8_t { LeastRecentlyUsed, FlushAll };
-/// Kernel optimisations RendererOptions::disabled_optimisations switches off, to measure them.
+/// The optimisations RendererOptions::disabled_optimisations switches off, to measure them: one
+/// enumerator per row of tileshade/optimisations.def (its `On` column says what each does).
 enum Optimisation : uint32_t {
-  kSkipSkyQuads = 1u << 0,     ///< skip all-sky quads
-  kAttenuationSkip = 1u << 1,  ///< skip a light for a quad when no lane is in its range (or its spot cone)
-  kUnpackLut = 1u << 2,        ///< 8-bit G-buffer unpacking by lookup table (else computed)
-  kDiffuseFast = 1u << 3,      ///< the diffuse-only path of a quad no lane needs specular for
-  kNormalConeCull = 1u << 4,   ///< the subtile stage's normal-cone test (the same bits without it)
-  kLobeSkip = 1u << 5,         ///< skip a light's specular terms for a quad whose lobe is exactly 0 at every lane
-  kAllOptimisations = kSkipSkyQuads | kAttenuationSkip | kUnpackLut | kDiffuseFast | kNormalConeCull | kLobeSkip,
+#define TS_OPTIMISATION(Enumerator, Bit, Flag, KernelBit, HostSwitch, SameBits, On, Off) Enumerator = 1u << (Bit),
+#include "tileshade/optimisations.def"
+  kAllOptimisations = 0
+#define TS_OPTIMISATION(Enumerator, Bit, Flag, KernelBit, HostSwitch, SameBits, On, Off) | Enumerator
+#include "tileshade/optimisations.def"
+  ,
 };
 
 struct RendererOptions {
