@@ -1,5 +1,5 @@
 // api/frame_recording.cpp — the public FrameRecording: its accessors and the field-by-field copy
-// of the runtime's records (the two record layouts are separate types; the copy names every field).
+// of the runtime's records (separate types; the subtile's fields come from tileshade/subtile_record.def).
 #include "tileshade/frame_recording.h"
 
 #include "api/frame_recording_impl.h"
@@ -20,24 +20,10 @@ static_assert(int(RecordedResolution::Uber) == int(tileshade::RecordedResolution
 
 SubtileRecord publicSubtile(const tileshade::SubtileRecord& s) {
   SubtileRecord r;
-  r.key = s.key;
-  r.run_key = s.run_key;
-  r.resolution = RecordedResolution(s.resolution);
-  r.cache = CacheEvent(s.cache);
-  r.passes = s.passes;
-  r.inside = s.inside;
-  r.evictions = s.evictions;
-  r.culling_errors = s.culling_errors;
-  for (int k = 0; k < kCullStages; ++k) r.lights[k] = s.lights[k];
-  r.light_quads_tested = s.light_quads_tested;
-  r.lit_light_quads = s.lit_light_quads;
-  r.lit_light_pixels = s.lit_light_pixels;
-  r.specular_light_quads = s.specular_light_quads;
-  r.lobe_skipped_light_quads = s.lobe_skipped_light_quads;
-  r.quads_shaded = s.quads_shaded;
-  r.quads_sky_skipped = s.quads_sky_skipped;
-  r.cull_ns = s.cull_ns;
-  r.shade_ns = s.shade_ns;
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) r.Name = decltype(r.Name)(s.Name);
+#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) \
+  for (size_t k = 0; k < (Count); ++k) r.Name[k] = s.Name[k];
+#include "tileshade/subtile_record.def"
   return r;
 }
 

@@ -1,7 +1,9 @@
 // cli/report_data.cpp — gathers what the report shows from the recording and the statistics.
 #include "cli/report_data.h"
 
+#include <iterator>
 #include <map>
+#include <type_traits>
 
 #include "cli/debug_views.h"
 #include "cli/png_image.h"
@@ -90,16 +92,23 @@ void addKeys(const RecordedFrame& f, const KeyPalette& palette, nlohmann::json& 
 
 }
 
-/// One column per subtile field (tile-major, 8 per tile) and the keys the subtiles ran.
+/// One column per subtile field of tileshade/subtile_record.def (tile-major, 8 per tile; `lights`
+/// one column per culling stage), and the keys the subtiles ran: `key` is then an index into the
+/// palette (-1: not shaded) and `run` one into run_keys, instead of key bits.
 void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette, nlohmann::json& d) {
   std::map<uint32_t, int> run_index;
   nlohmann::json run_keys = nlohmann::json::array();
-  nlohmann::json col_key, col_run, col_res, col_cache, col_ev, col_passes, col_cull, col_shade, col_quads, col_sky,
-      col_litq, col_tested, col_litpx, col_spec, col_lobe, col_err, col_inside;
-  nlohmann::json col_lights = nlohmann::json::array();
-  for (int s = 0; s < api::kCullStages; ++s) col_lights.push_back(nlohmann::json::array());
+  nlohmann::json cols = nlohmann::json::object(), col_run = nlohmann::json::array();
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) cols[#Name] = nlohmann::json::array();
+#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) \
+  for (size_t k = 0; k < std::extent_v<decltype(api::SubtileRecord::Name)>; ++k) cols[#Name].push_back(nlohmann::json::array());
+#include "tileshade/subtile_record.def"
   for (const api::SubtileRecord& s : rec.subtiles()) {
-    col_key.push_back(s.passes ? palette.indexOf(s.key) : -1);
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) cols[#Name].push_back(s.Name);
+#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) \
+  for (size_t k = 0; k < std::size(s.Name); ++k) cols[#Name][k].push_back(s.Name[k]);
+#include "tileshade/subtile_record.def"
+    cols["key"].back() = s.passes ? palette.indexOf(s.key) : -1;
     int ri = -1;
     if (s.passes) {
       auto it = run_index.find(s.run_key);
@@ -110,31 +119,11 @@ void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette
       ri = it->second;
     }
     col_run.push_back(ri);
-    col_res.push_back(int(s.resolution));
-    col_cache.push_back(int(s.cache));
-    col_ev.push_back(s.evictions);
-    col_passes.push_back(s.passes);
-    col_cull.push_back(s.cull_ns);
-    col_shade.push_back(s.shade_ns);
-    col_quads.push_back(s.quads_shaded);
-    col_sky.push_back(s.quads_sky_skipped);
-    col_litq.push_back(s.lit_light_quads);
-    col_tested.push_back(s.light_quads_tested);
-    col_litpx.push_back(s.lit_light_pixels);
-    col_spec.push_back(s.specular_light_quads);
-    col_lobe.push_back(s.lobe_skipped_light_quads);
-    col_err.push_back(s.culling_errors);
-    col_inside.push_back(s.inside);
-    for (int k = 0; k < api::kCullStages; ++k) col_lights[size_t(k)].push_back(s.lights[k]);
   }
+  cols.erase("run_key");  // as `run`, an index into run_keys
+  cols["run"] = col_run;
   d["run_keys"] = run_keys;
-  d["subtiles"] = {{"key", col_key}, {"run", col_run}, {"resolution", col_res}, {"cache", col_cache},
-                   {"evictions", col_ev}, {"passes", col_passes}, {"cull_ns", col_cull}, {"shade_ns", col_shade},
-                   {"quads_shaded", col_quads}, {"quads_sky_skipped", col_sky}, {"lit_light_quads", col_litq},
-                   {"light_quads_tested", col_tested}, {"lit_light_pixels", col_litpx},
-                   {"specular_light_quads", col_spec}, {"lobe_skipped_light_quads", col_lobe}, {"culling_errors", col_err},
-                   {"inside", col_inside}, {"lights", col_lights}};
-
+  d["subtiles"] = cols;
 }
 
 /// Tiles (worker, times, phases), and the culling funnel per worker and in all.

@@ -23,6 +23,8 @@ struct Layer {
 //   tileshade/embedded_blobs.h — the contract between generated code (build_tools) and the runtime.
 //   tileshade/optimisations.def — the one table of the switchable optimisations, which the public
 //     enum and the runtime's switches (overlay_runtime/optimisations.cpp) both expand.
+//   tileshade/subtile_record.def — the one list of a recorded subtile's fields, which the public
+//     and the runtime's SubtileRecord both expand.
 // command_line/ (the one option parser) is a leaf layer below every layer with a command.
 // build_tools/ and overlay_runtime/ are siblings: neither includes the other; what both need lives
 // in permutations/ (the superset rule, the probe protocol). What uses both is a layer above them:
@@ -38,7 +40,7 @@ const std::map<std::string, Layer>& layers() {
       {"command_line", {{}, {}}},
       {"overlay_runtime",
        {{"master_shader", "permutations", "scene", "command_line"},
-        {"tileshade/embedded_blobs.h", "tileshade/optimisations.def"}}},
+        {"tileshade/embedded_blobs.h", "tileshade/optimisations.def", "tileshade/subtile_record.def"}}},
       {"api", {{"master_shader", "permutations", "scene", "reference", "overlay_runtime", "tileshade"}, {}}},
       {"build_tools", {{"master_shader", "permutations", "scene", "command_line"}, {"tileshade/embedded_blobs.h"}}},
       {"api_build", {{"master_shader", "permutations", "scene", "overlay_runtime", "build_tools", "tileshade"}, {}}},

@@ -47,24 +47,11 @@ const char* cullStageName(int stage);          ///< "camera", "tile", ... ("?" o
 const char* resolutionName(RecordedResolution r);  ///< "exact", "superset", ...
 const char* tilePhaseName(int phase);          ///< "dma in", "scan", ...
 
+/// One subtile's record: the fields of tileshade/subtile_record.def (each one's meaning is there).
 struct SubtileRecord {
-  uint32_t key = 0;      ///< canonical permutation key bits (0 when not shaded; first light pass)
-  uint32_t run_key = 0;  ///< key bits of the kernel that actually ran (first light pass)
-  RecordedResolution resolution = RecordedResolution::NotShaded;
-  CacheEvent cache = CacheEvent::None;
-  uint8_t passes = 0;           ///< light passes (kernel calls); 0: not shaded
-  uint8_t inside = 0;           ///< 1 when the subtile has pixels inside the frame
-  uint16_t evictions = 0;       ///< overlay evictions its loads caused
-  uint16_t culling_errors = 0;  ///< validate_culling: removed lights with a non-zero contribution
-  /// Lights entering the subtile cull (index kStageTile: the tile list), then surviving bounds,
-  /// clip planes, stencil and normal cone (kStageBounds .. kStageNormalCone), summed over passes.
-  uint32_t lights[kCullStages] = {0, 0, 0, 0, 0, 0};
-  uint32_t light_quads_tested = 0, lit_light_quads = 0, lit_light_pixels = 0;
-  /// Shaded pairs that evaluated the specular lobe, and of those the ones whose lobe was 0 at every
-  /// lane (their specular terms skipped: TS_OPT_LOBE_SKIP).
-  uint32_t specular_light_quads = 0, lobe_skipped_light_quads = 0;
-  uint32_t quads_shaded = 0, quads_sky_skipped = 0;
-  uint32_t cull_ns = 0, shade_ns = 0;  ///< subtile cull + classify; resolve + kernel
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) Type Name = Init;
+#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) Type Name[Count] = {};
+#include "tileshade/subtile_record.def"
 };
 
 struct TileRecord {
