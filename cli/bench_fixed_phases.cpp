@@ -42,7 +42,7 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
   add("uber cached dma out", [](RenderOptions& o) { o.stream_output = false; });
   add("uber tile-list passes", [](RenderOptions& o) { o.subtile_passes = false; });
   for (const OptimisationInfo& opt : optimisations())  // the host stages' switches; the kernel's are in bench's first table
-    if (!opt.kernel_bit) add("uber no " + std::string(opt.flag), [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
+    if (!opt.kernel_bit) add("uber no " + std::string(opt.flag), [bit = opt.bit](RenderOptions& o) { disableOptimisations(bit, &o); });
   add("uber per-pixel scan", [](RenderOptions& o) { o.vector_scan = false; });
   add("uber per-pixel cone", [](RenderOptions& o) { o.byte_box_cone = false; });
   add("uber scalar gather", [](RenderOptions& o) { o.transposed_gather = false; });

@@ -44,7 +44,7 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   add("uber 1 worker", [](RenderOptions& o) { o.workers = 1; });
   if (cores != 2) add("uber 2 workers", [](RenderOptions& o) { o.workers = 2; });
   for (const OptimisationInfo& opt : optimisations())  // the kernel's switches; the culling stages' are in --fixed-phases
-    if (opt.kernel_bit) add("uber no " + std::string(opt.flag), [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
+    if (opt.kernel_bit) add("uber no " + std::string(opt.flag), [bit = opt.bit](RenderOptions& o) { disableOptimisations(bit, &o); });
   add("uber sg specular", [](RenderOptions& o) { o.specular_sg = true; });
   add("uber cull subtile", [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("uber cull tile", [](RenderOptions& o) { o.cull = CullMode::Tile; });

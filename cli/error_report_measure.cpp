@@ -34,7 +34,7 @@ std::vector<ReportSetting> errorReportSettings() {
       [](RenderOptions& o) { o.specular_sg = true; });
   bound(2e-1, 3e-2);
   for (const OptimisationInfo& opt : optimisations())  // each within the shipping bound (the same bits, or the LUT's)
-    add("no " + std::string(opt.flag), opt.off, [&](RenderOptions& o) { disableOptimisations(opt.bit, &o); });
+    add("no " + std::string(opt.flag), opt.off, [bit = opt.bit](RenderOptions& o) { disableOptimisations(bit, &o); });
   add("cull subtile", "no normal-cone, clip-plane or stencil culling per subtile",
       [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("cull tile", "tile culling only", [](RenderOptions& o) { o.cull = CullMode::Tile; });

@@ -104,7 +104,7 @@ void addSubtileColumns(const api::FrameRecording& rec, const KeyPalette& palette
   for (size_t k = 0; k < std::extent_v<decltype(api::SubtileRecord::Name)>; ++k) cols[#Name].push_back(nlohmann::json::array());
 #include "tileshade/subtile_record.def"
   for (const api::SubtileRecord& s : rec.subtiles()) {
-#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) cols[#Name].push_back(s.Name);
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) cols[#Name].push_back(int64_t(s.Name));  // enums as their numbers
 #define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) \
   for (size_t k = 0; k < std::size(s.Name); ++k) cols[#Name][k].push_back(s.Name[k]);
 #include "tileshade/subtile_record.def"

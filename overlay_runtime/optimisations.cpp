@@ -8,7 +8,7 @@ namespace {
 
 constexpr OptimisationInfo kTable[] = {
 #define TS_OPTIMISATION(Enumerator, Bit, Flag, KernelBit, HostSwitch, SameBits, On, Off) \
-  {1u << (Bit), Flag, uint32_t(KernelBit), HostSwitch, (SameBits) != 0, On, Off},
+  {1u << (Bit), Flag, uint32_t(KernelBit), HostSwitch, (SameBits) != 0, Off},
 #include "tileshade/optimisations.def"
 };
 
@@ -28,12 +28,14 @@ constexpr bool bitsDistinct() {
     if ((seen & r.bit) || (kernel_seen & r.kernel_bit)) return false;
     seen |= r.bit;
     kernel_seen |= r.kernel_bit;
+    for (const OptimisationInfo& q : kTable)
+      if (&q != &r && r.host_switch && q.host_switch == r.host_switch) return false;
   }
   return true;
 }
 static_assert(kernelBitsOfTable() == TS_OPT_ALL, "every TS_OPT_* switch needs one row in tileshade/optimisations.def");
 static_assert(oneSwitchEach(), "each row of tileshade/optimisations.def has a kernel bit or a host switch, not both");
-static_assert(bitsDistinct(), "two rows of tileshade/optimisations.def share a bit or a kernel switch");
+static_assert(bitsDistinct(), "two rows of tileshade/optimisations.def share a bit, a kernel bit or a host switch");
 
 }  // namespace
 
@@ -49,12 +51,6 @@ std::string optimisationFlagList() {
   std::string s;
   for (const OptimisationInfo& r : kTable) s += (s.empty() ? "" : ", ") + std::string(r.flag);
   return s;
-}
-
-uint32_t allOptimisationBits() {
-  uint32_t bits = 0;
-  for (const OptimisationInfo& r : kTable) bits |= r.bit;
-  return bits;
 }
 
 void disableOptimisations(uint32_t disabled, RenderOptions* o) {

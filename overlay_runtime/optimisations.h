@@ -16,8 +16,7 @@ struct OptimisationInfo {
   uint32_t kernel_bit;  ///< TS_OPT_* switch, or 0 for a host-side stage
   bool RenderOptions::*host_switch;  ///< that stage's switch, or nullptr
   bool same_bits;       ///< the frame is the same bits without it
-  const char* on;       ///< what the frame does with it
-  const char* off;      ///< ... and without it
+  const char* off;      ///< what the frame does without it (the error report's description)
 };
 
 /// Every row, in the table's order.
@@ -26,8 +25,6 @@ std::span<const OptimisationInfo> optimisations();
 const OptimisationInfo* findOptimisation(const std::string& flag);
 /// "sky-skip, att-skip, ...": every flag, for help texts and errors.
 std::string optimisationFlagList();
-/// Every row's bit: the values disabled_optimisations may hold.
-uint32_t allOptimisationBits();
 /// Switch off in `o` every optimisation whose bit is in `disabled` (others are left as they are).
 void disableOptimisations(uint32_t disabled, RenderOptions* o);
 /// The flags of the optimisations `o` has switched off, in the table's order.

@@ -288,7 +288,7 @@ TEST_CASE("out-of-range option values and unknown ISA names are refused, naming 
   CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
   CHECK(err.find("resident_slack") != std::string::npos);
   o.resident_slack = 0.25f;
-  o.disabled_optimisations = 1u << 7;
+  o.disabled_optimisations = uint32_t(api::kAllOptimisations) + 1u;  // the first bit past the table's rows
   CHECK_FALSE(api::Renderer::create(o, api::Catalog(), &err));
   CHECK(err.find("disabled_optimisations") != std::string::npos);
   o.disabled_optimisations = 0;

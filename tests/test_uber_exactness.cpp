@@ -1,5 +1,6 @@
 // tests/test_uber_exactness.cpp — uber images are bit-identical across culling, passes, switches, ISAs, workers.
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -206,11 +207,34 @@ TEST_CASE("uber images are identical with tile light capacity 16 (multi-pass) an
     }
 }
 
-TEST_CASE("uber images are identical with each same-bits optimisation of optimisations.def switched off", "[pipeline]") {
-  int switches = 0;
+/// What proves that a row of optimisations.def switches its own optimisation off: a counter of
+/// the work it saves (0 without it, above 0 with it on `proving_scene`), or the work it avoids.
+/// Every same-bits row needs one, so a row whose switch does nothing, or two rows whose switches
+/// are swapped, fail the test below.
+struct SwitchEvidence {
+  uint64_t FrameStats::*counter;
+  bool counter_grows;  ///< false: the counter falls to 0 without it; true: it grows without it
+};
+const std::map<std::string, SwitchEvidence>& switchEvidence() {
+  static const std::map<std::string, SwitchEvidence> m = {
+      {"sky-skip", {&FrameStats::quads_sky_skipped, false}},
+      {"att-skip", {&FrameStats::light_quads_att_skipped, false}},
+      {"diffuse-fast", {&FrameStats::light_quads_specular, true}},  // quads without specular then evaluate it
+      {"normal-cone", {&FrameStats::culled_by_normal_cone, false}},
+      {"lobe-skip", {&FrameStats::light_quads_lobe_skipped, false}},
+  };
+  return m;
+}
+
+TEST_CASE("uber images are identical with each same-bits optimisation of optimisations.def switched off, which saves its work", "[pipeline]") {
+  const char* const proving_scene = "default 640x360";
+  size_t same_bits_rows = 0;
   for (const OptimisationInfo& opt : optimisations()) {
     if (!opt.same_bits) continue;
-    ++switches;
+    ++same_bits_rows;
+    INFO("optimisation " << opt.flag);
+    REQUIRE(switchEvidence().count(opt.flag));  // a new same-bits row says here how to see it work
+    const SwitchEvidence ev = switchEvidence().at(opt.flag);
     for (const Case& sc : scenes())
       for (const bool sg : {false, true}) {
         DYNAMIC_SECTION(sc.name << " without " << opt.flag << (sg ? " sg" : " exact")) {
@@ -218,12 +242,18 @@ TEST_CASE("uber images are identical with each same-bits optimisation of optimis
           base.specular_sg = v.specular_sg = sg;
           disableOptimisations(opt.bit, &v);
           REQUIRE(disabledOptimisationFlags(base).empty());
-          REQUIRE(disabledOptimisationFlags(v) == std::vector<std::string>{opt.flag});  // that switch, and only it
-          requireIdentical(*sc.scene, base, v);
+          REQUIRE(disabledOptimisationFlags(v) == std::vector<std::string>{opt.flag});
+          FrameStats bs, vs;
+          requireIdentical(*sc.scene, base, v, &bs, &vs);
+          const uint64_t with = bs.*ev.counter, without = vs.*ev.counter;
+          INFO("its counter: " << with << " with it, " << without << " without");
+          if (ev.counter_grows) CHECK(without >= with);
+          else CHECK(without == 0);
+          if (std::string(sc.name) == proving_scene) CHECK((ev.counter_grows ? without > with : with > 0));
         }
       }
   }
-  CHECK(switches >= 5);  // every row but the LUT's
+  CHECK(same_bits_rows == switchEvidence().size());  // no evidence left for a row that is gone
 }
 
 TEST_CASE("uber images are identical for the AVX2 and AVX-512 kernels", "[pipeline]") {

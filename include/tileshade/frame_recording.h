@@ -47,7 +47,8 @@ const char* cullStageName(int stage);          ///< "camera", "tile", ... ("?" o
 const char* resolutionName(RecordedResolution r);  ///< "exact", "superset", ...
 const char* tilePhaseName(int phase);          ///< "dma in", "scan", ...
 
-/// One subtile's record: the fields of tileshade/subtile_record.def (each one's meaning is there).
+/// One subtile's record: the fields of tileshade/subtile_record.def, whose `Doc` column says what
+/// each means (docs/visualisation.md's table of the fields too).
 struct SubtileRecord {
 #define TS_SUBTILE_FIELD(Type, Name, Init, Doc) Type Name = Init;
 #define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) Type Name[Count] = {};

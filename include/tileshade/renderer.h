@@ -41,7 +41,9 @@ enum class Culling : uint8_t {
 /// The overlay cache's choice of what to evict when a kernel does not fit.
 enum class Eviction : uint8_t { LeastRecentlyUsed, FlushAll };
 /// The optimisations RendererOptions::disabled_optimisations switches off, to measure them: one
-/// enumerator per row of tileshade/optimisations.def (its `On` column says what each does).
+/// enumerator per row of tileshade/optimisations.def, whose columns say what each does (`On`),
+/// what the frame does without it (`Off`) and whether the frame is then the same bits (`SameBits`);
+/// kAllOptimisations is every one.
 enum Optimisation : uint32_t {
 #define TS_OPTIMISATION(Enumerator, Bit, Flag, KernelBit, HostSwitch, SameBits, On, Off) Enumerator = 1u << (Bit),
 #include "tileshade/optimisations.def"
