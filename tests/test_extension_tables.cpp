@@ -1,6 +1,8 @@
 // tests/test_extension_tables.cpp — every row of the extension tables (features.def materials,
 // light_types.def, kernel_isas.def) works end to end: a row added without the rest of
-// docs/extending.md's steps fails here (or does not compile: the switches below have no default).
+// docs/extending.md's steps fails here (or does not compile: the switches below have no default);
+// and every field of subtile_record.def is documented.
+#include <fstream>
 #include <set>
 
 #include <catch2/catch.hpp>
@@ -147,4 +149,31 @@ TEST_CASE("tables: every ISA row parses by name and -march, frames its blobs, an
   while (ids.count(unused)) ++unused;
   CHECK_FALSE(isKnownIsaId(unused));
   CHECK(cpuSupports(bestCpuIsa()));
+}
+
+TEST_CASE("every field of subtile_record.def has a line in docs/visualisation.md's table", "[record]") {
+  std::ifstream in(std::string(TILESHADE_SOURCE_DIR) + "/docs/visualisation.md");
+  REQUIRE(in);
+  std::set<std::string> documented;  // the `name`s in the first column of the per-subtile table
+  bool in_section = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("**Per subtile**", 0) == 0) in_section = true;
+    else if (line.rfind("**Per tile**", 0) == 0) in_section = false;
+    if (!in_section || line.rfind("| `", 0) != 0) continue;
+    const std::string first = line.substr(0, line.find(" |", 2));
+    for (size_t b = first.find('`'); b != std::string::npos; b = first.find('`', first.find('`', b + 1) + 1)) {
+      const size_t e = first.find('`', b + 1);
+      if (e == std::string::npos) break;
+      std::string name = first.substr(b + 1, e - b - 1);
+      documented.insert(name.substr(0, name.find('[')));  // lights[stage] -> lights
+    }
+  }
+  std::vector<std::string> missing;
+#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) \
+  if (!documented.count(#Name)) missing.push_back(#Name);
+#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) TS_SUBTILE_FIELD(Type, Name, 0, Doc)
+#include "tileshade/subtile_record.def"
+  for (const std::string& m : missing) UNSCOPED_INFO("undocumented field: " << m);
+  CHECK(missing.empty());
+  CHECK(documented.count("key"));  // the parse found the table at all
 }

@@ -1,7 +1,6 @@
 // tests/test_frame_recording.cpp — the frame recorder and render's debug outputs: the image is
 // unchanged, EXR layers read back against the stats and a brute-force count, the trace's shape,
 // culling validation on real scenes.
-#include <fstream>
 #include <map>
 #include <random>
 #include <set>
@@ -382,31 +381,4 @@ TEST_CASE("frame diff: identical recordings change nothing, another light count 
   CHECK(err.find("other.json") != std::string::npos);
   CHECK_FALSE(cli::diffRecordedFrames(nlohmann::json::object(), "none.json", ja, "a", 0.5, 0, &diff, &err));
   CHECK(err.find("none.json: no per-subtile recording") != std::string::npos);
-}
-
-TEST_CASE("every field of subtile_record.def has a line in docs/visualisation.md's table", "[record]") {
-  std::ifstream in(std::string(TILESHADE_SOURCE_DIR) + "/docs/visualisation.md");
-  REQUIRE(in);
-  std::set<std::string> documented;  // the `name`s in the first column of the per-subtile table
-  bool in_section = false;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("**Per subtile**", 0) == 0) in_section = true;
-    else if (line.rfind("**Per tile**", 0) == 0) in_section = false;
-    if (!in_section || line.rfind("| `", 0) != 0) continue;
-    const std::string first = line.substr(0, line.find(" |", 2));
-    for (size_t b = first.find('`'); b != std::string::npos; b = first.find('`', first.find('`', b + 1) + 1)) {
-      const size_t e = first.find('`', b + 1);
-      if (e == std::string::npos) break;
-      std::string name = first.substr(b + 1, e - b - 1);
-      documented.insert(name.substr(0, name.find('[')));  // lights[stage] -> lights
-    }
-  }
-  std::vector<std::string> missing;
-#define TS_SUBTILE_FIELD(Type, Name, Init, Doc) \
-  if (!documented.count(#Name)) missing.push_back(#Name);
-#define TS_SUBTILE_ARRAY(Type, Name, Count, Doc) TS_SUBTILE_FIELD(Type, Name, 0, Doc)
-#include "tileshade/subtile_record.def"
-  for (const std::string& m : missing) UNSCOPED_INFO("undocumented field: " << m);
-  CHECK(missing.empty());
-  CHECK(documented.count("key"));  // the parse found the table at all
 }
