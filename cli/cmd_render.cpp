@@ -93,6 +93,7 @@ int runRender(const Argv& argv) {
   const CommandSpec spec = renderSpec();
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  if (printDisableHelp(args)) return 0;
 
   RenderSettings settings;
   std::string err, label;

@@ -301,6 +301,7 @@ int runWatch(const Argv& argv) {
   const CommandSpec spec = watchSpec();
   Arguments args;
   if (int rc = handleParse(spec, args, argv); rc >= 0) return rc;
+  if (printDisableHelp(args)) return 0;
   RenderSettings settings;
   std::string err, label;
   if (!parseRenderSettings(args, &settings, &err)) return fail("watch", err);

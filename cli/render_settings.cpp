@@ -3,6 +3,7 @@
 #include "cli/render_settings.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -23,7 +24,7 @@ std::vector<OptionSpec> renderSettingOptions() {
       {"spec", "MODEL", "specular model: exact (pow, default) or sg (spherical Gaussian)"},
       {"workers", "N", "worker threads (default: all cores)"},
       {"cull", "LEVEL", "none | tile | subtile | full (default): culling stages to run"},
-      {"disable", "LIST", "optimisations to switch off, to measure them (comma list): " + optimisationFlagList()},
+      {"disable", "LIST", "optimisations to switch off, to measure them (comma list; all: every one; help: what each does): " + optimisationFlagList()},
       {"isa", "ISA", "kernel ISA: " + isaNameList() + " (default: the best this CPU runs)"},
       {"local-store", "BYTES", "bytes of each worker's local store (default 262144)"},
       {"overlay", "BYTES", "bytes of its overlay (code) area (default: the rest of the local store)"},
@@ -73,9 +74,13 @@ bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) 
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
+    if (item == "all") {
+      for (const OptimisationInfo& r : optimisations()) *disabled |= r.bit;
+      continue;
+    }
     const OptimisationInfo* row = findOptimisation(item);
     if (!row) {
-      *err = "unknown optimisation '" + item + "' in --disable (" + optimisationFlagList() + ")";
+      *err = "unknown optimisation '" + item + "' in --disable (" + optimisationFlagList() + ", all; help lists what each does)";
       return false;
     }
     *disabled |= row->bit;
@@ -99,6 +104,15 @@ bool parsePermSettings(const Arguments& args, RenderSettings* s, std::string* er
 }
 
 }  // namespace
+
+bool printDisableHelp(const Arguments& args) {
+  if (args.get("disable") != "help") return false;
+  std::printf("optimisations --disable switches off (include/tileshade/optimisations.def):\n");
+  for (const OptimisationInfo& r : optimisations())
+    std::printf("  %-13s %s\n  %-13s without it: %s (%s)\n", r.flag, r.on, "", r.off,
+                r.same_bits ? "the same bits" : "other bits, within the shipping error bound");
+  return true;
+}
 
 bool parseRenderSettings(const Arguments& args, RenderSettings* s, std::string* err) {
   api::RendererOptions& o = s->options;

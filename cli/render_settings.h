@@ -21,5 +21,9 @@ std::vector<OptionSpec> renderSettingOptions();
 /// The mode `render` uses without --mode.
 const char* defaultModeName();
 bool parseRenderSettings(const Arguments& args, RenderSettings* out, std::string* err);
+/// `--disable help`: prints each optimisation of tileshade/optimisations.def (its flag, what it
+/// does, what the frame does without it, whether that is the same bits) and returns true; the
+/// command then exits 0 without rendering.
+bool printDisableHelp(const Arguments& args);
 
 }  // namespace tileshade::cli

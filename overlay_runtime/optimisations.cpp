@@ -8,7 +8,7 @@ namespace {
 
 constexpr OptimisationInfo kTable[] = {
 #define TS_OPTIMISATION(Enumerator, Bit, Flag, KernelBit, HostSwitch, SameBits, On, Off) \
-  {1u << (Bit), Flag, uint32_t(KernelBit), HostSwitch, (SameBits) != 0, Off},
+  {1u << (Bit), Flag, uint32_t(KernelBit), HostSwitch, (SameBits) != 0, On, Off},
 #include "tileshade/optimisations.def"
 };
 

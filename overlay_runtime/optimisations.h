@@ -16,7 +16,8 @@ struct OptimisationInfo {
   uint32_t kernel_bit;  ///< TS_OPT_* switch, or 0 for a host-side stage
   bool RenderOptions::*host_switch;  ///< that stage's switch, or nullptr
   bool same_bits;       ///< the frame is the same bits without it
-  const char* off;      ///< what the frame does without it (the error report's description)
+  const char* on;       ///< what it does (`--disable help`)
+  const char* off;      ///< what the frame does without it (`--disable help`, the error report's description)
 };
 
 /// Every row, in the table's order.
