@@ -78,6 +78,24 @@ TEST_CASE("trust cli: forged übershaders with valid checksums never run, and th
   CHECK(readText(root + "/perm.exr") == uberImage(root));
 }
 
+TEST_CASE("trust cli: keygen creates the missing directories above its key with mode 0700, the key 0600", "[trust-cli]") {
+  const std::string root = tileshade::test::scratchDir("trust-cli-keygen-dirs");
+  const std::string name = root + "/config/tileshade/release";
+  const build::ProcessResult r = tileshade({"keygen", "--out", name});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  struct stat st;
+  for (const std::string& d : {root + "/config", root + "/config/tileshade"}) {
+    REQUIRE(stat(d.c_str(), &st) == 0);
+    CHECK(S_ISDIR(st.st_mode));
+    CHECK((st.st_mode & 0777) == 0700);
+  }
+  REQUIRE(stat((name + ".key").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0600);
+  CHECK(fs::exists(name + ".pub"));
+  CHECK(r.out.find("created " + root + "/config (mode 0700)") != std::string::npos);
+}
+
 TEST_CASE("trust cli: keygen, build --sign and render --require-signature accept only the signer's catalog", "[trust-cli]") {
   const std::string root = builtCatalog("trust-cli-signed");
   REQUIRE(tileshade({"keygen", "--out", root + "/mine"}).exit_code == 0);
