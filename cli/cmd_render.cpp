@@ -146,8 +146,13 @@ int runRender(const Argv& argv) {
       !outputs.commitAll(&err))
     return fail("render", err);
   debug_files.keep();
-  std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ", " << label << ", mode "
-            << settings.mode_name << ", " << frame.seconds << " s)\n";
+  const double debug_s = recorded_frame ? debugPassSeconds(frame.renderer->recording()) : 0.0;
+  std::printf("wrote %s (%dx%d, scene %s, mode %s, frame %.2f ms", out.c_str(), image.width, image.height,
+              label.c_str(), settings.mode_name.c_str(), frame.seconds * 1e3);
+  if (debug_s > 0.0)
+    std::printf(", of which %.2f ms the recorder's per-pixel passes (light count, culling validation)", debug_s * 1e3);
+  std::printf(")\n");
+  std::fflush(stdout);
   for (const std::string& w : debug_files.written()) std::cout << "wrote " << w << "\n";
   if (culling_errors) return fail("render", "--validate-culling: " + std::to_string(culling_errors) + " culling error(s)");
   return 0;

@@ -32,6 +32,12 @@ uint64_t reportCullingValidation(const api::FrameRecording& rec, std::FILE* out)
   return total;
 }
 
+double debugPassSeconds(const api::FrameRecording& rec) {
+  uint64_t ns = 0;
+  for (const api::TileRecord& t : rec.tiles()) ns += t.phase_ns[api::kPhaseDebug];
+  return rec.workers() > 0 ? double(ns) * 1e-9 / rec.workers() : 0.0;
+}
+
 nlohmann::json recordingJson(const RecordedFrame& f) {
   const api::FrameRecording& rec = *f.recorder;
   nlohmann::json keys = nlohmann::json::array(), cost = nlohmann::json::array(), lights = nlohmann::json::array(),
@@ -46,7 +52,7 @@ nlohmann::json recordingJson(const RecordedFrame& f) {
   return {{"width", rec.width()}, {"height", rec.height()}, {"tiles_x", rec.tilesX()}, {"tiles_y", rec.tilesY()},
           {"subtile_order", "tile-major (row-major tiles), 8 subtiles per tile, 2 per row"},
           {"subtile_key", keys}, {"subtile_run_key", run}, {"subtile_cost_ns", cost}, {"subtile_lights", lights},
-          {"subtile_resolution", res}};
+          {"subtile_resolution", res}, {"debug_pass_seconds", debugPassSeconds(rec)}};
 }
 
 DebugOutputFiles::~DebugOutputFiles() {

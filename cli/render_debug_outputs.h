@@ -51,8 +51,13 @@ struct RecordedFrame {
 /// returns the error count.
 uint64_t reportCullingValidation(const api::FrameRecording& rec, std::FILE* out);
 
-/// The per-subtile records as the "recording" section of --stats.
+/// The per-subtile records as the "recording" section of --stats (with debug_pass_seconds).
 nlohmann::json recordingJson(const RecordedFrame& frame);
+
+/// The part of the frame the recorder's own per-pixel passes took (the exact per-pixel light count
+/// and culling validation, TilePhase kPhaseDebug): summed over tiles, over the workers; 0 without
+/// them. The frame time includes it, so outputs that print the frame time say it beside.
+double debugPassSeconds(const api::FrameRecording& rec);
 
 /// What stageDebugOutputs() did: the files it staged (for the "wrote" lines) and a --debug-png
 /// directory it created, removed again on destruction unless keep() (the render then failed).

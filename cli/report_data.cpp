@@ -31,7 +31,7 @@ void addMeta(const RecordedFrame& f, nlohmann::json& d) {
   d["meta"] = {{"label", f.label}, {"mode", f.mode_name}, {"width", rec.width()}, {"height", rec.height()},
                {"tiles_x", rec.tilesX()}, {"tiles_y", rec.tilesY()}, {"workers", rec.workers()},
                {"frame_ms", st.frame_seconds * 1e3}, {"isa", st.isa}, {"lights_in_file", st.lights_in_list},
-               {"validated", rec.options().validate_culling}};
+               {"validated", rec.options().validate_culling}, {"debug_pass_ms", debugPassSeconds(rec) * 1e3}};
   std::vector<uint8_t> png;
   std::string err;
   if (encodePngRgba(tonemapped(*f.image), &png, &err)) d["frame_png"] = base64(png);
