@@ -36,6 +36,11 @@ bool loadCatalog(const Arguments& args, const std::string& command, api::Specula
     std::fprintf(stderr, "tileshade %s: warning: catalog %s: %s\n", command.c_str(), dir.c_str(), refused.c_str());
   std::vector<std::string> added;
   *out = catalog.withExecutableUbershaders(specular, &added);
+  // Worth a warning: an ISA the catalog holds blobs of but no übershader, or any ISA once blobs
+  // were refused. A clean catalog with no blob of an ISA (a single-ISA build) simply gets the
+  // executable's übershader there, silently.
+  if (catalog.refusals().empty())
+    std::erase_if(added, [&](const std::string& isa) { return catalog.keyBits(isa).empty(); });
   if (!added.empty()) {
     std::string isas;
     for (const std::string& isa : added) isas += (isas.empty() ? "" : ", ") + isa;

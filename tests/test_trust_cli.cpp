@@ -78,6 +78,24 @@ TEST_CASE("trust cli: forged übershaders with valid checksums never run, and th
   CHECK(readText(root + "/perm.exr") == uberImage(root));
 }
 
+TEST_CASE("trust cli: a catalog built for one ISA loads without a warning about the other's übershader", "[trust-cli]") {
+  // The warning is for an ISA the catalog was built for whose übershader is missing or refused
+  // (the test above); an ISA it holds no blob of simply gets the executable's.
+  const std::string root = scratchDir("trust-cli-one-isa");
+  writeText(root + "/keys.txt", "MatStandard|LightPoint|LightSpot|DiffuseOnlyLights|SpecularLights|SpecularAlbedo\n");
+  const std::string isa = cpuSupports(KernelIsa::Avx512) ? "avx512" : "avx2";
+  const build::ProcessResult b =
+      tileshade({"build", "--keys", root + "/keys.txt", "--isa", isa, "--out", root + "/cat", "--cache",
+                 std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache", "-j", "2"});
+  INFO(b.err);
+  REQUIRE(b.exit_code == 0);
+  const build::ProcessResult r = renderPerm(root, {});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("warning") == std::string::npos);
+  CHECK(readText(root + "/perm.exr") == uberImage(root));
+}
+
 TEST_CASE("trust cli: keygen creates the missing directories above its key with mode 0700, the key 0600", "[trust-cli]") {
   const std::string root = tileshade::test::scratchDir("trust-cli-keygen-dirs");
   const std::string name = root + "/config/tileshade/release";
