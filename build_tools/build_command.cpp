@@ -36,8 +36,9 @@ command_line::CommandSpec buildSpec(const std::string& program) {
   return {"build",
           program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [--max-keys N] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
-          "de-duplicated; the übershader keys are always included) for every ISA, through ninja and\n"
-          "the content cache. Writes <out>/<key>.<isa>.{bin,h,o}, <out>/catalog.json and a report.",
+          "de-duplicated; the übershader keys are always included) for every ISA, through the content\n"
+          "cache and the --compile-path (clang's libraries in process by default; ninja with the\n"
+          "driver). Writes <out>/<key>.<isa>.{bin,h,o}, <out>/catalog.json, and a report on stderr.",
           {{"keys", "FILE", "keys, one per line (A|B|C feature names, numbers or ids; # comments)"},
            {"profile", "SCENE...", "keys the classifier produces for scenes: 'default' or a directory "
                                    "with gbuffer.exr + lights.json",
@@ -50,7 +51,7 @@ command_line::CommandSpec buildSpec(const std::string& program) {
                                  "which key serves each requested one"},
            {"spec", "MODE", "specular modes to profile/enumerate/include: exact, sg or both (default)"},
            {"isa", "LIST", "comma-separated ISAs: " + isaNameList() + " (default: all)"},
-           {"out", "DIR", "output directory (default build/permutations, or ./permutations-out)"},
+           {"out", "DIR", "output directory (default: build/permutations when ./build is a directory, else ./permutations-out)"},
            {"jobs", "N", "parallel compiles (default: all cores)", 'j'},
            {"launcher", "CMD", "compiler launcher, e.g. ccache or distcc (DISTCC_HOSTS); implies --compile-path driver"},
            {"compile-path", "PATH", "auto (default: inprocess when its module is installed), inprocess (clang's and "
