@@ -37,8 +37,8 @@ command_line::CommandSpec buildSpec(const std::string& program) {
           program + " build [--keys FILE] [--profile SCENE...] [--all [--max N]] [--max-keys N] [options]",
           "Builds permutation blobs of the master shader: every selected key (canonicalised and\n"
           "de-duplicated; the übershader keys are always included) for every ISA, through the content\n"
-          "cache and the --compile-path (clang's libraries in process by default; ninja with the\n"
-          "driver). Writes <out>/<key>.<isa>.{bin,h,o}, <out>/catalog.json, and a report on stderr.",
+          "cache and the --compile-path (auto, the default: clang's libraries in process when that\n"
+          "module is installed; ninja with the driver). Writes <out>/<key>.<isa>.{bin,h,o}, <out>/catalog.json, and a report on stderr.",
           {{"keys", "FILE", "keys, one per line (A|B|C feature names, numbers or ids; # comments)"},
            {"profile", "SCENE...", "keys the classifier produces for scenes: 'default' or a directory "
                                    "with gbuffer.exr + lights.json",

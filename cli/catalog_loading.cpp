@@ -1,9 +1,11 @@
 // cli/catalog_loading.cpp — trust options to api::DirectoryTrust, refusal summary, übershader fallback.
 #include "cli/catalog_loading.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "api/catalog_impl.h"
+#include "permutations/kernel_isa.h"
 
 namespace tileshade::cli {
 
@@ -36,21 +38,39 @@ bool loadCatalog(const Arguments& args, const std::string& command, api::Specula
     std::fprintf(stderr, "tileshade %s: warning: catalog %s: %s\n", command.c_str(), dir.c_str(), refused.c_str());
   std::vector<std::string> added;
   *out = catalog.withExecutableUbershaders(specular, &added);
-  // Worth a warning: an ISA the catalog holds blobs of but no übershader, or any ISA once blobs
-  // were refused. A clean catalog with no blob of an ISA (a single-ISA build) simply gets the
-  // executable's übershader there, silently.
-  if (catalog.refusals().empty())
-    std::erase_if(added, [&](const std::string& isa) { return catalog.keyBits(isa).empty(); });
-  if (!added.empty()) {
-    std::string isas;
-    for (const std::string& isa : added) isas += (isas.empty() ? "" : ", ") + isa;
-    PermutationKey mode;
-    mode.set(Feature::SpecSg, specular == api::Specular::SphericalGaussian);
+  PermutationKey mode;
+  mode.set(Feature::SpecSg, specular == api::Specular::SphericalGaussian);
+  const std::string uber_id = keyToId(uberKey(mode));
+  // The ISAs the catalog holds blobs of, and the one a frame will run: --isa, else the most
+  // preferred this CPU runs among those and the added übershaders' (FrameRenderer's chooseIsa).
+  std::vector<std::string> with_blobs;
+  std::string runs = args.get("isa");
+  for (KernelIsa isa : kernelIsasByPreference()) {
+    const std::string name = isaName(isa);
+    const bool held = !catalog.keyBits(name).empty();
+    if (held) with_blobs.push_back(name);
+    if (runs.empty() && cpuSupports(isa) && (held || std::count(added.begin(), added.end(), name))) runs = name;
+  }
+  std::string missing_uber;  // ISAs with blobs but no valid übershader, or any once blobs were refused
+  for (const std::string& isa : added) {
+    const bool held = std::count(with_blobs.begin(), with_blobs.end(), isa) > 0;
+    if (held || !catalog.refusals().empty()) {
+      missing_uber += (missing_uber.empty() ? "" : ", ") + isa;
+    } else if (isa == runs && !with_blobs.empty()) {
+      // A clean catalog of other ISAs only: every subtile would run the executable's übershader.
+      std::fprintf(stderr,
+                   "tileshade %s: warning: catalog %s holds no blobs for %s, the ISA this frame runs: every "
+                   "subtile runs this executable's übershader (build the catalog with --isa %s, or render with "
+                   "--isa %s)\n",
+                   command.c_str(), dir.c_str(), isa.c_str(), isa.c_str(), with_blobs.front().c_str());
+    }
+    // Otherwise an ISA the catalog was not built for and the frame does not run: nothing to say.
+  }
+  if (!missing_uber.empty())
     std::fprintf(stderr,
                  "tileshade %s: warning: catalog %s has no valid übershader %s for %s: using this executable's own "
                  "(same bits)\n",
-                 command.c_str(), dir.c_str(), keyToId(uberKey(mode)).c_str(), isas.c_str());
-  }
+                 command.c_str(), dir.c_str(), uber_id.c_str(), missing_uber.c_str());
   return true;
 }
 

@@ -36,23 +36,40 @@ bool createExclusive(const std::string& path, const std::string& text, mode_t mo
   return ok;
 }
 
+/// Removes the directories keygen made (innermost first) when it fails after making them; rmdir
+/// removes only empty ones, so nothing else is touched.
+void removeMadeDirectories(const std::vector<std::string>& made) {
+  for (auto it = made.rbegin(); it != made.rend(); ++it) rmdir(it->c_str());
+}
+
 /// Creates the missing directories above `path` with mode 0700 (as ssh-keygen makes ~/.ssh), and
-/// names each one made in `made`; existing ones are left as they are.
+/// names each one made in `made`; existing ones are left as they are. A missing part that is '.'
+/// or '..' is refused (what it names depends on links the walk cannot see), and so is a directory
+/// that appears, made by someone else, between the check and the mkdir.
 bool makeKeyDirectories(const std::string& path, std::vector<std::string>* made, std::string* err) {
-  std::vector<std::string> missing;
+  std::vector<std::filesystem::path> missing;
   for (std::filesystem::path dir = std::filesystem::path(path).parent_path(); !dir.empty();
        dir = dir.parent_path()) {
     struct stat st;
     if (lstat(dir.c_str(), &st) == 0 || errno != ENOENT) break;  // there (or not ours to make)
-    missing.push_back(dir.string());
+    if (dir.filename() == "." || dir.filename() == "..") {
+      *err = path + ": will not create the directories of a path through '" + dir.filename().string() +
+             "' (name them without it)";
+      return false;
+    }
+    missing.push_back(dir);
     if (dir == dir.parent_path()) break;
   }
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (mkdir(it->c_str(), 0700) != 0 && errno != EEXIST) {
-      *err = *it + ": " + std::strerror(errno);
+    if (mkdir(it->c_str(), 0700) != 0) {
+      *err = it->string() + ": " +
+             (errno == EEXIST ? std::string("appeared while keygen was creating it (not made by keygen: refused)")
+                              : std::string(std::strerror(errno)));
+      removeMadeDirectories(*made);
+      made->clear();
       return false;
     }
-    made->push_back(*it);
+    made->push_back(it->string());
   }
   return true;
 }
@@ -82,14 +99,18 @@ int runKeygen(const Argv& argv) {
   if (access(pub.c_str(), F_OK) == 0) return fail("keygen", pub + ": already exists (keygen never replaces a key)");
   std::vector<std::string> made;
   if (!makeKeyDirectories(key, &made, &err)) return fail("keygen", err);
-  for (const std::string& d : made) std::cout << "created " << d << " (mode 0700)\n";
   const bool ok = createExclusive(key, formatSecretKey(sk), 0600, &err);
   sk.fill(0);
-  if (!ok) return fail("keygen", err);
-  if (!writeBytesAtomically(pub, formatPublicKey(pk), &err)) {
-    unlink(key.c_str());
+  if (!ok) {
+    removeMadeDirectories(made);
     return fail("keygen", err);
   }
+  if (!writeBytesAtomically(pub, formatPublicKey(pk), &err)) {
+    unlink(key.c_str());
+    removeMadeDirectories(made);
+    return fail("keygen", err);
+  }
+  for (const std::string& d : made) std::cout << "created " << d << " (mode 0700)\n";
   std::cout << "wrote " << key << " (secret, keep private) and " << pub << " (public key " << keyId(pk) << ")\n";
   return 0;
 }

@@ -147,8 +147,12 @@ int runRender(const Argv& argv) {
     return fail("render", err);
   debug_files.keep();
   const double debug_s = recorded_frame ? debugPassSeconds(frame.renderer->recording()) : 0.0;
-  std::printf("wrote %s (%dx%d, scene %s, mode %s, frame %.2f ms", out.c_str(), image.width, image.height,
-              label.c_str(), settings.mode_name.c_str(), frame.seconds * 1e3);
+  // With the recorder's passes the last frame's time is shown, the one they were measured in (the
+  // median of --repeat otherwise).
+  std::printf("wrote %s (%dx%d, scene %s, mode %s, %s %.2f ms", out.c_str(), image.width, image.height,
+              label.c_str(), settings.mode_name.c_str(),
+              debug_s > 0.0 ? (repeat > 1 ? "last frame" : "frame") : (repeat > 1 ? "median frame" : "frame"),
+              (debug_s > 0.0 ? frame.stats.frame_seconds : frame.seconds) * 1e3);
   if (debug_s > 0.0)
     std::printf(", of which %.2f ms the recorder's per-pixel passes (light count, culling validation)", debug_s * 1e3);
   std::printf(")\n");

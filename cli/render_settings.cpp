@@ -74,6 +74,10 @@ bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) 
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
+    if (item == "help") {
+      *err = "--disable help stands alone: it lists the optimisations and renders nothing";
+      return false;
+    }
     if (item == "all") {
       for (const OptimisationInfo& r : optimisations()) *disabled |= r.bit;
       continue;

@@ -78,22 +78,46 @@ TEST_CASE("trust cli: forged übershaders with valid checksums never run, and th
   CHECK(readText(root + "/perm.exr") == uberImage(root));
 }
 
-TEST_CASE("trust cli: a catalog built for one ISA loads without a warning about the other's übershader", "[trust-cli]") {
-  // The warning is for an ISA the catalog was built for whose übershader is missing or refused
-  // (the test above); an ISA it holds no blob of simply gets the executable's.
-  const std::string root = scratchDir("trust-cli-one-isa");
+/// A catalog of `isa` alone (the übershaders and one key), built through the executable's cache.
+std::string oneIsaCatalog(const std::string& name, const std::string& isa) {
+  const std::string root = scratchDir(name);
   writeText(root + "/keys.txt", "MatStandard|LightPoint|LightSpot|DiffuseOnlyLights|SpecularLights|SpecularAlbedo\n");
-  const std::string isa = cpuSupports(KernelIsa::Avx512) ? "avx512" : "avx2";
   const build::ProcessResult b =
       tileshade({"build", "--keys", root + "/keys.txt", "--isa", isa, "--out", root + "/cat", "--cache",
                  std::string(TILESHADE_BINARY_DIR) + "/embedded_blobs/.cache", "-j", "2"});
   INFO(b.err);
   REQUIRE(b.exit_code == 0);
-  const build::ProcessResult r = renderPerm(root, {});
+  return root;
+}
+
+TEST_CASE("trust cli: a catalog of the ISA the frame runs loads without a warning about another ISA's übershader", "[trust-cli]") {
+  // The übershader warning is for an ISA the catalog holds blobs of (the forged test above); an
+  // ISA it was not built for and the frame does not run gets the executable's, silently.
+  const std::string isa = cpuSupports(KernelIsa::Avx512) ? "avx512" : "avx2";
+  const std::string root = oneIsaCatalog("trust-cli-one-isa", isa);
+  const build::ProcessResult r = renderPerm(root, {"--stats", root + "/s.json"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("warning") == std::string::npos);
+  CHECK(readText(root + "/s.json").find("\"isa\": \"" + isa + "\"") != std::string::npos);
   CHECK(readText(root + "/perm.exr") == uberImage(root));
+}
+
+TEST_CASE("trust cli: a catalog without blobs for the ISA the frame runs says that every subtile runs the übershader", "[trust-cli]") {
+  if (!cpuSupports(KernelIsa::Avx512)) {
+    WARN("this CPU lacks AVX-512: an avx2 catalog is the ISA its frames run, nothing to warn about");
+    return;
+  }
+  const std::string root = oneIsaCatalog("trust-cli-other-isa", "avx2");
+  const build::ProcessResult r = renderPerm(root, {});  // the frame prefers avx512, which the catalog lacks
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("holds no blobs for avx512, the ISA this frame runs") != std::string::npos);
+  CHECK(r.err.find("--isa avx2") != std::string::npos);
+  const build::ProcessResult forced = renderPerm(root, {"--isa", "avx2"});  // its own ISA: nothing to say
+  INFO(forced.err);
+  REQUIRE(forced.exit_code == 0);
+  CHECK(forced.err.find("warning") == std::string::npos);
 }
 
 TEST_CASE("trust cli: keygen creates the missing directories above its key with mode 0700, the key 0600", "[trust-cli]") {
@@ -112,6 +136,20 @@ TEST_CASE("trust cli: keygen creates the missing directories above its key with 
   CHECK((st.st_mode & 0777) == 0600);
   CHECK(fs::exists(name + ".pub"));
   CHECK(r.out.find("created " + root + "/config (mode 0700)") != std::string::npos);
+}
+
+TEST_CASE("trust cli: a keygen that fails leaves no directory it made, and refuses to create through '..'", "[trust-cli]") {
+  const std::string root = tileshade::test::scratchDir("trust-cli-keygen-fail");
+  // The key's name is too long for the file system: the open fails after the directories were made.
+  const build::ProcessResult r = tileshade({"keygen", "--out", root + "/new/deeper/" + std::string(300, 'k')});
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("File name too long") != std::string::npos);
+  CHECK_FALSE(fs::exists(root + "/new"));
+  const build::ProcessResult dots = tileshade({"keygen", "--out", root + "/x/../y/k"});
+  CHECK(dots.exit_code == 1);
+  CHECK(dots.err.find("through '..'") != std::string::npos);
+  CHECK_FALSE(fs::exists(root + "/x"));
+  CHECK_FALSE(fs::exists(root + "/y"));
 }
 
 TEST_CASE("trust cli: keygen, build --sign and render --require-signature accept only the signer's catalog", "[trust-cli]") {
