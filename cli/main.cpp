@@ -5,6 +5,7 @@
 
 #include "build_tools/main_guard.h"
 #include "cli/commands.h"
+#include "command_line/closest_name.h"
 
 namespace {
 
@@ -24,7 +25,7 @@ const Command kCommands[] = {
     {"error-report", tileshade::cli::runErrorReport, "every approximation's time and error per scene: Pareto charts, FLIP, JSON/CSV/HTML"},
     {"math-accuracy", tileshade::cli::runMathAccuracy, "ULP error and ns per call of the kernel's exp2, log2, pow, rsqrt against double"},
     {"scan", tileshade::cli::runScan, "check the master shader's PERM_* macros against the feature table"},
-    {"build", tileshade::cli::runBuild, "build verified permutation blobs (ninja, content cache, launcher)"},
+    {"build", tileshade::cli::runBuild, "build verified permutation blobs (content cache; in process, compile servers or ninja; launcher)"},
     {"watch", tileshade::cli::runWatch, "render while the master shader is edited: hot reload of kernels"},
     {"keygen", tileshade::cli::runKeygen, "create an Ed25519 key pair to sign catalogs (build --sign)"},
 };
@@ -57,7 +58,9 @@ int dispatch(int argc, char** argv) {
   if (name == "build-catalog") return tileshade::cli::runBuildCatalog(rest);
   if (name == "probe-blob") return tileshade::cli::runProbeBlob(rest);
   if (name == "compile-server") return tileshade::cli::runCompileServer(rest);
-  std::cerr << "tileshade: unknown command '" << name << "'\n";
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.push_back(c.name);
+  std::cerr << "tileshade: unknown command '" << name << "'" << tileshade::command_line::didYouMean(name, names) << "\n";
   printUsage(std::cerr);
   return 2;
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/catalog_loading.h"
+#include "command_line/closest_name.h"
 #include "overlay_runtime/optimisations.h"
 #include "permutations/kernel_isa.h"
 #include "permutations/local_store_plan.h"
@@ -84,7 +85,10 @@ bool parseDisabled(const Arguments& args, uint32_t* disabled, std::string* err) 
     }
     const OptimisationInfo* row = findOptimisation(item);
     if (!row) {
-      *err = "unknown optimisation '" + item + "' in --disable (" + optimisationFlagList() + ", all; help lists what each does)";
+      std::vector<std::string> flags;
+      for (const OptimisationInfo& r : optimisations()) flags.push_back(r.flag);
+      *err = "unknown optimisation '" + item + "' in --disable" + command_line::didYouMean(item, flags) + " (" +
+             optimisationFlagList() + ", all; help lists what each does)";
       return false;
     }
     *disabled |= row->bit;

@@ -1,6 +1,8 @@
 // command_line/arguments.cpp — parsing "--name value", "--name=value", "-j N", flags, greedy lists, positionals.
 #include "command_line/arguments.h"
 
+#include "command_line/closest_name.h"
+
 #include <cerrno>
 #include <cstdlib>
 #include <iostream>
@@ -49,7 +51,9 @@ bool Arguments::parse(const CommandSpec& spec, const std::vector<std::string>& a
       }
       o = findLong(spec, name);
       if (!o) {
-        *err = "unknown option --" + name + see;
+        std::vector<std::string> names;
+        for (const OptionSpec& known : spec.options) names.push_back(known.name);
+        *err = "unknown option --" + name + didYouMean(name, names, "--", "") + see;
         return false;
       }
     } else if (a.size() >= 2 && a[0] == '-' && a[1] != '-' && !(a[1] >= '0' && a[1] <= '9')) {

@@ -13,4 +13,4 @@ add_library(ts_permutations STATIC
 find_library(SODIUM_LIBRARY sodium REQUIRED)
 find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
 target_include_directories(ts_permutations PRIVATE ${SODIUM_INCLUDE_DIR})
-target_link_libraries(ts_permutations PUBLIC tileshade_flags ts_kernel_abi ${SODIUM_LIBRARY})
+target_link_libraries(ts_permutations PUBLIC tileshade_flags ts_kernel_abi ts_args ${SODIUM_LIBRARY})

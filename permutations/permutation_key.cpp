@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdlib>
 
+#include "command_line/closest_name.h"
 #include "permutations/content_hash.h"
 
 namespace tileshade {
@@ -228,7 +229,11 @@ std::optional<PermutationKey> parseKey(std::string_view text, std::string* err) 
     const std::string_view name = trim(text.substr(start, end - start));
     const FeatureInfo* f = findFeatureByName(name);
     if (!f || f->kind == FeatureKind::Retired) {
-      *err = "unknown feature '" + std::string(name) + "' in key '" + std::string(text) + "'";
+      std::vector<std::string> names;
+      for (const FeatureInfo& known : featureTable())
+        if (known.kind != FeatureKind::Retired) names.push_back(known.name);
+      *err = "unknown feature '" + std::string(name) + "' in key '" + std::string(text) + "'" +
+             command_line::didYouMean(name, names);
       return std::nullopt;
     }
     key.set(f->feature);

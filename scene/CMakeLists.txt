@@ -19,4 +19,4 @@ add_library(ts_scene STATIC
   flip.cpp
   flip_color.cpp
 )
-target_link_libraries(ts_scene PUBLIC tileshade_flags OpenEXR::OpenEXR Threads::Threads)
+target_link_libraries(ts_scene PUBLIC tileshade_flags ts_args OpenEXR::OpenEXR Threads::Threads)

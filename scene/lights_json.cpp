@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command_line/closest_name.h"
 #include "scene/atomic_file.h"
 #include "scene/lights.h"
 #include "scene/printable_text.h"
@@ -153,8 +154,12 @@ class LightReader {
     if (!t) fail("type", "missing (expected " + lightTypeChoices() + ")");
     if (!t->is_string()) fail("type", "must be a string (got " + shown(*t) + ")");
     const std::string type = t->get<std::string>();
-    if (!parseLightTypeName(type, &L.type))
-      fail("type", "unknown light type " + shown(*t) + " (expected " + lightTypeChoices() + ")");
+    if (!parseLightTypeName(type, &L.type)) {
+      std::vector<std::string> names;
+      for (const auto& row : kLightTypes) names.push_back(row.json);
+      fail("type", "unknown light type " + shown(*t) + command_line::didYouMean(type, names, "\"", "\"") +
+                       " (expected " + lightTypeChoices() + ")");
+    }
     type_name_ = type;
 
     static const char* const common[] = {"type", "color", "intensity", "radius", "diffuse_only", "clip_planes",
@@ -172,7 +177,11 @@ class LightReader {
       if (L.type == LightType::Spot && in(spot_f)) continue;
       if (L.type == LightType::Line && in(line_f)) continue;
       if (in(all_specific)) fail(k, "not a field of a " + type + " light");
-      fail(k, "unknown field");
+      std::vector<std::string> fields(std::begin(common), std::end(common));
+      if (L.type == LightType::Point) fields.insert(fields.end(), std::begin(point_f), std::end(point_f));
+      if (L.type == LightType::Spot) fields.insert(fields.end(), std::begin(spot_f), std::end(spot_f));
+      if (L.type == LightType::Line) fields.insert(fields.end(), std::begin(line_f), std::end(line_f));
+      fail(k, "unknown field" + command_line::didYouMean(k, fields));
     }
 
     const double C = kMaxCoordinate;

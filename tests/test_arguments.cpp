@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "command_line/arguments.h"
+#include "command_line/closest_name.h"
 
 using tileshade::command_line::Arguments;
 using tileshade::command_line::CommandSpec;
@@ -107,4 +108,29 @@ TEST_CASE("arguments: --help stops parsing, and the help lists every option with
   const std::string h = tileshade::command_line::helpText(spec());
   for (const char* s : {"usage: tileshade demo", "--out F", "--json", "-j, --jobs N", "--profile SCENE...", "-h, --help"})
     CHECK(h.find(s) != std::string::npos);
+}
+
+TEST_CASE("closestName finds a typo's intended name: one substitution, insertion, deletion or neighbour swap", "[args]") {
+  using tileshade::command_line::closestName;
+  const std::vector<std::string> names = {"frames", "repeat", "intensity", "lobe-skip", "point"};
+  CHECK(closestName("frmes", names) == "frames");        // a deletion
+  CHECK(closestName("reepeat", names) == "repeat");      // an insertion
+  CHECK(closestName("intensty", names) == "intensity");  // a deletion in a long word
+  CHECK(closestName("lobeskip", names) == "lobe-skip");
+  CHECK(closestName("pxxxt", names) == "");              // three substitutions in a 5-letter word: too far
+  CHECK(closestName("piont", names) == "point");         // one neighbour swap
+  CHECK(closestName("POINT", names) == "point");         // only the case differs: the right spelling
+  CHECK(closestName("point", names) == "");              // a name itself is no typo
+  CHECK(closestName("Pont", names) == "point");
+  CHECK(closestName("xyz", names) == "");                // nothing near
+  CHECK(closestName("", names) == "");
+}
+
+TEST_CASE("closestName: the nearest candidate wins, the first one on a tie, and no candidate is no suggestion", "[args]") {
+  using tileshade::command_line::closestName;
+  CHECK(closestName("cat", {"cot", "cut"}) == "cot");
+  CHECK(closestName("cat", {"cxx", "cats"}) == "cats");
+  CHECK(closestName("cat", {}) == "");
+  CHECK(tileshade::command_line::didYouMean("frmes", {"frames"}, "--", "") == " (did you mean --frames?)");
+  CHECK(tileshade::command_line::didYouMean("zzzzzz", {"frames"}).empty());
 }

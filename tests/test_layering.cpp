@@ -25,7 +25,9 @@ struct Layer {
 //     enum and the runtime's switches (overlay_runtime/optimisations.cpp) both expand.
 //   tileshade/subtile_record.def — the one list of a recorded subtile's fields, which the public
 //     and the runtime's SubtileRecord both expand.
-// command_line/ (the one option parser) is a leaf layer below every layer with a command.
+// command_line/ (the one option parser, and the "did you mean" of every unknown name) is a leaf
+// layer below every layer with a command or a user-facing name (scene's lights JSON,
+// permutations' feature names).
 // build_tools/ and overlay_runtime/ are siblings: neither includes the other; what both need lives
 // in permutations/ (the superset rule, the probe protocol). What uses both is a layer above them:
 // live_reload/ (the watch loop), api_build/, cli/ (the executables; tileshade-build hands the build
@@ -33,8 +35,8 @@ struct Layer {
 const std::map<std::string, Layer>& layers() {
   static const std::map<std::string, Layer> table = {
       {"master_shader", {{}, {}}},
-      {"permutations", {{"master_shader"}, {}}},
-      {"scene", {{"master_shader"}, {}}},
+      {"permutations", {{"master_shader", "command_line"}, {}}},
+      {"scene", {{"master_shader", "command_line"}, {}}},
       {"reference", {{"master_shader", "scene"}, {}}},
       {"scene_import", {{"master_shader", "scene"}, {}}},
       {"command_line", {{}, {}}},
