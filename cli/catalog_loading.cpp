@@ -44,7 +44,8 @@ bool loadCatalog(const Arguments& args, const std::string& command, api::Specula
   // The ISAs the catalog holds blobs of, and the one a frame will run: --isa, else the most
   // preferred this CPU runs among those and the added übershaders' (FrameRenderer's chooseIsa).
   std::vector<std::string> with_blobs;
-  std::string runs = args.get("isa");
+  std::string runs;
+  if (KernelIsa forced; args.has("isa") && parseIsa(args.get("isa"), &forced)) runs = isaName(forced);  // or its -march
   for (KernelIsa isa : kernelIsasByPreference()) {
     const std::string name = isaName(isa);
     const bool held = !catalog.keyBits(name).empty();
