@@ -32,6 +32,9 @@ void addMeta(const RecordedFrame& f, nlohmann::json& d) {
                {"tiles_x", rec.tilesX()}, {"tiles_y", rec.tilesY()}, {"workers", rec.workers()},
                {"frame_ms", st.frame_seconds * 1e3}, {"isa", st.isa}, {"lights_in_file", st.lights_in_list},
                {"validated", rec.options().validate_culling}, {"debug_pass_ms", debugPassSeconds(rec) * 1e3}};
+  // The optimisations this frame ran without (render --disable), so a report of a measurement says so.
+  if (f.stats_json && f.stats_json->contains("disabled_optimisations"))
+    d["meta"]["disabled_optimisations"] = (*f.stats_json)["disabled_optimisations"];
   std::vector<uint8_t> png;
   std::string err;
   if (encodePngRgba(tonemapped(*f.image), &png, &err)) d["frame_png"] = base64(png);

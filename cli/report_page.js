@@ -30,7 +30,8 @@
     `${M.label}, mode ${M.mode}, ${W}x${H}, ${M.tiles_x}x${M.tiles_y} tiles, ${M.workers} workers, ${M.isa}, ` +
     `${M.lights_in_file} lights, frame ${M.frame_ms.toFixed(2)} ms` +
     (M.debug_pass_ms > 0 ? ` (${M.debug_pass_ms.toFixed(2)} ms of it the recorder's per-pixel passes)` : '') +
-    `, ${D.keys.length} keys`;
+    `, ${D.keys.length} keys` +
+    ((M.disabled_optimisations || []).length ? `; switched off: ${M.disabled_optimisations.join(', ')}` : '');
 
   // ---- geometry --------------------------------------------------------------------------------
   const subtileCount = S.key.length;

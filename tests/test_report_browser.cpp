@@ -223,3 +223,22 @@ TEST_CASE("report: its charts are inline SVG written by the program and laid out
     CHECK(laid_out[id] == declared[id]);
   }
 }
+
+TEST_CASE("report: its header says which optimisations were switched off and how much of the frame the recorder's passes took", "[report][browser]") {
+  if (!haveChromium()) {
+    WARN("SKIPPED: /usr/bin/chromium is absent (scripts/install_deps.sh installs it)");
+    return;
+  }
+  const std::string dir = tileshade::test::scratchDir("report_header");
+  const std::string html = dir + "/report.html";
+  REQUIRE(run(std::string(TILESHADE_EXECUTABLE) + " render --scene default --width 160 --height 96 --mode uber" +
+              " --disable lobe-skip,lut --out " + dir + "/f.exr --report " + html + " > " + dir + "/render.log 2>&1") == 0);
+  REQUIRE(runChromium("--dump-dom file://" + html, dir + "/dom.log", dir + "/dom.html") == 0);
+  const std::string dom = slurp(dir + "/dom.html");
+  const size_t at = dom.find("id=\"meta\"");
+  REQUIRE(at != std::string::npos);
+  const std::string meta = dom.substr(at, dom.find('<', at) - at);
+  INFO(meta);
+  CHECK(meta.find("switched off: lut, lobe-skip") != std::string::npos);  // the table's order
+  CHECK(meta.find("ms of it the recorder's per-pixel passes") != std::string::npos);
+}
