@@ -9,13 +9,14 @@ namespace tileshade::cli {
 int runExportScene(const Argv& argv) {
   const CommandSpec spec{
       "export-scene",
-      "tileshade export-scene --out DIR [--width W --height H --lights N --seed S]",
+      "tileshade export-scene --out DIR [--width W --height H --num-lights N --seed S]",
       "Writes the built-in default scene as DIR/gbuffer.exr and DIR/lights.json (formats in\n"
       "docs/formats.md). The same parameters always give the same bytes.",
       {{"out", "DIR", "output directory (created if missing)"},
        {"width", "W", "width in pixels (default 1280)"},
        {"height", "H", "height in pixels (default 720)"},
-       {"lights", "N", "number of lights (default 1024)"},
+       {"num-lights", "N", "number of lights (default 1024), as render and bench name it"},
+       {"lights", "N", "the same as --num-lights"},
        {"seed", "S", "random seed (default 1)"}},
       0,
       0};
@@ -25,9 +26,12 @@ int runExportScene(const Argv& argv) {
   DefaultSceneParams p;
   long long w, h, n, s;
   std::string err;
+  if (args.has("lights") && args.has("num-lights"))
+    return fail("export-scene", "give either --num-lights or --lights, not both");
+  const char* count = args.has("lights") ? "lights" : "num-lights";
   if (!args.getInt("width", 1, 16384, p.width, &w, &err) ||
       !args.getInt("height", 1, 16384, p.height, &h, &err) ||
-      !args.getInt("lights", 0, 65536, p.num_lights, &n, &err) ||
+      !args.getInt(count, 0, 65536, p.num_lights, &n, &err) ||
       !args.getInt("seed", 0, (1LL << 62), (long long)p.seed, &s, &err))
     return fail("export-scene", err);
   // Checked before the scene is generated (which would cost its whole time and memory first).

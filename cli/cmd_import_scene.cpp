@@ -57,7 +57,7 @@ int runImportScene(const Argv& argv) {
   const CommandSpec spec{
       "import-scene",
       "tileshade import-scene MODEL --out DIR [--width W --height H] [--camera eye,target,up,fov]\n"
-      "       [--views K [--path orbit|inside]] [--lights N|FILE.json] [--seed S] [--materials overrides.json]",
+      "       [--views K [--path orbit|inside]] [--lights N|FILE.json or --num-lights N] [--seed S] [--materials overrides.json]",
       "Ray-casts an OBJ (+MTL), .gltf or .glb model with Embree into the G-buffer of docs/formats.md and\n"
       "writes DIR/gbuffer.exr + DIR/lights.json, or DIR/view_000/... for --views K. Materials map to\n"
       "tileshade's six ids as docs/scene_import.md describes. Lights: the glTF's KHR_lights_punctual,\n"
@@ -70,6 +70,7 @@ int runImportScene(const Argv& argv) {
        {"views", "K", "write K views (DIR/view_000 ...) along --path"},
        {"path", "P", "orbit (around the bounds, default) or inside (an ellipse within them)"},
        {"lights", "N|FILE", "number of placed lights, or a lights JSON file"},
+       {"num-lights", "N", "number of placed lights, as render and bench name it"},
        {"seed", "S", "light placement seed (default 1)"},
        {"materials", "FILE", "material overrides and OBJ group assignment (JSON)"}},
       1,
@@ -100,7 +101,13 @@ int runImportScene(const Argv& argv) {
     if (!import::parseCameraSpec(args.get("camera"), &c, &err)) return fail(cmd, err);
     o.camera = c;
   }
-  if (args.has("lights")) {
+  if (args.has("lights") && args.has("num-lights"))
+    return fail(cmd, "give either --num-lights or --lights, not both");
+  if (args.has("num-lights")) {
+    long long n;
+    if (!args.getInt("num-lights", 0, (long long)kMaxLights, 0, &n, &err)) return fail(cmd, err);
+    o.num_lights = int(n);
+  } else if (args.has("lights")) {
     const std::string l = args.get("lights");
     const bool number = !l.empty() && l.find_first_not_of("0123456789") == std::string::npos;
     if (number) {

@@ -34,6 +34,11 @@ check "render rejects a corrupt EXR, names it, writes nothing" \
   fails_cleanly "$work/o1.exr" "invalid.exr" "$ts" render --gbuffer "$bad" --lights /dev/null --out "$work/o1.exr"
 echo '{"lights":[{"type":"laser","position":[0,0,0],"color":[1,1,1],"intensity":1,"radius":1}]}' > "$work/bad.json"
 check "export-scene writes a small scene" "$ts" export-scene --out "$work/s" --width 37 --height 23 --lights 50 >/dev/null
+check "export-scene --num-lights N writes the same bytes as --lights N" bash -c "'$ts' export-scene --out '$work/s2' --width 37 --height 23 --num-lights 50 >/dev/null && cmp -s '$work/s/lights.json' '$work/s2/lights.json' && cmp -s '$work/s/gbuffer.exr' '$work/s2/gbuffer.exr' && python3 -c \"import json; assert len(json.load(open('$work/s2/lights.json'))['lights']) == 50\""
+check "export-scene refuses --num-lights with --lights, writing nothing" \
+  fails_cleanly "$work/both/lights.json" "not both" "$ts" export-scene --out "$work/both" --num-lights 5 --lights 6
+printf 'v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n' > "$work/quad.obj"
+check "import-scene --num-lights N places the same N lights as --lights N" bash -c "'$ts' import-scene '$work/quad.obj' --out '$work/i1' --width 16 --height 16 --num-lights 4 >/dev/null && '$ts' import-scene '$work/quad.obj' --out '$work/i2' --width 16 --height 16 --lights 4 >/dev/null && cmp -s '$work/i1/lights.json' '$work/i2/lights.json' && python3 -c \"import json; assert len(json.load(open('$work/i1/lights.json'))['lights']) == 4\""
 check "render rejects an unknown light type, names file and light" \
   fails_cleanly "$work/o2.exr" "bad.json" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/bad.json" --out "$work/o2.exr"
 check "render rejects an unknown option" fails_cleanly "$work/o3.exr" "--frobs" "$ts" render --frobs --out "$work/o3.exr"
