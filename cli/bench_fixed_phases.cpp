@@ -38,15 +38,11 @@ bool runFixedPhaseBench(const Scene& scene, std::shared_ptr<const Catalog> catal
     configs.push_back({name, &scene, o, 0});
   };
   add("uber (shipping)", [](RenderOptions&) {});
-  add("uber scalar bounds", [](RenderOptions& o) { o.batched_bounds = false; });
-  add("uber cached dma out", [](RenderOptions& o) { o.stream_output = false; });
-  add("uber tile-list passes", [](RenderOptions& o) { o.subtile_passes = false; });
+  for (const ImplementationSwitch& sw : kImplementationSwitches)  // the host's speed-ups; light-bins is in bench's first table
+    if (sw.bench_table == SwitchBenchTable::FixedPhases)
+      add(sw.bench_row, [m = sw.member](RenderOptions& o) { o.*m = false; });
   for (const OptimisationInfo& opt : optimisations())  // the host stages' switches; the kernel's are in bench's first table
     if (!opt.kernel_bit) add("uber no " + std::string(opt.flag), [bit = opt.bit](RenderOptions& o) { disableOptimisations(bit, &o); });
-  add("uber per-pixel scan", [](RenderOptions& o) { o.vector_scan = false; });
-  add("uber per-pixel cone", [](RenderOptions& o) { o.byte_box_cone = false; });
-  add("uber scalar gather", [](RenderOptions& o) { o.transposed_gather = false; });
-  add("uber caller waits", [](RenderOptions& o) { o.caller_renders = false; });
   if (catalog)
     add("perm (shipping)", [&](RenderOptions& o) {
       o.mode = RenderMode::Perm;

@@ -49,7 +49,8 @@ std::vector<BenchRow> benchRows(const RenderOptions& base, int cores) {
   add("uber cull subtile", [](RenderOptions& o) { o.cull = CullMode::Subtile; });
   add("uber cull tile", [](RenderOptions& o) { o.cull = CullMode::Tile; });
   add("uber cull none", [](RenderOptions& o) { o.cull = CullMode::None; });
-  add("uber no light-bins", [](RenderOptions& o) { o.light_bins = false; });
+  for (const ImplementationSwitch& sw : kImplementationSwitches)  // the rest are in --fixed-phases
+    if (sw.bench_table == SwitchBenchTable::Frame) add(sw.bench_row, [m = sw.member](RenderOptions& o) { o.*m = false; });
   add("uber avx2", [](RenderOptions& o) {
     o.isa = KernelIsa::Avx2;
     o.isa_forced = true;

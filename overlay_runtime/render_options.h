@@ -35,41 +35,14 @@ struct RenderOptions {
   bool static_uber = false;
   int workers = 0;                   ///< 0 = all hardware threads
   CullMode cull = CullMode::Full;
-  /// Bin the frame's lights to tiles by screen rectangle once per frame (tile_light_bins.h), so a
-  /// tile's cull reads only its bin instead of every visible light. Same lists, same bits.
-  bool light_bins = true;
-  /// The tile (from its bin) and subtile bounds stages for eight lights at a time
-  /// (light_bounds_batch.h): the same decisions as the scalar lightTouchesRegion, so the same
-  /// lists and bits. Off: one light at a time.
-  bool batched_bounds = true;
-  /// DMA out of full tile rows into a 16-byte aligned image with streaming (non-temporal)
-  /// stores: no read of the destination lines. The same bytes either way.
-  bool stream_output = true;
-  /// A tile with more lights than one pass holds: each subtile's kept lights are copied into the
-  /// local store on their own, in frame order, in as few passes as they fit (usually one), instead
-  /// of every pass of the tile's list being copied and shaded for each subtile. The same sums in
-  /// the same order, so the same bits. Off: each subtile runs every pass of the tile's list.
-  bool subtile_passes = true;
+  /// The host's speed-ups kept behind a switch (true: shipping; off: the code each replaced, the
+  /// same bits): one bool per row of implementation_switches.def, where each is described.
+#define TS_IMPLEMENTATION_SWITCH(Field, BenchRow, BenchTable) bool Field = true;
+#include "overlay_runtime/implementation_switches.def"
   /// The subtile stage's normal-cone test (full culling): a light behind every normal of the
   /// subtile is removed. Its price is the subtile's cone (a pass over its normals) plus a test per
   /// light; what it buys depends on the scene (bench row `uber no normal-cone`). Off: the same bits.
   bool normal_cone_cull = true;
-  /// The scan of a subtile inside the frame in 8-lane vectors across all its rows (subtile_scan.h)
-  /// instead of pixel by pixel (bench row `uber per-pixel scan`). Off: the same scans and bits.
-  bool vector_scan = true;
-  /// The normal-cone stage's cone from the scan's per-component byte ranges (cull_volume.h,
-  /// normalConeFromByteBox) instead of a pass over every pixel's normal (bench row `uber per-pixel
-  /// cone`). Wider where the normals curve, so it may remove fewer lights. The same bits.
-  bool byte_box_cone = true;
-  /// The batched bounds stage's lanes gathered from the bins' inputs and compacted eight lights at
-  /// a time (light_bounds_batch.h) instead of one field at a time (bench row `uber scalar
-  /// gather`). The same lanes, lists and bits.
-  bool transposed_gather = true;
-  /// The thread that calls render is worker 0 (in the kernels' floating-point mode while it
-  /// renders) and spins briefly for the others at the end, so a frame wakes one thread fewer and
-  /// does not sleep through its end (bench row `uber caller waits`). Off: every worker has a
-  /// thread of its own and the caller sleeps until they finish. The same bits.
-  bool caller_renders = true;
   uint32_t kernel_options = TS_OPT_ALL;  ///< TS_OPT_* switches
   /// Attenuation cut-off approximation (frame_setup.h, attenuationCutoffRadius): 0 = shipping.
   double attenuation_cutoff = 0.0;
@@ -93,6 +66,23 @@ struct RenderOptions {
   /// Records every tile and subtile of each frame (render --report/--debug-exr/--trace...);
   /// null = off, and then nothing is recorded or measured beyond FrameStats.
   FrameRecorder* recorder = nullptr;
+};
+
+/// Where bench measures a switch of implementation_switches.def.
+enum class SwitchBenchTable : uint8_t { Frame, FixedPhases };
+
+/// One row of implementation_switches.def.
+struct ImplementationSwitch {
+  const char* field;             ///< the RenderOptions member's name
+  bool RenderOptions::*member;
+  const char* bench_row;         ///< bench's row with the switch off
+  SwitchBenchTable bench_table;
+};
+
+inline constexpr ImplementationSwitch kImplementationSwitches[] = {
+#define TS_IMPLEMENTATION_SWITCH(Field, BenchRow, BenchTable) \
+  {#Field, &RenderOptions::Field, BenchRow, SwitchBenchTable::BenchTable},
+#include "overlay_runtime/implementation_switches.def"
 };
 
 /// Statistics of one frame (SPEC section 4).

@@ -1,6 +1,7 @@
-// tests/test_tile_phase_switches.cpp — the fixed-phase speed-up switches (batched subtile bounds,
-// streamed DMA out, subtile passes, the gathered lanes, the vector scan, the byte-box cone) render
-// the same bits (and, but for the cone, the same light lists) as the frame without them.
+// tests/test_tile_phase_switches.cpp — the host's speed-up switches (implementation_switches.def:
+// batched bounds, streamed DMA out, subtile passes, the gathered lanes, the vector scan, the
+// byte-box cone, ...) render the same bits (and, but for the cone, the same light lists) as without.
+#include <set>
 #include <string>
 #include <vector>
 
@@ -210,4 +211,28 @@ TEST_CASE("the normal cone from the scan's byte box renders the bits of the per-
     CHECK(a.stats.culled_by_normal_cone > 0);
     CHECK(b.stats.culled_by_normal_cone > 0);
   });
+}
+
+TEST_CASE("every switch of implementation_switches.def, off, renders the shipping image bits and tile lists", "[pipeline]") {
+  // A row added to the table is tested here whatever else tests it. 213x147: partial tiles and
+  // rows that are streamed beside rows that are copied; a tile list of 16: multi-pass tiles, so the
+  // subtile passes choose; 2 workers, so the caller's part in the frame matters.
+  const Scene s = makeDefaultScene(DefaultSceneParams{213, 147, 2048, 13});
+  RenderOptions base;
+  base.tile_light_capacity = 16;
+  base.workers = 2;
+  const Frame shipping = renderFrame(s, base);
+  REQUIRE(shipping.stats.tile_passes > shipping.stats.tiles);
+  std::set<std::string> rows;
+  for (const ImplementationSwitch& sw : kImplementationSwitches) {
+    INFO(sw.field);
+    CHECK(RenderOptions{}.*sw.member);  // on in shipping
+    CHECK(rows.insert(sw.bench_row).second);
+    RenderOptions off = base;
+    off.*sw.member = false;
+    const Frame f = renderFrame(s, off);
+    CHECK(f.image.rgba == shipping.image.rgba);
+    CHECK(f.stats.tile_light_refs == shipping.stats.tile_light_refs);
+  }
+  CHECK(rows.size() == std::size(kImplementationSwitches));
 }
