@@ -85,7 +85,12 @@ bool copySourceTree(const std::string& from, const std::string& to, std::string*
 }  // namespace
 
 LiveReload::LiveReload(LiveReloadConfig config, CatalogPublisher publish)
-    : config_(std::move(config)), publish_catalog_(std::move(publish)) {}
+    : config_(std::move(config)), publish_catalog_(std::move(publish)) {
+  // The frames run one specular mode: the other mode's keys of the set are never built here, so
+  // they are neither queued nor counted as pending.
+  std::erase_if(config_.background_keys,
+                [&](PermutationKey k) { return k.has(Feature::SpecSg) != config_.specular_sg; });
+}
 
 LiveReload::~LiveReload() { stop(); }
 

@@ -33,7 +33,8 @@ struct LiveReloadConfig {
   double probe_seconds = 2.0;   ///< a probe still running then is a hang
   int debounce_ms = 40;         ///< quiet time that ends a burst of saves
   size_t keep_states = 4;       ///< source states whose catalogs stay for an instant revert
-  std::vector<PermutationKey> background_keys;  ///< rebuilt after the used keys (e.g. embedded set)
+  /// Rebuilt after the used keys (e.g. the embedded set); those of the other specular mode are dropped.
+  std::vector<PermutationKey> background_keys;
   size_t max_keys = 0;          ///< >0: only the N keys of most screen area (no background keys)
   size_t builders = 2;          ///< keys built (and probed) at once
   CompilePath compile_path = CompilePath::Auto;  ///< how blobs compile (auto: in process when available)

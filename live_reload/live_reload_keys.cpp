@@ -67,7 +67,7 @@ bool LiveReload::nextKey(PermutationKey* key) {
     }
   if (config_.max_keys) return false;
   for (PermutationKey k : config_.background_keys)
-    if (!s.done.count(k.bits) && !in_flight_.count(k.bits) && k.has(Feature::SpecSg) == config_.specular_sg) {
+    if (!s.done.count(k.bits) && !in_flight_.count(k.bits)) {
       *key = k;
       return true;
     }

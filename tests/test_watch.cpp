@@ -175,6 +175,21 @@ TEST_CASE("watch: a key whose kernel loops forever is refused by the probe while
   CHECK(w.wait(60) == 0);
 }
 
+TEST_CASE("watch: with the whole key set to rebuild, the pending count falls to 0 (the other specular mode's keys are not counted)") {
+  // The embedded set holds keys of both specular modes; a watch runs one. With sg, its own keys are
+  // a few, the other mode's many: counted as pending, the count never fell to 0.
+  const std::string root = shaderCopy("watch-pending");
+  WatchProcess w;
+  startWatch(&w, root, {"--spec", "sg"}, 0);
+  const nlohmann::json j = waitForStats(w, 120, [](const nlohmann::json& j) {
+    return j["watch"]["generation"] >= 1 && j["watch"]["keys_pending"] == 0 && j["catalog_generation"] == j["watch"]["generation"];
+  });
+  CHECK(j["watch"]["keys_rebuilt"] >= 1);
+  CHECK(j["watch"]["last_error"] == "");
+  kill(w.pid, SIGINT);
+  CHECK(w.wait(60) == 0);
+}
+
 TEST_CASE("watch: SIGINT during a build exits cleanly, leaving no scratch folder and no child process") {
   const std::string root = shaderCopy("watch-sigint");
   // Orphans of watch (its compile servers, probes) become this process's children, so that none

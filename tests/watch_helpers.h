@@ -54,11 +54,14 @@ struct WatchProcess {
   std::string log() const { return readText(root + "/log"); }
 };
 
-inline void startWatch(WatchProcess* w, const std::string& root, const std::vector<std::string>& extra) {
+/// `rebuild_keys` 0: every used key, then the embedded set's others (watch's default).
+inline void startWatch(WatchProcess* w, const std::string& root, const std::vector<std::string>& extra,
+                       int rebuild_keys = 2) {
   std::vector<std::string> argv = {TILESHADE_EXE, "watch", "--scene", "default", "--width", "96", "--height", "64",
                                    "--source", root + "/master_shader", "--cache", root + "/cache",
                                    "--interval", "50", "--out", root + "/frame.exr", "--stats", root + "/stats.json",
-                                   "--quiet", "--rebuild-keys", "2", "--workers", "2"};
+                                   "--quiet", "--workers", "2"};
+  if (rebuild_keys > 0) argv.insert(argv.end(), {"--rebuild-keys", std::to_string(rebuild_keys)});
   argv.insert(argv.end(), extra.begin(), extra.end());
   w->root = root;
   const std::string log = root + "/log";
