@@ -75,7 +75,7 @@ std::vector<Layer> buildLayers(const GBuffer& g, const api::FrameRecording& rec)
       sl.u[i] = r.lights[api::kStageNormalCone];
       if (pl) pl->u[i] = rec.pixelLights()[i];
       cost.f[i] = float(r.cull_ns) + float(r.shade_ns);
-      tcost.f[i] = float(tr.end_ns - tr.start_ns);
+      tcost.f[i] = float(tr.costNs());
       miss.u[i] = r.cache == api::CacheEvent::Miss ? 1u : 0u;
       worker.u[i] = uint32_t(tr.worker);
       if (errors) errors->u[i] = r.culling_errors;

@@ -118,7 +118,7 @@ std::vector<double> subtileValues(const api::FrameRecording& rec, const std::str
     if (view == "tile-lights") v[i] = t.lights;
     else if (view == "subtile-lights") v[i] = s.lights[api::kStageNormalCone];
     else if (view == "subtile-cost") v[i] = double(s.cull_ns) + double(s.shade_ns);
-    else if (view == "tile-cost") v[i] = double(t.end_ns - t.start_ns);
+    else if (view == "tile-cost") v[i] = double(t.costNs());
     *max = std::max(*max, v[i]);
   }
   {  // scale to the 99th percentile of the non-zero values

@@ -101,7 +101,7 @@ std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::js
     span = std::max(span, t["end"].get<double>());
     if (t["worker"].get<int>() < 0) continue;
     tile_lights.push_back(t["lights"].get<double>());
-    tile_cost_us.push_back((t["end"].get<double>() - t["start"].get<double>()) / 1000.0);
+    tile_cost_us.push_back(t["cost"].get<double>() / 1000.0);
   }
   const nlohmann::json& shaded = sub["lights"].back();
   for (size_t i = 0; i < shaded.size(); ++i)
@@ -119,7 +119,7 @@ std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::js
   {
     svg::Histogram h;
     h.id = "chart-tile-cost";
-    h.title = "cost per tile (end - start)";
+    h.title = "cost per tile (end - start, less the recorder's per-pixel passes)";
     h.x_label = "us";
     h.y_label = "tiles";
     h.colour = "#5b9bd5";

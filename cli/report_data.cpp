@@ -140,7 +140,7 @@ void addTilesAndFunnel(const RecordedFrame& f, nlohmann::json& d) {
     nlohmann::json phases = nlohmann::json::array();
     for (int p = 0; p < api::kTilePhases; ++p) phases.push_back(r.phase_ns[p]);
     tiles.push_back({{"worker", r.worker}, {"start", r.start_ns}, {"end", r.end_ns}, {"lights", r.lights},
-                     {"passes", r.passes}, {"all_sky", bool(r.all_sky)}, {"phases", phases}});
+                     {"cost", r.costNs()}, {"passes", r.passes}, {"all_sky", bool(r.all_sky)}, {"phases", phases}});
     if (r.worker < 0) continue;
     for (auto* row : {&funnel[size_t(r.worker)], &funnel.back()}) {
       (*row)[api::kStageTile] += r.lights;  // tile references: lights kept by the tile cull

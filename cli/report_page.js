@@ -66,7 +66,7 @@
     for (const v of pixelLights) if (v) { ++hist[v]; ++lit; }
     for (let v = 1, seen = 0; v <= pixelMax; ++v) { seen += hist[v]; if (seen >= 0.99 * lit) { pixelP99 = v; break; } }
   }
-  const tileCost = D.tiles.map((t) => (t.worker >= 0 ? t.end - t.start : 0));
+  const tileCost = D.tiles.map((t) => (t.worker >= 0 ? t.cost : 0));
   const subtileCost = S.cull_ns.map((c, i) => c + S.shade_ns[i]);
   const subtileLights = S.lights[5];
   const tileLights = D.tiles.map((t) => t.lights);

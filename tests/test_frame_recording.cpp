@@ -17,6 +17,7 @@
 #include "cli/frame_diff.h"
 #include "cli/public_scene.h"
 #include "cli/render_debug_outputs.h"
+#include "cli/report_data.h"
 #include "cli/trace_json.h"
 #include "overlay_runtime/frame_recording.h"
 #include "overlay_runtime/frame_renderer.h"
@@ -25,12 +26,16 @@
 #include "scene/atomic_file.h"
 #include "scene/default_scene.h"
 #include "tests/pipeline_helpers.h"
+#include "tests/support/public_recorded.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/test_paths.h"
 
 using namespace tileshade;
 
 namespace {
+
+using test::PublicRecorded;
+using test::renderRecorded;
 
 const Scene& smallDefaultScene() {
   static const Scene scene = [] {
@@ -54,34 +59,6 @@ Rendered render(const GBuffer& g, const LightList& lights, RenderOptions o) {
   REQUIRE(r);
   Rendered out;
   REQUIRE(r->render(g, lights, &out.image, &out.stats, &err));
-  return out;
-}
-
-/// A frame rendered and recorded through the public API, as `tileshade render` records it.
-struct PublicRecorded {
-  std::unique_ptr<api::Renderer> renderer;  ///< holds the recording
-  HdrImage image;
-  api::RenderStatistics stats;
-  nlohmann::json stats_json;
-  const api::FrameRecording& recording() const { return renderer->recording(); }
-};
-
-PublicRecorded renderRecorded(const GBuffer& g, const LightList& lights, api::KernelMode mode,
-                              const api::RecordingOptions& recording, int workers = 2) {
-  api::RendererOptions o;
-  o.kernels = mode;
-  o.workers = workers;
-  o.record = true;
-  o.recording = recording;
-  std::string err;
-  PublicRecorded out;
-  out.renderer = api::Renderer::create(o, api::publicCatalog(pipeline::embeddedKeySetCatalog()), &err);
-  INFO(err);
-  REQUIRE(out.renderer);
-  out.image.resize(g.width, g.height);
-  REQUIRE(out.renderer->render(cli::publicView(g), cli::publicLights(lights), {out.image.rgba.data(), g.width, g.height, 0},
-                               &out.stats, &err));
-  out.stats_json = nlohmann::json::parse(out.renderer->statisticsJson());
   return out;
 }
 
@@ -381,4 +358,35 @@ TEST_CASE("frame diff: identical recordings change nothing, another light count 
   CHECK(err.find("other.json") != std::string::npos);
   CHECK_FALSE(cli::diffRecordedFrames(nlohmann::json::object(), "none.json", ja, "a", 0.5, 0, &diff, &err));
   CHECK(err.find("none.json: no per-subtile recording") != std::string::npos);
+}
+
+TEST_CASE("recording: a tile's cost in the report, the EXR and the views is its span less the recorder's per-pixel passes", "[recording]") {
+  const Scene& s = smallDefaultScene();
+  api::RecordingOptions ro;
+  ro.pixel_lights = true;  // the views' exact light count: a pass a frame without a recording does not run
+  const PublicRecorded r = renderRecorded(s.gbuffer, s.lights, api::KernelMode::Permutations, ro);
+  const api::FrameRecording& rec = r.recording();
+  const cli::RecordedFrame frame{&s, &r.image, &rec, &r.stats, &r.stats_json, "small", "perm"};
+  const nlohmann::json data = cli::reportData(frame);
+  const std::string path = test::scratchDir("tile_cost") + "/d.exr";
+  std::string err;
+  REQUIRE(cli::writeDebugExr(path, r.image, s.gbuffer, rec, &err));
+  int w = 0, h = 0;
+  const std::vector<float> exr_cost = readChannel<float>(path, "debug.tileCostNs", &w, &h);
+  const int tiles_x = (w + int(TS_TILE_SIZE) - 1) / int(TS_TILE_SIZE);
+  REQUIRE(data["tiles"].size() == rec.tiles().size());
+  uint64_t debug_ns = 0;
+  for (size_t i = 0; i < rec.tiles().size(); ++i) {
+    const api::TileRecord& t = rec.tiles()[i];
+    if (t.worker < 0) continue;
+    INFO("tile " << i);
+    debug_ns += t.phase_ns[api::kPhaseDebug];
+    REQUIRE(t.end_ns - t.start_ns >= t.phase_ns[api::kPhaseDebug]);
+    const uint64_t cost = t.end_ns - t.start_ns - t.phase_ns[api::kPhaseDebug];
+    CHECK(t.costNs() == cost);
+    CHECK(data["tiles"][i]["cost"].get<uint64_t>() == cost);
+    const size_t px = size_t(int(i) / tiles_x) * TS_TILE_SIZE * size_t(w) + size_t(int(i) % tiles_x) * TS_TILE_SIZE;
+    CHECK(exr_cost[px] == float(cost));
+  }
+  CHECK(debug_ns > 0);  // the passes ran, so the spans hold more than the costs
 }

@@ -6,6 +6,7 @@
 // recording is on; Renderer::recording() returns the last one (valid until the next render() or
 // the Renderer's destruction). It keeps no pointer into a view, a light list or the catalog.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -63,6 +64,12 @@ struct TileRecord {
   /// Each phase as one interval since the frame start (the light copy, subtile culling and shading
   /// interleave: their begin/end span the interleaved block).
   uint64_t phase_begin_ns[kTilePhases] = {}, phase_ns[kTilePhases] = {};
+  /// What the tile cost the frame: its span less the recorder's own per-pixel passes
+  /// (kPhaseDebug), which a frame without a recording does not run. Every cost-per-tile view.
+  uint64_t costNs() const {
+    const uint64_t span = end_ns > start_ns ? end_ns - start_ns : 0;
+    return span - std::min(span, phase_ns[kPhaseDebug]);
+  }
 };
 
 /// One removed light whose contribution on the subtile was not exactly zero (validate_culling).
