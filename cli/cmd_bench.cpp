@@ -160,6 +160,8 @@ int runBench(const Argv& argv) {
   long long frames;
   std::string err, label;
   if (!args.getInt("frames", 1, 1000, args.has("scaling") ? 3 : 7, &frames, &err)) return fail("bench", err);
+  // The chart is written after minutes of measuring: where it goes is checked first.
+  if (args.has("plot") && !checkOutputDestination(args.get("plot"), &err)) return fail("bench", err);
   if (args.has("scaling")) {
     long long max_pixels, max_lights;
     if (!args.getInt("scaling-max-pixels", 1, 1LL << 40, 0, &max_pixels, &err) ||

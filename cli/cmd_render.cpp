@@ -107,6 +107,10 @@ int runRender(const Argv& argv) {
     if (args.has(o)) output_paths.push_back(args.get(o));
   for (const std::string& p : debug.paths()) output_paths.push_back(p);
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
+  // Where each goes is checked now, not after the frame (a missing directory would fail it then).
+  for (const std::string& p : {out, args.get("stats"), args.get("preview")})
+    if (!p.empty() && !checkOutputDestination(p, &err)) return fail("render", err);
+  if (!debug.checkDestinations(&err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);
   settings.options.record = debug.wantsRecorder();
@@ -153,8 +157,13 @@ int runRender(const Argv& argv) {
               label.c_str(), settings.mode_name.c_str(),
               debug_s > 0.0 ? (repeat > 1 ? "last frame" : "frame") : (repeat > 1 ? "median frame" : "frame"),
               (debug_s > 0.0 ? frame.stats.frame_seconds : frame.seconds) * 1e3);
-  if (debug_s > 0.0)
-    std::printf(", of which %.2f ms the recorder's per-pixel passes (light count, culling validation)", debug_s * 1e3);
+  if (debug_s > 0.0) {
+    // The passes that ran: the exact light count for the views, the brute-force culling check.
+    const char* passes = debug.wantsPixelLights() && debug.validate ? "light count, culling validation"
+                         : debug.validate                           ? "culling validation"
+                                                                    : "light count";
+    std::printf(", of which %.2f ms the recorder's per-pixel passes (%s)", debug_s * 1e3, passes);
+  }
   std::printf(")\n");
   std::fflush(stdout);
   for (const std::string& w : debug_files.written()) std::cout << "wrote " << w << "\n";

@@ -211,6 +211,7 @@ bool watchedSource(const Arguments& args, std::string* source, std::string* err)
   *source =
       fs::absolute(args.get("source", std::string(TILESHADE_SOURCE_DIR) + "/master_shader")).lexically_normal().string();
   std::error_code ec;
+  if (!fs::is_directory(*source, ec)) return *err = *source + ": no such folder (--source names master_shader/)", false;
   if (!fs::is_regular_file(*source + "/master_shader.c", ec))
     return *err = *source + ": no master_shader.c in this folder", false;
   if (fs::path(*source).filename() != "master_shader")
@@ -258,7 +259,7 @@ bool rebuildTargets(const api::Renderer& renderer, const api::Catalog& catalog, 
 CommandSpec watchSpec() {
   CommandSpec spec{
       "watch",
-      "tileshade watch (--scene default | --gbuffer G.exr --lights L.json) [--source DIR] [options]",
+      "tileshade watch [--scene default|DIR | --gbuffer G.exr --lights L.json] [--source DIR] [options]",
       "Renders continuously while the master shader is edited. Every file of its include graph\n"
       "is watched (inotify on their folders: saves by rename work; bursts are debounced). On a\n"
       "change: libclang scan (errors with file:line; the last good kernels keep rendering), the\n"
@@ -305,6 +306,13 @@ int runWatch(const Argv& argv) {
   RenderSettings settings;
   std::string err, label;
   if (!parseRenderSettings(args, &settings, &err)) return fail("watch", err);
+  // Its outputs are rewritten per generation: a destination that cannot be written is refused now.
+  std::vector<std::string> output_paths;
+  for (const char* o : {"out", "stats", "report"})
+    if (args.has(o)) output_paths.push_back(args.get(o));
+  if (!checkDistinctOutputs(output_paths, &err)) return fail("watch", err);
+  for (const std::string& p : output_paths)
+    if (!checkOutputDestination(p, &err)) return fail("watch", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("watch", err);
   WatchLimits limits;

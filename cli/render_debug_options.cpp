@@ -1,6 +1,7 @@
 // cli/render_debug_options.cpp — render's recording options: their help, parsing, and the
 // refusals (reference mode, two outputs at one path) made before anything is rendered.
 #include <cstdlib>
+#include <filesystem>
 
 #include "cli/render_debug_outputs.h"
 
@@ -24,6 +25,17 @@ std::vector<std::string> DebugOutputRequest::paths() const {
   for (const std::string* s : {&debug_exr, &trace, &report, &debug_png})
     if (!s->empty()) p.push_back(*s);
   return p;
+}
+
+bool DebugOutputRequest::checkDestinations(std::string* err) const {
+  for (const std::string* s : {&debug_exr, &trace, &report})
+    if (!s->empty() && !checkOutputDestination(*s, err)) return false;
+  if (debug_png.empty()) return true;
+  const std::filesystem::path parent = std::filesystem::path(debug_png).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+    return *err = debug_png + ": cannot create: directory '" + parent.string() + "' does not exist", false;
+  return true;
 }
 
 bool parseDebugOutputs(const Arguments& args, bool reference_mode, DebugOutputRequest* r, std::string* err) {

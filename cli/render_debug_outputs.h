@@ -30,6 +30,9 @@ struct DebugOutputRequest {
   api::RecordingOptions recordingOptions() const { return {wantsPixelLights(), validate, validate_rate}; }
   /// The files it names (--debug-png: the directory), for checkDistinctOutputs.
   std::vector<std::string> paths() const;
+  /// False with *err when one of them cannot be written (a missing directory; --debug-png: a
+  /// missing parent of the directory it creates), checked before the frame.
+  bool checkDestinations(std::string* err) const;
 };
 
 /// In cli/render_debug_options.cpp (part of the executable, with the argument parser).

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "command_line/closest_name.h"
 
 namespace tileshade::cli {
 
@@ -43,7 +44,8 @@ bool loadScene(const Arguments& args, Scene* scene, std::string* label, std::str
     return true;
   }
   if (name != "default") {
-    *err = "unknown scene '" + name + "' (built-in scenes: default; or a directory with gbuffer.exr + lights.json)";
+    *err = "unknown scene '" + name + "'" + command_line::didYouMean(name, {"default"}) +
+           ": the built-in scene is default; otherwise a directory with gbuffer.exr + lights.json";
     return false;
   }
   DefaultSceneParams p;

@@ -41,29 +41,10 @@ void removeQuietly(const std::string& p) {
   if (!p.empty()) ::unlink(p.c_str());
 }
 
-/// Checks the destination's directory exists and the destination is not a directory.
-bool checkDestination(const std::string& path, std::string* e) {
-  if (path.empty()) {
-    *e = "(empty path): cannot write an empty file name";
-    return false;
-  }
-  std::error_code ec;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) {
-    *e = path + ": cannot write: directory '" + dir.string() + "' does not exist";
-    return false;
-  }
-  if (fs::is_directory(target, ec)) {
-    *e = path + ": cannot write: it is a directory";
-    return false;
-  }
-  return true;
-}
 
 /// Creates the temporary, runs the writer on it and closes it. On failure nothing is left behind.
 bool writeTemp(const std::string& path, const FileWriter& write, std::string* tmp_out, std::string* e) {
-  if (!checkDestination(path, e)) return false;
+  if (!checkOutputDestination(path, e)) return false;
   std::string tmp;
   const int fd = createTempSibling(path, &tmp, e);
   if (fd < 0) return false;
@@ -112,6 +93,25 @@ std::string outputIdentity(const std::string& path) {
 }
 
 }  // namespace
+
+bool checkOutputDestination(const std::string& path, std::string* e) {
+  if (path.empty()) {
+    *e = "(empty path): cannot write an empty file name";
+    return false;
+  }
+  std::error_code ec;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) {
+    *e = path + ": cannot write: directory '" + dir.string() + "' does not exist";
+    return false;
+  }
+  if (fs::is_directory(target, ec)) {
+    *e = path + ": cannot write: it is a directory";
+    return false;
+  }
+  return true;
+}
 
 bool checkDistinctOutputs(const std::vector<std::string>& paths, std::string* err) {
   for (size_t i = 0; i < paths.size(); ++i)

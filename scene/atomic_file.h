@@ -32,6 +32,11 @@ bool writeBytesAtomically(const std::string& path, const std::string& bytes, std
 /// Writes all of `bytes` to fd (retrying short writes); false with *err on failure.
 bool writeAllToFd(int fd, const std::string& bytes, std::string* err);
 
+/// False with *err = "<path>: cannot write: directory 'D' does not exist" (or "...: it is a
+/// directory", or an empty name) when no file can be written at `path`: commands check their
+/// outputs with it before the work that makes them, so a typo costs no render.
+bool checkOutputDestination(const std::string& path, std::string* err);
+
 /// False with *err = "<b>: names the same file as <a>" when two paths name one file (compared as
 /// absolute paths with symlinks resolved).
 bool checkDistinctOutputs(const std::vector<std::string>& paths, std::string* err);

@@ -54,7 +54,7 @@ check "render --disable rejects an unknown optimisation and lists every flag of 
 check "render --disable switches off every flag it lists, and --stats records them" bash -c "flags=\$('$ts' render --help | sed -n 's/.*--disable LIST .*what each does): //p' | tr -d ' ') && [ -n \"\$flags\" ] && '$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --disable \"\$flags\" --out '$work/d1.exr' --stats '$work/d1.json' >/dev/null && python3 -c \"import json, sys; d = json.load(open('$work/d1.json'))['disabled_optimisations']; assert ','.join(d) == sys.argv[1], (d, sys.argv[1])\" \"\$flags\""
 check "render --disable all switches off the same flags as naming each" bash -c "'$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --disable all --out '$work/d2.exr' --stats '$work/d2.json' >/dev/null && python3 -c \"import json; a = json.load(open('$work/d1.json'))['disabled_optimisations']; b = json.load(open('$work/d2.json'))['disabled_optimisations']; assert a == b and len(b) >= 6, (a, b)\""
 check "render --disable help describes every flag, exits 0 and renders nothing" bash -c "'$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --disable help --out '$work/d3.exr' > '$work/d3.txt' && [ ! -e '$work/d3.exr' ] && for f in \$('$ts' render --help | sed -n 's/.*--disable LIST .*what each does): //p' | tr ',' ' '); do grep -qE \"^  \$f +[^ ]\" '$work/d3.txt' || { echo \"no line for \$f\"; exit 1; }; done && grep -q 'without it: .*(the same bits)' '$work/d3.txt'"
-check "render --report says how much of the printed frame time the recorder's per-pixel passes took, and --stats records it below the frame time" bash -c "line=\$('$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --report '$work/rp.html' --stats '$work/rp.json' --out '$work/rp.exr' | grep '^wrote $work/rp.exr') && printf '%s' \"\$line\" | grep -q 'of which .* ms the recorder' && python3 -c \"import json; d = json.load(open('$work/rp.json')); p = d['recording']['debug_pass_seconds']; assert 0 < p < d['frame_seconds'], (p, d['frame_seconds'])\" && ! '$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --out '$work/rq.exr' | grep -q 'of which'"
+check "render --report says how much of the printed frame time the recorder's per-pixel passes took and which ran, and --stats records it below the frame time" bash -c "line=\$('$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --report '$work/rp.html' --stats '$work/rp.json' --out '$work/rp.exr' | grep '^wrote $work/rp.exr') && printf '%s' \"\$line\" | grep -q 'of which .* ms the recorder.s per-pixel passes (light count))\$' && python3 -c \"import json; d = json.load(open('$work/rp.json')); p = d['recording']['debug_pass_seconds']; assert 0 < p < d['frame_seconds'], (p, d['frame_seconds'])\" && ! '$ts' render --gbuffer '$work/s/gbuffer.exr' --lights '$work/s/lights.json' --mode uber --out '$work/rq.exr' | grep -q 'of which'"
 check "render --disable help inside a list is refused with a message, no output" fails_cleanly "$work/d4.exr" "--disable help stands alone" "$ts" render --gbuffer "$work/s/gbuffer.exr" --lights "$work/s/lights.json" --disable lut,help --out "$work/d4.exr"
 check "watch --disable help prints the optimisations and exits 0" bash -c "'$ts' watch --disable help | grep -qE '^  lobe-skip +[^ ]'"
 check "a misspelt command, option, optimisation and light field each get the name meant" bash -c "'$ts' rendr 2>&1 | grep -qF \"unknown command 'rendr' (did you mean 'render'?)\" && '$ts' render --repet 2 2>&1 | grep -qF 'unknown option --repet (did you mean --repeat?)' && '$ts' render --disable lobskip 2>&1 | grep -qF \"(did you mean 'lobe-skip'?)\""
@@ -134,6 +134,23 @@ check "report compares two recorded frames" bash -c "
 check "report refuses stats without a recording, naming the file" bash -c "
   msg=\"\$('$ts' report '$work/r.json' '$work/ra.json' 2>&1)\"; rc=\$?
   [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -q 'r.json: no per-subtile recording'"
+
+# Outputs whose directory is missing are refused before any work: the G-buffer named here does
+# not exist, so an error about it would mean the scene was loaded (and the frame would follow).
+check "render refuses a --stats in a missing directory before loading the scene, writing nothing" \
+  fails_cleanly "$work/od.exr" "directory '$work/nodir' does not exist" "$ts" render --gbuffer "$work/absent.exr" --lights "$work/absent.json" --out "$work/od.exr" --stats "$work/nodir/s.json"
+check "render refuses a --debug-png whose parent is missing before loading the scene" \
+  fails_cleanly "$work/od.exr" "cannot create: directory '$work/nodir' does not exist" "$ts" render --gbuffer "$work/absent.exr" --lights "$work/absent.json" --out "$work/od.exr" --debug-png "$work/nodir/views"
+check "watch refuses an --out in a missing directory at start-up (exit 1, not a run that cannot write)" bash -c "
+  msg=\"\$(timeout 60 '$ts' watch --scene default --out '$work/nodir/f.exr' 2>&1)\"; rc=\$?
+  [ \$rc -eq 1 ] && printf '%s' \"\$msg\" | grep -qF \"directory '$work/nodir' does not exist\""
+check "bench refuses a --plot in a missing directory before measuring" \
+  fails_cleanly "$work/nodir/p.svg" "directory '$work/nodir' does not exist" timeout 60 "$ts" bench --gbuffer "$work/absent.exr" --lights "$work/absent.json" --plot "$work/nodir/p.svg"
+
+check "render suggests the built-in scene for a misspelt --scene" \
+  fails_cleanly "$work/ds.exr" "unknown scene 'defualt' (did you mean 'default'?)" "$ts" render --scene defualt --out "$work/ds.exr"
+check "watch names a --source folder that does not exist" \
+  fails_cleanly "$work/ws.exr" "$work/nosrc: no such folder" timeout 60 "$ts" watch --scene default --source "$work/nosrc" --out "$work/ws.exr"
 
 echo "$((checks - failures)) passed, $failures failed"
 [ $failures -eq 0 ]
