@@ -21,6 +21,7 @@
 #include "overlay_runtime/frame_renderer.h"
 #include "overlay_runtime/optimisations.h"
 #include "reference/reference_shader.h"
+#include "scene/atomic_file.h"
 #include "scene/image_compare.h"
 #include "scene/worker_count.h"
 
@@ -161,7 +162,7 @@ int runBench(const Argv& argv) {
   std::string err, label;
   if (!args.getInt("frames", 1, 1000, args.has("scaling") ? 3 : 7, &frames, &err)) return fail("bench", err);
   // The chart is written after minutes of measuring: where it goes is checked first.
-  if (args.has("plot") && !checkOutputDestination(args.get("plot"), &err)) return fail("bench", err);
+  if (!args.get("plot").empty() && !checkOutputDestination(args.get("plot"), &err)) return fail("bench", err);
   if (args.has("scaling")) {
     long long max_pixels, max_lights;
     if (!args.getInt("scaling-max-pixels", 1, 1LL << 40, 0, &max_pixels, &err) ||

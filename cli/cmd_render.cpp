@@ -2,6 +2,7 @@
 // the recording's debug outputs. Every mode (perm, uber, reference) renders through the public
 // tileshade::api::Renderer, like any client's; its recording feeds the debug outputs.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -107,9 +108,15 @@ int runRender(const Argv& argv) {
     if (args.has(o)) output_paths.push_back(args.get(o));
   for (const std::string& p : debug.paths()) output_paths.push_back(p);
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
-  // Where each goes is checked now, not after the frame (a missing directory would fail it then).
+  // Where each goes is checked now, not after the frame (a missing directory would fail it then);
+  // but --out may go into the --debug-png folder, which is made before --out is written.
+  const auto in_png_dir = [&](const std::string& p) {
+    namespace fs = std::filesystem;
+    return !debug.debug_png.empty() &&
+           (fs::path(p).parent_path() / "").lexically_normal() == (fs::path(debug.debug_png) / "").lexically_normal();
+  };
   for (const std::string& p : {out, args.get("stats"), args.get("preview")})
-    if (!p.empty() && !checkOutputDestination(p, &err)) return fail("render", err);
+    if (!p.empty() && !(p == out && in_png_dir(p)) && !checkOutputDestination(p, &err)) return fail("render", err);
   if (!debug.checkDestinations(&err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);

@@ -31,7 +31,9 @@ bool DebugOutputRequest::checkDestinations(std::string* err) const {
   for (const std::string* s : {&debug_exr, &trace, &report})
     if (!s->empty() && !checkOutputDestination(*s, err)) return false;
   if (debug_png.empty()) return true;
-  const std::filesystem::path parent = std::filesystem::path(debug_png).parent_path();
+  std::filesystem::path dir(debug_png);
+  if (!dir.has_filename()) dir = dir.parent_path();  // "out/views/" names out/views
+  const std::filesystem::path parent = dir.parent_path();
   std::error_code ec;
   if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
     return *err = debug_png + ": cannot create: directory '" + parent.string() + "' does not exist", false;

@@ -213,7 +213,7 @@
     rows.push(['shaded light-quads', `${S.lit_light_quads[i]} of ${S.light_quads_tested[i]} tested`],
       ['with the specular lobe', `${S.specular_light_quads[i]} light-quads, ${S.lobe_skipped_light_quads[i]} of them 0 at every pixel (skipped)`],
       ['lit light-pixels', S.lit_light_pixels[i]], ['quads shaded / sky-skipped', `${S.quads_shaded[i]} / ${S.quads_sky_skipped[i]}`],
-      ['cost', `cull ${us(S.cull_ns[i])}, shade ${us(S.shade_ns[i])}`], ['tile time', us(tile.end - tile.start)]);
+      ['cost', `cull ${us(S.cull_ns[i])}, shade ${us(S.shade_ns[i])}`], ['tile cost', `${us(tile.cost)} (span ${us(tile.end - tile.start)}, with the recorder's passes)`]);
     if (pixelLights && px !== undefined) rows.push([`lights at (${px}, ${py})`, pixelLights[py * W + px]]);
     if (M.validated) rows.push(['culling errors', S.culling_errors[i]]);
     details.textContent = '';

@@ -147,6 +147,7 @@ check "watch refuses an --out in a missing directory at start-up (exit 1, not a 
 check "bench refuses a --plot in a missing directory before measuring" \
   fails_cleanly "$work/nodir/p.svg" "directory '$work/nodir' does not exist" timeout 60 "$ts" bench --gbuffer "$work/absent.exr" --lights "$work/absent.json" --plot "$work/nodir/p.svg"
 
+check "render writes --out into the --debug-png folder it creates, named with a trailing slash" bash -c "'$ts' export-scene --out '$work/pg' --width 64 --height 32 --num-lights 4 >/dev/null && '$ts' render --scene '$work/pg' --debug-png '$work/pg/views/' --out '$work/pg/views/frame.exr' >/dev/null && [ -f '$work/pg/views/frame.exr' ] && [ -f '$work/pg/views/key.png' ]"
 check "render suggests the built-in scene for a misspelt --scene" \
   fails_cleanly "$work/ds.exr" "unknown scene 'defualt' (did you mean 'default'?)" "$ts" render --scene defualt --out "$work/ds.exr"
 check "watch names a --source folder that does not exist" \

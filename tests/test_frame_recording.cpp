@@ -14,6 +14,7 @@
 
 #include "api/catalog_impl.h"
 #include "cli/debug_exr.h"
+#include "cli/debug_views.h"
 #include "cli/frame_diff.h"
 #include "cli/public_scene.h"
 #include "cli/render_debug_outputs.h"
@@ -360,7 +361,7 @@ TEST_CASE("frame diff: identical recordings change nothing, another light count 
   CHECK(err.find("none.json: no per-subtile recording") != std::string::npos);
 }
 
-TEST_CASE("recording: a tile's cost in the report, the EXR and the views is its span less the recorder's per-pixel passes", "[recording]") {
+TEST_CASE("recording: a tile's cost in the report data, the EXR and the PNG view is its span less the recorder's per-pixel passes", "[recording]") {
   const Scene& s = smallDefaultScene();
   api::RecordingOptions ro;
   ro.pixel_lights = true;  // the views' exact light count: a pass a frame without a recording does not run
@@ -375,6 +376,9 @@ TEST_CASE("recording: a tile's cost in the report, the EXR and the views is its 
   const std::vector<float> exr_cost = readChannel<float>(path, "debug.tileCostNs", &w, &h);
   const int tiles_x = (w + int(TS_TILE_SIZE) - 1) / int(TS_TILE_SIZE);
   REQUIRE(data["tiles"].size() == rec.tiles().size());
+  double view_max = 0;
+  const std::vector<double> view = cli::subtileValues(rec, "tile-cost", &view_max);  // the PNG view's values
+  REQUIRE(view.size() == rec.tiles().size() * 8);
   uint64_t debug_ns = 0;
   for (size_t i = 0; i < rec.tiles().size(); ++i) {
     const api::TileRecord& t = rec.tiles()[i];
@@ -387,6 +391,7 @@ TEST_CASE("recording: a tile's cost in the report, the EXR and the views is its 
     CHECK(data["tiles"][i]["cost"].get<uint64_t>() == cost);
     const size_t px = size_t(int(i) / tiles_x) * TS_TILE_SIZE * size_t(w) + size_t(int(i) % tiles_x) * TS_TILE_SIZE;
     CHECK(exr_cost[px] == float(cost));
+    CHECK(view[i * 8] == double(cost));
   }
   CHECK(debug_ns > 0);  // the passes ran, so the spans hold more than the costs
 }

@@ -213,7 +213,7 @@ TEST_CASE("the normal cone from the scan's byte box renders the bits of the per-
   });
 }
 
-TEST_CASE("every switch of implementation_switches.def, off, renders the shipping image bits and tile lists", "[pipeline]") {
+TEST_CASE("every switch of implementation_switches.def, off, renders the shipping image bits and light lists", "[pipeline]") {
   // A row added to the table is tested here whatever else tests it. 213x147: partial tiles and
   // rows that are streamed beside rows that are copied; a tile list of 16: multi-pass tiles, so the
   // subtile passes choose; 2 workers, so the caller's part in the frame matters.
@@ -231,8 +231,14 @@ TEST_CASE("every switch of implementation_switches.def, off, renders the shippin
     RenderOptions off = base;
     off.*sw.member = false;
     const Frame f = renderFrame(s, off);
-    CHECK(f.image.rgba == shipping.image.rgba);
-    CHECK(f.stats.tile_light_refs == shipping.stats.tile_light_refs);
+    // The byte-box cone may remove other lights at the normal-cone stage (and so change the
+    // keys); every other switch keeps every list.
+    if (sw.member == &RenderOptions::byte_box_cone) {
+      CHECK(f.image.rgba == shipping.image.rgba);
+      CHECK(f.stats.tile_light_refs == shipping.stats.tile_light_refs);
+    } else {
+      requireSameFrame(f, shipping, sw.member != &RenderOptions::subtile_passes);
+    }
   }
   CHECK(rows.size() == std::size(kImplementationSwitches));
 }
