@@ -145,7 +145,9 @@ void printFrameLine(uint64_t frame, const api::RenderStatistics& fs, const build
 }
 
 void printReloadDone(const build::LiveReloadStatus& st) {
-  std::cerr << "watch: reload " << st.reloads << " done: detect " << seconds(st.last.detect) << ", scan "
+  // A reload stopped by an error (shown above in full) is finished too, but not done.
+  std::cerr << "watch: reload " << st.reloads << (st.last_error.empty() ? " done" : " failed") << ": detect "
+            << seconds(st.last.detect) << ", scan "
             << seconds(st.last.scan) << ", uber " << seconds(st.last.uber) << " (build "
             << seconds(st.last.uber_compile) << ", probe " << seconds(st.last.uber_probe) << "), first frame "
             << seconds(st.last.first_frame) << ", used keys " << seconds(st.last.keys_done) << ", "

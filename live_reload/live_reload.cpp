@@ -260,8 +260,8 @@ bool LiveReload::reload(std::chrono::steady_clock::time_point event, std::string
     names.push_back(f.rfind(snapshot_root + "/", 0) == 0 ? real_root + f.substr(snapshot_root.size()) : f);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    status_.last.scan = since(event);  // when the scan passed or found the error
     if (scanned) {
-      status_.last.scan = since(event);
       graph_files_ = names;
       graph_changed_ = true;
     } else {

@@ -79,6 +79,8 @@ TEST_CASE("watch: an undeclared PERM_ macro is shown with file:line and the prev
   CHECK(err.find("master_shader/surface.inc:" + std::to_string(lines_before + 1) + ":") != std::string::npos);
   CHECK(err.find("PERM_MAT_GLASS") != std::string::npos);
   CHECK(after["watch"]["generation"] == before["watch"]["generation"]);
+  CHECK(after["watch"]["last_reload"]["scan_s"] > 0);  // the scan that found it, timed
+  CHECK(w.log().find("reload 1 failed: ") != std::string::npos);
   CHECK(readImage(root + "/frame.exr").rgba == original.rgba);
 }
 
