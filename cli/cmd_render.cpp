@@ -110,13 +110,12 @@ int runRender(const Argv& argv) {
   if (!checkDistinctOutputs(output_paths, &err)) return fail("render", err);
   // Where each goes is checked now, not after the frame (a missing directory would fail it then);
   // but --out may go into the --debug-png folder, which is made before --out is written.
-  const auto in_png_dir = [&](const std::string& p) {
-    namespace fs = std::filesystem;
-    return !debug.debug_png.empty() &&
-           (fs::path(p).parent_path() / "").lexically_normal() == (fs::path(debug.debug_png) / "").lexically_normal();
-  };
-  for (const std::string& p : {out, args.get("stats"), args.get("preview")})
-    if (!p.empty() && !(p == out && in_png_dir(p)) && !checkOutputDestination(p, &err)) return fail("render", err);
+  namespace fs = std::filesystem;
+  const bool out_in_png_dir = !debug.debug_png.empty() && (fs::path(out).parent_path() / "").lexically_normal() ==
+                                                              (fs::path(debug.debug_png) / "").lexically_normal();
+  if (!out_in_png_dir && !checkOutputDestination(out, &err)) return fail("render", err);
+  for (const char* o : {"stats", "preview"})
+    if (args.has(o) && !checkOutputDestination(args.get(o), &err)) return fail("render", err);
   if (!debug.checkDestinations(&err)) return fail("render", err);
   Scene scene;
   if (!loadScene(args, &scene, &label, &err)) return fail("render", err);

@@ -143,11 +143,11 @@ std::vector<std::pair<std::string, std::string>> reportCharts(const nlohmann::js
     if (w < 0 || w >= workers) continue;
     const double start = t["start"].get<double>(), end = t["end"].get<double>();
     busy[size_t(w)] += end - start;
+    const double cost_us = t["cost"].get<double>() / 1000.0;  // the span less the recorder's passes
     char title[160];
     std::snprintf(title, sizeof title, "tile %zu (%zu, %zu): %.1f us .. %.1f us (cost %.1f us), %llu lights", i,
-                  i % size_t(tiles_x), i / size_t(tiles_x), start / 1000.0, end / 1000.0,
-                  t["cost"].get<double>() / 1000.0, (unsigned long long)t["lights"].get<uint64_t>());
-    const double cost_us = t["cost"].get<double>() / 1000.0;  // the span less the recorder's passes
+                  i % size_t(tiles_x), i / size_t(tiles_x), start / 1000.0, end / 1000.0, cost_us,
+                  (unsigned long long)t["lights"].get<uint64_t>());
     tl.slices.push_back({w, start, end, heatHex(0.2 + 0.8 * (max_cost > 0 ? cost_us / max_cost : 0.0)), title});
   }
   for (double b : busy) tl.row_notes.push_back(percent(b / span) + " busy");

@@ -41,7 +41,6 @@ void removeQuietly(const std::string& p) {
   if (!p.empty()) ::unlink(p.c_str());
 }
 
-
 /// Creates the temporary, runs the writer on it and closes it. On failure nothing is left behind.
 bool writeTemp(const std::string& path, const FileWriter& write, std::string* tmp_out, std::string* e) {
   if (!checkOutputDestination(path, e)) return false;

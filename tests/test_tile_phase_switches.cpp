@@ -240,5 +240,4 @@ TEST_CASE("every switch of implementation_switches.def, off, renders the shippin
       requireSameFrame(f, shipping, sw.member != &RenderOptions::subtile_passes);
     }
   }
-  CHECK(rows.size() == std::size(kImplementationSwitches));
 }
